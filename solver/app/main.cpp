@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: MIT
+// bpm: bonded-particle model solver. Usage (README.md):
+//   bpm run SCENE.toml [--fresh]   run a scene (resumes from its checkpoint if one exists)
+//   bpm check SCENE.toml           validate a scene and exit
+//   bpm version
+#include <omp.h>
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "sim/run.hpp"
+
+namespace {
+int usage() {
+  std::fprintf(stderr,
+               "usage: bpm run SCENE.toml [--fresh]\n"
+               "       bpm check SCENE.toml\n"
+               "       bpm version\n");
+  return 2;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return usage();
+  const std::string cmd = argv[1];
+  if (cmd == "version") {
+    std::printf("bpm %s (git %s)\n", BPM_VERSION, BPM_GIT_COMMIT);
+    return 0;
+  }
+  if ((cmd != "run" && cmd != "check") || argc < 3) return usage();
+  bpm::RunOptions opt;
+  for (int k = 3; k < argc; ++k) {
+    if (std::strcmp(argv[k], "--fresh") == 0) opt.fresh = true;
+    else return usage();
+  }
+  try {
+    const bpm::Scene scene = bpm::load_scene(argv[2]);
+    if (cmd == "check") {
+      std::printf("%s: valid scene\n", argv[2]);
+      return 0;
+    }
+    const bpm::RunResult r = bpm::run_scene(scene, opt);
+    std::fprintf(stderr, "done: %lld steps, t = %.6e s, %.1f s wall, %d threads%s\n", static_cast<long long>(r.steps),
+                 r.time, r.wall_seconds, omp_get_max_threads(), r.resumed ? " (resumed)" : "");
+    return 0;
+  } catch (const bpm::InputError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  } catch (const bpm::InstabilityError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+// Contact geometry and relative motion at the contact point (physics.md 2.1, 2.3, 2.4).
+#pragma once
+#include <cmath>
+
+#include "core/types.hpp"
+
+namespace bpm {
+
+/// Geometry and kinematics of one ball pair A-B over one step; the normal points from A to B.
+struct ContactKinematics {
+  Vec3 n;          ///< unit normal A -> B
+  double d;        ///< centre distance [m]
+  double Un;       ///< overlap RA + RB - d [m] (negative: gap)
+  Vec3 xc;         ///< contact point x_A + (R_A - Un/2) n [m]
+  double dn;       ///< overlap increment -V.n dt [m]
+  Vec3 dUs;        ///< shear displacement increment (V - V_n n) dt [m]
+  Vec3 dtheta;     ///< relative rotation (w_B - w_A) dt [rad]
+  double spin_n;   ///< half-step spin of the pair about n: dt/2 (w_A + w_B).n [rad]
+};
+
+inline ContactKinematics contact_kinematics(const Vec3& xa, const Vec3& xb, double Ra, double Rb,
+                                            const Vec3& va, const Vec3& vb, const Vec3& wa,
+                                            const Vec3& wb, double dt, const Vec3& n_old) {
+  ContactKinematics k;
+  const Vec3 l = xb - xa;
+  k.d = l.norm();
+  k.n = k.d > 0.0 ? Vec3(l / k.d) : Vec3(0.0, 0.0, 1.0);  // guard coincident centres
+  k.Un = Ra + Rb - k.d;
+  k.xc = xa + (Ra - 0.5 * k.Un) * k.n;
+  const Vec3 V = (vb + wb.cross(k.xc - xb)) - (va + wa.cross(k.xc - xa));
+  // Split the relative motion over the step with the mid-step normal (second order).
+  const Vec3 nm = n_old.squaredNorm() > 0.0 ? Vec3((n_old + k.n).normalized()) : k.n;
+  const double Vn = V.dot(nm);
+  k.dn = -Vn * dt;
+  k.dUs = (V - Vn * nm) * dt;
+  k.dUs -= k.dUs.dot(k.n) * k.n;
+  k.dtheta = (wb - wa) * dt;
+  k.spin_n = 0.5 * dt * (wa + wb).dot(k.n);
+  return k;
+}
+
+/// Carry a vector lying in the contact plane with the plane from n_old to n and with the
+/// pair's spin about n, then re-project onto the plane and restore its magnitude
+/// (physics.md 2.4; removes the O(dtheta^2) drift of the two small rotations).
+inline void rotate_with_contact_plane(Vec3& v, const Vec3& n_old, const Vec3& n, double spin_n) {
+  const double mag2 = v.squaredNorm();
+  if (mag2 == 0.0) return;
+  v -= v.cross(n_old.cross(n));
+  v -= v.cross(spin_n * n);
+  v -= v.dot(n) * n;
+  const double new2 = v.squaredNorm();
+  if (new2 > 0.0) v *= std::sqrt(mag2 / new2);
+}
+
+}  // namespace bpm

@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+// Contact detection: a cell grid finds all ball pairs closer than R_A + R_B + skin (Verlet list);
+// the list is rebuilt only when some ball has moved more than half the skin since the last
+// build, so the cost per step grows linearly with the number of balls.
+#pragma once
+#include <vector>
+
+#include "bond/parallel_bond.hpp"
+#include "core/balls.hpp"
+#include "core/types.hpp"
+
+namespace bpm {
+
+/// Candidate pair of the Verlet list together with the state of its linear contact.
+struct Pair {
+  Index a = 0, b = 0;          ///< ball ids, a < b
+  Index bond = -1;             ///< index into Simulation::bonds, -1 if none
+  std::uint8_t touching = 0;   ///< linear contact active (overlap >= 0) at the last step
+  Vec3 n_prev = Vec3::Zero();  ///< contact normal of the last step (valid if touching or bonded)
+  Vec3 Fs = Vec3::Zero();      ///< shear force of the linear contact, on B [N]
+};
+
+/// Pair list plus the per-ball index (CSR) used to gather pair forces without data races.
+struct NeighborList {
+  double skin = 0.0;                  ///< [m]
+  std::vector<Vec3> x_ref;            ///< positions at the last build
+  std::vector<double> R_ref;          ///< radii at the last build
+  std::vector<Index> ball_start;      ///< CSR: entries of ball i are [ball_start[i], ball_start[i+1])
+  std::vector<Index> ball_entry;      ///< pair index * 2 + (1 if the ball is B of the pair)
+  std::int64_t builds = 0;
+  bool force_rebuild = true;
+
+  /// True when some ball's displacement plus radius growth since the last build exceeds skin/2
+  /// (or a rebuild was forced): no pair outside the list can have come into contact.
+  bool needs_rebuild(const Balls& balls) const;
+
+  /// Rebuild pairs from the current positions, carrying the state of pairs that persist and
+  /// keeping every pair that still holds an intact bond even if it moved apart.
+  /// Rebuild only the per-ball index of an existing pair list.
+  void index(std::size_t n_balls, const std::vector<Pair>& pairs);
+
+  void rebuild(const Balls& balls, std::vector<Pair>& pairs, const std::vector<ParallelBond>& bonds);
+};
+
+}  // namespace bpm

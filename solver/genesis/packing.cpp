@@ -1,0 +1,179 @@
+// SPDX-License-Identifier: MIT
+#include "genesis/packing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+namespace bpm {
+
+bool Region::contains(const Vec3& x, double margin) const {
+  if (kind == Kind::Box)
+    return (x.array() >= lo.array() + margin).all() && (x.array() <= hi.array() - margin).all();
+  const Vec3 r = x - centre;
+  return r.head<2>().norm() <= radius - margin && std::abs(r.z()) <= 0.5 * height - margin;
+}
+
+Vec3 Region::random_point(Rng& rng, double margin) const {
+  if (kind == Kind::Box) {
+    Vec3 p;
+    for (int c = 0; c < 3; ++c) p[c] = rng.uniform(lo[c] + margin, hi[c] - margin);
+    return p;
+  }
+  const double rr = radius - margin;
+  double px, py;
+  do {
+    px = rng.uniform(-rr, rr);
+    py = rng.uniform(-rr, rr);
+  } while (px * px + py * py > rr * rr);
+  return centre + Vec3(px, py, rng.uniform(-0.5 * height + margin, 0.5 * height - margin));
+}
+
+std::int64_t ball_count_for_porosity(double volume, double porosity, double rmin, double rmax) {
+  const double er3 = rmax > rmin ? (std::pow(rmax, 4) - std::pow(rmin, 4)) / (4.0 * (rmax - rmin)) : rmin * rmin * rmin;
+  return static_cast<std::int64_t>(std::llround(volume * (1.0 - porosity) / (4.0 / 3.0 * M_PI * er3)));
+}
+
+std::vector<Index> spatial_sort(Balls& balls) {
+  const std::size_t n = balls.size();
+  std::vector<Index> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  if (n == 0) return order;
+  Vec3 lo = balls.x[0], hi = balls.x[0];
+  for (const Vec3& p : balls.x) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const Vec3 ext = (hi - lo).cwiseMax(Vec3::Constant(1e-30));
+  auto spread = [](std::uint64_t v) {  // interleave 21 bits with two zero bits
+    v &= 0x1fffff;
+    v = (v | v << 32) & 0x1f00000000ffffULL;
+    v = (v | v << 16) & 0x1f0000ff0000ffULL;
+    v = (v | v << 8) & 0x100f00f00f00f00fULL;
+    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+    v = (v | v << 2) & 0x1249249249249249ULL;
+    return v;
+  };
+  std::vector<std::uint64_t> code(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 t = ((balls.x[i] - lo).array() / ext.array()) * 2097151.0;
+    code[i] = spread(static_cast<std::uint64_t>(t.x())) | spread(static_cast<std::uint64_t>(t.y())) << 1 |
+              spread(static_cast<std::uint64_t>(t.z())) << 2;
+  }
+  std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) { return code[a] < code[b]; });
+  balls.permute(order);
+  return order;
+}
+
+namespace {
+
+/// Random sequential placement: radii uniform in [rmin, rmax], centres uniform in the region,
+/// rejected while the ball at scale s0 would overlap one already placed (hash grid lookup).
+void place_without_overlap(Balls& b, const PackingSpec& spec, double s0, Rng& rng) {
+  const std::int64_t n = static_cast<std::int64_t>(b.size());
+  const Region& reg = spec.region;
+  const Vec3 lo = reg.kind == Region::Kind::Box ? reg.lo : reg.centre - Vec3(reg.radius, reg.radius, 0.5 * reg.height);
+  const Vec3 hi = reg.kind == Region::Kind::Box ? reg.hi : reg.centre + Vec3(reg.radius, reg.radius, 0.5 * reg.height);
+  const double h = 2.0 * s0 * spec.rmax;
+  const Eigen::Array3i dims = (((hi - lo) / h).array().floor() + 1.0).cast<int>();
+  std::vector<std::vector<Index>> cells(static_cast<std::size_t>(dims.prod()));
+  auto cell_of = [&](const Vec3& x) {
+    Eigen::Array3i c = ((x - lo) / h).array().floor().cast<int>();
+    return c.max(0).min(dims - 1);
+  };
+  for (std::int64_t i = 0; i < n; ++i) {
+    b.R[i] = rng.uniform(spec.rmin, spec.rmax);
+    for (int attempt = 0;; ++attempt) {
+      if (attempt == 100000)
+        throw InputError("scene error: balls.packing could not place ball " + std::to_string(i) + " of " +
+                         std::to_string(n) + " without overlap: the region is too small for this porosity and radius range");
+      const Vec3 x = reg.random_point(rng, b.R[i]);
+      const Eigen::Array3i c = cell_of(x);
+      bool free = true;
+      for (int dz = -1; dz <= 1 && free; ++dz)
+        for (int dy = -1; dy <= 1 && free; ++dy)
+          for (int dx = -1; dx <= 1 && free; ++dx) {
+            const Eigen::Array3i q = c + Eigen::Array3i(dx, dy, dz);
+            if ((q < 0).any() || (q >= dims).any()) continue;
+            for (Index j : cells[(q.z() * dims.y() + q.y()) * dims.x() + q.x()])
+              if ((b.x[j] - x).norm() < s0 * (b.R[i] + b.R[j])) {
+                free = false;
+                break;
+              }
+          }
+      if (!free) continue;
+      b.x[i] = x;
+      cells[(c.z() * dims.y() + c.y()) * dims.x() + c.x()].push_back(static_cast<Index>(i));
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+double pack_balls(Simulation& sim, const PackingSpec& spec, bool progress) {
+  Rng rng(spec.seed);
+  const std::int64_t n = spec.count > 0 ? spec.count
+                                        : ball_count_for_porosity(spec.region.volume(), spec.porosity, spec.rmin, spec.rmax);
+  Balls& b = sim.balls;
+  b.resize(n);
+  const double s0 = 0.5;  // start at half size: solid fraction (1 - n)/8
+  place_without_overlap(b, spec, s0, rng);
+  for (std::int64_t i = 0; i < n; ++i) b.density[i] = sim.contact.density;
+  spatial_sort(b);
+  const std::vector<double> r_final = b.R;
+
+  // Walls stay still, friction is off and damping is 0.7 while packing (thesis 4.2).
+  const std::vector<Wall> saved = sim.walls;
+  for (Wall& w : sim.walls) w.velocity.setZero(), w.radial_velocity = 0.0, w.servo.on = false;
+  const double damping = sim.damping;
+  sim.damping = 0.7;
+  auto set_scale = [&](double s) {  // radius multiplier of thesis eq 4.2, applied to the final radii
+    for (std::int64_t i = 0; i < n; ++i) b.set_radius(i, s * r_final[i], sim.contact.Ec, sim.contact.kn_ks);
+  };
+  double rmean = 0.0;
+  for (double r : r_final) rmean += r / static_cast<double>(n);
+  std::fill(b.mu.begin(), b.mu.end(), 0.0);
+  set_scale(s0);
+  sim.neighbors.skin = 0.4 * rmean;
+  sim.prepare();
+  // Radii grow a little every step (not in jumps), so overlaps stay small even for wide radius
+  // ratios; the time step is re-estimated at the end of each stage (it only grows).
+  double s_prev = s0;
+  for (int stage = 1; stage <= spec.stages; ++stage) {
+    const double s_next = s0 + (1.0 - s0) * stage / spec.stages;
+    for (std::int64_t k = 1; k <= spec.steps_per_stage; ++k) {
+      const double s = s_prev + (s_next - s_prev) * static_cast<double>(k) / static_cast<double>(spec.steps_per_stage);
+      set_scale(s);
+      sim.cycle();
+    }
+    s_prev = s_next;
+    sim.prepare();
+    if (progress)
+      std::fprintf(stderr, "packing: stage %d/%d, %lld balls, unbalanced ratio %.2e\n", stage, spec.stages,
+                   static_cast<long long>(n), sim.unbalanced_ratio());
+  }
+  std::int64_t settle = 0;
+  while (settle < spec.max_settle_steps) {
+    for (int k = 0; k < 100; ++k) sim.cycle();
+    settle += 100;
+    if (sim.unbalanced_ratio() < spec.tolerance) break;
+  }
+  if (progress)
+    std::fprintf(stderr, "packing: settled after %lld steps, unbalanced ratio %.2e\n", static_cast<long long>(settle),
+                 sim.unbalanced_ratio());
+  // Restore the scene's walls where they are now (positions unchanged: they did not move).
+  for (std::size_t k = 0; k < sim.walls.size(); ++k) {
+    Wall& w = sim.walls[k];
+    w.velocity = saved[k].velocity, w.radial_velocity = saved[k].radial_velocity, w.servo = saved[k].servo;
+    w.displacement.setZero();
+  }
+  sim.damping = damping;
+  std::fill(b.mu.begin(), b.mu.end(), sim.contact.mu);
+  for (std::int64_t i = 0; i < n; ++i) b.v[i].setZero(), b.w[i].setZero();
+  sim.step = 0;
+  sim.time = 0.0;
+  double vs = 0.0;
+  for (double r : b.R) vs += 4.0 / 3.0 * M_PI * r * r * r;
+  return 1.0 - vs / spec.region.volume();
+}
+
+}  // namespace bpm

@@ -1,0 +1,350 @@
+// SPDX-License-Identifier: MIT
+#include "io/hdf5_file.hpp"
+
+#include <cstdio>
+#include <ctime>
+#include <stdexcept>
+
+#include "io/scene.hpp"
+
+namespace bpm {
+
+namespace {
+
+void check(herr_t e, const std::string& what) {
+  if (e < 0) throw std::runtime_error("HDF5 error: " + what);
+}
+
+hid_t ensure_groups(hid_t file, const std::string& path) {
+  // Create intermediate groups of "a/b/c" (the last component is the dataset name).
+  std::size_t pos = 0;
+  while ((pos = path.find('/', pos + 1)) != std::string::npos) {
+    const std::string g = path.substr(0, pos);
+    if (H5Lexists(file, g.c_str(), H5P_DEFAULT) <= 0) {
+      hid_t id = H5Gcreate2(file, g.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+      check(id, "create group " + g);
+      H5Gclose(id);
+    }
+  }
+  return file;
+}
+
+void attr_string(hid_t loc, const char* name, const std::string& value) {
+  hid_t type = H5Tcopy(H5T_C_S1);
+  H5Tset_size(type, value.size() + 1);
+  H5Tset_strpad(type, H5T_STR_NULLTERM);
+  hid_t space = H5Screate(H5S_SCALAR);
+  if (H5Aexists(loc, name) > 0) H5Adelete(loc, name);
+  hid_t a = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  check(H5Awrite(a, type, value.c_str()), std::string("attribute ") + name);
+  H5Aclose(a), H5Sclose(space), H5Tclose(type);
+}
+
+template <class T>
+void attr_number(hid_t loc, const char* name, T value) {
+  hid_t type = std::is_integral<T>::value ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
+  hid_t space = H5Screate(H5S_SCALAR);
+  if (H5Aexists(loc, name) > 0) H5Adelete(loc, name);
+  hid_t a = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+  if constexpr (std::is_integral<T>::value) {
+    const std::int64_t v = value;
+    check(H5Awrite(a, type, &v), name);
+  } else {
+    const double v = value;
+    check(H5Awrite(a, type, &v), name);
+  }
+  H5Aclose(a), H5Sclose(space);
+}
+
+/// Fixed-size dataset of rows x cols (cols 0: a vector).
+template <class T>
+void write_array(hid_t loc, const std::string& name, const T* data, hsize_t rows, hsize_t cols) {
+  ensure_groups(loc, name);
+  hsize_t dims[2] = {rows, cols};
+  hid_t space = H5Screate_simple(cols ? 2 : 1, dims, nullptr);
+  hid_t type = std::is_integral<T>::value ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
+  hid_t d = H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  check(d, "create " + name);
+  if (rows > 0) check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
+  H5Dclose(d), H5Sclose(space);
+}
+
+void write_vec3s(hid_t loc, const std::string& name, const std::vector<Vec3>& v) {
+  std::vector<double> flat(3 * v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int c = 0; c < 3; ++c) flat[3 * i + c] = v[i][c];
+  write_array(loc, name, flat.data(), v.size(), 3);
+}
+
+void write_provenance(hid_t file, const Scene& scene) {
+  hid_t g = H5Gcreate2(file, "/provenance", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  attr_string(g, "scene_text", scene.text);
+  attr_string(g, "scene_path", scene.path);
+  attr_number(g, "seed", static_cast<std::int64_t>(scene.seed));
+  attr_string(g, "solver_version", BPM_VERSION);
+  attr_string(g, "git_commit", BPM_GIT_COMMIT);
+  char when[64];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  attr_string(g, "created_utc", when);
+  H5Gclose(g);
+}
+
+Channel make_channel(const std::string& path, int cols, bool integer) {
+  Channel c;
+  c.path = path, c.cols = cols, c.integer = integer;
+  return c;
+}
+
+}  // namespace
+
+OutputFile::~OutputFile() {
+  try {
+    close();
+  } catch (...) {
+  }
+}
+
+void OutputFile::define_channels(const Simulation& sim) {
+  history_.clear();
+  cracks_.clear();
+  auto h = [&](const std::string& p, int cols = 1, bool integer = false) { history_.push_back(make_channel("/history/" + p, cols, integer)); };
+  h("step", 1, true);
+  h("time"), h("dt"), h("kinetic_energy"), h("unbalanced_ratio");
+  h("contacts", 1, true), h("bonds", 1, true), h("cracks", 1, true);
+  for (const Wall& w : sim.walls) {
+    const std::string b = "walls/" + w.name + "/";
+    h(b + "point", 3), h(b + "force", 3), h(b + "stress"), h(b + "radius"), h(b + "contacts", 1, true);
+  }
+  auto c = [&](const std::string& p, int cols = 1, bool integer = false) { cracks_.push_back(make_channel("/cracks/" + p, cols, integer)); };
+  c("step", 1, true), c("time"), c("position", 3), c("normal", 3), c("radius"), c("balls", 2, true);
+  c("mode", 1, true), c("sigma"), c("tau"), c("Fn"), c("Fs"), c("Mt"), c("Mb"), c("energy");
+}
+
+void OutputFile::open_channels() {
+  for (auto* list : {&history_, &cracks_})
+    for (Channel& ch : *list) {
+      ensure_groups(file_, ch.path);
+      hid_t type = ch.integer ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
+      if (H5Lexists(file_, ch.path.c_str(), H5P_DEFAULT) > 0) {
+        ch.id = H5Dopen2(file_, ch.path.c_str(), H5P_DEFAULT);
+      } else {
+        hsize_t dims[2] = {0, static_cast<hsize_t>(ch.cols)};
+        hsize_t maxd[2] = {H5S_UNLIMITED, static_cast<hsize_t>(ch.cols)};
+        hsize_t chunk[2] = {1024, static_cast<hsize_t>(ch.cols)};
+        const int rank = ch.cols > 1 ? 2 : 1;
+        hid_t space = H5Screate_simple(rank, dims, maxd);
+        hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+        H5Pset_chunk(plist, rank, chunk);
+        ch.id = H5Dcreate2(file_, ch.path.c_str(), type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
+        H5Pclose(plist), H5Sclose(space);
+      }
+      check(ch.id, "open " + ch.path);
+    }
+}
+
+void OutputFile::create(const std::string& path, const Scene& scene, const Simulation& sim) {
+  close();
+  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST);
+  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  H5Pclose(fapl);
+  if (file_ < 0) throw InputError("output error: cannot create \"" + path + "\"");
+  write_provenance(file_, scene);
+  attr_string(file_, "status", "running");
+  std::vector<std::int64_t> grp(sim.group_names.size());
+  hid_t g = H5Gcreate2(file_, "/groups", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  for (std::size_t k = 0; k < sim.group_names.size(); ++k) attr_number(g, sim.group_names[k].c_str(), static_cast<std::int64_t>(1) << k);
+  H5Gclose(g);
+  define_channels(sim);
+  open_channels();
+  snapshots_ = 0;
+  cracks_seen_ = 0;
+  flush();
+}
+
+void OutputFile::reopen(const std::string& path, const Simulation& sim, std::int64_t history_rows,
+                        std::int64_t crack_rows, std::int64_t snapshots) {
+  close();
+  file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (file_ < 0) throw InputError("restart error: cannot open output \"" + path + "\" for appending");
+  define_channels(sim);
+  open_channels();
+  for (auto* list : {&history_, &cracks_}) {
+    const std::int64_t rows = list == &history_ ? history_rows : crack_rows;
+    for (Channel& ch : *list) {
+      hsize_t dims[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(ch.cols)};
+      check(H5Dset_extent(ch.id, dims), "truncate " + ch.path);
+      ch.rows = rows;
+    }
+  }
+  for (std::int64_t k = snapshots;; ++k) {  // drop snapshots taken after the checkpoint
+    char name[64];
+    std::snprintf(name, sizeof name, "/snapshots/%06lld", static_cast<long long>(k));
+    if (H5Lexists(file_, "/snapshots", H5P_DEFAULT) <= 0 || H5Lexists(file_, name, H5P_DEFAULT) <= 0) break;
+    H5Ldelete(file_, name, H5P_DEFAULT);
+  }
+  snapshots_ = snapshots;
+  cracks_seen_ = 0;
+  attr_string(file_, "status", "running");
+  flush();
+}
+
+void OutputFile::history_row(const Simulation& sim) {
+  std::size_t k = 0;
+  auto put = [&](double v) { history_[k++].buf.push_back(v); };
+  auto put3 = [&](const Vec3& v) {
+    auto& b = history_[k++].buf;
+    b.insert(b.end(), {v.x(), v.y(), v.z()});
+  };
+  put(static_cast<double>(sim.step));
+  put(sim.time), put(sim.dt), put(sim.kinetic_energy()), put(sim.unbalanced_ratio());
+  put(static_cast<double>(sim.n_contacts)), put(static_cast<double>(sim.n_bonds_intact));
+  put(static_cast<double>(sim.crack_offset + static_cast<std::int64_t>(sim.cracks.size())));
+  for (const Wall& w : sim.walls) {
+    put3(w.point), put3(w.force), put(w.stress), put(w.radius), put(static_cast<double>(w.n_contacts));
+  }
+}
+
+void OutputFile::collect_cracks(const Simulation& sim) {
+  for (; cracks_seen_ < sim.cracks.size(); ++cracks_seen_) {
+    const Crack& c = sim.cracks[cracks_seen_];
+    std::size_t k = 0;
+    auto put = [&](double v) { cracks_[k++].buf.push_back(v); };
+    auto put3 = [&](const Vec3& v) {
+      auto& b = cracks_[k++].buf;
+      b.insert(b.end(), {v.x(), v.y(), v.z()});
+    };
+    put(static_cast<double>(c.step)), put(c.time), put3(c.x), put3(c.n), put(c.R);
+    cracks_[k].buf.push_back(c.a), cracks_[k++].buf.push_back(c.b);
+    put(static_cast<double>(c.mode)), put(c.sigma), put(c.tau), put(c.Fn), put(c.Fs), put(c.Mt), put(c.Mb), put(c.energy);
+  }
+}
+
+void OutputFile::flush() {
+  if (file_ < 0) return;
+  for (auto* list : {&history_, &cracks_})
+    for (Channel& ch : *list) {
+      const hsize_t add = ch.buf.size() / ch.cols;
+      if (add == 0) continue;
+      const int rank = ch.cols > 1 ? 2 : 1;
+      hsize_t dims[2] = {static_cast<hsize_t>(ch.rows) + add, static_cast<hsize_t>(ch.cols)};
+      check(H5Dset_extent(ch.id, dims), "extend " + ch.path);
+      hid_t fspace = H5Dget_space(ch.id);
+      hsize_t start[2] = {static_cast<hsize_t>(ch.rows), 0}, count[2] = {add, static_cast<hsize_t>(ch.cols)};
+      H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr);
+      hid_t mspace = H5Screate_simple(rank, count, nullptr);
+      if (ch.integer) {
+        std::vector<std::int64_t> iv(ch.buf.begin(), ch.buf.end());
+        check(H5Dwrite(ch.id, H5T_NATIVE_INT64, mspace, fspace, H5P_DEFAULT, iv.data()), "write " + ch.path);
+      } else {
+        check(H5Dwrite(ch.id, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, ch.buf.data()), "write " + ch.path);
+      }
+      H5Sclose(mspace), H5Sclose(fspace);
+      ch.rows += static_cast<std::int64_t>(add);
+      ch.buf.clear();
+    }
+  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush");
+}
+
+std::int64_t OutputFile::history_rows() const { return history_.empty() ? 0 : history_[0].rows; }
+std::int64_t OutputFile::crack_rows() const { return cracks_.empty() ? 0 : cracks_[0].rows; }
+
+std::int64_t OutputFile::snapshot(const Simulation& sim) {
+  char name[64];
+  std::snprintf(name, sizeof name, "/snapshots/%06lld", static_cast<long long>(snapshots_));
+  ensure_groups(file_, std::string(name) + "/x");
+  hid_t g = H5Gopen2(file_, name, H5P_DEFAULT);
+  attr_number(g, "step", sim.step);
+  attr_number(g, "time", sim.time);
+  const Balls& b = sim.balls;
+  write_vec3s(g, "position", b.x);
+  write_vec3s(g, "velocity", b.v);
+  write_vec3s(g, "spin", b.w);
+  write_vec3s(g, "force", b.f);
+  write_array(g, "radius", b.R.data(), b.size(), 0);
+  std::vector<std::int64_t> grp(b.groups.begin(), b.groups.end()), fixed(b.fixed.begin(), b.fixed.end());
+  write_array(g, "group", grp.data(), b.size(), 0);
+  write_array(g, "fixed", fixed.data(), b.size(), 0);
+  std::vector<std::int64_t> ends(2 * sim.bonds.size()), intact(sim.bonds.size());
+  std::vector<double> fn(sim.bonds.size());
+  for (std::size_t k = 0; k < sim.bonds.size(); ++k) {
+    ends[2 * k] = sim.bonds[k].a, ends[2 * k + 1] = sim.bonds[k].b;
+    intact[k] = sim.bonds[k].intact;
+    fn[k] = sim.bonds[k].Fn;
+  }
+  write_array(g, "bonds/balls", ends.data(), sim.bonds.size(), 2);
+  write_array(g, "bonds/intact", intact.data(), sim.bonds.size(), 0);
+  write_array(g, "bonds/normal_force", fn.data(), sim.bonds.size(), 0);
+  H5Gclose(g);
+  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush");
+  return snapshots_++;
+}
+
+void OutputFile::set_status(const std::string& status) {
+  if (file_ < 0) return;
+  attr_string(file_, "status", status);
+  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush");
+}
+
+void OutputFile::close() {
+  if (file_ < 0) return;
+  flush();
+  for (auto* list : {&history_, &cracks_})
+    for (Channel& ch : *list)
+      if (ch.id >= 0) H5Dclose(ch.id), ch.id = -1;
+  H5Fclose(file_);
+  file_ = -1;
+}
+
+void write_sample(const std::string& path, const Scene& scene, const Simulation& sim) {
+  const std::string tmp = path + ".tmp";
+  hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) throw InputError("output error: cannot create sample \"" + path + "\"");
+  write_provenance(f, scene);
+  const Balls& b = sim.balls;
+  write_vec3s(f, "/balls/position", b.x);
+  write_array(f, "/balls/radius", b.R.data(), b.size(), 0);
+  std::vector<std::int64_t> grp(b.groups.begin(), b.groups.end());
+  write_array(f, "/balls/group", grp.data(), b.size(), 0);
+  std::vector<std::int64_t> ends;
+  for (const ParallelBond& pb : sim.bonds)
+    if (pb.intact) ends.push_back(pb.a), ends.push_back(pb.b);
+  write_array(f, "/bonds/balls", ends.data(), ends.size() / 2, 2);
+  H5Fclose(f);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp);
+}
+
+void read_sample(const std::string& path, std::vector<Vec3>& x, std::vector<double>& R) {
+  H5E_auto2_t old;
+  void* data;
+  H5Eget_auto2(H5E_DEFAULT, &old, &data);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  H5Eset_auto2(H5E_DEFAULT, old, data);
+  if (f < 0) throw InputError("scene error: balls.file = \"" + path + "\" cannot be opened as an HDF5 file");
+  auto read = [&](const char* name, std::vector<double>& out, int cols) {
+    if (H5Lexists(f, "/balls", H5P_DEFAULT) <= 0 || H5Lexists(f, name, H5P_DEFAULT) <= 0) {
+      H5Fclose(f);
+      throw InputError("scene error: balls.file = \"" + path + "\" has no dataset " + name);
+    }
+    hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+    hid_t s = H5Dget_space(d);
+    hsize_t dims[2] = {0, 0};
+    H5Sget_simple_extent_dims(s, dims, nullptr);
+    out.resize(dims[0] * cols);
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
+    H5Sclose(s), H5Dclose(d);
+  };
+  std::vector<double> pos;
+  read("/balls/position", pos, 3);
+  read("/balls/radius", R, 1);
+  H5Fclose(f);
+  if (pos.size() != 3 * R.size()) throw InputError("scene error: balls.file = \"" + path + "\": position and radius sizes differ");
+  x.resize(R.size());
+  for (std::size_t i = 0; i < R.size(); ++i) x[i] = Vec3(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+  for (double r : R)
+    if (!(r > 0.0)) throw InputError("scene error: balls.file = \"" + path + "\" holds a radius <= 0");
+}
+
+}  // namespace bpm

@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: MIT
+// HDF5 output (layout in README.md, "HDF5 layout"): provenance, time histories, the crack
+// catalogue and ball snapshots. Rows are buffered and appended to chunked, extendable datasets;
+// flush() writes them and calls H5Fflush, so a killed run leaves a file h5py opens, holding
+// everything up to its last flush.
+#pragma once
+#include <hdf5.h>
+
+#include <string>
+#include <vector>
+
+#include "sim/simulation.hpp"
+
+namespace bpm {
+
+struct Scene;
+
+/// An extendable dataset of `cols` columns (1: a vector) with buffered rows.
+struct Channel {
+  std::string path;
+  int cols = 1;
+  bool integer = false;
+  std::vector<double> buf;  ///< pending values, row-major
+  hid_t id = -1;
+  std::int64_t rows = 0;    ///< rows on disk
+};
+
+class OutputFile {
+ public:
+  OutputFile() = default;
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+  ~OutputFile();
+
+  /// Create (truncate) the file and write provenance; define the history channels for sim's walls.
+  void create(const std::string& path, const Scene& scene, const Simulation& sim);
+  /// Reopen after a restart, cutting every channel back to the rows recorded at the checkpoint.
+  void reopen(const std::string& path, const Simulation& sim, std::int64_t history_rows, std::int64_t crack_rows,
+              std::int64_t snapshots);
+
+  void history_row(const Simulation& sim);
+  /// Queue the cracks sim has logged since the last call.
+  void collect_cracks(const Simulation& sim);
+  /// Write a ball snapshot group /snapshots/NNNNNN now (and return its index).
+  std::int64_t snapshot(const Simulation& sim);
+  void flush();
+  void set_status(const std::string& status);
+  void close();
+
+  std::int64_t history_rows() const;
+  std::int64_t crack_rows() const;
+  std::int64_t snapshots() const { return snapshots_; }
+
+ private:
+  hid_t file_ = -1;
+  std::vector<Channel> history_, cracks_;
+  std::int64_t snapshots_ = 0;
+  std::size_t cracks_seen_ = 0;  ///< entries of sim.cracks already queued
+  void define_channels(const Simulation& sim);
+  void open_channels();
+};
+
+/// Write a sample file: balls (position, radius, group) and bonds, with provenance.
+void write_sample(const std::string& path, const Scene& scene, const Simulation& sim);
+/// Read ball positions and radii from a sample or output file (/balls/position, /balls/radius).
+void read_sample(const std::string& path, std::vector<Vec3>& x, std::vector<double>& R);
+
+}  // namespace bpm

@@ -1,0 +1,342 @@
+// SPDX-License-Identifier: MIT
+#include "io/scene.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "io/hdf5_file.hpp"
+#include "io/scene_reader.hpp"
+
+namespace bpm {
+
+namespace {
+
+Vec3 unit(SceneTable& t, const std::string& key, const Vec3& fallback) {
+  const Vec3 v = t.vec3(key, "-", fallback);
+  if (v.norm() == 0.0) t.fail(key, "= [0, 0, 0] is not allowed: a direction must be non-zero");
+  return v.normalized();
+}
+
+void read_material(SceneTable& root, Scene& s) {
+  SceneTable m = root.table("material");
+  s.contact.density = m.number("density", Range::positive("kg/m^3"));
+  s.contact.Ec = m.number("Ec", Range::positive("Pa"));
+  s.contact.kn_ks = m.number("kn_ks", Range::positive("-"));
+  s.contact.mu = m.number("mu", Range::non_negative("-"));
+  s.damping = m.number("damping", Range{0.0, 1.0, false, true, "-"});
+  if (auto b = m.optional_table("parallel_bond")) {
+    s.bond.lambda = b->number("lambda", Range::positive("-"));
+    s.bond.Ec = b->number("Ec", Range::positive("Pa"));
+    s.bond.kn_ks = b->number("kn_ks", Range::positive("-"));
+    s.bond.sigma_c_mean = b->number("sigma_c_mean", Range::positive("Pa"));
+    s.bond.sigma_c_sd = b->number("sigma_c_sd", Range::non_negative("Pa"), 0.0);
+    s.bond.tau_c_mean = b->number("tau_c_mean", Range::positive("Pa"));
+    s.bond.tau_c_sd = b->number("tau_c_sd", Range::non_negative("Pa"), 0.0);
+    s.bond.moment_factor = b->number("moment_factor", Range::closed(0.0, 1.0, "-"), 1.0);
+    b->finish();
+  }
+  m.finish();
+}
+
+void read_balls(SceneTable& root, Scene& s) {
+  SceneTable b = root.table("balls");
+  const std::string src = b.string("source", {"packing", "list", "file"});
+  if (src == "packing") {
+    s.balls.kind = BallSource::Kind::Packing;
+    SceneTable p = b.table("packing");
+    PackingSpec& ps = s.balls.packing;
+    const std::string region = p.string("region", {"box", "cylinder"});
+    if (region == "box") {
+      ps.region.kind = Region::Kind::Box;
+      ps.region.lo = p.vec3("lo", "m");
+      ps.region.hi = p.vec3("hi", "m");
+      if (!((ps.region.hi - ps.region.lo).array() > 0.0).all()) p.fail("hi", "must exceed lo in every component");
+    } else {
+      ps.region.kind = Region::Kind::Cylinder;
+      ps.region.centre = p.vec3("centre", "m", Vec3::Zero());
+      ps.region.radius = p.number("radius", Range::positive("m"));
+      ps.region.height = p.number("height", Range::positive("m"));
+    }
+    ps.rmin = p.number("rmin", Range::positive("m"));
+    ps.rmax = p.number("rmax", Range::positive("m"));
+    if (ps.rmax < ps.rmin) p.fail("rmax", "= " + std::to_string(ps.rmax) + " is out of range: allowed >= rmin [m]");
+    ps.count = p.integer("count", 0, 50'000'000, 0);
+    ps.porosity = p.number("porosity", Range{0.0, 1.0, true, true, "-"}, ps.count > 0 ? 0.36 : -1.0);
+    if (ps.porosity < 0.0) p.fail("porosity", "is missing: give porosity in (0, 1) or a ball count");
+    ps.seed = static_cast<std::uint64_t>(p.integer("seed", 0, INT64_MAX, static_cast<std::int64_t>(s.seed)));
+    ps.stages = static_cast<int>(p.integer("stages", 1, 1000, 8));
+    ps.steps_per_stage = p.integer("steps_per_stage", 1, 100'000'000, 400);
+    ps.tolerance = p.number("tolerance", Range::positive("-"), 1e-3);
+    ps.max_settle_steps = p.integer("max_settle_steps", 0, 100'000'000, 20000);
+    p.finish();
+  } else if (src == "list") {
+    s.balls.kind = BallSource::Kind::List;
+    for (SceneTable e : b.tables("list")) {
+      BallSpec bs;
+      bs.x = e.vec3("x", "m");
+      bs.R = e.number("radius", Range::positive("m"));
+      bs.v = e.vec3("v", "m/s", Vec3::Zero());
+      bs.w = e.vec3("w", "rad/s", Vec3::Zero());
+      bs.fixed = e.boolean("fixed", false);
+      bs.group = e.string("group", {}, "");
+      e.finish();
+      s.balls.list.push_back(bs);
+    }
+    if (s.balls.list.empty()) b.fail("list", "is missing: source = \"list\" needs at least one [[balls.list]] entry");
+  } else {
+    s.balls.kind = BallSource::Kind::File;
+    s.balls.file = b.string("file", {});
+  }
+  b.finish();
+}
+
+void read_walls(SceneTable& root, Scene& s) {
+  for (SceneTable t : root.tables("walls")) {
+    Wall w;
+    w.name = t.string("name", {});
+    for (const Wall& o : s.walls)
+      if (o.name == w.name) t.fail("name", "= \"" + w.name + "\" is not allowed: wall names must be unique");
+    const std::string type = t.string("type", {"plane", "disc", "rectangle", "cylinder"});
+    w.kn = t.number("kn", Range::non_negative("N/m"), 0.0);
+    w.ramp_steps = t.integer("ramp_steps", 0, INT64_MAX, 0);
+    if (type == "cylinder") {
+      w.shape = WallShape::Cylinder;
+      w.point = t.vec3("point", "m", Vec3::Zero());
+      w.normal = unit(t, "axis", Vec3::UnitZ());
+      w.radius = t.number("radius", Range::positive("m"));
+      w.radial_velocity = t.number("radial_velocity", Range::any("m/s"), 0.0);
+      w.height = t.number("height", Range::non_negative("m"), 0.0);
+      const std::string h0 = t.string("height_from_a", {}, ""), h1 = t.string("height_from_b", {}, "");
+      if (w.height == 0.0 && (h0.empty() || h1.empty()))
+        t.fail("height", "is missing: give height > 0 [m] or both height_from_a and height_from_b (plane names)");
+      w.height_from[0] = h0, w.height_from[1] = h1;
+    } else {
+      w.shape = type == "plane" ? WallShape::Plane : type == "disc" ? WallShape::Disc : WallShape::Rectangle;
+      w.point = t.vec3("point", "m");
+      w.normal = unit(t, "normal", Vec3::UnitZ());
+      w.velocity = t.vec3("velocity", "m/s", Vec3::Zero());
+      if (w.shape == WallShape::Disc) w.radius = t.number("radius", Range::positive("m"));
+      if (w.shape == WallShape::Rectangle) {
+        w.u_axis = unit(t, "u_axis", Vec3::UnitX());
+        w.u_axis = (w.u_axis - w.u_axis.dot(w.normal) * w.normal);
+        if (w.u_axis.norm() < 1e-9) t.fail("u_axis", "must not be parallel to the normal");
+        w.u_axis.normalize();
+        w.half_u = t.number("half_u", Range::positive("m"));
+        w.half_v = t.number("half_v", Range::positive("m"));
+      }
+      w.area = t.number("area", Range::non_negative("m^2"), 0.0);
+      w.area_from = t.string("area_from", {}, "");
+    }
+    if (auto sv = t.optional_table("servo")) {
+      w.servo.on = true;
+      w.servo.target = sv->number("stress", Range::non_negative("Pa"));
+      w.servo.alpha = sv->number("alpha", Range{0.0, 2.0, true, false, "-"}, 0.5);
+      w.servo.vmax = sv->number("vmax", Range::positive("m/s"));
+      sv->finish();
+    }
+    t.finish();
+    s.walls.push_back(w);
+  }
+  // Cross references.
+  auto find = [&](const std::string& n) {
+    for (const Wall& w : s.walls)
+      if (w.name == n) return &w;
+    return static_cast<const Wall*>(nullptr);
+  };
+  for (std::size_t k = 0; k < s.walls.size(); ++k) {
+    const Wall& w = s.walls[k];
+    const std::string at = "walls[" + std::to_string(k) + "].";
+    if (!w.area_from.empty() && (!find(w.area_from) || find(w.area_from)->shape != WallShape::Cylinder))
+      throw InputError("scene error: " + at + "area_from = \"" + w.area_from + "\" is not allowed: it must name a cylinder wall");
+    for (int e = 0; e < 2; ++e)
+      if (!w.height_from[e].empty() && (!find(w.height_from[e]) || find(w.height_from[e])->shape == WallShape::Cylinder))
+        throw InputError("scene error: " + at + (e ? "height_from_b" : "height_from_a") + " = \"" + w.height_from[e] +
+                         "\" is not allowed: it must name a plane wall");
+    if (w.servo.on && w.shape != WallShape::Cylinder && w.area == 0.0 && w.area_from.empty() && w.shape == WallShape::Plane)
+      throw InputError("scene error: " + at + "servo needs a loaded area: give area > 0 [m^2] or area_from (a cylinder)");
+  }
+}
+
+void read_groups(SceneTable& root, Scene& s) {
+  for (SceneTable t : root.tables("groups")) {
+    GroupSpec g;
+    g.name = t.string("name", {});
+    const std::string shape = t.string("shape", {"box", "sphere", "cylinder_shell", "ids"});
+    if (shape == "box") {
+      g.shape = GroupSpec::Shape::Box;
+      g.lo = t.vec3("lo", "m");
+      g.hi = t.vec3("hi", "m");
+    } else if (shape == "sphere") {
+      g.shape = GroupSpec::Shape::Sphere;
+      g.centre = t.vec3("centre", "m");
+      g.radius = t.number("radius", Range::positive("m"));
+    } else if (shape == "cylinder_shell") {
+      g.shape = GroupSpec::Shape::CylinderShell;
+      g.centre = t.vec3("centre", "m", Vec3::Zero());
+      g.radius = t.number("inner", Range::non_negative("m"));
+      g.outer = t.number("outer", Range::positive("m"));
+      g.z_lo = t.number("z_lo", Range::any("m"));
+      g.z_hi = t.number("z_hi", Range::any("m"));
+    } else {
+      g.shape = GroupSpec::Shape::Ids;
+      g.ids = t.integers("ids", 0, INT32_MAX);
+    }
+    g.fixed = t.boolean("fixed", false);
+    g.velocity = t.vec3("velocity", "m/s", Vec3::Zero());
+    t.finish();
+    s.groups.push_back(g);
+  }
+}
+
+void read_output(SceneTable& root, Scene& s) {
+  SceneTable o = root.table("output");
+  OutputSpec& out = s.output;
+  out.file = o.string("file", {});
+  out.history_interval = o.integer("history_interval", 1, INT64_MAX, 100);
+  out.snapshot_interval = o.integer("snapshot_interval", 0, INT64_MAX, 0);
+  out.vtk = o.boolean("vtk", false);
+  out.checkpoint_interval = o.integer("checkpoint_interval", 0, INT64_MAX, 0);
+  out.flush_seconds = o.number("flush_seconds", Range::positive("s"), 5.0);
+  out.progress = o.boolean("progress", true);
+  out.sample = o.string("sample", {}, "");
+  o.finish();
+}
+
+}  // namespace
+
+std::uint64_t text_hash(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
+  return h;
+}
+
+Scene parse_scene(const std::string& text, const std::string& path) {
+  toml::table doc;
+  try {
+    doc = toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream m;
+    m << "scene error: " << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": "
+      << e.description();
+    throw InputError(m.str());
+  }
+  Scene s;
+  s.path = path;
+  s.text = text;
+  SceneTable root(&doc, "");
+  {
+    SceneTable r = root.table("run");
+    s.seed = static_cast<std::uint64_t>(r.integer("seed", 0, INT64_MAX));
+    s.steps = r.integer("steps", 0, INT64_MAX, 0);
+    s.duration = r.number("time", Range::non_negative("s"), 0.0);
+    if (s.steps == 0 && s.duration == 0.0) r.fail("steps", "is missing: give steps > 0 or time > 0 [s] to end the run");
+    s.threads = static_cast<int>(r.integer("threads", 0, 1024, 0));
+    s.gravity = r.vec3("gravity", "m/s^2", Vec3::Zero());
+    s.skin = r.number("skin", Range::non_negative("m"), 0.0);
+    r.finish();
+  }
+  if (auto t = root.optional_table("timestep")) {
+    const std::string mode = t->string("mode", {"auto", "fixed"}, "auto");
+    s.timestep.fixed = mode == "fixed";
+    s.timestep.safety = t->number("safety", Range{0.0, 2.0, true, false, "-"}, 0.8);
+    s.timestep.interval = t->integer("interval", 1, INT64_MAX, 100);
+    if (s.timestep.fixed) s.timestep.value = t->number("value", Range::positive("s"));
+    t->finish();
+  }
+  read_material(root, s);
+  read_balls(root, s);
+  if (auto b = root.optional_table("bonds")) {
+    s.bonds_install = b->string("install", {"none", "touching"});
+    s.bond_gap = b->number("gap", Range::non_negative("-"), 1e-6);
+    b->finish();
+    if (s.bonds_install == "touching" && s.bond.Ec == 0.0)
+      throw InputError("scene error: bonds.install = \"touching\" needs a [material.parallel_bond] table");
+  }
+  read_walls(root, s);
+  read_groups(root, s);
+  read_output(root, s);
+  root.finish();
+  return s;
+}
+
+Scene load_scene(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError("scene error: cannot open scene file \"" + path + "\"");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return parse_scene(buf.str(), path);
+}
+
+namespace {
+bool in_group(const GroupSpec& g, const Vec3& x, std::int64_t id) {
+  switch (g.shape) {
+    case GroupSpec::Shape::Box: return (x.array() >= g.lo.array()).all() && (x.array() <= g.hi.array()).all();
+    case GroupSpec::Shape::Sphere: return (x - g.centre).norm() <= g.radius;
+    case GroupSpec::Shape::CylinderShell: {
+      const double rho = (x - g.centre).head<2>().norm();
+      return rho >= g.radius && rho <= g.outer && x.z() >= g.z_lo && x.z() <= g.z_hi;
+    }
+    case GroupSpec::Shape::Ids:
+      for (std::int64_t k : g.ids)
+        if (k == id) return true;
+      return false;
+  }
+  return false;
+}
+}  // namespace
+
+void build_simulation(const Scene& scene, Simulation& sim) {
+  sim.contact = scene.contact;
+  sim.bond = scene.bond;
+  sim.damping = scene.damping;
+  sim.gravity = scene.gravity;
+  sim.timestep = scene.timestep;
+  sim.walls = scene.walls;
+  sim.bond_rng.reseed(scene.seed ^ 0x626f6e6473ULL);  // "bonds": a stream apart from the packing
+  Balls& b = sim.balls;
+  switch (scene.balls.kind) {
+    case BallSource::Kind::Packing:
+      pack_balls(sim, scene.balls.packing, scene.output.progress);
+      break;
+    case BallSource::Kind::List: {
+      b.resize(scene.balls.list.size());
+      for (std::size_t i = 0; i < scene.balls.list.size(); ++i) {
+        const BallSpec& s = scene.balls.list[i];
+        b.x[i] = s.x, b.v[i] = s.v, b.w[i] = s.w;
+        b.density[i] = scene.contact.density;
+        b.set_radius(i, s.R, scene.contact.Ec, scene.contact.kn_ks);
+        b.mu[i] = scene.contact.mu;
+        b.fixed[i] = s.fixed;
+        if (!s.group.empty()) b.groups[i] |= sim.group_bit(s.group);
+      }
+      break;
+    }
+    case BallSource::Kind::File: {
+      std::vector<Vec3> x;
+      std::vector<double> R;
+      read_sample(scene.balls.file, x, R);
+      b.resize(x.size());
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        b.x[i] = x[i];
+        b.density[i] = scene.contact.density;
+        b.set_radius(i, R[i], scene.contact.Ec, scene.contact.kn_ks);
+        b.mu[i] = scene.contact.mu;
+      }
+      break;
+    }
+  }
+  for (const GroupSpec& g : scene.groups) {
+    const std::uint32_t bit = sim.group_bit(g.name);
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      if (!in_group(g, b.x[i], static_cast<std::int64_t>(i))) continue;
+      b.groups[i] |= bit;
+      if (g.fixed) b.fixed[i] = 1, b.v[i] = g.velocity, b.w[i].setZero();
+    }
+  }
+  sim.neighbors.skin = scene.skin;
+  sim.prepare();
+  if (scene.bonds_install == "touching") sim.install_bonds(scene.bond_gap);
+  sim.prepare();
+}
+
+}  // namespace bpm

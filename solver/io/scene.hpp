@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: MIT
+// Declarative scene: everything one solver run needs, read from TOML and validated before
+// anything runs (README.md, "Scene format").
+#pragma once
+#include <string>
+#include <vector>
+
+#include "genesis/packing.hpp"
+#include "sim/simulation.hpp"
+
+namespace bpm {
+
+struct BallSpec {  // one explicitly listed ball
+  Vec3 x = Vec3::Zero(), v = Vec3::Zero(), w = Vec3::Zero();
+  double R = 0.0;
+  bool fixed = false;
+  std::string group;
+};
+
+struct BallSource {
+  enum class Kind { Packing, List, File } kind = Kind::List;
+  PackingSpec packing;
+  std::vector<BallSpec> list;
+  std::string file;  ///< sample HDF5 file (/balls/position, /balls/radius)
+};
+
+struct GroupSpec {  // named selection of balls, made after the balls exist
+  std::string name;
+  enum class Shape { Box, Sphere, CylinderShell, Ids } shape = Shape::Box;
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  ///< box
+  Vec3 centre = Vec3::Zero();                 ///< sphere, cylinder shell (axis along z)
+  double radius = 0.0;                        ///< sphere radius; shell inner radius
+  double outer = 0.0, z_lo = 0.0, z_hi = 0.0; ///< shell outer radius and z range
+  std::vector<std::int64_t> ids;
+  bool fixed = false;                         ///< make the group's balls velocity-controlled
+  Vec3 velocity = Vec3::Zero();               ///< prescribed velocity when fixed [m/s]
+};
+
+struct OutputSpec {
+  std::string file;                         ///< HDF5 output
+  std::int64_t history_interval = 100;      ///< steps between history rows
+  std::int64_t snapshot_interval = 0;       ///< steps between ball snapshots (0: none besides first/last)
+  bool vtk = false;                         ///< also write each snapshot as legacy VTK
+  std::int64_t checkpoint_interval = 0;     ///< steps between checkpoints (0: none)
+  double flush_seconds = 5.0;               ///< wall-clock seconds between HDF5 flushes
+  bool progress = true;                     ///< progress line on stderr
+  std::string sample;                       ///< optional sample file written at the end
+};
+
+struct Scene {
+  std::string path, text;
+  std::uint64_t seed = 1;
+  int threads = 0;                     ///< 0: OpenMP default
+  std::int64_t steps = 0;              ///< stop after this many steps (0: no limit)
+  double duration = 0.0;               ///< stop at this simulated time [s] (0: no limit)
+  TimestepControl timestep;
+  ContactParams contact;
+  BondParams bond;
+  double damping = 0.7;
+  Vec3 gravity = Vec3::Zero();
+  BallSource balls;
+  std::string bonds_install = "none";  ///< "none" | "touching"
+  double bond_gap = 1e-6;              ///< relative gap tolerance for installing bonds
+  std::vector<Wall> walls;
+  std::vector<GroupSpec> groups;
+  OutputSpec output;
+  double skin = 0.0;                   ///< Verlet skin [m]; 0: 0.4 x mean radius
+};
+
+/// Parse and validate a scene file; throws InputError naming the key, value and allowed range.
+Scene load_scene(const std::string& path);
+Scene parse_scene(const std::string& text, const std::string& path);
+
+/// Build the simulation (balls, groups, bonds, walls) described by a scene.
+void build_simulation(const Scene& scene, Simulation& sim);
+
+/// 64-bit FNV-1a hash of a text (scene identity in checkpoints).
+std::uint64_t text_hash(const std::string& text);
+
+}  // namespace bpm

@@ -1,0 +1,206 @@
+// SPDX-License-Identifier: MIT
+#include "io/scene_reader.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace bpm {
+
+namespace {
+std::string num_text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+}  // namespace
+
+bool Range::contains(double v) const {
+  if (!std::isfinite(v)) return false;
+  if (lo_open ? !(v > lo) : !(v >= lo)) return false;
+  if (hi_open ? !(v < hi) : !(v <= hi)) return false;
+  return true;
+}
+
+std::string Range::describe() const {
+  std::string s;
+  const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+  if (has_lo && has_hi) s = std::string(lo_open ? "(" : "[") + num_text(lo) + ", " + num_text(hi) + (hi_open ? ")" : "]");
+  else if (has_lo) s = std::string(lo_open ? "> " : ">= ") + num_text(lo);
+  else if (has_hi) s = std::string(hi_open ? "< " : "<= ") + num_text(hi);
+  else s = "any finite number";
+  if (*unit) s += std::string(" [") + unit + "]";
+  return s;
+}
+
+std::string node_text(const toml::node& n) {
+  std::ostringstream s;
+  if (n.is_string()) s << '"' << *n.value<std::string>() << '"';
+  else if (n.is_table()) s << "a table";
+  else if (n.is_array()) s << "an array";
+  else n.visit([&](auto&& v) { s << v; });
+  return s.str();
+}
+
+void SceneTable::fail(const std::string& key, const std::string& what) const {
+  throw InputError("scene error: " + key_path(key) + " " + what);
+}
+
+bool SceneTable::has(const std::string& key) const { return t_ && t_->contains(key); }
+
+const toml::node* SceneTable::get(const std::string& key) {
+  read_.insert(key);
+  return t_ ? t_->get(key) : nullptr;
+}
+
+double SceneTable::number(const std::string& key, const Range& r) {
+  const toml::node* n = get(key);
+  if (!n) fail(key, "is missing: a number " + r.describe() + " is required");
+  std::optional<double> v = n->is_integer() ? std::optional<double>(static_cast<double>(*n->value<std::int64_t>()))
+                                            : n->value<double>();
+  if (!v || n->is_boolean()) fail(key, "= " + node_text(*n) + " has the wrong type: expected a number " + r.describe());
+  if (!r.contains(*v)) fail(key, "= " + node_text(*n) + " is out of range: allowed " + r.describe());
+  return *v;
+}
+
+double SceneTable::number(const std::string& key, const Range& r, double fallback) {
+  return has(key) ? number(key, r) : (read_.insert(key), fallback);
+}
+
+std::int64_t SceneTable::integer(const std::string& key, std::int64_t lo, std::int64_t hi) {
+  const toml::node* n = get(key);
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  if (!n) fail(key, "is missing: an integer in " + range + " is required");
+  if (!n->is_integer()) fail(key, "= " + node_text(*n) + " has the wrong type: expected an integer in " + range);
+  const std::int64_t v = *n->value<std::int64_t>();
+  if (v < lo || v > hi) fail(key, "= " + node_text(*n) + " is out of range: allowed " + range);
+  return v;
+}
+
+std::int64_t SceneTable::integer(const std::string& key, std::int64_t lo, std::int64_t hi, std::int64_t fallback) {
+  return has(key) ? integer(key, lo, hi) : (read_.insert(key), fallback);
+}
+
+bool SceneTable::boolean(const std::string& key, bool fallback) {
+  const toml::node* n = get(key);
+  if (!n) return fallback;
+  if (!n->is_boolean()) fail(key, "= " + node_text(*n) + " has the wrong type: expected true or false");
+  return *n->value<bool>();
+}
+
+std::string SceneTable::string(const std::string& key, const std::vector<std::string>& allowed) {
+  const toml::node* n = get(key);
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
+  const std::string want = allowed.empty() ? "a string" : "one of " + list;
+  if (!n) fail(key, "is missing: " + want + " is required");
+  if (!n->is_string()) fail(key, "= " + node_text(*n) + " has the wrong type: expected " + want);
+  const std::string v = *n->value<std::string>();
+  if (!allowed.empty()) {
+    bool ok = false;
+    for (const auto& a : allowed) ok = ok || a == v;
+    if (!ok) fail(key, "= \"" + v + "\" is not allowed: expected " + want);
+  }
+  return v;
+}
+
+std::string SceneTable::string(const std::string& key, const std::vector<std::string>& allowed,
+                               const std::string& fallback) {
+  return has(key) ? string(key, allowed) : (read_.insert(key), fallback);
+}
+
+Vec3 SceneTable::vec3(const std::string& key, const char* unit) {
+  const toml::node* n = get(key);
+  const std::string want = std::string("an array of three numbers [") + unit + "]";
+  if (!n) fail(key, "is missing: " + want + " is required");
+  const toml::array* a = n->as_array();
+  if (!a || a->size() != 3) fail(key, "= " + node_text(*n) + " has the wrong type: expected " + want);
+  Vec3 v;
+  for (int c = 0; c < 3; ++c) {
+    const toml::node& e = *a->get(c);
+    std::optional<double> x = e.is_integer() ? std::optional<double>(static_cast<double>(*e.value<std::int64_t>()))
+                                             : e.value<double>();
+    if (!x || !std::isfinite(*x)) fail(key, "[" + std::to_string(c) + "] = " + node_text(e) + " is not a finite number");
+    v[c] = *x;
+  }
+  return v;
+}
+
+Vec3 SceneTable::vec3(const std::string& key, const char* unit, const Vec3& fallback) {
+  return has(key) ? vec3(key, unit) : (read_.insert(key), fallback);
+}
+
+std::vector<double> SceneTable::numbers(const std::string& key, const Range& r) {
+  const toml::node* n = get(key);
+  std::vector<double> out;
+  if (!n) return out;
+  const toml::array* a = n->as_array();
+  if (!a) fail(key, "= " + node_text(*n) + " has the wrong type: expected an array of numbers " + r.describe());
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const toml::node& e = *a->get(k);
+    std::optional<double> x = e.is_integer() ? std::optional<double>(static_cast<double>(*e.value<std::int64_t>()))
+                                             : e.value<double>();
+    if (!x) fail(key + "[" + std::to_string(k) + "]", "= " + node_text(e) + " has the wrong type: expected a number");
+    if (!r.contains(*x)) fail(key + "[" + std::to_string(k) + "]", "= " + node_text(e) + " is out of range: allowed " + r.describe());
+    out.push_back(*x);
+  }
+  return out;
+}
+
+std::vector<std::int64_t> SceneTable::integers(const std::string& key, std::int64_t lo, std::int64_t hi) {
+  const toml::node* n = get(key);
+  std::vector<std::int64_t> out;
+  if (!n) return out;
+  const toml::array* a = n->as_array();
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  if (!a) fail(key, "= " + node_text(*n) + " has the wrong type: expected an array of integers in " + range);
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const toml::node& e = *a->get(k);
+    if (!e.is_integer()) fail(key + "[" + std::to_string(k) + "]", "= " + node_text(e) + " has the wrong type: expected an integer");
+    const std::int64_t v = *e.value<std::int64_t>();
+    if (v < lo || v > hi) fail(key + "[" + std::to_string(k) + "]", "= " + node_text(e) + " is out of range: allowed " + range);
+    out.push_back(v);
+  }
+  return out;
+}
+
+SceneTable SceneTable::table(const std::string& key) {
+  const toml::node* n = get(key);
+  if (!n) fail(key, "is missing: a table is required");
+  if (!n->is_table()) fail(key, "= " + node_text(*n) + " has the wrong type: expected a table");
+  return SceneTable(n->as_table(), key_path(key));
+}
+
+std::optional<SceneTable> SceneTable::optional_table(const std::string& key) {
+  if (!has(key)) {
+    read_.insert(key);
+    return std::nullopt;
+  }
+  return table(key);
+}
+
+std::vector<SceneTable> SceneTable::tables(const std::string& key) {
+  const toml::node* n = get(key);
+  std::vector<SceneTable> out;
+  if (!n) return out;
+  const toml::array* a = n->as_array();
+  if (!a) fail(key, "= " + node_text(*n) + " has the wrong type: expected an array of tables ([[" + key + "]])");
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const toml::table* t = a->get(k)->as_table();
+    if (!t) fail(key + "[" + std::to_string(k) + "]", "has the wrong type: expected a table");
+    out.emplace_back(t, key_path(key) + "[" + std::to_string(k) + "]");
+  }
+  return out;
+}
+
+void SceneTable::finish() const {
+  if (!t_) return;
+  for (const auto& [k, v] : *t_) {
+    const std::string key(k.str());
+    if (read_.count(key)) continue;
+    std::string allowed;
+    for (const auto& r : read_) allowed += (allowed.empty() ? "" : ", ") + r;
+    fail(key, "is not a known key (allowed here: " + (allowed.empty() ? std::string("none") : allowed) + ")");
+  }
+}
+
+}  // namespace bpm

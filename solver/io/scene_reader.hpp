@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: MIT
+// Validating reader over a TOML table: every access states the type and allowed range, every
+// error names the key path, the value and the range, and finish() refuses keys nobody read.
+#pragma once
+#include <limits>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "core/types.hpp"
+
+namespace bpm {
+
+/// Allowed interval of a number; open ends exclude the bound.
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false, hi_open = false;
+  const char* unit = "";
+
+  static Range positive(const char* unit) { return {0.0, std::numeric_limits<double>::infinity(), true, false, unit}; }
+  static Range non_negative(const char* unit) { return {0.0, std::numeric_limits<double>::infinity(), false, false, unit}; }
+  static Range closed(double lo, double hi, const char* unit) { return {lo, hi, false, false, unit}; }
+  static Range any(const char* unit) { return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), false, false, unit}; }
+  bool contains(double v) const;
+  std::string describe() const;
+};
+
+class SceneTable {
+ public:
+  SceneTable(const toml::table* table, std::string path) : t_(table), path_(std::move(path)) {}
+
+  const std::string& path() const { return path_; }
+  bool has(const std::string& key) const;
+
+  double number(const std::string& key, const Range& r);                 // required
+  double number(const std::string& key, const Range& r, double fallback);  // optional
+  std::int64_t integer(const std::string& key, std::int64_t lo, std::int64_t hi);
+  std::int64_t integer(const std::string& key, std::int64_t lo, std::int64_t hi, std::int64_t fallback);
+  bool boolean(const std::string& key, bool fallback);
+  std::string string(const std::string& key, const std::vector<std::string>& allowed);  // required, one of allowed (empty: any)
+  std::string string(const std::string& key, const std::vector<std::string>& allowed, const std::string& fallback);
+  Vec3 vec3(const std::string& key, const char* unit);
+  Vec3 vec3(const std::string& key, const char* unit, const Vec3& fallback);
+  std::vector<double> numbers(const std::string& key, const Range& r);  // optional list, empty if absent
+  std::vector<std::int64_t> integers(const std::string& key, std::int64_t lo, std::int64_t hi);
+
+  /// Sub-table; required or optional (nullopt when absent).
+  SceneTable table(const std::string& key);
+  std::optional<SceneTable> optional_table(const std::string& key);
+  /// Array of tables ([[key]]), empty when absent.
+  std::vector<SceneTable> tables(const std::string& key);
+
+  /// Throws if the table holds a key that no accessor asked for.
+  void finish() const;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+
+ private:
+  const toml::node* get(const std::string& key);
+  std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  const toml::table* t_;
+  std::string path_;
+  std::set<std::string> read_;
+};
+
+/// Text of a TOML node for messages.
+std::string node_text(const toml::node& n);
+
+}  // namespace bpm

@@ -1,0 +1,178 @@
+// SPDX-License-Identifier: MIT
+#include "sim/run.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "io/hdf5_file.hpp"
+#include "io/vtk.hpp"
+
+namespace bpm {
+
+namespace {
+
+constexpr char kMagic[8] = {'B', 'P', 'M', 'C', 'K', 'P', 'T', '1'};
+
+struct OutputCounters {
+  std::int64_t history_rows = 0, crack_rows = 0, snapshots = 0;
+};
+
+void save_checkpoint(const std::string& path, std::uint64_t hash, const Simulation& sim, const OutputCounters& c) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
+    o.write(kMagic, sizeof kMagic);
+    o.write(reinterpret_cast<const char*>(&hash), sizeof hash);
+    o.write(reinterpret_cast<const char*>(&c), sizeof c);
+    sim.save_state(o);
+    o.flush();
+    if (!o) throw std::runtime_error("cannot write checkpoint " + tmp);
+  }
+  std::filesystem::rename(tmp, path);  // atomic: a kill leaves the old or the new checkpoint
+}
+
+OutputCounters load_checkpoint(const std::string& path, std::uint64_t hash, Simulation& sim) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[8];
+  std::uint64_t h = 0;
+  OutputCounters c;
+  in.read(magic, sizeof magic);
+  in.read(reinterpret_cast<char*>(&h), sizeof h);
+  in.read(reinterpret_cast<char*>(&c), sizeof c);
+  if (!in || std::string(magic, 8) != std::string(kMagic, 8))
+    throw InputError("restart error: \"" + path + "\" is not a bpm checkpoint; delete it or run with --fresh");
+  if (h != hash)
+    throw InputError("restart error: checkpoint \"" + path +
+                     "\" was written for a different scene text; delete it or run with --fresh");
+  sim.load_state(in);
+  return c;
+}
+
+std::string vtk_path(const Scene& s, std::int64_t index) {
+  std::string stem = s.output.file;
+  if (stem.size() > 3 && stem.substr(stem.size() - 3) == ".h5") stem.resize(stem.size() - 3);
+  char suffix[32];
+  std::snprintf(suffix, sizeof suffix, "_%06lld.vtk", static_cast<long long>(index));
+  return stem + suffix;
+}
+
+std::string duration_text(double s) {
+  char buf[64];
+  if (!std::isfinite(s)) return "?";
+  if (s < 60) std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else if (s < 3600) std::snprintf(buf, sizeof buf, "%d min %02d s", static_cast<int>(s / 60), static_cast<int>(s) % 60);
+  else std::snprintf(buf, sizeof buf, "%d h %02d min", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
+  return buf;
+}
+
+bool finished(const Scene& s, const Simulation& sim) {
+  return (s.steps > 0 && sim.step >= s.steps) || (s.duration > 0.0 && sim.time >= s.duration);
+}
+
+double fraction_done(const Scene& s, const Simulation& sim) {
+  double f = 0.0;
+  if (s.steps > 0) f = std::max(f, static_cast<double>(sim.step) / static_cast<double>(s.steps));
+  if (s.duration > 0.0) f = std::max(f, sim.time / s.duration);
+  return std::min(f, 1.0);
+}
+
+}  // namespace
+
+std::string checkpoint_path(const Scene& scene) { return scene.output.file + ".ckpt"; }
+
+RunResult run_scene(const Scene& scene, const RunOptions& options) {
+  using clock = std::chrono::steady_clock;
+  if (scene.threads > 0) omp_set_num_threads(scene.threads);
+  const auto t0 = clock::now();
+  const std::string ckpt = checkpoint_path(scene);
+  const std::uint64_t hash = text_hash(scene.text);
+  RunResult result;
+  Simulation sim;
+  OutputFile out;
+  const bool resume = !options.fresh && std::filesystem::exists(ckpt) && std::filesystem::exists(scene.output.file);
+  if (resume) {
+    sim.walls = scene.walls;  // static wall data; the dynamic part comes from the checkpoint
+    sim.contact = scene.contact, sim.bond = scene.bond, sim.damping = scene.damping;
+    sim.gravity = scene.gravity, sim.timestep = scene.timestep;
+    const OutputCounters c = load_checkpoint(ckpt, hash, sim);
+    out.reopen(scene.output.file, sim, c.history_rows, c.crack_rows, c.snapshots);
+    result.resumed = true;
+    if (scene.output.progress) std::fprintf(stderr, "resuming %s from step %lld\n", scene.path.c_str(), static_cast<long long>(sim.step));
+  } else {
+    std::filesystem::remove(ckpt);
+    build_simulation(scene, sim);
+    out.create(scene.output.file, scene, sim);
+    out.history_row(sim);
+    const std::int64_t k = out.snapshot(sim);
+    if (scene.output.vtk) write_vtk(vtk_path(scene, k), sim);
+  }
+  const bool tty = isatty(fileno(stderr));
+  auto last_flush = clock::now(), last_progress = clock::now();
+  const std::int64_t step_at_start = sim.step;
+  const auto cycle_start = clock::now();
+  try {
+    while (!finished(scene, sim)) {
+      sim.cycle();
+      const std::int64_t s = sim.step;
+      if (s % 100 == 0) sim.check_finite();
+      if (s % scene.output.history_interval == 0) out.history_row(sim);
+      out.collect_cracks(sim);
+      if (scene.output.snapshot_interval > 0 && s % scene.output.snapshot_interval == 0) {
+        const std::int64_t k = out.snapshot(sim);
+        if (scene.output.vtk) write_vtk(vtk_path(scene, k), sim);
+      }
+      const auto now = clock::now();
+      if (std::chrono::duration<double>(now - last_flush).count() > scene.output.flush_seconds) {
+        out.flush();
+        last_flush = now;
+      }
+      if (scene.output.checkpoint_interval > 0 && s % scene.output.checkpoint_interval == 0) {
+        out.flush();
+        save_checkpoint(ckpt, hash, sim, {out.history_rows(), out.crack_rows(), out.snapshots()});
+      }
+      if (scene.output.progress && std::chrono::duration<double>(now - last_progress).count() > 2.0) {
+        last_progress = now;
+        const double el = std::chrono::duration<double>(now - cycle_start).count();
+        const double rate = static_cast<double>(s - step_at_start) / std::max(el, 1e-9);
+        const double f = fraction_done(scene, sim);
+        const double f0 = scene.steps > 0 ? static_cast<double>(step_at_start) / scene.steps : 0.0;
+        const double eta = f > f0 ? el * (1.0 - f) / (f - f0) : NAN;
+        std::fprintf(stderr, "%sstep %lld  t = %.4e s  %5.1f %%  %.0f steps/s  ETA %s%s", tty ? "\r" : "",
+                     static_cast<long long>(s), sim.time, 100.0 * f, rate, duration_text(eta).c_str(), tty ? "   " : "\n");
+      }
+      if (options.abandon_at >= 0 && s >= options.abandon_at) {
+        out.flush();
+        result.steps = s;
+        result.time = sim.time;
+        return result;  // as if killed: no final rows, checkpoint kept
+      }
+    }
+  } catch (const InstabilityError& e) {
+    out.collect_cracks(sim);
+    out.flush();
+    out.set_status(std::string("failed: ") + e.what());
+    throw;
+  }
+  if (scene.output.progress && tty) std::fprintf(stderr, "\n");
+  if (sim.step % scene.output.history_interval != 0) out.history_row(sim);
+  out.collect_cracks(sim);
+  const std::int64_t k = out.snapshot(sim);
+  if (scene.output.vtk) write_vtk(vtk_path(scene, k), sim);
+  out.set_status("complete");
+  out.close();
+  if (!scene.output.sample.empty()) write_sample(scene.output.sample, scene, sim);
+  std::filesystem::remove(ckpt);
+  result.steps = sim.step;
+  result.time = sim.time;
+  result.complete = true;
+  result.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace bpm

@@ -1,0 +1,427 @@
+// SPDX-License-Identifier: MIT
+#include "sim/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "contact/linear_contact.hpp"
+
+namespace bpm {
+
+namespace {
+constexpr std::int64_t kBallBlock = 2048;  // block size of the per-wall reductions
+
+struct WallPartial {
+  Vec3 force = Vec3::Zero();
+  double normal = 0.0, k = 0.0;
+  std::int64_t count = 0;
+};
+
+/// Wall stiffness as seen by a ball: k_w, or the ball's own k_n when the wall has none.
+inline double wall_contact_stiffness(const Wall& w, double kn_ball) {
+  return series(kn_ball, w.kn > 0.0 ? w.kn : kn_ball);
+}
+}  // namespace
+
+std::uint32_t Simulation::group_bit(const std::string& name) {
+  for (std::size_t g = 0; g < group_names.size(); ++g)
+    if (group_names[g] == name) return 1u << g;
+  if (group_names.size() >= 32) throw InputError("too many ball groups (at most 32): " + name);
+  group_names.push_back(name);
+  return 1u << (group_names.size() - 1);
+}
+
+int Simulation::wall_index(const std::string& name) const {
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    if (walls[k].name == name) return static_cast<int>(k);
+  return -1;
+}
+
+double Simulation::wall_area(const Wall& w) const {
+  switch (w.shape) {
+    case WallShape::Cylinder: {
+      double h = w.height;
+      if (h <= 0.0) {
+        const Wall& p = walls[wall_index(w.height_from[0])];
+        const Wall& q = walls[wall_index(w.height_from[1])];
+        h = std::abs((p.point - q.point).dot(w.normal));
+      }
+      return 2.0 * M_PI * w.radius * h;
+    }
+    default:
+      if (w.area > 0.0) return w.area;
+      if (!w.area_from.empty()) {
+        const Wall& c = walls[wall_index(w.area_from)];
+        return M_PI * c.radius * c.radius;
+      }
+      if (w.shape == WallShape::Disc) return M_PI * w.radius * w.radius;
+      if (w.shape == WallShape::Rectangle) return 4.0 * w.half_u * w.half_v;
+      return 0.0;
+  }
+}
+
+void Simulation::prepare() {
+  const std::size_t n = balls.size();
+  if (neighbors.skin <= 0.0) {
+    double rmean = 0.0;
+    for (double r : balls.R) rmean += r;
+    neighbors.skin = n ? 0.4 * rmean / static_cast<double>(n) : 0.0;
+  }
+  neighbors.force_rebuild = true;
+  for (Wall& w : walls)
+    if (w.shape == WallShape::Cylinder && w.radius0 == 0.0) w.radius0 = w.radius;
+  dt = timestep.fixed ? timestep.value : estimate_critical_dt() * timestep.safety;
+  if (timestep.fixed) estimate_critical_dt();
+  dt_last = dt;
+  need_dt_ = false;
+}
+
+double Simulation::estimate_critical_dt() {
+  // One force pass without integration is not free of side effects (shear increments), so the
+  // estimate uses the stiffness of the present contacts directly.
+  const std::int64_t n = static_cast<std::int64_t>(balls.size());
+  if (neighbors.needs_rebuild(balls)) neighbors.rebuild(balls, pairs, bonds);
+  std::vector<double> ktr(n, 0.0), krot(n, 0.0);
+  for (const Pair& p : pairs) {
+    const Index a = p.a, b = p.b;
+    const double d = (balls.x[b] - balls.x[a]).norm();
+    const bool touch = balls.R[a] + balls.R[b] - d >= 0.0;
+    const bool bonded = p.bond >= 0 && bonds[p.bond].intact;
+    if (!touch && !bonded) continue;
+    double kt = 0.0, ks_lin = 0.0, kb_rot = 0.0, ks_bond = 0.0;
+    if (touch) {
+      const double Kn = series(balls.kn[a], balls.kn[b]), Ks = series(balls.ks[a], balls.ks[b]);
+      kt += std::max(Kn, Ks);
+      ks_lin = Ks;
+    }
+    if (bonded) {
+      const ParallelBond& pb = bonds[p.bond];
+      kt += std::max(pb.kn, pb.ks) * pb.area();
+      ks_bond = pb.ks * pb.area();
+      kb_rot = std::max(pb.kn * pb.I(), pb.ks * pb.J());
+    }
+    const double Un = balls.R[a] + balls.R[b] - d;
+    const double la = balls.R[a] - 0.5 * Un, lb = balls.R[b] - 0.5 * Un;
+    ktr[a] += kt, ktr[b] += kt;
+    krot[a] += (ks_lin + ks_bond) * la * la + kb_rot;
+    krot[b] += (ks_lin + ks_bond) * lb * lb + kb_rot;
+  }
+  double crit = std::numeric_limits<double>::infinity();
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (balls.fixed[i]) continue;
+    for (const Wall& w : walls) {
+      double Un;
+      Vec3 nw;
+      if (w.touch(balls.x[i], balls.R[i], Un, nw)) ktr[i] += wall_contact_stiffness(w, balls.kn[i]);
+    }
+    // A ball without contacts is limited by its own stiffness, as if it met an equal ball.
+    const double kt = ktr[i] > 0.0 ? ktr[i] : 0.5 * balls.kn[i];
+    crit = std::min(crit, std::sqrt(balls.mass[i] / kt));
+    if (krot[i] > 0.0) crit = std::min(crit, std::sqrt(balls.inertia[i] / krot[i]));
+  }
+  if (!std::isfinite(crit)) crit = 1.0;  // nothing moves freely
+  dt_critical = crit;
+  return crit;
+}
+
+std::int64_t Simulation::install_bonds(double gap_ratio) {
+  if (neighbors.needs_rebuild(balls)) neighbors.rebuild(balls, pairs, bonds);
+  std::int64_t added = 0;
+  for (Pair& p : pairs) {
+    if (p.bond >= 0 && bonds[p.bond].intact) continue;
+    const double Ra = balls.R[p.a], Rb = balls.R[p.b];
+    const Vec3 l = balls.x[p.b] - balls.x[p.a];
+    const double d = l.norm();
+    if (d - Ra - Rb > gap_ratio * 0.5 * (Ra + Rb)) continue;
+    ParallelBond pb;
+    pb.a = p.a, pb.b = p.b;
+    pb.R = bond.lambda * std::min(Ra, Rb);
+    pb.kn = bond.Ec / (Ra + Rb);  // physics.md section 3
+    pb.ks = pb.kn / bond.kn_ks;
+    pb.sigma_c = bond_rng.positive_normal(bond.sigma_c_mean, bond.sigma_c_sd);
+    pb.tau_c = bond_rng.positive_normal(bond.tau_c_mean, bond.tau_c_sd);
+    p.bond = static_cast<Index>(bonds.size());
+    p.n_prev = l / d;
+    bonds.push_back(pb);
+    ++added;
+  }
+  need_dt_ = true;
+  return added;
+}
+
+void Simulation::cycle() {
+  if (neighbors.needs_rebuild(balls)) {
+    neighbors.rebuild(balls, pairs, bonds);
+    need_dt_ = true;
+  }
+  if (timestep.interval > 0 && step % timestep.interval == 0) need_dt_ = true;
+  force_loop();
+  ball_loop();
+  update_walls();
+  time += dt;
+  ++step;
+  dt_last = dt;
+  if (pending_crit_ > 0.0) {  // a new estimate applies from the next cycle on
+    dt_critical = pending_crit_;
+    if (!timestep.fixed) dt = timestep.safety * pending_crit_;
+    pending_crit_ = 0.0;
+  }
+}
+
+void Simulation::force_loop() {
+  const std::int64_t np = static_cast<std::int64_t>(pairs.size());
+  pair_force_.resize(np);
+  pair_moment_a_.resize(np);
+  pair_moment_b_.resize(np);
+  if (need_dt_) {
+    pair_ktr_.assign(np, 0.0);
+    pair_krot_a_.assign(np, 0.0);
+    pair_krot_b_.assign(np, 0.0);
+  }
+  const bool want_dt = need_dt_;
+  const double beta = bond.moment_factor;
+  std::int64_t touching = 0, intact = 0;
+  std::int64_t bad_pair = -1;  // a pair whose overlap exceeds the smaller radius
+  std::vector<std::pair<std::int64_t, Crack>> broken;
+#pragma omp parallel reduction(+ : touching, intact) reduction(max : bad_pair)
+  {
+    std::vector<std::pair<std::int64_t, Crack>> mine;
+#pragma omp for schedule(static) nowait
+    for (std::int64_t q = 0; q < np; ++q) {
+      Pair& p = pairs[q];
+      const Index a = p.a, b = p.b;
+      const Vec3& xa = balls.x[a];
+      const Vec3& xb = balls.x[b];
+      const double Ra = balls.R[a], Rb = balls.R[b];
+      ParallelBond* pb = (p.bond >= 0 && bonds[p.bond].intact) ? &bonds[p.bond] : nullptr;
+      const double sumR = Ra + Rb;
+      if (!pb && (xb - xa).squaredNorm() > sumR * sumR) {  // fast path: apart and unbonded
+        p.touching = 0;
+        p.Fs.setZero();
+        pair_force_[q].setZero();
+        pair_moment_a_[q].setZero();
+        pair_moment_b_[q].setZero();
+        continue;
+      }
+      // Increments over the step that led to the present positions (velocities at t - dt/2).
+      const ContactKinematics k =
+          contact_kinematics(xa, xb, Ra, Rb, balls.v[a], balls.v[b], balls.w[a], balls.w[b], dt_last,
+                             (p.touching || pb) ? p.n_prev : Vec3::Zero());
+      Vec3 F = Vec3::Zero(), Mbar = Vec3::Zero();
+      double Ks = 0.0;
+      if (k.Un >= 0.0) {
+        const double Kn = series(balls.kn[a], balls.kn[b]);
+        Ks = series(balls.ks[a], balls.ks[b]);
+        const double mu = std::min(balls.mu[a], balls.mu[b]);
+        const LinearContactResult r = linear_contact(Kn, Ks, mu, k, p.n_prev, !p.touching, p.Fs);
+        F = r.Fn * k.n + p.Fs;
+        p.touching = 1;
+        ++touching;
+        if (k.Un > std::min(Ra, Rb)) bad_pair = std::max(bad_pair, q);
+        if (want_dt) pair_ktr_[q] = std::max(Kn, Ks);
+      } else if (p.touching) {
+        p.touching = 0;
+        p.Fs.setZero();
+      }
+      if (pb) {
+        pb->update(k, p.n_prev);
+        const double sigma = pb->tensile_stress(beta);
+        const double tau = pb->shear_stress(beta);
+        const bool tension = sigma >= pb->sigma_c;
+        if (tension || tau >= pb->tau_c) {
+          Crack c{step, time, k.xc, k.n, pb->R, a, b, tension ? CrackMode::Tension : CrackMode::Shear,
+                  sigma, tau, pb->Fn, pb->Fs.norm(), pb->Mt, pb->Mb.norm(), pb->strain_energy()};
+          mine.emplace_back(q, c);
+          pb->break_now();
+        } else {
+          F += pb->Fn * k.n + pb->Fs;
+          Mbar = pb->Mt * k.n + pb->Mb;
+          ++intact;
+          if (want_dt) {
+            pair_ktr_[q] += std::max(pb->kn, pb->ks) * pb->area();
+            const double kb = std::max(pb->kn * pb->I(), pb->ks * pb->J());
+            const double kshear = Ks + pb->ks * pb->area();
+            const double la = Ra - 0.5 * k.Un, lb = Rb - 0.5 * k.Un;
+            pair_krot_a_[q] = kshear * la * la + kb;
+            pair_krot_b_[q] = kshear * lb * lb + kb;
+          }
+        }
+      }
+      if (want_dt && !pb && k.Un >= 0.0) {
+        const double la = Ra - 0.5 * k.Un, lb = Rb - 0.5 * k.Un;
+        pair_krot_a_[q] = Ks * la * la;
+        pair_krot_b_[q] = Ks * lb * lb;
+      }
+      p.n_prev = k.n;
+      pair_force_[q] = F;
+      pair_moment_a_[q] = -(k.xc - xa).cross(F) - Mbar;  // physics.md 2.6 (corrects eq 3.6)
+      pair_moment_b_[q] = (k.xc - xb).cross(F) + Mbar;
+    }
+    if (!mine.empty()) {
+#pragma omp critical
+      broken.insert(broken.end(), mine.begin(), mine.end());
+    }
+  }
+  n_contacts = touching;
+  n_bonds_intact = intact;
+  if (bad_pair >= 0) {
+    const Pair& p = pairs[bad_pair];
+    std::ostringstream s;
+    s << "numerical instability at step " << step << " (t = " << time << " s): balls " << p.a << " and "
+      << p.b << " overlap by more than the smaller radius; time step " << dt << " s, critical estimate "
+      << dt_critical << " s. Lower timestep.safety or the loading rate.";
+    throw InstabilityError(s.str());
+  }
+  std::sort(broken.begin(), broken.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+  for (auto& c : broken) cracks.push_back(c.second);
+}
+
+void Simulation::ball_loop() {
+  const std::int64_t n = static_cast<std::int64_t>(balls.size());
+  const std::size_t nw = walls.size();
+  const std::int64_t nb = (n + kBallBlock - 1) / kBallBlock;
+  std::vector<WallPartial> partial(nb * nw);
+  const bool want_dt = need_dt_;
+  if (want_dt) ball_dt_.assign(nb, std::numeric_limits<double>::infinity());
+  // Variable-step central differences: v(t+dt/2) = v(t-dt/2) + a(t) (dt_last + dt)/2.
+  const double h = dt, hv = 0.5 * (dt_last + dt), alpha = damping;
+  for (Wall& w : walls) w.force.setZero(), w.normal_force = 0.0, w.k_sum = 0.0, w.n_contacts = 0;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t bk = 0; bk < nb; ++bk) {
+    WallPartial* wp = &partial[bk * nw];
+    double block_dt = std::numeric_limits<double>::infinity();
+    for (std::int64_t i = bk * kBallBlock; i < std::min(n, (bk + 1) * kBallBlock); ++i) {
+      Vec3 F = Vec3::Zero(), M = Vec3::Zero();
+      double ktr = 0.0, krot = 0.0;
+      for (Index e = neighbors.ball_start[i]; e < neighbors.ball_start[i + 1]; ++e) {
+        const Index ent = neighbors.ball_entry[e];
+        const Index q = ent >> 1;
+        if (ent & 1) {
+          F += pair_force_[q];
+          M += pair_moment_b_[q];
+          if (want_dt) krot += pair_krot_b_[q];
+        } else {
+          F -= pair_force_[q];
+          M += pair_moment_a_[q];
+          if (want_dt) krot += pair_krot_a_[q];
+        }
+        if (want_dt) ktr += pair_ktr_[q];
+      }
+      for (std::size_t k = 0; k < nw; ++k) {
+        double Un;
+        Vec3 nrm;
+        if (!walls[k].touch(balls.x[i], balls.R[i], Un, nrm)) continue;
+        const double K = wall_contact_stiffness(walls[k], balls.kn[i]);
+        const double fn = K * Un;
+        F += fn * nrm;
+        wp[k].force -= fn * nrm;
+        wp[k].normal += fn;
+        wp[k].k += K;
+        ++wp[k].count;
+        if (want_dt) ktr += K;
+      }
+      F += balls.mass[i] * gravity;
+      balls.f[i] = F;
+      balls.m[i] = M;
+      if (balls.fixed[i]) {
+        balls.x[i] += balls.v[i] * h;
+        continue;
+      }
+      if (want_dt) {
+        const double kt = ktr > 0.0 ? ktr : 0.5 * balls.kn[i];
+        block_dt = std::min(block_dt, std::sqrt(balls.mass[i] / kt));
+        if (krot > 0.0) block_dt = std::min(block_dt, std::sqrt(balls.inertia[i] / krot));
+      }
+      // Local non-viscous damping per component (thesis eq 3.14, physics.md 5).
+      Vec3& v = balls.v[i];
+      Vec3& w = balls.w[i];
+      if (alpha > 0.0) {
+        for (int c = 0; c < 3; ++c) {
+          if (v[c] != 0.0) F[c] -= alpha * std::abs(F[c]) * (v[c] > 0.0 ? 1.0 : -1.0);
+          if (w[c] != 0.0) M[c] -= alpha * std::abs(M[c]) * (w[c] > 0.0 ? 1.0 : -1.0);
+        }
+      }
+      // Central differences (thesis eqs 3.9-3.11).
+      v += F * (hv / balls.mass[i]);
+      w += M * (hv / balls.inertia[i]);
+      balls.x[i] += v * h;
+    }
+    if (want_dt) ball_dt_[bk] = block_dt;
+  }
+  for (std::int64_t bk = 0; bk < nb; ++bk)
+    for (std::size_t k = 0; k < nw; ++k) {
+      const WallPartial& p = partial[bk * nw + k];
+      walls[k].force += p.force;
+      walls[k].normal_force += p.normal;
+      walls[k].k_sum += p.k;
+      walls[k].n_contacts += p.count;
+    }
+  if (want_dt) {
+    double crit = std::numeric_limits<double>::infinity();
+    for (double d : ball_dt_) crit = std::min(crit, d);
+    if (std::isfinite(crit)) pending_crit_ = crit;
+    need_dt_ = false;
+  }
+}
+
+void Simulation::update_walls() {
+  for (Wall& w : walls) {
+    const double area = wall_area(w);
+    w.stress = area > 0.0 ? w.normal_force / area : 0.0;
+  }
+  for (Wall& w : walls) {
+    double u;  // outward speed: positive moves the wall away from the balls
+    if (w.servo.on) {
+      if (w.n_contacts == 0 || w.k_sum <= 0.0) {
+        u = -w.servo.vmax;
+      } else {
+        // G = alpha_s A / (k_n N_c dt) with k_n N_c = sum of contact stiffnesses (physics.md 7.1)
+        const double G = w.servo.alpha * wall_area(w) / (w.k_sum * dt);
+        u = std::clamp(G * (w.stress - w.servo.target), -w.servo.vmax, w.servo.vmax);
+      }
+      if (w.shape == WallShape::Cylinder) w.vr_now = u;
+      else w.v_now = -u * w.normal;
+    } else {
+      const double r = w.ramp(step);
+      w.v_now = r * w.velocity;
+      w.vr_now = r * w.radial_velocity;
+    }
+    w.point += w.v_now * dt;
+    w.displacement += w.v_now * dt;
+    if (w.shape == WallShape::Cylinder) w.radius += w.vr_now * dt;
+  }
+}
+
+double Simulation::kinetic_energy() const {
+  return deterministic_sum(static_cast<std::int64_t>(balls.size()), [this](std::int64_t i) {
+    return 0.5 * balls.mass[i] * balls.v[i].squaredNorm() + 0.5 * balls.inertia[i] * balls.w[i].squaredNorm();
+  });
+}
+
+double Simulation::unbalanced_ratio() const {
+  const std::int64_t n = static_cast<std::int64_t>(balls.size());
+  const double fsum = deterministic_sum(n, [this](std::int64_t i) { return balls.fixed[i] ? 0.0 : balls.f[i].norm(); });
+  const double csum = deterministic_sum(static_cast<std::int64_t>(pairs.size()), [this](std::int64_t q) {
+    return pairs[q].touching ? pair_force_[q].norm() : 0.0;
+  });
+  std::int64_t nfree = 0;
+  for (std::uint8_t f : balls.fixed) nfree += f ? 0 : 1;
+  if (csum <= 0.0 || nfree == 0 || n_contacts == 0) return 0.0;
+  return (fsum / static_cast<double>(nfree)) / (csum / static_cast<double>(n_contacts));
+}
+
+void Simulation::check_finite() const {
+  for (std::size_t i = 0; i < balls.size(); ++i) {
+    if (!balls.x[i].allFinite() || !balls.v[i].allFinite() || !balls.w[i].allFinite()) {
+      std::ostringstream s;
+      s << "numerical instability at step " << step << " (t = " << time << " s): ball " << i
+        << " has a non-finite position or velocity; time step " << dt << " s, critical estimate " << dt_critical
+        << " s.";
+      throw InstabilityError(s.str());
+    }
+  }
+}
+
+}  // namespace bpm

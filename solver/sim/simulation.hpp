@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+// The simulation state and its fixed cycle (physics.md section 1):
+//   (1) contact detection, (2) contact and bond force-displacement laws, (3) bond failure and
+//   crack logging, (4) wall forces and servo, (5) local damping and central-difference integration.
+// All reductions run over fixed blocks of balls in a fixed order, so results are bit-identical
+// for any number of OpenMP threads.
+#pragma once
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "bond/parallel_bond.hpp"
+#include "core/balls.hpp"
+#include "core/material.hpp"
+#include "core/rng.hpp"
+#include "detect/neighbor_list.hpp"
+#include "walls/wall.hpp"
+
+namespace bpm {
+
+struct TimestepControl {
+  bool fixed = false;       ///< true: dt stays at `value`
+  double value = 0.0;       ///< fixed dt [s]
+  double safety = 0.8;      ///< f_s of physics.md section 6
+  std::int64_t interval = 100;  ///< re-estimate every this many steps (and at every list rebuild)
+};
+
+class Simulation {
+ public:
+  Balls balls;
+  std::vector<Pair> pairs;
+  std::vector<ParallelBond> bonds;
+  std::vector<Wall> walls;
+  std::vector<std::string> group_names;
+  std::vector<Crack> cracks;       ///< cracks logged since this process started the run segment
+  std::int64_t crack_offset = 0;   ///< cracks logged before it (restored from a checkpoint)
+
+  ContactParams contact;
+  BondParams bond;
+  double damping = 0.0;        ///< local damping coefficient alpha [-] (thesis eq 3.14)
+  Vec3 gravity = Vec3::Zero(); ///< [m/s^2]
+  TimestepControl timestep;
+  NeighborList neighbors;
+  Rng bond_rng{1};             ///< stream for bond strengths (separate from the packing stream)
+
+  std::int64_t step = 0;
+  double time = 0.0;
+  double dt = 0.0;          ///< time step of the next cycle, t -> t + dt [s]
+  double dt_last = 0.0;     ///< time step that brought the balls to their present positions [s]
+  double dt_critical = 0.0; ///< last estimate of the critical step sqrt(m/k) [s]
+  std::int64_t n_contacts = 0;     ///< touching ball pairs at the last step
+  std::int64_t n_bonds_intact = 0; ///< intact parallel bonds at the last step
+
+  /// Prepare for cycling: build the contact list and estimate the time step.
+  void prepare();
+  /// Advance one time step.
+  void cycle();
+  /// Install a parallel bond between every pair whose surface gap is at most
+  /// gap_ratio * (R_A + R_B)/2, with strengths drawn from bond_rng (physics.md 4.4, 8 step 4).
+  std::int64_t install_bonds(double gap_ratio);
+  /// Critical time step estimate of physics.md section 6 from the current contacts [s].
+  double estimate_critical_dt();
+
+  double kinetic_energy() const;  ///< translational + rotational [J]
+  /// Ratio of mean unbalanced force to mean contact force (equilibrium measure).
+  double unbalanced_ratio() const;
+  /// Index of a wall by name, -1 if none.
+  int wall_index(const std::string& name) const;
+  /// Loaded area of a wall for its stress [m^2].
+  double wall_area(const Wall& w) const;
+  /// Bit of a group name (adds it if new).
+  std::uint32_t group_bit(const std::string& name);
+  /// Throws InstabilityError if a ball position or velocity is not finite.
+  void check_finite() const;
+
+  /// Whole dynamic state (balls, pairs with shear history, bonds, walls and servo, time step
+  /// control, counters, random stream) in a portable binary form, for checkpoints.
+  void save_state(std::ostream& out) const;
+  void load_state(std::istream& in);
+
+ private:
+  // Per-pair results of the force loop, gathered per ball through the CSR index.
+  std::vector<Vec3> pair_force_, pair_moment_a_, pair_moment_b_;
+  std::vector<double> pair_ktr_, pair_krot_a_, pair_krot_b_;
+  std::vector<double> ball_dt_;
+  bool need_dt_ = true;
+  double pending_crit_ = 0.0;  ///< estimate found during a cycle, applied after it
+
+  void force_loop();
+  void ball_loop();
+  void update_walls();
+  void set_dt_from_estimate(double crit);
+};
+
+/// Sum f(i) over i in [0, n) in fixed blocks, so the result does not depend on the thread count.
+template <class F>
+double deterministic_sum(std::int64_t n, F f) {
+  constexpr std::int64_t block = 4096;
+  const std::int64_t nb = (n + block - 1) / block;
+  std::vector<double> part(nb, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t b = 0; b < nb; ++b) {
+    double s = 0.0;
+    for (std::int64_t i = b * block; i < std::min(n, (b + 1) * block); ++i) s += f(i);
+    part[b] = s;
+  }
+  double s = 0.0;
+  for (double p : part) s += p;
+  return s;
+}
+
+}  // namespace bpm

@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: MIT
+// Checkpoint serialisation of the simulation state: raw little-endian values in a fixed order,
+// so a restart continues bit-identically.
+#include <istream>
+#include <ostream>
+
+#include "sim/simulation.hpp"
+
+namespace bpm {
+
+namespace {
+
+struct Writer {
+  std::ostream& o;
+  template <class T>
+  void pod(const T& v) { o.write(reinterpret_cast<const char*>(&v), sizeof(T)); }
+  void vec(const Vec3& v) { pod(v.x()), pod(v.y()), pod(v.z()); }
+  template <class T>
+  void list(const std::vector<T>& a) {
+    pod(static_cast<std::uint64_t>(a.size()));
+    if constexpr (std::is_same<T, Vec3>::value) for (const Vec3& v : a) vec(v);
+    else if (!a.empty()) o.write(reinterpret_cast<const char*>(a.data()), sizeof(T) * a.size());
+  }
+  void str(const std::string& s) { pod(static_cast<std::uint64_t>(s.size())), o.write(s.data(), s.size()); }
+};
+
+struct Reader {
+  std::istream& i;
+  template <class T>
+  void pod(T& v) {
+    i.read(reinterpret_cast<char*>(&v), sizeof(T));
+    if (!i) throw InputError("restart error: checkpoint file is truncated");
+  }
+  void vec(Vec3& v) { pod(v.x()), pod(v.y()), pod(v.z()); }
+  template <class T>
+  void list(std::vector<T>& a) {
+    std::uint64_t n;
+    pod(n);
+    if (n > (1ULL << 36)) throw InputError("restart error: checkpoint file is corrupt");
+    a.resize(n);
+    if constexpr (std::is_same<T, Vec3>::value) for (Vec3& v : a) vec(v);
+    else if (n) {
+      i.read(reinterpret_cast<char*>(a.data()), sizeof(T) * n);
+      if (!i) throw InputError("restart error: checkpoint file is truncated");
+    }
+  }
+  void str(std::string& s) {
+    std::uint64_t n;
+    pod(n);
+    if (n > (1ULL << 30)) throw InputError("restart error: checkpoint file is corrupt");
+    s.resize(n);
+    i.read(s.data(), n);
+  }
+};
+
+template <class IO, class B>
+void balls_io(IO& io, B& b) {
+  io.list(b.x), io.list(b.v), io.list(b.w), io.list(b.f), io.list(b.m);
+  io.list(b.R), io.list(b.density), io.list(b.mass), io.list(b.inertia), io.list(b.kn), io.list(b.ks), io.list(b.mu);
+  io.list(b.fixed), io.list(b.groups);
+}
+
+template <class IO, class P>
+void pair_io(IO& io, P& p) {
+  io.pod(p.a), io.pod(p.b), io.pod(p.bond), io.pod(p.touching), io.vec(p.n_prev), io.vec(p.Fs);
+}
+
+template <class IO, class PB>
+void bond_io(IO& io, PB& pb) {
+  io.pod(pb.a), io.pod(pb.b), io.pod(pb.R), io.pod(pb.kn), io.pod(pb.ks), io.pod(pb.sigma_c), io.pod(pb.tau_c);
+  io.pod(pb.Fn), io.vec(pb.Fs), io.pod(pb.Mt), io.vec(pb.Mb), io.pod(pb.intact);
+}
+
+template <class IO, class W>
+void wall_io(IO& io, W& w) {
+  io.vec(w.point), io.vec(w.normal), io.pod(w.radius), io.vec(w.v_now), io.pod(w.vr_now), io.vec(w.displacement);
+  io.pod(w.radius0), io.pod(w.ramp_start), io.vec(w.force), io.pod(w.normal_force), io.pod(w.k_sum), io.pod(w.n_contacts), io.pod(w.stress);
+}
+
+}  // namespace
+
+void Simulation::save_state(std::ostream& out) const {
+  Writer io{out};
+  balls_io(io, balls);
+  io.pod(static_cast<std::uint64_t>(pairs.size()));
+  for (const Pair& p : pairs) pair_io(io, p);
+  io.pod(static_cast<std::uint64_t>(bonds.size()));
+  for (const ParallelBond& pb : bonds) bond_io(io, pb);
+  io.pod(static_cast<std::uint64_t>(walls.size()));
+  for (const Wall& w : walls) wall_io(io, w);
+  io.pod(static_cast<std::uint64_t>(group_names.size()));
+  for (const auto& g : group_names) io.str(g);
+  io.pod(step), io.pod(time), io.pod(dt), io.pod(dt_last), io.pod(dt_critical), io.pod(n_contacts), io.pod(n_bonds_intact);
+  io.pod(static_cast<std::int64_t>(crack_offset + static_cast<std::int64_t>(cracks.size())));
+  io.pod(need_dt_);
+  for (auto s : bond_rng.s_) io.pod(s);
+  io.pod(bond_rng.has_spare_), io.pod(bond_rng.spare_);
+  io.pod(neighbors.skin), io.list(neighbors.x_ref), io.list(neighbors.R_ref), io.pod(neighbors.builds), io.pod(neighbors.force_rebuild);
+}
+
+void Simulation::load_state(std::istream& in) {
+  Reader io{in};
+  balls_io(io, balls);
+  std::uint64_t n;
+  io.pod(n);
+  pairs.resize(n);
+  for (Pair& p : pairs) pair_io(io, p);
+  io.pod(n);
+  bonds.resize(n);
+  for (ParallelBond& pb : bonds) bond_io(io, pb);
+  io.pod(n);
+  if (n != walls.size()) throw InputError("restart error: checkpoint has " + std::to_string(n) + " walls, scene has " + std::to_string(walls.size()));
+  for (Wall& w : walls) wall_io(io, w);
+  io.pod(n);
+  group_names.resize(n);
+  for (auto& g : group_names) io.str(g);
+  io.pod(step), io.pod(time), io.pod(dt), io.pod(dt_last), io.pod(dt_critical), io.pod(n_contacts), io.pod(n_bonds_intact);
+  io.pod(crack_offset);
+  cracks.clear();
+  io.pod(need_dt_);
+  for (auto& s : bond_rng.s_) io.pod(s);
+  io.pod(bond_rng.has_spare_), io.pod(bond_rng.spare_);
+  io.pod(neighbors.skin), io.list(neighbors.x_ref), io.list(neighbors.R_ref), io.pod(neighbors.builds), io.pod(neighbors.force_rebuild);
+  neighbors.index(balls.size(), pairs);
+}
+
+}  // namespace bpm

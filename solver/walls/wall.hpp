@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: MIT
+// Rigid frictionless walls: planes (infinite, disc or rectangle) and a cylinder acting from
+// inside. Normal force only, series stiffness of wall and ball (thesis eqs 3.7-3.8).
+// Motion is velocity-controlled, ramped linearly, or set by a stress servo (physics.md 7.1).
+#pragma once
+#include <string>
+
+#include "core/types.hpp"
+
+namespace bpm {
+
+enum class WallShape : std::uint8_t { Plane, Disc, Rectangle, Cylinder };
+
+struct Servo {
+  bool on = false;
+  double target = 0.0;  ///< target stress, compression positive [Pa]
+  double alpha = 0.5;   ///< stability factor alpha_s in G = alpha_s A / (k N_c dt) [-]
+  double vmax = 0.0;    ///< speed limit [m/s]
+};
+
+struct Wall {
+  std::string name;
+  WallShape shape = WallShape::Plane;
+  Vec3 point = Vec3::Zero();   ///< a point of the plane / of the cylinder axis [m]
+  Vec3 normal = Vec3::UnitZ(); ///< plane: unit normal toward the balls; cylinder: axis direction
+  Vec3 u_axis = Vec3::UnitX(); ///< rectangle: first in-plane axis
+  double radius = 0.0;         ///< cylinder or disc radius [m]
+  double half_u = 0.0, half_v = 0.0;  ///< rectangle half extents [m]
+  double kn = 0.0;             ///< wall normal stiffness [N/m]; 0: equal to each ball's k_n
+
+  // Prescribed motion: the velocity is ramped from 0 to its final value over ramp_steps.
+  Vec3 velocity = Vec3::Zero();  ///< final translational velocity [m/s]
+  double radial_velocity = 0.0;  ///< cylinder: final rate of change of radius [m/s]
+  std::int64_t ramp_steps = 0;
+  std::int64_t ramp_start = 0;   ///< step at which the ramp begins
+  Servo servo;
+  double area = 0.0;             ///< plane: loaded area for stress [m^2]; 0: from a named cylinder
+  std::string area_from;         ///< plane: cylinder whose cross-section is the loaded area
+  double height = 0.0;           ///< cylinder: loaded height [m]; 0: distance between height_from walls
+  std::string height_from[2];
+
+  // State, updated every step.
+  Vec3 v_now = Vec3::Zero();     ///< velocity of this step [m/s]
+  double vr_now = 0.0;           ///< cylinder radial velocity of this step [m/s]
+  Vec3 displacement = Vec3::Zero();
+  double radius0 = 0.0;          ///< cylinder radius at the start of the run [m]
+  Vec3 force = Vec3::Zero();     ///< resultant force exerted by the balls on the wall [N]
+  double normal_force = 0.0;     ///< sum of normal contact forces [N]
+  double k_sum = 0.0;            ///< sum of contact stiffnesses [N/m]
+  std::int64_t n_contacts = 0;
+  double stress = 0.0;           ///< normal_force / loaded area [Pa]
+
+  /// Contact of a ball (centre x, radius R) with this wall: overlap and unit normal pointing
+  /// from the wall toward the ball centre. Returns false when there is no contact.
+  bool touch(const Vec3& x, double R, double& Un, Vec3& n) const {
+    if (shape == WallShape::Cylinder) {
+      const Vec3 rel = x - point;
+      const Vec3 radial = rel - rel.dot(normal) * normal;
+      const double rho = radial.norm();
+      Un = R + rho - radius;
+      if (Un <= 0.0 || rho == 0.0) return false;
+      n = -radial / rho;
+      return true;
+    }
+    const Vec3 rel = x - point;
+    const double dist = rel.dot(normal);
+    Un = R - dist;
+    if (Un <= 0.0 || dist <= -R) return false;
+    if (shape == WallShape::Disc) {
+      if ((rel - dist * normal).squaredNorm() > radius * radius) return false;
+    } else if (shape == WallShape::Rectangle) {
+      const Vec3 v_axis = normal.cross(u_axis);
+      if (std::abs(rel.dot(u_axis)) > half_u || std::abs(rel.dot(v_axis)) > half_v) return false;
+    }
+    n = normal;
+    return true;
+  }
+
+  /// Ramp factor of the prescribed velocity at a step.
+  double ramp(std::int64_t step) const {
+    if (step < ramp_start) return 0.0;
+    if (ramp_steps <= 0 || step - ramp_start >= ramp_steps) return 1.0;
+    return static_cast<double>(step - ramp_start) / static_cast<double>(ramp_steps);
+  }
+};
+
+}  // namespace bpm

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: MIT
+// Small builders shared by the solver tests.
+#pragma once
+#include <string>
+
+#include "io/scene.hpp"
+#include "sim/simulation.hpp"
+
+namespace bpm::test {
+
+/// Thesis Table 4.3 micro-parameters (physics.md section 3).
+inline void thesis_material(Simulation& s, double damping = 0.0) {
+  s.contact = ContactParams{3400.0, 37.9e9, 1.9, 0.6};
+  s.bond = BondParams{1.0, 38.9e9, 1.9, 156e6, 0.0, 156e6, 0.0, 1.0};
+  s.damping = damping;
+}
+
+/// Append a ball; returns its index.
+inline Index add_ball(Simulation& s, const Vec3& x, double R, bool fixed = false) {
+  const std::size_t i = s.balls.size();
+  s.balls.resize(i + 1);
+  s.balls.x[i] = x;
+  s.balls.density[i] = s.contact.density;
+  s.balls.set_radius(i, R, s.contact.Ec, s.contact.kn_ks);
+  s.balls.mu[i] = s.contact.mu;
+  s.balls.fixed[i] = fixed;
+  return static_cast<Index>(i);
+}
+
+/// Total strain energy of linear contacts and parallel bonds (physics.md section 12) [J].
+inline double strain_energy(const Simulation& s) {
+  double e = 0.0;
+  for (const Pair& p : s.pairs) {
+    const double d = (s.balls.x[p.b] - s.balls.x[p.a]).norm();
+    const double Un = s.balls.R[p.a] + s.balls.R[p.b] - d;
+    if (Un > 0.0) {
+      const double Kn = s.balls.kn[p.a] * s.balls.kn[p.b] / (s.balls.kn[p.a] + s.balls.kn[p.b]);
+      const double Ks = s.balls.ks[p.a] * s.balls.ks[p.b] / (s.balls.ks[p.a] + s.balls.ks[p.b]);
+      e += 0.5 * Kn * Un * Un + 0.5 * p.Fs.squaredNorm() / Ks;
+    }
+    if (p.bond >= 0 && s.bonds[p.bond].intact) e += s.bonds[p.bond].strain_energy();
+  }
+  return e;
+}
+
+/// Path of a scratch file under the build tree.
+inline std::string scratch(const std::string& name) { return std::string(BPM_SCRATCH_DIR) + "/" + name; }
+
+}  // namespace bpm::test

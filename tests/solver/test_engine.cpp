@@ -1,0 +1,248 @@
+// SPDX-License-Identifier: MIT
+// Engine-level properties: contact detection, momentum balance, determinism across threads,
+// checkpoint/restart, and stability on hard cases.
+#include <omp.h>
+
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <filesystem>
+#include <set>
+
+#include "genesis/packing.hpp"
+#include "helpers.hpp"
+#include "io/hdf5_file.hpp"
+#include "sim/run.hpp"
+
+using namespace bpm;
+using bpm::test::thesis_material;
+
+namespace {
+
+/// A small bonded block in a box of six walls, with a top platen moving down.
+std::string block_scene(const std::string& out, double rmin, double rmax, double damping, std::int64_t steps,
+                        const std::string& extra = "") {
+  char buf[4096];
+  std::snprintf(buf, sizeof buf, R"(
+[run]
+seed = 11
+steps = %lld
+[material]
+density = 3400.0
+Ec = 37.9e9
+kn_ks = 1.9
+mu = 0.6
+damping = %g
+[material.parallel_bond]
+lambda = 1.0
+Ec = 38.9e9
+kn_ks = 1.9
+sigma_c_mean = 156e6
+sigma_c_sd = 35e6
+tau_c_mean = 156e6
+tau_c_sd = 35e6
+[balls]
+source = "packing"
+[balls.packing]
+region = "box"
+lo = [0.0, 0.0, 0.0]
+hi = [2.0e-3, 2.0e-3, 2.0e-3]
+rmin = %g
+rmax = %g
+porosity = 0.37
+stages = 5
+steps_per_stage = 300
+[bonds]
+install = "touching"
+[[walls]]
+name = "bottom"
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+area = 4.0e-6
+[[walls]]
+name = "top"
+type = "plane"
+point = [0.0, 0.0, 2.0e-3]
+normal = [0.0, 0.0, -1.0]
+velocity = [0.0, 0.0, -0.05]
+ramp_steps = 200
+area = 4.0e-6
+[[walls]]
+name = "x0"
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [1.0, 0.0, 0.0]
+[[walls]]
+name = "x1"
+type = "plane"
+point = [2.0e-3, 0.0, 0.0]
+normal = [-1.0, 0.0, 0.0]
+[[walls]]
+name = "y0"
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 1.0, 0.0]
+[[walls]]
+name = "y1"
+type = "plane"
+point = [0.0, 2.0e-3, 0.0]
+normal = [0.0, -1.0, 0.0]
+[output]
+file = "%s"
+history_interval = 50
+progress = false
+%s
+)",
+                static_cast<long long>(steps), damping, rmin, rmax, out.c_str(), extra.c_str());
+  return buf;
+}
+
+std::vector<double> read_dataset(const std::string& file, const std::string& name) {
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  REQUIRE(f >= 0);
+  hid_t d = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+  REQUIRE(d >= 0);
+  hid_t sp = H5Dget_space(d);
+  const hssize_t n = H5Sget_simple_extent_npoints(sp);
+  std::vector<double> out(n);
+  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
+  H5Sclose(sp), H5Dclose(d), H5Fclose(f);
+  return out;
+}
+
+bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::memcmp(a[i].data(), b[i].data(), 3 * sizeof(double)) != 0) return false;
+  return true;
+}
+
+void build(const std::string& text, Simulation& s) {
+  const Scene sc = parse_scene(text, "test");
+  build_simulation(sc, s);
+}
+
+}  // namespace
+
+TEST_CASE("the Verlet list holds exactly the pairs a brute-force search finds", "[detect]") {
+  Balls b;
+  Rng rng(4);
+  const int n = 600;
+  b.resize(n);
+  for (int i = 0; i < n; ++i) {
+    b.x[i] = Vec3(rng.uniform(0, 4e-3), rng.uniform(0, 2e-3), rng.uniform(0, 3e-3));
+    b.R[i] = rng.uniform(0.05e-3, 0.2e-3);
+  }
+  NeighborList nl;
+  nl.skin = 0.05e-3;
+  std::vector<Pair> pairs;
+  nl.rebuild(b, pairs, {});
+  std::set<std::pair<int, int>> expect, got;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if ((b.x[i] - b.x[j]).norm() < b.R[i] + b.R[j] + nl.skin) expect.insert({i, j});
+  for (const Pair& p : pairs) got.insert({p.a, p.b});
+  CHECK(got == expect);
+  CHECK(got.size() == pairs.size());  // no duplicates
+  for (std::size_t q = 1; q < pairs.size(); ++q)
+    REQUIRE((pairs[q - 1].a < pairs[q].a || (pairs[q - 1].a == pairs[q].a && pairs[q - 1].b < pairs[q].b)));
+  CHECK(!nl.needs_rebuild(b));
+  b.x[7] += Vec3(0.49 * nl.skin, 0, 0);
+  CHECK(!nl.needs_rebuild(b));
+  b.x[7] += Vec3(0.02 * nl.skin, 0, 0);
+  CHECK(nl.needs_rebuild(b));
+}
+
+TEST_CASE("contact and bond forces conserve linear and angular momentum exactly", "[contact][bond]") {
+  Simulation s;
+  build(block_scene(bpm::test::scratch("momentum.h5"), 0.1e-3, 0.15e-3, 0.0, 10), s);
+  s.walls.clear();  // no external forces
+  s.damping = 0.0;
+  for (std::size_t i = 0; i < s.balls.size(); ++i) s.balls.w[i] = Vec3(1, -2, 3) * (double(i % 7) - 3.0);
+  for (int k = 0; k < 20; ++k) s.cycle();
+  const std::vector<Vec3> x = s.balls.x;  // forces of the next cycle act at these positions
+  s.cycle();
+  Vec3 F = Vec3::Zero(), L = Vec3::Zero();
+  double scale = 0.0;
+  for (std::size_t i = 0; i < s.balls.size(); ++i) {
+    F += s.balls.f[i];
+    L += x[i].cross(s.balls.f[i]) + s.balls.m[i];
+    scale = std::max(scale, s.balls.f[i].norm());
+  }
+  REQUIRE(scale > 0.0);
+  CHECK(F.norm() < 1e-12 * scale * s.balls.size());
+  CHECK(L.norm() < 1e-12 * scale * 2e-3 * s.balls.size());
+}
+
+TEST_CASE("results are bit-identical across repeated runs and thread counts", "[determinism]") {
+  const int threads = omp_get_max_threads();
+  auto run = [](int nthreads) {
+    omp_set_num_threads(nthreads);
+    Simulation s;
+    build(block_scene(bpm::test::scratch("det.h5"), 0.09e-3, 0.15e-3, 0.7, 10), s);
+    for (int k = 0; k < 1500; ++k) s.cycle();
+    return s;
+  };
+  const Simulation a = run(2), b = run(2), c = run(1);
+  omp_set_num_threads(threads);
+  CHECK(same_bits(a.balls.x, b.balls.x));
+  CHECK(same_bits(a.balls.x, c.balls.x));
+  CHECK(same_bits(a.balls.w, c.balls.w));
+  CHECK(a.walls[1].stress == c.walls[1].stress);
+  CHECK(a.cracks.size() == c.cracks.size());
+}
+
+TEST_CASE("a run resumed from its checkpoint ends bit-identical to one never interrupted", "[checkpoint]") {
+  const std::string extra = "checkpoint_interval = 400\nsnapshot_interval = 500";
+  const std::string fa = bpm::test::scratch("ck_a.h5"), fb = bpm::test::scratch("ck_b.h5");
+  const Scene a = parse_scene(block_scene(fa, 0.09e-3, 0.15e-3, 0.7, 2000, extra), "a");
+  const Scene b = parse_scene(block_scene(fb, 0.09e-3, 0.15e-3, 0.7, 2000, extra), "b");
+  RunOptions fresh;
+  fresh.fresh = true;
+  REQUIRE(run_scene(a, fresh).complete);
+  RunOptions kill = fresh;
+  kill.abandon_at = 1300;  // dies after the checkpoint at 1200 and a few more rows
+  const RunResult k = run_scene(b, kill);
+  REQUIRE(!k.complete);
+  REQUIRE(std::filesystem::exists(checkpoint_path(b)));
+  const RunResult r = run_scene(b, RunOptions{});
+  CHECK(r.resumed);
+  CHECK(r.complete);
+  CHECK(!std::filesystem::exists(checkpoint_path(b)));
+  for (const char* name : {"/history/time", "/history/kinetic_energy", "/history/walls/top/stress", "/history/cracks",
+                           "/snapshots/000004/position", "/snapshots/000004/velocity", "/cracks/time"}) {
+    INFO(name);
+    CHECK(read_dataset(fa, name) == read_dataset(fb, name));
+  }
+  CHECK(read_dataset(fa, "/history/time").size() == 2000 / 50 + 1);
+}
+
+TEST_CASE("hard cases stay stable at the automatic time step", "[stability]") {
+  SECTION("radius ratio 15 and damping 0.00785 (Q200)") {
+    Simulation s;
+    build(block_scene(bpm::test::scratch("hard.h5"), 0.02e-3, 0.3e-3, 0.00785, 10), s);
+    REQUIRE(s.balls.size() > 50);
+    for (int k = 0; k < 4000; ++k) s.cycle();
+    s.check_finite();
+    CHECK(s.walls[1].stress > 0.0);
+    // Bounded: kinetic energy below the work the platen has done (force x displacement).
+    CHECK(s.kinetic_energy() < std::abs(s.walls[1].force.z() * s.walls[1].displacement.z()) + 1e-12);
+  }
+  SECTION("a loaded bonded block whose bonds all break at once") {
+    Simulation s;
+    build(block_scene(bpm::test::scratch("burst.h5"), 0.09e-3, 0.15e-3, 0.00785, 10), s);
+    for (int k = 0; k < 2500; ++k) s.cycle();
+    for (Wall& w : s.walls) w.velocity.setZero();
+    const double stored = bpm::test::strain_energy(s) + s.kinetic_energy();
+    const std::size_t intact = s.n_bonds_intact;
+    REQUIRE(intact > 100);
+    for (ParallelBond& pb : s.bonds) pb.sigma_c = pb.tau_c = 1.0;  // every bond fails next step
+    const std::size_t before = s.cracks.size();
+    for (int k = 0; k < 3000; ++k) s.cycle();
+    s.check_finite();
+    CHECK(s.cracks.size() - before == intact);
+    CHECK(s.n_bonds_intact == 0);
+    // No energy is created: walls are still, so kinetic energy stays below what was stored.
+    CHECK(s.kinetic_energy() < stored);
+  }
+}

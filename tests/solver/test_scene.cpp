@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: MIT
+// Scene validation: every refusal names the key path, the value and the allowed range, and the
+// command line leaves no output file behind.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "helpers.hpp"
+
+using namespace bpm;
+
+namespace {
+const std::string kValid = R"(
+[run]
+seed = 3
+steps = 100
+[material]
+density = 3400.0
+Ec = 37.9e9
+kn_ks = 1.9
+mu = 0.6
+damping = 0.7
+[balls]
+source = "list"
+[[balls.list]]
+x = [0.0, 0.0, 0.0]
+radius = 2.5e-4
+[[balls.list]]
+x = [5.0e-4, 0.0, 0.0]
+radius = 2.5e-4
+[[walls]]
+name = "floor"
+type = "plane"
+point = [0.0, 0.0, -2.5e-4]
+normal = [0.0, 0.0, 1.0]
+[output]
+file = "OUT"
+progress = false
+)";
+
+std::string with(const std::string& from, const std::string& to) {
+  std::string s = kValid;
+  const auto p = s.find(from);
+  REQUIRE(p != std::string::npos);
+  return s.replace(p, from.size(), to);
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scene(text, "scene.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST_CASE("a valid scene parses with its values", "[scene]") {
+  const Scene s = parse_scene(kValid, "scene.toml");
+  CHECK(s.contact.Ec == 37.9e9);
+  CHECK(s.balls.list.size() == 2);
+  CHECK(s.walls.size() == 1);
+  CHECK(s.steps == 100);
+}
+
+TEST_CASE("bad scenes are refused with the key, the value and the allowed range", "[scene]") {
+  using Catch::Matchers::Contains;
+  std::string e = error_of(with("Ec = 37.9e9", "Ec = -5.0"));
+  CHECK_THAT(e, Contains("material.Ec") && Contains("-5") && Contains("> 0") && Contains("[Pa]"));
+  e = error_of(with("damping = 0.7", "damping = 1.5"));
+  CHECK_THAT(e, Contains("material.damping") && Contains("1.5") && Contains("[0, 1)"));
+  e = error_of(with("mu = 0.6", "mu = \"high\""));
+  CHECK_THAT(e, Contains("material.mu") && Contains("\"high\"") && Contains("wrong type"));
+  e = error_of(with("kn_ks = 1.9", "kn_ks = 1.9\nEcc = 1.0"));
+  CHECK_THAT(e, Contains("material.Ecc") && Contains("not a known key") && Contains("Ec"));
+  e = error_of(with("density = 3400.0\n", ""));
+  CHECK_THAT(e, Contains("material.density") && Contains("missing"));
+  e = error_of(with("type = \"plane\"", "type = \"sphere\""));
+  CHECK_THAT(e, Contains("walls[0].type") && Contains("\"sphere\"") && Contains("\"cylinder\""));
+  e = error_of(with("normal = [0.0, 0.0, 1.0]", "normal = [0.0, 1.0]"));
+  CHECK_THAT(e, Contains("walls[0].normal") && Contains("three numbers"));
+  e = error_of(with("normal = [0.0, 0.0, 1.0]", "normal = [0.0, 0.0, 0.0]"));
+  CHECK_THAT(e, Contains("walls[0].normal") && Contains("non-zero"));
+  e = error_of(with("steps = 100", "steps = -1"));
+  CHECK_THAT(e, Contains("run.steps") && Contains("-1") && Contains("[0, "));
+  e = error_of(with("radius = 2.5e-4\n[[balls.list]]", "radius = 0.0\n[[balls.list]]"));
+  CHECK_THAT(e, Contains("balls.list[0].radius") && Contains("> 0"));
+  e = error_of(with("[output]", "[outptu]"));
+  CHECK_THAT(e, Contains("output") && Contains("missing"));
+  e = error_of(with("seed = 3", "seed = 3 =="));
+  CHECK_THAT(e, Contains("scene.toml:3"));
+  e = error_of(with("[output]", "[timestep]\nmode = \"fixed\"\n[output]"));
+  CHECK_THAT(e, Contains("timestep.value") && Contains("missing"));
+}
+
+TEST_CASE("the command line refuses a bad scene with exit code 2 and writes no file", "[scene][cli]") {
+  namespace fs = std::filesystem;
+  const std::string out = bpm::test::scratch("cli_bad.h5"), scene = bpm::test::scratch("cli_bad.toml");
+  fs::remove(out);
+  {
+    std::string text = with("OUT", out);
+    text.replace(text.find("Ec = 37.9e9"), 11, "Ec = -1.0");
+    std::ofstream(scene) << text;
+  }
+  const std::string cmd = std::string(BPM_BINARY) + " run " + scene + " 2> " + scene + ".err";
+  const int status = std::system(cmd.c_str());
+  CHECK(WEXITSTATUS(status) == 2);
+  CHECK(!fs::exists(out));
+  std::ifstream err(scene + ".err");
+  std::string msg((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  CHECK(msg.find("material.Ec = -1") != std::string::npos);
+  // The same scene, corrected, runs and writes its file.
+  {
+    std::ofstream(scene) << with("OUT", out);
+  }
+  CHECK(WEXITSTATUS(std::system((std::string(BPM_BINARY) + " run " + scene + " 2>/dev/null").c_str())) == 0);
+  CHECK(fs::exists(out));
+}

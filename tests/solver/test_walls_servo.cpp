@@ -1,0 +1,99 @@
+// SPDX-License-Identifier: MIT
+// Walls and the stress servo (physics.md 7).
+#include <catch2/catch.hpp>
+
+#include "genesis/packing.hpp"
+#include "helpers.hpp"
+
+using namespace bpm;
+using bpm::test::add_ball;
+using bpm::test::thesis_material;
+
+namespace {
+constexpr double R = 2.5e-4;
+
+Wall plane(const std::string& name, const Vec3& p, const Vec3& n) {
+  Wall w;
+  w.name = name, w.point = p, w.normal = n.normalized();
+  return w;
+}
+}  // namespace
+
+TEST_CASE("finite walls act only over their extent; the cylinder pushes inward", "[wall]") {
+  Wall disc = plane("d", Vec3::Zero(), Vec3::UnitZ());
+  disc.shape = WallShape::Disc, disc.radius = 1e-3;
+  double Un;
+  Vec3 n;
+  CHECK(disc.touch(Vec3(0.5e-3, 0, 1e-4), R, Un, n));
+  CHECK(Un == Approx(R - 1e-4));
+  CHECK(!disc.touch(Vec3(1.5e-3, 0, 1e-4), R, Un, n));
+  Wall rect = plane("r", Vec3::Zero(), Vec3::UnitZ());
+  rect.shape = WallShape::Rectangle, rect.u_axis = Vec3::UnitX(), rect.half_u = 1e-3, rect.half_v = 2e-3;
+  CHECK(rect.touch(Vec3(0.9e-3, 1.9e-3, 1e-4), R, Un, n));
+  CHECK(!rect.touch(Vec3(0.9e-3, 2.1e-3, 1e-4), R, Un, n));
+  Wall cyl;
+  cyl.shape = WallShape::Cylinder, cyl.radius = 1e-3, cyl.normal = Vec3::UnitZ();
+  REQUIRE(cyl.touch(Vec3(0.9e-3, 0, 5.0), R, Un, n));
+  CHECK(Un == Approx(R - 1e-4));
+  CHECK((n - Vec3(-1, 0, 0)).norm() < 1e-12);
+  CHECK(!cyl.touch(Vec3(0, 0.5e-3, 0), R, Un, n));
+}
+
+TEST_CASE("servo on a one-ball column reaches the target stress within 1 % without overshoot", "[servo]") {
+  Simulation s;
+  thesis_material(s, 0.7);
+  add_ball(s, Vec3(0, 0, R), R);
+  s.walls.push_back(plane("bottom", Vec3::Zero(), Vec3::UnitZ()));
+  Wall top = plane("top", Vec3(0, 0, 2 * R + 1e-6), -Vec3::UnitZ());
+  top.area = 1e-6;
+  top.servo.on = true, top.servo.target = 1e6, top.servo.alpha = 0.5, top.servo.vmax = 0.05;
+  s.walls.push_back(top);
+  s.prepare();
+  double max_stress = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    s.cycle();
+    max_stress = std::max(max_stress, s.walls[1].stress);
+  }
+  CHECK(s.walls[1].stress == Approx(1e6).epsilon(0.01));
+  CHECK(max_stress < 1.01e6);
+  // The fixed wall sees the same force: the ball is in equilibrium.
+  CHECK(s.walls[0].normal_force == Approx(1.0).epsilon(0.01));
+}
+
+TEST_CASE("cylinder servo holds 10 MPa within 1 % while platens compress a bonded sample", "[servo]") {
+  Simulation s;
+  thesis_material(s, 0.7);
+  s.bond.sigma_c_sd = s.bond.tau_c_sd = 35e6;
+  const double rc = 1.0e-3, h = 2.0e-3;
+  Wall cyl;
+  cyl.name = "cylinder", cyl.shape = WallShape::Cylinder, cyl.radius = rc, cyl.normal = Vec3::UnitZ();
+  cyl.height_from[0] = "top", cyl.height_from[1] = "bottom";
+  s.walls.push_back(cyl);
+  Wall top = plane("top", Vec3(0, 0, 0.5 * h), -Vec3::UnitZ());
+  top.area_from = "cylinder";
+  Wall bottom = plane("bottom", Vec3(0, 0, -0.5 * h), Vec3::UnitZ());
+  bottom.area_from = "cylinder";
+  s.walls.push_back(top), s.walls.push_back(bottom);
+  PackingSpec ps;
+  ps.region.kind = Region::Kind::Cylinder, ps.region.radius = rc, ps.region.height = h;
+  ps.rmin = 0.08e-3, ps.rmax = 0.12e-3, ps.porosity = 0.40, ps.seed = 5;
+  ps.stages = 6, ps.steps_per_stage = 300;
+  pack_balls(s, ps, false);
+  s.install_bonds(1e-6);
+  s.prepare();
+  s.walls[0].servo = Servo{true, 10e6, 0.5, 0.5};
+  // Confine first, then load axially at 0.02 m/s per platen.
+  for (int k = 0; k < 3000; ++k) s.cycle();
+  s.walls[1].velocity = Vec3(0, 0, -0.02), s.walls[2].velocity = Vec3(0, 0, 0.02);
+  s.walls[1].ramp_steps = s.walls[2].ramp_steps = 500;
+  s.walls[1].ramp_start = s.walls[2].ramp_start = s.step;
+  double worst = 0.0, axial = 0.0;
+  for (int k = 0; k < 6000; ++k) {
+    s.cycle();
+    worst = std::max(worst, std::abs(s.walls[0].stress - 10e6) / 10e6);
+    axial = s.walls[1].stress;
+  }
+  INFO("largest confinement error " << worst << ", axial stress " << axial);
+  CHECK(worst < 0.01);
+  CHECK(axial > 10e6);  // the sample carries more than the confinement axially
+}
