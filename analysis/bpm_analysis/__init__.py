@@ -1,0 +1,22 @@
+"""bpm_analysis: post-processing for bonded-particle-model rock-mechanics runs.
+
+Modules
+-------
+source      moment-tensor source parameters (M0, Mw, energy, decomposition, Hudson k-T).
+statistics  event statistics (Gutenberg-Richter b, completeness, correlation dimension,
+            energy-magnitude fit).
+mohr        continuum rock-mechanics helpers (stress on a plane, Mohr-Coulomb fit,
+            Brazilian test, sliding-crack compliance, wave speeds).
+plots       matplotlib figures (Hudson plot, frequency-magnitude, event locations,
+            events and stress against time).
+
+All quantities are SI (m, s, Pa, N, N*m, J) unless a docstring says otherwise; see
+shared/reference/physics.md sections 11, 14 and 15 for the formulas.
+"""
+
+# plots (matplotlib) is not imported here; use `from bpm_analysis import plots`.
+from . import mohr, source, statistics
+
+__all__ = ["mohr", "source", "statistics"]
+__version__ = "0.1.0"
+
