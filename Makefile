@@ -17,7 +17,12 @@ BPM := $(BUILD)/solver/bpm
 APT_PACKAGES := build-essential cmake pkg-config git libeigen3-dev libhdf5-dev catch2 libtomlplusplus-dev
 PY_PACKAGES := numpy scipy matplotlib h5py obspy pytest
 
-.PHONY: deps build test test-cpp test-py bench clean ch4 ch5 ch6 ch7
+# Chapters whose pipelines exist; `make figures` rebuilds them all (CI: SIZE=small).
+CHAPTERS :=
+
+.PHONY: deps build test bench run clean figures
+
+figures: $(CHAPTERS)
 
 deps: $(VENV)/.stamp
 	@missing=$$(for p in $(APT_PACKAGES); do dpkg -s $$p >/dev/null 2>&1 || echo $$p; done); \
@@ -40,9 +45,24 @@ test: build
 	$(BUILD)/tests/bpm_tests
 	$(PY) -m pytest -q analysis tests/python
 
+# About 10,000 and 40,000 balls (scale 1 is the thesis cylinder, r 5 mm x h 20 mm), 1 and 2
+# threads; packed samples are cached in bench/out, results appended to bench/out/bench.jsonl.
+BENCH_SCALES ?= 1 1.5874
+BENCH_THREADS ?= 1 2
+BENCH_STEPS ?= 2000
 bench: build
 	@mkdir -p bench/out
-	$(LAUNCH) $(BUILD)/solver/bpm_bench --out bench/out/bench.json
+	@rm -f bench/out/bench.jsonl
+	@for s in $(BENCH_SCALES); do for t in $(BENCH_THREADS); do \
+	  $(LAUNCH) $(BUILD)/solver/bpm_bench --scale $$s --threads $$t --steps $(BENCH_STEPS) \
+	    --sample bench/out/sample_$$s.h5 --out bench/out/bench.jsonl || exit 1; done; done
+	@echo "results: bench/out/bench.jsonl"
+
+# Run one scene (default: the example bonded block); output lands in runs/.
+SCENE ?= tests/scenes/bonded_block_uniaxial.toml
+run: build
+	@mkdir -p runs
+	cd runs && $(LAUNCH) ../$(BPM) run ../$(SCENE)
 
 clean:
 	rm -rf $(BUILD)

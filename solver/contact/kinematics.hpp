@@ -19,7 +19,7 @@ struct ContactKinematics {
   double spin_n;   ///< half-step spin of the pair about n: dt/2 (w_A + w_B).n [rad]
 };
 
-inline ContactKinematics contact_kinematics(const Vec3& xa, const Vec3& xb, double Ra, double Rb,
+[[gnu::always_inline]] inline ContactKinematics contact_kinematics(const Vec3& xa, const Vec3& xb, double Ra, double Rb,
                                             const Vec3& va, const Vec3& vb, const Vec3& wa,
                                             const Vec3& wb, double dt, const Vec3& n_old) {
   ContactKinematics k;
@@ -43,7 +43,7 @@ inline ContactKinematics contact_kinematics(const Vec3& xa, const Vec3& xb, doub
 /// Carry a vector lying in the contact plane with the plane from n_old to n and with the
 /// pair's spin about n, then re-project onto the plane and restore its magnitude
 /// (physics.md 2.4; removes the O(dtheta^2) drift of the two small rotations).
-inline void rotate_with_contact_plane(Vec3& v, const Vec3& n_old, const Vec3& n, double spin_n) {
+[[gnu::always_inline]] inline void rotate_with_contact_plane(Vec3& v, const Vec3& n_old, const Vec3& n, double spin_n) {
   const double mag2 = v.squaredNorm();
   if (mag2 == 0.0) return;
   v -= v.cross(n_old.cross(n));

@@ -17,7 +17,7 @@ struct LinearContactResult {
 
 /// Update the stored shear force Fs (on B) of an existing or new contact; returns F_n.
 /// `is_new` starts the shear force at zero; otherwise Fs is carried with the contact plane first.
-inline LinearContactResult linear_contact(double Kn, double Ks, double mu, const ContactKinematics& k,
+[[gnu::always_inline]] inline LinearContactResult linear_contact(double Kn, double Ks, double mu, const ContactKinematics& k,
                                           const Vec3& n_old, bool is_new, Vec3& Fs) {
   LinearContactResult r;
   r.Fn = Kn * k.Un;

@@ -126,6 +126,8 @@ double pack_balls(Simulation& sim, const PackingSpec& spec, bool progress) {
   for (Wall& w : sim.walls) w.velocity.setZero(), w.radial_velocity = 0.0, w.servo.on = false;
   const double damping = sim.damping;
   sim.damping = 0.7;
+  const TimestepControl timestep = sim.timestep;  // packing always runs at the automatic step
+  sim.timestep = TimestepControl{};
   auto set_scale = [&](double s) {  // radius multiplier of thesis eq 4.2, applied to the final radii
     for (std::int64_t i = 0; i < n; ++i) b.set_radius(i, s * r_final[i], sim.contact.Ec, sim.contact.kn_ks);
   };
@@ -167,6 +169,7 @@ double pack_balls(Simulation& sim, const PackingSpec& spec, bool progress) {
     w.displacement.setZero();
   }
   sim.damping = damping;
+  sim.timestep = timestep;
   std::fill(b.mu.begin(), b.mu.end(), sim.contact.mu);
   for (std::int64_t i = 0; i < n; ++i) b.v[i].setZero(), b.w[i].setZero();
   sim.step = 0;

@@ -198,6 +198,7 @@ void read_output(SceneTable& root, Scene& s) {
   out.checkpoint_interval = o.integer("checkpoint_interval", 0, INT64_MAX, 0);
   out.flush_seconds = o.number("flush_seconds", Range::positive("s"), 5.0);
   out.progress = o.boolean("progress", true);
+  out.progress_seconds = o.number("progress_seconds", Range::positive("s"), 2.0);
   out.sample = o.string("sample", {}, "");
   o.finish();
 }

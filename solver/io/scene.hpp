@@ -44,6 +44,7 @@ struct OutputSpec {
   std::int64_t checkpoint_interval = 0;     ///< steps between checkpoints (0: none)
   double flush_seconds = 5.0;               ///< wall-clock seconds between HDF5 flushes
   bool progress = true;                     ///< progress line on stderr
+  double progress_seconds = 2.0;            ///< wall-clock seconds between progress lines
   std::string sample;                       ///< optional sample file written at the end
 };
 

@@ -136,7 +136,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
         out.flush();
         save_checkpoint(ckpt, hash, sim, {out.history_rows(), out.crack_rows(), out.snapshots()});
       }
-      if (scene.output.progress && std::chrono::duration<double>(now - last_progress).count() > 2.0) {
+      if (scene.output.progress && std::chrono::duration<double>(now - last_progress).count() > scene.output.progress_seconds) {
         last_progress = now;
         const double el = std::chrono::duration<double>(now - cycle_start).count();
         const double rate = static_cast<double>(s - step_at_start) / std::max(el, 1e-9);
@@ -162,8 +162,10 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   if (scene.output.progress && tty) std::fprintf(stderr, "\n");
   if (sim.step % scene.output.history_interval != 0) out.history_row(sim);
   out.collect_cracks(sim);
-  const std::int64_t k = out.snapshot(sim);
-  if (scene.output.vtk) write_vtk(vtk_path(scene, k), sim);
+  if (scene.output.snapshot_interval == 0 || sim.step % scene.output.snapshot_interval != 0) {
+    const std::int64_t k = out.snapshot(sim);  // the last state, unless the interval just wrote it
+    if (scene.output.vtk) write_vtk(vtk_path(scene, k), sim);
+  }
   out.set_status("complete");
   out.close();
   if (!scene.output.sample.empty()) write_sample(scene.output.sample, scene, sim);

@@ -1,0 +1,130 @@
+# SPDX-License-Identifier: MIT
+"""End-to-end checks of the solver's files: HDF5 layout read by h5py, flushing under SIGKILL,
+progress line, VTK snapshots, samples written and read back."""
+import signal
+import subprocess
+import time
+
+import h5py
+import numpy as np
+
+from conftest import PACKING, run, write_scene
+
+
+def test_completed_run_has_the_documented_layout(bpm, tmp_path):
+    out = tmp_path / "run.h5"
+    scene = write_scene(tmp_path / "s.toml", out, steps=400, output="snapshot_interval = 200")
+    r = run(bpm, scene)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out, "r") as f:
+        assert f.attrs["status"].decode() == "complete"
+        prov = f["provenance"].attrs
+        assert prov["scene_text"].decode() == scene.read_text()
+        assert prov["seed"] == 5
+        assert prov["solver_version"] and prov["git_commit"]
+        h = f["history"]
+        steps = h["step"][:]
+        assert steps[0] == 0 and steps[-1] == 400 and np.all(np.diff(steps) == 20)
+        for name in ("time", "dt", "kinetic_energy", "unbalanced_ratio", "contacts", "bonds", "cracks"):
+            assert h[name].shape == steps.shape
+        assert np.all(np.diff(h["time"][:]) > 0)
+        top = h["walls/top"]
+        assert top["point"].shape == (len(steps), 3) and top["force"].shape == (len(steps), 3)
+        # The platen moves at 0.05 m/s after a 200-step ramp: its displacement is the integral of that.
+        t, z = h["time"][:], top["point"][:, 2]
+        dt = h["dt"][:]
+        assert np.isclose(2e-3 - z[-1], 0.05 * (t[-1] - 100 * dt[0]), rtol=0.05)
+        assert top["stress"][-1] > 0
+        snaps = sorted(f["snapshots"])
+        assert snaps == ["000000", "000001", "000002"]
+        s = f["snapshots/000002"]
+        n = s["radius"].shape[0]
+        assert s["position"].shape == (n, 3) and s["velocity"].shape == (n, 3)
+        assert s.attrs["step"] == 400
+        assert s["bonds/balls"].shape[1] == 2 and s["bonds/intact"].shape[0] == s["bonds/balls"].shape[0]
+        top_bit = f["groups"].attrs["top_layer"]
+        in_top = (s["group"][:] & top_bit) != 0
+        assert in_top.any() and np.all(f["snapshots/000000/position"][:][in_top, 2] >= 1.7e-3)
+        assert set(f["cracks"]) >= {"time", "position", "balls", "mode", "sigma", "tau"}
+
+
+def test_a_killed_run_leaves_a_readable_file(bpm, tmp_path):
+    out = tmp_path / "killed.h5"
+    scene = write_scene(tmp_path / "k.toml", out, steps=10_000_000, output="flush_seconds = 0.2")
+    p = subprocess.Popen([str(bpm), "run", str(scene)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while not out.exists() and time.time() < deadline and p.poll() is None:  # packing first
+        time.sleep(0.2)
+    time.sleep(2.0)  # some cycling, several flushes
+    assert p.poll() is None, p.stderr.read()
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    with h5py.File(out, "r") as f:  # opens: everything up to the last flush is there
+        assert f.attrs["status"].decode() == "running"
+        steps = f["history/step"][:]
+        assert len(steps) > 5
+        assert np.all(np.diff(steps) == 20)
+        assert f["history/walls/top/stress"].shape == steps.shape
+        assert "000000" in f["snapshots"]
+
+
+def test_progress_line_and_vtk_snapshots(bpm, tmp_path):
+    out = tmp_path / "v.h5"
+    scene = write_scene(tmp_path / "v.toml", out, steps=6000, output="vtk = true\nsnapshot_interval = 3000\nprogress_seconds = 0.2")
+    r = run(bpm, scene)
+    assert r.returncode == 0, r.stderr
+    lines = [ln for ln in r.stderr.splitlines() if ln.startswith("step ")]
+    assert lines, r.stderr
+    assert "steps/s" in lines[-1] and "ETA" in lines[-1] and "%" in lines[-1]
+    vtks = sorted(tmp_path.glob("v_*.vtk"))
+    assert [v.name for v in vtks] == ["v_000000.vtk", "v_000001.vtk", "v_000002.vtk"]
+    text = vtks[-1].read_text().splitlines()
+    assert text[0].startswith("# vtk DataFile")
+    n = int(next(ln for ln in text if ln.startswith("POINTS")).split()[1])
+    nb = int(next(ln for ln in text if ln.startswith("LINES")).split()[1])
+    with h5py.File(out, "r") as f:
+        assert n == f["snapshots/000002/radius"].shape[0]
+        assert nb == f["snapshots/000002/bonds/balls"].shape[0]
+    assert any(ln.startswith("SCALARS radius") for ln in text)
+    assert any(ln.startswith("SCALARS bond_intact") for ln in text)
+
+
+def test_sample_written_then_loaded(bpm, tmp_path):
+    sample = tmp_path / "sample.h5"
+    scene = write_scene(tmp_path / "a.toml", tmp_path / "a.h5", steps=10, output=f'sample = "{sample}"')
+    assert run(bpm, scene).returncode == 0
+    with h5py.File(sample, "r") as f:
+        x = f["balls/position"][:]
+        r = f["balls/radius"][:]
+        assert x.shape == (r.shape[0], 3) and np.all(r > 0)
+        assert "scene_text" in f["provenance"].attrs
+    scene2 = write_scene(tmp_path / "b.toml", tmp_path / "b.h5", steps=10, balls=f'source = "file"\nfile = "{sample}"')
+    res = run(bpm, scene2)
+    assert res.returncode == 0, res.stderr
+    with h5py.File(tmp_path / "b.h5", "r") as f:
+        np.testing.assert_array_equal(f["snapshots/000000/position"][:], x)
+    bad = write_scene(tmp_path / "c.toml", tmp_path / "c.h5", steps=10, balls='source = "file"\nfile = "/nonexistent.h5"')
+    res = run(bpm, bad)
+    assert res.returncode == 2 and "balls.file" in res.stderr
+    assert not (tmp_path / "c.h5").exists()
+
+
+def test_unstable_time_step_stops_with_a_message(bpm, tmp_path):
+    out = tmp_path / "u.h5"
+    scene = write_scene(tmp_path / "u.toml", out, steps=3000)
+    text = scene.read_text().replace("[material]", '[timestep]\nmode = "fixed"\nvalue = 2.0e-7\n[material]')
+    scene.write_text(text)
+    r = run(bpm, scene)
+    assert r.returncode == 3
+    assert "numerical instability at step" in r.stderr and "time step" in r.stderr
+    with h5py.File(out, "r") as f:
+        assert f.attrs["status"].decode().startswith("failed: numerical instability at step")
+
+
+def test_example_scenes_are_valid(bpm):
+    import pathlib
+    scenes = sorted((pathlib.Path(__file__).parents[1] / "scenes").glob("*.toml"))
+    assert scenes
+    for s in scenes:
+        r = subprocess.run([str(bpm), "check", str(s)], capture_output=True, text=True)
+        assert r.returncode == 0, (s, r.stderr)
