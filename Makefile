@@ -18,7 +18,8 @@ APT_PACKAGES := build-essential cmake pkg-config git libeigen3-dev libhdf5-dev c
 PY_PACKAGES := numpy scipy matplotlib h5py obspy pytest
 
 # Chapters whose pipelines exist; `make figures` rebuilds them all (CI: SIZE=small).
-CHAPTERS :=
+CHAPTERS := ch4
+include experiments/ch4/ch4.mk
 
 .PHONY: deps build test bench run clean figures
 

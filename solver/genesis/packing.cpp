@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <numeric>
 
+#include "contact/linear_contact.hpp"
+
 namespace bpm {
 
 bool Region::contains(const Vec3& x, double margin) const {
@@ -109,10 +111,112 @@ void place_without_overlap(Balls& b, const PackingSpec& spec, double s0, Rng& rn
 
 }  // namespace
 
-double pack_balls(Simulation& sim, const PackingSpec& spec, bool progress) {
+double mean_contact_stress(const Simulation& sim, double volume) {
+  const Balls& b = sim.balls;
+  const double trace = deterministic_sum(static_cast<std::int64_t>(sim.pairs.size()), [&](std::int64_t q) {
+    const Pair& p = sim.pairs[q];
+    const Vec3 l = b.x[p.b] - b.x[p.a];
+    const double d = l.norm();
+    const double Un = b.R[p.a] + b.R[p.b] - d;
+    if (Un < 0.0 || d == 0.0) return 0.0;
+    const Vec3 F = series(b.kn[p.a], b.kn[p.b]) * Un * (l / d) + p.Fs;
+    return l.dot(F);  // trace of (l_i F_j + l_j F_i)/2
+  });
+  return trace / (3.0 * volume);
+}
+
+std::vector<Index> floaters(const Simulation& sim, int min_contacts) {
+  const Balls& b = sim.balls;
+  std::vector<int> count(b.size(), 0);
+  for (const Pair& p : sim.pairs)
+    if (b.R[p.a] + b.R[p.b] - (b.x[p.b] - b.x[p.a]).norm() >= 0.0) ++count[p.a], ++count[p.b];
+  std::vector<Index> out;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    for (const Wall& w : sim.walls) {
+      double Un;
+      Vec3 n;
+      if (w.touch(b.x[i], b.R[i], Un, n)) ++count[i];
+    }
+    if (b.fixed[i] == 0 && count[i] < min_contacts) out.push_back(static_cast<Index>(i));
+  }
+  return out;
+}
+
+namespace {
+
+/// Cycle at least `steps` steps, then until equilibrium or another `steps`.
+void settle(Simulation& sim, std::int64_t steps, double tolerance) {
+  for (std::int64_t k = 0; k < steps; ++k) sim.cycle();
+  for (std::int64_t k = 0; k < steps && sim.unbalanced_ratio() > tolerance; k += 50)
+    for (int j = 0; j < 50; ++j) sim.cycle();
+}
+
+/// Genesis step 2: hold the mean stress at sigma0 by scaling all radii (physics.md 8), as a servo:
+/// every 20 steps alpha - 1 = g 3 V (sigma0 - sigma_m) / sum_c K_n (R_A + R_B) d with g = 1/2
+/// (the one-step linear estimate, halved because the assembly relaxes while it cycles), until
+/// |sigma_m - sigma0| <= tol sigma0 at every check of cycle_steps consecutive steps.
+/// Returns the number of radius changes.
+int install_isotropic_stress(Simulation& sim, const PackingSpec& spec, double& sigma_m) {
+  Balls& b = sim.balls;
+  const double V = spec.region.volume();
+  const std::int64_t every = 20, budget = spec.max_iterations * spec.cycle_steps * 4;
+  std::int64_t calm = 0;  // steps for which the stress has stayed within the tolerance
+  int changes = 0;
+  for (std::int64_t k = 0; k < budget; k += every) {
+    sigma_m = mean_contact_stress(sim, V);
+    if (std::abs(sigma_m - spec.sigma0) <= spec.stress_tolerance * spec.sigma0) {
+      calm += every;
+      if (calm >= spec.cycle_steps && sim.unbalanced_ratio() < 10 * spec.tolerance) return changes;
+    } else {
+      calm = 0;
+      double stiff = 0.0;
+      for (const Pair& p : sim.pairs) {
+        const double d = (b.x[p.b] - b.x[p.a]).norm();
+        if (b.R[p.a] + b.R[p.b] - d >= 0.0) stiff += series(b.kn[p.a], b.kn[p.b]) * (b.R[p.a] + b.R[p.b]) * d;
+      }
+      // Without contacts, grow by 1 % and look again.
+      const double alpha = stiff > 0.0 ? 1.0 + 0.5 * 3.0 * V * (spec.sigma0 - sigma_m) / stiff : 1.01;
+      for (std::size_t i = 0; i < b.size(); ++i) b.set_radius(i, alpha * b.R[i], sim.contact.Ec, sim.contact.kn_ks);
+      ++changes;
+    }
+    for (std::int64_t j = 0; j < every; ++j) sim.cycle();
+  }
+  sigma_m = mean_contact_stress(sim, V);
+  return changes;
+}
+
+/// Genesis step 3: grow each floater just enough to touch its third-nearest neighbour (among
+/// its Verlet pairs) with an overlap of about sigma0 pi R^2 / K_n (physics.md 8).
+void grow_floaters(Simulation& sim, const std::vector<Index>& fl, int min_contacts, double sigma0) {
+  Balls& b = sim.balls;
+  std::vector<std::vector<double>> gaps(b.size());
+  for (Index i : fl) gaps[i].reserve(16);
+  std::vector<std::uint8_t> is_floater(b.size(), 0);
+  for (Index i : fl) is_floater[i] = 1;
+  for (const Pair& p : sim.pairs) {
+    const double gap = (b.x[p.b] - b.x[p.a]).norm() - b.R[p.a] - b.R[p.b];
+    if (is_floater[p.a]) gaps[p.a].push_back(gap);
+    if (is_floater[p.b]) gaps[p.b].push_back(gap);
+  }
+  for (Index i : fl) {
+    std::vector<double>& g = gaps[i];
+    std::sort(g.begin(), g.end());
+    const double overlap = sigma0 > 0.0 ? sigma0 * M_PI * b.R[i] * b.R[i] / (0.5 * b.kn[i]) : 0.0;
+    // Fewer candidates than needed: grow by half the skin and look again next round.
+    const double grow = g.size() >= static_cast<std::size_t>(min_contacts) ? g[min_contacts - 1] + overlap
+                                                                             : 0.5 * sim.neighbors.skin;
+    if (grow > 0.0) b.set_radius(i, b.R[i] + grow, sim.contact.Ec, sim.contact.kn_ks);
+  }
+}
+
+}  // namespace
+
+PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress) {
+  PackingReport rep;
   Rng rng(spec.seed);
   const std::int64_t n = spec.count > 0 ? spec.count
                                         : ball_count_for_porosity(spec.region.volume(), spec.porosity, spec.rmin, spec.rmax);
+  rep.balls = n;
   Balls& b = sim.balls;
   b.resize(n);
   const double s0 = 0.5;  // start at half size: solid fraction (1 - n)/8
@@ -137,8 +241,13 @@ double pack_balls(Simulation& sim, const PackingSpec& spec, bool progress) {
   set_scale(s0);
   sim.neighbors.skin = 0.4 * rmean;
   sim.prepare();
-  // Radii grow a little every step (not in jumps), so overlaps stay small even for wide radius
-  // ratios; the time step is re-estimated at the end of each stage (it only grows).
+  auto porosity = [&] {
+    double vs = 0.0;
+    for (double r : b.R) vs += 4.0 / 3.0 * M_PI * r * r * r;
+    return 1.0 - vs / spec.region.volume();
+  };
+  // Step 1. Radii grow a little every step (not in jumps), so overlaps stay small even for wide
+  // radius ratios; the time step is re-estimated at the end of each stage (it only grows).
   double s_prev = s0;
   for (int stage = 1; stage <= spec.stages; ++stage) {
     const double s_next = s0 + (1.0 - s0) * stage / spec.stages;
@@ -150,18 +259,46 @@ double pack_balls(Simulation& sim, const PackingSpec& spec, bool progress) {
     s_prev = s_next;
     sim.prepare();
     if (progress)
-      std::fprintf(stderr, "packing: stage %d/%d, %lld balls, unbalanced ratio %.2e\n", stage, spec.stages,
+      std::fprintf(stderr, "genesis: growth stage %d/%d, %lld balls, unbalanced ratio %.2e\n", stage, spec.stages,
                    static_cast<long long>(n), sim.unbalanced_ratio());
   }
-  std::int64_t settle = 0;
-  while (settle < spec.max_settle_steps) {
+  std::int64_t settled = 0;
+  while (settled < spec.max_settle_steps) {
     for (int k = 0; k < 100; ++k) sim.cycle();
-    settle += 100;
+    settled += 100;
     if (sim.unbalanced_ratio() < spec.tolerance) break;
   }
+  rep.porosity_packed = porosity();
   if (progress)
-    std::fprintf(stderr, "packing: settled after %lld steps, unbalanced ratio %.2e\n", static_cast<long long>(settle),
-                 sim.unbalanced_ratio());
+    std::fprintf(stderr, "genesis: settled after %lld steps, porosity %.4f, unbalanced ratio %.2e, mean stress %.3g Pa\n",
+                 static_cast<long long>(settled), rep.porosity_packed, sim.unbalanced_ratio(),
+                 mean_contact_stress(sim, spec.region.volume()));
+  if (spec.sigma0 > 0.0) {
+    // Steps 2 and 3; the stress is installed again whenever grown floaters raise it too far.
+    rep.stress_iterations = install_isotropic_stress(sim, spec, rep.mean_stress);
+    std::vector<Index> fl = spec.floater_contacts > 0 ? floaters(sim, spec.floater_contacts) : std::vector<Index>{};
+    rep.floaters_initial = static_cast<std::int64_t>(fl.size());
+    for (int round = 0; round < spec.max_iterations && !fl.empty(); ++round) {
+      grow_floaters(sim, fl, spec.floater_contacts, spec.sigma0);
+      sim.prepare();
+      settle(sim, spec.cycle_steps, spec.tolerance);
+      rep.mean_stress = mean_contact_stress(sim, spec.region.volume());
+      if (rep.mean_stress > (1.0 + spec.stress_tolerance) * spec.sigma0)  // grown floaters must not raise it
+        rep.stress_iterations += install_isotropic_stress(sim, spec, rep.mean_stress);
+      fl = floaters(sim, spec.floater_contacts);
+      if (progress)
+        std::fprintf(stderr, "genesis: floater round %d, %zu floaters left, mean stress %.4g Pa\n", round + 1,
+                     fl.size(), rep.mean_stress);
+    }
+    // Floaters may have left the stress below sigma0: install it once more at the end.
+    rep.stress_iterations += install_isotropic_stress(sim, spec, rep.mean_stress);
+    rep.floaters_final = static_cast<std::int64_t>(floaters(sim, spec.floater_contacts).size());
+  }
+  rep.porosity = porosity();
+  rep.unbalanced_ratio = sim.unbalanced_ratio();
+  if (progress)
+    std::fprintf(stderr, "genesis: %lld balls, porosity %.4f, mean stress %.4g Pa, %lld floaters\n",
+                 static_cast<long long>(n), rep.porosity, rep.mean_stress, static_cast<long long>(rep.floaters_final));
   // Restore the scene's walls where they are now (positions unchanged: they did not move).
   for (std::size_t k = 0; k < sim.walls.size(); ++k) {
     Wall& w = sim.walls[k];
@@ -174,9 +311,7 @@ double pack_balls(Simulation& sim, const PackingSpec& spec, bool progress) {
   for (std::int64_t i = 0; i < n; ++i) b.v[i].setZero(), b.w[i].setZero();
   sim.step = 0;
   sim.time = 0.0;
-  double vs = 0.0;
-  for (double r : b.R) vs += 4.0 / 3.0 * M_PI * r * r * r;
-  return 1.0 - vs / spec.region.volume();
+  return rep;
 }
 
 }  // namespace bpm

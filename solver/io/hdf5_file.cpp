@@ -105,7 +105,7 @@ OutputFile::~OutputFile() {
   }
 }
 
-void OutputFile::define_channels(const Simulation& sim) {
+void OutputFile::define_channels(const Scene& scene, Simulation& sim) {
   history_.clear();
   cracks_.clear();
   auto h = [&](const std::string& p, int cols = 1, bool integer = false) { history_.push_back(make_channel("/history/" + p, cols, integer)); };
@@ -115,6 +115,11 @@ void OutputFile::define_channels(const Simulation& sim) {
   for (const Wall& w : sim.walls) {
     const std::string b = "walls/" + w.name + "/";
     h(b + "point", 3), h(b + "force", 3), h(b + "stress"), h(b + "radius"), h(b + "contacts", 1, true);
+  }
+  group_bits_.clear();
+  for (const std::string& g : scene.output.history_groups) {
+    group_bits_.push_back(sim.group_bit(g));
+    h("groups/" + g + "/mean_position", 3), h("groups/" + g + "/mean_radial_distance");
   }
   auto c = [&](const std::string& p, int cols = 1, bool integer = false) { cracks_.push_back(make_channel("/cracks/" + p, cols, integer)); };
   c("step", 1, true), c("time"), c("position", 3), c("normal", 3), c("radius"), c("balls", 2, true);
@@ -143,7 +148,7 @@ void OutputFile::open_channels() {
     }
 }
 
-void OutputFile::create(const std::string& path, const Scene& scene, const Simulation& sim) {
+void OutputFile::create(const std::string& path, const Scene& scene, Simulation& sim) {
   close();
   hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST);
@@ -156,19 +161,19 @@ void OutputFile::create(const std::string& path, const Scene& scene, const Simul
   hid_t g = H5Gcreate2(file_, "/groups", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   for (std::size_t k = 0; k < sim.group_names.size(); ++k) attr_number(g, sim.group_names[k].c_str(), static_cast<std::int64_t>(1) << k);
   H5Gclose(g);
-  define_channels(sim);
+  define_channels(scene, sim);
   open_channels();
   snapshots_ = 0;
   cracks_seen_ = 0;
   flush();
 }
 
-void OutputFile::reopen(const std::string& path, const Simulation& sim, std::int64_t history_rows,
+void OutputFile::reopen(const std::string& path, const Scene& scene, Simulation& sim, std::int64_t history_rows,
                         std::int64_t crack_rows, std::int64_t snapshots) {
   close();
   file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   if (file_ < 0) throw InputError("restart error: cannot open output \"" + path + "\" for appending");
-  define_channels(sim);
+  define_channels(scene, sim);
   open_channels();
   for (auto* list : {&history_, &cracks_}) {
     const std::int64_t rows = list == &history_ ? history_rows : crack_rows;
@@ -203,6 +208,15 @@ void OutputFile::history_row(const Simulation& sim) {
   put(static_cast<double>(sim.crack_offset + static_cast<std::int64_t>(sim.cracks.size())));
   for (const Wall& w : sim.walls) {
     put3(w.point), put3(w.force), put(w.stress), put(w.radius), put(static_cast<double>(w.n_contacts));
+  }
+  for (std::uint32_t bit : group_bits_) {  // mean position and distance from the z axis
+    Vec3 mean = Vec3::Zero();
+    double rho = 0.0;
+    std::int64_t count = 0;
+    for (std::size_t i = 0; i < sim.balls.size(); ++i)
+      if (sim.balls.groups[i] & bit) mean += sim.balls.x[i], rho += sim.balls.x[i].head<2>().norm(), ++count;
+    const double inv = count ? 1.0 / static_cast<double>(count) : 0.0;
+    put3(mean * inv), put(rho * inv);
   }
 }
 
@@ -285,6 +299,25 @@ void OutputFile::set_status(const std::string& status) {
   if (file_ < 0) return;
   attr_string(file_, "status", status);
   check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush");
+}
+
+void OutputFile::write_genesis(const PackingReport& r) {
+  hid_t g = H5Gcreate2(file_, "/genesis", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  attr_number(g, "balls", r.balls);
+  attr_number(g, "porosity_packed", r.porosity_packed);
+  attr_number(g, "porosity", r.porosity);
+  attr_number(g, "mean_stress", r.mean_stress);
+  attr_number(g, "stress_iterations", static_cast<std::int64_t>(r.stress_iterations));
+  attr_number(g, "floaters_initial", r.floaters_initial);
+  attr_number(g, "floaters_final", r.floaters_final);
+  attr_number(g, "unbalanced_ratio", r.unbalanced_ratio);
+  H5Gclose(g);
+  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush");
+}
+
+void OutputFile::set_attribute(const std::string& name, const std::string& value) {
+  if (file_ < 0) return;
+  attr_string(file_, name.c_str(), value);
 }
 
 void OutputFile::close() {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "genesis/packing.hpp"
 #include "sim/simulation.hpp"
 
 namespace bpm {
@@ -33,10 +34,10 @@ class OutputFile {
   ~OutputFile();
 
   /// Create (truncate) the file and write provenance; define the history channels for sim's walls.
-  void create(const std::string& path, const Scene& scene, const Simulation& sim);
+  void create(const std::string& path, const Scene& scene, Simulation& sim);
   /// Reopen after a restart, cutting every channel back to the rows recorded at the checkpoint.
-  void reopen(const std::string& path, const Simulation& sim, std::int64_t history_rows, std::int64_t crack_rows,
-              std::int64_t snapshots);
+  void reopen(const std::string& path, const Scene& scene, Simulation& sim, std::int64_t history_rows,
+              std::int64_t crack_rows, std::int64_t snapshots);
 
   void history_row(const Simulation& sim);
   /// Queue the cracks sim has logged since the last call.
@@ -45,6 +46,9 @@ class OutputFile {
   std::int64_t snapshot(const Simulation& sim);
   void flush();
   void set_status(const std::string& status);
+  void set_attribute(const std::string& name, const std::string& value);
+  /// Genesis results as attributes of /genesis.
+  void write_genesis(const PackingReport& r);
   void close();
 
   std::int64_t history_rows() const;
@@ -56,7 +60,8 @@ class OutputFile {
   std::vector<Channel> history_, cracks_;
   std::int64_t snapshots_ = 0;
   std::size_t cracks_seen_ = 0;  ///< entries of sim.cracks already queued
-  void define_channels(const Simulation& sim);
+  std::vector<std::uint32_t> group_bits_;  ///< groups with history channels
+  void define_channels(const Scene& scene, Simulation& sim);
   void open_channels();
 };
 

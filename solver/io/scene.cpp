@@ -68,6 +68,11 @@ void read_balls(SceneTable& root, Scene& s) {
     ps.steps_per_stage = p.integer("steps_per_stage", 1, 100'000'000, 400);
     ps.tolerance = p.number("tolerance", Range::positive("-"), 1e-3);
     ps.max_settle_steps = p.integer("max_settle_steps", 0, 100'000'000, 20000);
+    ps.sigma0 = p.number("isotropic_stress", Range::non_negative("Pa"), 0.0);
+    ps.stress_tolerance = p.number("stress_tolerance", Range{0.0, 1.0, true, true, "-"}, 0.01);
+    ps.floater_contacts = static_cast<int>(p.integer("floater_contacts", 0, 12, 3));
+    ps.max_iterations = static_cast<int>(p.integer("max_iterations", 1, 10000, 40));
+    ps.cycle_steps = p.integer("cycle_steps", 1, 100'000'000, 500);
     p.finish();
   } else if (src == "list") {
     s.balls.kind = BallSource::Kind::List;
@@ -132,6 +137,8 @@ void read_walls(SceneTable& root, Scene& s) {
       w.servo.target = sv->number("stress", Range::non_negative("Pa"));
       w.servo.alpha = sv->number("alpha", Range{0.0, 2.0, true, false, "-"}, 0.5);
       w.servo.vmax = sv->number("vmax", Range::positive("m/s"));
+      w.servo.steps = sv->integer("steps", 0, INT64_MAX, 0);
+      w.ramp_start = w.servo.steps;  // the prescribed motion, if any, ramps up after the servo phase
       sv->finish();
     }
     t.finish();
@@ -200,7 +207,40 @@ void read_output(SceneTable& root, Scene& s) {
   out.progress = o.boolean("progress", true);
   out.progress_seconds = o.number("progress_seconds", Range::positive("s"), 2.0);
   out.sample = o.string("sample", {}, "");
+  out.history_groups = o.strings("history_groups");
+  for (const auto& g : out.history_groups) {
+    bool known = false;
+    for (const GroupSpec& gs : s.groups) known = known || gs.name == g;
+    for (const BallSpec& b : s.balls.list) known = known || b.group == g;
+    if (!known) o.fail("history_groups", "names \"" + g + "\", which is not a group of this scene");
+  }
   o.finish();
+}
+
+void read_stops(SceneTable& root, Scene& s) {
+  auto wall_named = [&](SceneTable& t, const std::string& key) {
+    const std::string name = t.string(key, {});
+    for (const Wall& w : s.walls)
+      if (w.name == name) return name;
+    t.fail(key, "= \"" + name + "\" is not allowed: it must name a wall of this scene");
+  };
+  for (SceneTable t : root.tables("stop")) {
+    StopRule r;
+    const std::string type = t.string("type", {"post_peak", "axial_strain"});
+    if (type == "post_peak") {
+      r.kind = StopRule::Kind::PostPeak;
+      r.wall = wall_named(t, "wall");
+      r.fraction = t.number("fraction", Range{0.0, 1.0, true, true, "-"});
+      r.min_peak = t.number("min_peak", Range::non_negative("Pa"), 0.0);
+    } else {
+      r.kind = StopRule::Kind::AxialStrain;
+      r.wall_a = wall_named(t, "wall_a");
+      r.wall_b = wall_named(t, "wall_b");
+      r.strain = t.number("strain", Range{0.0, 1.0, true, true, "-"});
+    }
+    t.finish();
+    s.stops.push_back(r);
+  }
 }
 
 }  // namespace
@@ -256,6 +296,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   read_walls(root, s);
   read_groups(root, s);
   read_output(root, s);
+  read_stops(root, s);
   root.finish();
   return s;
 }
@@ -286,7 +327,8 @@ bool in_group(const GroupSpec& g, const Vec3& x, std::int64_t id) {
 }
 }  // namespace
 
-void build_simulation(const Scene& scene, Simulation& sim) {
+PackingReport build_simulation(const Scene& scene, Simulation& sim) {
+  PackingReport report;
   sim.contact = scene.contact;
   sim.bond = scene.bond;
   sim.damping = scene.damping;
@@ -297,7 +339,7 @@ void build_simulation(const Scene& scene, Simulation& sim) {
   Balls& b = sim.balls;
   switch (scene.balls.kind) {
     case BallSource::Kind::Packing:
-      pack_balls(sim, scene.balls.packing, scene.output.progress);
+      report = pack_balls(sim, scene.balls.packing, scene.output.progress);
       break;
     case BallSource::Kind::List: {
       b.resize(scene.balls.list.size());
@@ -338,6 +380,7 @@ void build_simulation(const Scene& scene, Simulation& sim) {
   sim.prepare();
   if (scene.bonds_install == "touching") sim.install_bonds(scene.bond_gap);
   sim.prepare();
+  return report;
 }
 
 }  // namespace bpm

@@ -36,6 +36,19 @@ struct GroupSpec {  // named selection of balls, made after the balls exist
   Vec3 velocity = Vec3::Zero();               ///< prescribed velocity when fixed [m/s]
 };
 
+/// A rule that ends the run early (lab tests): after the peak of a wall's stress, or at an axial
+/// strain between two platens. Its state (peak, initial height) lives in checkpoints.
+struct StopRule {
+  enum class Kind { PostPeak, AxialStrain } kind = Kind::PostPeak;
+  std::string wall;              ///< post_peak: the wall whose stress is watched
+  double fraction = 0.8;         ///< post_peak: stop once stress <= fraction x peak
+  double min_peak = 0.0;         ///< post_peak: a peak counts only above this stress [Pa]
+  std::string wall_a, wall_b;    ///< axial_strain: the two platens
+  double strain = 0.0;           ///< axial_strain: stop at (h0 - h)/h0 >= strain
+  // state
+  double peak = 0.0, h0 = 0.0;
+};
+
 struct OutputSpec {
   std::string file;                         ///< HDF5 output
   std::int64_t history_interval = 100;      ///< steps between history rows
@@ -46,6 +59,7 @@ struct OutputSpec {
   bool progress = true;                     ///< progress line on stderr
   double progress_seconds = 2.0;            ///< wall-clock seconds between progress lines
   std::string sample;                       ///< optional sample file written at the end
+  std::vector<std::string> history_groups;  ///< groups whose mean position and radial distance go to the history
 };
 
 struct Scene {
@@ -65,6 +79,7 @@ struct Scene {
   std::vector<Wall> walls;
   std::vector<GroupSpec> groups;
   OutputSpec output;
+  std::vector<StopRule> stops;
   double skin = 0.0;                   ///< Verlet skin [m]; 0: 0.4 x mean radius
 };
 
@@ -72,8 +87,9 @@ struct Scene {
 Scene load_scene(const std::string& path);
 Scene parse_scene(const std::string& text, const std::string& path);
 
-/// Build the simulation (balls, groups, bonds, walls) described by a scene.
-void build_simulation(const Scene& scene, Simulation& sim);
+/// Build the simulation (balls, groups, bonds, walls) described by a scene; returns what
+/// genesis reached when the balls come from a packing (all zero otherwise).
+PackingReport build_simulation(const Scene& scene, Simulation& sim);
 
 /// 64-bit FNV-1a hash of a text (scene identity in checkpoints).
 std::uint64_t text_hash(const std::string& text);

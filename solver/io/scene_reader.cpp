@@ -146,6 +146,20 @@ std::vector<double> SceneTable::numbers(const std::string& key, const Range& r) 
   return out;
 }
 
+std::vector<std::string> SceneTable::strings(const std::string& key) {
+  const toml::node* n = get(key);
+  std::vector<std::string> out;
+  if (!n) return out;
+  const toml::array* a = n->as_array();
+  if (!a) fail(key, "= " + node_text(*n) + " has the wrong type: expected an array of strings");
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const toml::node& e = *a->get(k);
+    if (!e.is_string()) fail(key + "[" + std::to_string(k) + "]", "= " + node_text(e) + " has the wrong type: expected a string");
+    out.push_back(*e.value<std::string>());
+  }
+  return out;
+}
+
 std::vector<std::int64_t> SceneTable::integers(const std::string& key, std::int64_t lo, std::int64_t hi) {
   const toml::node* n = get(key);
   std::vector<std::int64_t> out;

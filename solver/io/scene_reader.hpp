@@ -46,6 +46,7 @@ class SceneTable {
   Vec3 vec3(const std::string& key, const char* unit);
   Vec3 vec3(const std::string& key, const char* unit, const Vec3& fallback);
   std::vector<double> numbers(const std::string& key, const Range& r);  // optional list, empty if absent
+  std::vector<std::string> strings(const std::string& key);  // optional list, empty if absent
   std::vector<std::int64_t> integers(const std::string& key, std::int64_t lo, std::int64_t hi);
 
   /// Sub-table; required or optional (nullopt when absent).

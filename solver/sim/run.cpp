@@ -23,7 +23,38 @@ struct OutputCounters {
   std::int64_t history_rows = 0, crack_rows = 0, snapshots = 0;
 };
 
-void save_checkpoint(const std::string& path, std::uint64_t hash, const Simulation& sim, const OutputCounters& c) {
+double platen_gap(const Simulation& sim, const StopRule& r) {
+  const Wall& a = sim.walls[sim.wall_index(r.wall_a)];
+  const Wall& b = sim.walls[sim.wall_index(r.wall_b)];
+  return std::abs((a.point - b.point).dot(a.normal));
+}
+
+/// Whether a stop rule is met now; updates the rule's running peak.
+bool stop_reached(StopRule& r, const Simulation& sim, std::string& reason) {
+  char buf[160];
+  if (r.kind == StopRule::Kind::PostPeak) {
+    const double s = sim.walls[sim.wall_index(r.wall)].stress;
+    r.peak = std::max(r.peak, s);
+    if (r.peak > r.min_peak && s <= r.fraction * r.peak) {
+      std::snprintf(buf, sizeof buf, "post_peak: %s stress %.6g Pa <= %.3g x peak %.6g Pa", r.wall.c_str(), s,
+                    r.fraction, r.peak);
+      reason = buf;
+      return true;
+    }
+    return false;
+  }
+  const double strain = (r.h0 - platen_gap(sim, r)) / r.h0;
+  if (strain >= r.strain) {
+    std::snprintf(buf, sizeof buf, "axial_strain: %.6g >= %.6g between %s and %s", strain, r.strain, r.wall_a.c_str(),
+                  r.wall_b.c_str());
+    reason = buf;
+    return true;
+  }
+  return false;
+}
+
+void save_checkpoint(const std::string& path, std::uint64_t hash, const Simulation& sim, const OutputCounters& c,
+                     const std::vector<StopRule>& stops) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
@@ -31,13 +62,16 @@ void save_checkpoint(const std::string& path, std::uint64_t hash, const Simulati
     o.write(reinterpret_cast<const char*>(&hash), sizeof hash);
     o.write(reinterpret_cast<const char*>(&c), sizeof c);
     sim.save_state(o);
+    for (const StopRule& r : stops) o.write(reinterpret_cast<const char*>(&r.peak), sizeof r.peak),
+                                   o.write(reinterpret_cast<const char*>(&r.h0), sizeof r.h0);
     o.flush();
     if (!o) throw std::runtime_error("cannot write checkpoint " + tmp);
   }
   std::filesystem::rename(tmp, path);  // atomic: a kill leaves the old or the new checkpoint
 }
 
-OutputCounters load_checkpoint(const std::string& path, std::uint64_t hash, Simulation& sim) {
+OutputCounters load_checkpoint(const std::string& path, std::uint64_t hash, Simulation& sim,
+                               std::vector<StopRule>& stops) {
   std::ifstream in(path, std::ios::binary);
   char magic[8];
   std::uint64_t h = 0;
@@ -51,6 +85,8 @@ OutputCounters load_checkpoint(const std::string& path, std::uint64_t hash, Simu
     throw InputError("restart error: checkpoint \"" + path +
                      "\" was written for a different scene text; delete it or run with --fresh");
   sim.load_state(in);
+  for (StopRule& r : stops) in.read(reinterpret_cast<char*>(&r.peak), sizeof r.peak), in.read(reinterpret_cast<char*>(&r.h0), sizeof r.h0);
+  if (!in) throw InputError("restart error: checkpoint \"" + path + "\" is truncated");
   return c;
 }
 
@@ -95,19 +131,24 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   RunResult result;
   Simulation sim;
   OutputFile out;
+  std::vector<StopRule> stops = scene.stops;
+  std::string stop_reason = "end of run";
   const bool resume = !options.fresh && std::filesystem::exists(ckpt) && std::filesystem::exists(scene.output.file);
   if (resume) {
     sim.walls = scene.walls;  // static wall data; the dynamic part comes from the checkpoint
     sim.contact = scene.contact, sim.bond = scene.bond, sim.damping = scene.damping;
     sim.gravity = scene.gravity, sim.timestep = scene.timestep;
-    const OutputCounters c = load_checkpoint(ckpt, hash, sim);
-    out.reopen(scene.output.file, sim, c.history_rows, c.crack_rows, c.snapshots);
+    const OutputCounters c = load_checkpoint(ckpt, hash, sim, stops);
+    out.reopen(scene.output.file, scene, sim, c.history_rows, c.crack_rows, c.snapshots);
     result.resumed = true;
     if (scene.output.progress) std::fprintf(stderr, "resuming %s from step %lld\n", scene.path.c_str(), static_cast<long long>(sim.step));
   } else {
     std::filesystem::remove(ckpt);
-    build_simulation(scene, sim);
+    const PackingReport genesis = build_simulation(scene, sim);
     out.create(scene.output.file, scene, sim);
+    if (scene.balls.kind == BallSource::Kind::Packing) out.write_genesis(genesis);
+    for (StopRule& r : stops)
+      if (r.kind == StopRule::Kind::AxialStrain) r.h0 = platen_gap(sim, r);
     out.history_row(sim);
     const std::int64_t k = out.snapshot(sim);
     if (scene.output.vtk) write_vtk(vtk_path(scene, k), sim);
@@ -117,9 +158,11 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   const std::int64_t step_at_start = sim.step;
   const auto cycle_start = clock::now();
   try {
-    while (!finished(scene, sim)) {
+    bool stopped = false;
+    while (!stopped && !finished(scene, sim)) {
       sim.cycle();
       const std::int64_t s = sim.step;
+      for (StopRule& r : stops) stopped = stop_reached(r, sim, stop_reason) || stopped;
       if (s % 100 == 0) sim.check_finite();
       if (s % scene.output.history_interval == 0) out.history_row(sim);
       out.collect_cracks(sim);
@@ -134,7 +177,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
       }
       if (scene.output.checkpoint_interval > 0 && s % scene.output.checkpoint_interval == 0) {
         out.flush();
-        save_checkpoint(ckpt, hash, sim, {out.history_rows(), out.crack_rows(), out.snapshots()});
+        save_checkpoint(ckpt, hash, sim, {out.history_rows(), out.crack_rows(), out.snapshots()}, stops);
       }
       if (scene.output.progress && std::chrono::duration<double>(now - last_progress).count() > scene.output.progress_seconds) {
         last_progress = now;
@@ -167,6 +210,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
     if (scene.output.vtk) write_vtk(vtk_path(scene, k), sim);
   }
   out.set_status("complete");
+  out.set_attribute("stop_reason", stop_reason);
   out.close();
   if (!scene.output.sample.empty()) write_sample(scene.output.sample, scene, sim);
   std::filesystem::remove(ckpt);

@@ -76,6 +76,11 @@ void Simulation::prepare() {
   if (timestep.fixed) estimate_critical_dt();
   dt_last = dt;
   need_dt_ = false;
+  n_contacts = n_bonds_intact = 0;  // counts of the state as it is, for a first history row
+  for (const Pair& p : pairs) {
+    n_contacts += balls.R[p.a] + balls.R[p.b] - (balls.x[p.b] - balls.x[p.a]).norm() >= 0.0;
+    n_bonds_intact += p.bond >= 0 && bonds[p.bond].intact;
+  }
 }
 
 double Simulation::estimate_critical_dt() {
@@ -373,7 +378,7 @@ void Simulation::update_walls() {
   }
   for (Wall& w : walls) {
     double u;  // outward speed: positive moves the wall away from the balls
-    if (w.servo.on) {
+    if (w.servo.on && (w.servo.steps == 0 || step < w.servo.steps)) {
       if (w.n_contacts == 0 || w.k_sum <= 0.0) {
         u = -w.servo.vmax;
       } else {

@@ -89,7 +89,6 @@ class Simulation {
   void force_loop();
   void ball_loop();
   void update_walls();
-  void set_dt_from_estimate(double crit);
 };
 
 /// Sum f(i) over i in [0, n) in fixed blocks, so the result does not depend on the thread count.

@@ -16,6 +16,7 @@ struct Servo {
   double target = 0.0;  ///< target stress, compression positive [Pa]
   double alpha = 0.5;   ///< stability factor alpha_s in G = alpha_s A / (k N_c dt) [-]
   double vmax = 0.0;    ///< speed limit [m/s]
+  std::int64_t steps = 0;  ///< servo only for the first `steps` steps, then the prescribed motion (0: always)
 };
 
 struct Wall {

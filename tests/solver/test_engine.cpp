@@ -6,6 +6,9 @@
 #include <catch2/catch.hpp>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <set>
 
 #include "genesis/packing.hpp"
@@ -18,83 +21,31 @@ using bpm::test::thesis_material;
 
 namespace {
 
-/// A small bonded block in a box of six walls, with a top platen moving down.
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  REQUIRE(in);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/// Replace every {key} of a template.
+std::string fill(std::string text, const std::map<std::string, std::string>& values) {
+  for (const auto& [k, v] : values)
+    for (std::size_t p; (p = text.find("{" + k + "}")) != std::string::npos;) text.replace(p, k.size() + 2, v);
+  return text;
+}
+
+/// The test block of tests/scenes/block.toml.in: a bonded packing in six walls, top platen moving down.
 std::string block_scene(const std::string& out, double rmin, double rmax, double damping, std::int64_t steps,
                         const std::string& extra = "") {
-  char buf[4096];
-  std::snprintf(buf, sizeof buf, R"(
-[run]
-seed = 11
-steps = %lld
-[material]
-density = 3400.0
-Ec = 37.9e9
-kn_ks = 1.9
-mu = 0.6
-damping = %g
-[material.parallel_bond]
-lambda = 1.0
-Ec = 38.9e9
-kn_ks = 1.9
-sigma_c_mean = 156e6
-sigma_c_sd = 35e6
-tau_c_mean = 156e6
-tau_c_sd = 35e6
-[balls]
-source = "packing"
-[balls.packing]
-region = "box"
-lo = [0.0, 0.0, 0.0]
-hi = [2.0e-3, 2.0e-3, 2.0e-3]
-rmin = %g
-rmax = %g
-porosity = 0.37
-stages = 5
-steps_per_stage = 300
-[bonds]
-install = "touching"
-[[walls]]
-name = "bottom"
-type = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-area = 4.0e-6
-[[walls]]
-name = "top"
-type = "plane"
-point = [0.0, 0.0, 2.0e-3]
-normal = [0.0, 0.0, -1.0]
-velocity = [0.0, 0.0, -0.05]
-ramp_steps = 200
-area = 4.0e-6
-[[walls]]
-name = "x0"
-type = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [1.0, 0.0, 0.0]
-[[walls]]
-name = "x1"
-type = "plane"
-point = [2.0e-3, 0.0, 0.0]
-normal = [-1.0, 0.0, 0.0]
-[[walls]]
-name = "y0"
-type = "plane"
-point = [0.0, 0.0, 0.0]
-normal = [0.0, 1.0, 0.0]
-[[walls]]
-name = "y1"
-type = "plane"
-point = [0.0, 2.0e-3, 0.0]
-normal = [0.0, -1.0, 0.0]
-[output]
-file = "%s"
-history_interval = 50
-progress = false
-%s
-)",
-                static_cast<long long>(steps), damping, rmin, rmax, out.c_str(), extra.c_str());
-  return buf;
+  const std::string dir = std::string(BPM_TEST_DIR) + "/scenes/";
+  auto num = [](double x) {
+    std::ostringstream s;
+    s << x;
+    return s.str();
+  };
+  const std::string balls = fill(read_text(dir + "block_packing.toml.in"), {{"rmin", num(rmin)}, {"rmax", num(rmax)}});
+  return fill(read_text(dir + "block.toml.in"), {{"steps", std::to_string(steps)}, {"damping", num(damping)},
+                                                  {"balls", balls}, {"out", out}, {"output", "progress = false\n" + extra}});
 }
 
 std::vector<double> read_dataset(const std::string& file, const std::string& name) {
@@ -214,7 +165,7 @@ TEST_CASE("a run resumed from its checkpoint ends bit-identical to one never int
     INFO(name);
     CHECK(read_dataset(fa, name) == read_dataset(fb, name));
   }
-  CHECK(read_dataset(fa, "/history/time").size() == 2000 / 50 + 1);
+  CHECK(read_dataset(fa, "/history/time").size() == 2000 / 20 + 1);
 }
 
 TEST_CASE("hard cases stay stable at the automatic time step", "[stability]") {

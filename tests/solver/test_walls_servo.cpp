@@ -23,7 +23,7 @@ TEST_CASE("finite walls act only over their extent; the cylinder pushes inward",
   Wall disc = plane("d", Vec3::Zero(), Vec3::UnitZ());
   disc.shape = WallShape::Disc, disc.radius = 1e-3;
   double Un;
-  Vec3 n;
+  Vec3 n = Vec3::Zero();
   CHECK(disc.touch(Vec3(0.5e-3, 0, 1e-4), R, Un, n));
   CHECK(Un == Approx(R - 1e-4));
   CHECK(!disc.touch(Vec3(1.5e-3, 0, 1e-4), R, Un, n));
@@ -96,4 +96,24 @@ TEST_CASE("cylinder servo holds 10 MPa within 1 % while platens compress a bonde
   INFO("largest confinement error " << worst << ", axial stress " << axial);
   CHECK(worst < 0.01);
   CHECK(axial > 10e6);  // the sample carries more than the confinement axially
+}
+
+TEST_CASE("a wall servo-controlled for N steps then moves at its ramped velocity", "[servo]") {
+  Simulation s;
+  thesis_material(s, 0.7);
+  add_ball(s, Vec3(0, 0, R), R);
+  s.walls.push_back(plane("bottom", Vec3::Zero(), Vec3::UnitZ()));
+  Wall top = plane("top", Vec3(0, 0, 2 * R + 1e-6), -Vec3::UnitZ());
+  top.area = 1e-6;
+  top.servo = Servo{true, 1e6, 0.5, 0.05, 5000};
+  top.velocity = Vec3(0, 0, -0.01), top.ramp_steps = 100, top.ramp_start = 5000;
+  s.walls.push_back(top);
+  s.prepare();
+  for (int k = 0; k < 5000; ++k) s.cycle();
+  CHECK(s.walls[1].stress == Approx(1e6).epsilon(0.01));  // the servo phase reached its target
+  for (int k = 0; k < 50; ++k) s.cycle();
+  CHECK(s.walls[1].v_now.z() == Approx(-0.01 * 49 / 100.0).epsilon(1e-12));  // half-way up the ramp
+  for (int k = 0; k < 100; ++k) s.cycle();
+  CHECK(s.walls[1].v_now.z() == Approx(-0.01).epsilon(1e-12));
+  CHECK(s.walls[1].stress > 1.5e6);  // now loading past the servo target
 }

@@ -1,0 +1,235 @@
+"""Write the scene files of chapter 4 (thesis 4.2-4.6) for one size into a run folder.
+
+Usage: python scenes.py SIZE OUTDIR. A file is rewritten only when its text changes, so Make
+does not redo finished runs. Sizes: `small` (CI: a 2,000-ball cylinder of the thesis' shape,
+radii as the thesis) and `full` (thesis scale: r 5 mm, h 20 mm, about 10,500 balls).
+"""
+import math
+import pathlib
+import sys
+
+# Thesis Table 4.3 with R_min, R_max and sigma_0 of section 4.5; damping 0.7 (thesis 5.2.3).
+TABLE_4_3 = dict(density=3400.0, Ec=37.9e9, kn_ks=1.9, mu=0.6, lam=1.0, Ec_bar=38.9e9, kn_ks_bar=1.9,
+                 sigma_c=156e6, sigma_sd=35e6, tau_c=156e6, tau_sd=35e6, rmin=0.14e-3, rmax=0.392e-3,
+                 sigma0=1.0e6, porosity=0.35, damping=0.7)
+SEED = 10000                    # thesis 5.2.3: "the default seed"
+CONFINEMENTS_MPA = [10, 20, 30, 50]
+RATIOS = [2.8, 5.0, 10.0, 15.0]  # Table 4.1, R_max fixed at 0.392 mm
+STRAIN_RATE = 5.0                # 1/s: 0.05 m/s per platen on the 20 mm cylinder (physics.md 7.2)
+
+SIZES = {
+    "small": dict(radius=2.87e-3, height=11.48e-3, sweep_radius=2.0e-3, sweep_height=8.0e-3,
+                  disc_radius=2.87e-3, disc_thickness=2.87e-3),
+    "full": dict(radius=5.0e-3, height=20.0e-3, sweep_radius=5.0e-3, sweep_height=20.0e-3,
+                 disc_radius=5.0e-3, disc_thickness=5.0e-3),
+}
+
+MATERIAL = """[material]
+density = {density}
+Ec = {Ec}
+kn_ks = {kn_ks}
+mu = {mu}
+damping = {damping}
+
+[material.parallel_bond]
+lambda = {lam}
+Ec = {Ec_bar}
+kn_ks = {kn_ks_bar}
+sigma_c_mean = {sigma_c}
+sigma_c_sd = {sigma_sd}
+tau_c_mean = {tau_c}
+tau_c_sd = {tau_sd}
+"""
+
+CONTAINER = """[[walls]]
+name = "cylinder"
+type = "cylinder"
+radius = {r}
+height_from_a = "top"
+height_from_b = "bottom"
+{cylinder_extra}
+[[walls]]
+name = "top"
+type = "plane"
+point = [0.0, 0.0, {zt}]
+normal = [0.0, 0.0, -1.0]
+{area}
+{top_extra}
+[[walls]]
+name = "bottom"
+type = "plane"
+point = [0.0, 0.0, {zb}]
+normal = [0.0, 0.0, 1.0]
+{area}
+{bottom_extra}
+"""
+
+
+def genesis(name, r, h, rmin, rmax, seed, sample):
+    m = TABLE_4_3
+    walls = CONTAINER.format(r=r, zt=0.5 * h, zb=-0.5 * h, area='area_from = "cylinder"', cylinder_extra="",
+                             top_extra="", bottom_extra="")
+    return f"""# Chapter 4 genesis (thesis 4.2, physics.md 8): pack, install {m['sigma0']:.3g} Pa, remove floaters.
+[run]
+seed = {seed}
+steps = 1
+
+{MATERIAL.format(**m)}
+[balls]
+source = "packing"
+
+[balls.packing]
+region = "cylinder"
+radius = {r}
+height = {h}
+rmin = {rmin}
+rmax = {rmax}
+porosity = {m['porosity']}
+isotropic_stress = {m['sigma0']}
+
+{walls}
+[output]
+file = "{name}.h5"
+progress_seconds = 30
+{f'sample = "{sample}"' if sample else ''}
+"""
+
+
+def compression(name, sample, r, h, sigma3, v, steps, checkpoint):
+    """Uniaxial (sigma3 = 0: no cylinder, gauge balls) or triaxial (servo cylinder) test."""
+    m = TABLE_4_3
+    ramp = 2000
+    gauge = ""
+    if sigma3 == 0:
+        walls = CONTAINER.format(r=r, zt=0.5 * h, zb=-0.5 * h, area=f"area = {math.pi * r * r}", cylinder_extra="",
+                                 top_extra=f"velocity = [0.0, 0.0, {-v}]\nramp_steps = {ramp}",
+                                 bottom_extra=f"velocity = [0.0, 0.0, {v}]\nramp_steps = {ramp}")
+        walls = walls[walls.index("[[walls]]\nname = \"top\""):]  # no radial wall (thesis 4.3)
+        # Gauge balls near the mid-height surface (thesis 4.3; physics.md 17 #26).
+        gauge = f"""[[groups]]
+name = "gauge"
+shape = "cylinder_shell"
+inner = {r - 2.5 * m['rmax']}
+outer = {r}
+z_lo = {-0.1 * h}
+z_hi = {0.1 * h}
+"""
+        stop_wall = "top"
+    else:
+        confine = 20000  # servo steps: all walls at sigma3 before the platens load
+        servo = f"servo = {{ stress = {sigma3}, vmax = 0.5, steps = {confine} }}"
+        walls = CONTAINER.format(r=r, zt=0.5 * h, zb=-0.5 * h, area='area_from = "cylinder"',
+                                 cylinder_extra=f"servo = {{ stress = {sigma3}, vmax = 0.5 }}",
+                                 top_extra=f"{servo}\nvelocity = [0.0, 0.0, {-v}]\nramp_steps = {ramp}",
+                                 bottom_extra=f"{servo}\nvelocity = [0.0, 0.0, {v}]\nramp_steps = {ramp}")
+    return f"""# Chapter 4 {'uniaxial' if sigma3 == 0 else f'triaxial ({sigma3 / 1e6:g} MPa)'} compression (thesis 4.3, 4.6).
+[run]
+seed = {SEED}
+steps = {steps}
+
+{MATERIAL.format(**m)}
+[balls]
+source = "file"
+file = "{sample}"
+
+[bonds]
+install = "touching"
+
+{walls}
+{gauge}
+[[stop]]
+type = "post_peak"
+wall = "top"
+fraction = 0.8
+min_peak = {sigma3 + 20e6}
+
+[output]
+file = "{name}.h5"
+history_interval = 100
+checkpoint_interval = {checkpoint}
+progress_seconds = 30
+{'history_groups = ["gauge"]' if sigma3 == 0 else ''}
+"""
+
+
+def brazilian(name, sample, r, t, v, steps, checkpoint):
+    """Diametral compression of a disc between two planes (thesis 2.2.3, 4.3)."""
+    m = TABLE_4_3
+    return f"""# Chapter 4 Brazilian test (thesis 4.3): disc of diameter {2 * r} m, thickness {t} m, loaded along x.
+[run]
+seed = {SEED}
+steps = {steps}
+
+{MATERIAL.format(**m)}
+[balls]
+source = "file"
+file = "{sample}"
+
+[bonds]
+install = "touching"
+
+[[walls]]
+name = "xplus"
+type = "plane"
+point = [{r}, 0.0, 0.0]
+normal = [-1.0, 0.0, 0.0]
+velocity = [{-v}, 0.0, 0.0]
+ramp_steps = 2000
+area = {2 * r * t}
+
+[[walls]]
+name = "xminus"
+type = "plane"
+point = [{-r}, 0.0, 0.0]
+normal = [1.0, 0.0, 0.0]
+velocity = [{v}, 0.0, 0.0]
+ramp_steps = 2000
+area = {2 * r * t}
+
+[[stop]]
+type = "post_peak"
+wall = "xplus"
+fraction = 0.7
+min_peak = 2.0e6
+
+[output]
+file = "{name}.h5"
+history_interval = 100
+checkpoint_interval = {checkpoint}
+progress_seconds = 30
+"""
+
+
+def scenes(size):
+    g = SIZES[size]
+    m = TABLE_4_3
+    r, h = g["radius"], g["height"]
+    v = 0.5 * STRAIN_RATE * h  # per platen
+    out = {"genesis": genesis("genesis", r, h, m["rmin"], m["rmax"], SEED, "sample.h5"),
+           "genesis_disc": genesis("genesis_disc", g["disc_radius"], g["disc_thickness"], m["rmin"], m["rmax"],
+                                   SEED, "sample_disc.h5")}
+    for ratio in RATIOS:
+        out[f"genesis_ratio_{ratio:g}"] = genesis(f"genesis_ratio_{ratio:g}", g["sweep_radius"], g["sweep_height"],
+                                                  m["rmax"] / ratio, m["rmax"], SEED, None)
+    steps = 2_000_000  # upper bound; the post-peak rule ends each test
+    out["uniaxial"] = compression("uniaxial", "sample.h5", r, h, 0.0, v, steps, 50000)
+    for s3 in CONFINEMENTS_MPA:
+        out[f"triaxial_{s3}"] = compression(f"triaxial_{s3}", "sample.h5", r, h, s3 * 1e6, v, steps, 50000)
+    out["brazilian"] = brazilian("brazilian", "sample_disc.h5", g["disc_radius"], g["disc_thickness"],
+                                 0.5 * STRAIN_RATE * g["disc_radius"], steps, 50000)
+    return out
+
+
+def main(size, outdir):
+    outdir = pathlib.Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    for name, text in scenes(size).items():
+        p = outdir / f"{name}.toml"
+        if not p.exists() or p.read_text() != text:
+            p.write_text(text)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3 or sys.argv[1] not in SIZES:
+        sys.exit(f"usage: {sys.argv[0]} {{{'|'.join(SIZES)}}} OUTDIR")
+    main(sys.argv[1], sys.argv[2])

@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+// Material genesis (physics.md 8): ball count of corrected eq 4.1, isotropic stress installed
+// within its tolerance, floaters removed, and lab-test stop rules.
+#include <catch2/catch.hpp>
+
+#include "genesis/packing.hpp"
+#include "helpers.hpp"
+#include "sim/run.hpp"
+
+using namespace bpm;
+using bpm::test::thesis_material;
+
+TEST_CASE("ball count follows the corrected eq 4.1 with E[R^3]", "[genesis]") {
+  // physics.md 8: the Table 4.3 cylinder at porosity 0.35 holds about 10,600 balls.
+  const double V = M_PI * 5e-3 * 5e-3 * 20e-3;
+  const std::int64_t n = ball_count_for_porosity(V, 0.35, 0.14e-3, 0.392e-3);
+  CHECK(n > 10400);
+  CHECK(n < 10800);
+  const double er3 = (std::pow(0.392e-3, 4) - std::pow(0.14e-3, 4)) / (4 * (0.392e-3 - 0.14e-3));
+  CHECK(n * 4.0 / 3.0 * M_PI * er3 == Approx(V * 0.65).epsilon(1e-3));
+}
+
+TEST_CASE("genesis installs the isotropic stress and leaves few floaters", "[genesis]") {
+  Simulation s;
+  thesis_material(s, 0.7);
+  const double rc = 1.2e-3, h = 2.4e-3;
+  Wall cyl;
+  cyl.name = "cylinder", cyl.shape = WallShape::Cylinder, cyl.radius = rc, cyl.normal = Vec3::UnitZ(), cyl.height = h;
+  Wall top, bottom;
+  top.name = "top", top.point = Vec3(0, 0, 0.5 * h), top.normal = -Vec3::UnitZ();
+  bottom.name = "bottom", bottom.point = Vec3(0, 0, -0.5 * h), bottom.normal = Vec3::UnitZ();
+  s.walls = {cyl, top, bottom};
+  PackingSpec ps;
+  ps.region.kind = Region::Kind::Cylinder, ps.region.radius = rc, ps.region.height = h;
+  ps.rmin = 0.1e-3, ps.rmax = 0.28e-3, ps.porosity = 0.35, ps.seed = 3;
+  ps.stages = 5, ps.steps_per_stage = 300, ps.sigma0 = 1e6, ps.max_iterations = 15, ps.cycle_steps = 300;
+  const PackingReport r = pack_balls(s, ps, false);
+  CHECK(r.balls == static_cast<std::int64_t>(s.balls.size()));
+  CHECK(mean_contact_stress(s, ps.region.volume()) == Approx(1e6).epsilon(0.01));
+  CHECK(r.mean_stress == Approx(1e6).epsilon(0.01));
+  CHECK(r.floaters_initial > 0);
+  CHECK(r.floaters_final < r.floaters_initial);
+  CHECK(r.floaters_final <= static_cast<std::int64_t>(0.05 * s.balls.size()));
+  CHECK(r.porosity > r.porosity_packed);  // the packing was over-compressed and relaxed to 1 MPa
+  for (double mu : s.balls.mu) REQUIRE(mu == 0.6);  // friction back on after genesis
+}
+
+TEST_CASE("stop rules end a run after the peak or at an axial strain", "[stop]") {
+  const std::string base = R"(
+[run]
+seed = 1
+steps = 400000
+[material]
+density = 3400.0
+Ec = 37.9e9
+kn_ks = 1.9
+mu = 0.6
+damping = 0.7
+[balls]
+source = "list"
+[[balls.list]]
+x = [0.0, 0.0, 2.5e-4]
+radius = 2.5e-4
+[[walls]]
+name = "bottom"
+type = "plane"
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+area = 1.0e-6
+[[walls]]
+name = "top"
+type = "plane"
+point = [0.0, 0.0, 5.0e-4]
+normal = [0.0, 0.0, -1.0]
+velocity = [0.0, 0.0, -0.5]
+area = 1.0e-6
+[output]
+progress = false
+)";
+  const Scene strain = parse_scene(base + "file = \"" + bpm::test::scratch("stop_strain.h5") +
+                                       "\"\n[[stop]]\ntype = \"axial_strain\"\nwall_a = \"top\"\nwall_b = \"bottom\"\nstrain = 0.01\n",
+                                   "strain");
+  RunOptions fresh;
+  fresh.fresh = true;
+  const RunResult r = run_scene(strain, fresh);
+  CHECK(r.complete);
+  // Platen moves 0.5 m/s: 1 % of 0.5 mm is 5 um, reached after 1e-5 s.
+  CHECK(r.time == Approx(1e-5).epsilon(0.01));
+  CHECK(r.steps < 400000);
+}
