@@ -8,7 +8,7 @@ import time
 import h5py
 import numpy as np
 
-from conftest import PACKING, run, write_scene
+from bpm_run import PACKING, run, write_scene
 
 
 def test_completed_run_has_the_documented_layout(bpm, tmp_path):
@@ -50,13 +50,16 @@ def test_completed_run_has_the_documented_layout(bpm, tmp_path):
 
 def test_a_killed_run_leaves_a_readable_file(bpm, tmp_path):
     out = tmp_path / "killed.h5"
-    scene = write_scene(tmp_path / "k.toml", out, steps=10_000_000, output="flush_seconds = 0.2")
+    scene = write_scene(tmp_path / "k.toml", out, steps=10_000_000,
+                        output="flush_seconds = 0.2\nprogress_seconds = 0.5")
     p = subprocess.Popen([str(bpm), "run", str(scene)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 120
-    while not out.exists() and time.time() < deadline and p.poll() is None:  # packing first
-        time.sleep(0.2)
-    time.sleep(2.0)  # some cycling, several flushes
-    assert p.poll() is None, p.stderr.read()
+    progress = 0
+    for line in p.stderr:  # genesis first, then cycling: wait for the second progress line
+        progress += line.startswith("step ")
+        if progress == 2:
+            break
+    time.sleep(0.5)
+    assert p.poll() is None
     p.send_signal(signal.SIGKILL)
     p.wait()
     with h5py.File(out, "r") as f:  # opens: everything up to the last flush is there
