@@ -1,6 +1,6 @@
 file(GLOB_RECURSE BPM_LIB_SOURCES CONFIGURE_DEPENDS
      core/*.cpp contact/*.cpp bond/*.cpp walls/*.cpp detect/*.cpp integrate/*.cpp
-     sim/*.cpp genesis/*.cpp io/*.cpp)
+     sim/*.cpp genesis/*.cpp io/*.cpp monitor/*.cpp)
 add_library(bpmcore STATIC ${BPM_LIB_SOURCES})
 target_include_directories(bpmcore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
 target_link_libraries(bpmcore PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PkgConfig::TOMLPP ${HDF5_C_LIBRARIES})

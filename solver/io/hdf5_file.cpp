@@ -116,6 +116,10 @@ void OutputFile::define_channels(const Scene& scene, Simulation& sim) {
     const std::string b = "walls/" + w.name + "/";
     h(b + "point", 3), h(b + "force", 3), h(b + "stress"), h(b + "radius"), h(b + "contacts", 1, true);
   }
+  if (sim.energy.on)
+    for (const char* e : {"boundary_work", "body_work", "kinetic", "contact_strain", "bond_strain", "friction", "damping",
+                          "bond_break", "lost_contact", "residual"})
+      h(std::string("energy/") + e);
   group_bits_.clear();
   for (const std::string& g : scene.output.history_groups) {
     group_bits_.push_back(sim.group_bit(g));
@@ -208,6 +212,11 @@ void OutputFile::history_row(const Simulation& sim) {
   put(static_cast<double>(sim.crack_offset + static_cast<std::int64_t>(sim.cracks.size())));
   for (const Wall& w : sim.walls) {
     put3(w.point), put3(w.force), put(w.stress), put(w.radius), put(static_cast<double>(w.n_contacts));
+  }
+  if (sim.energy.on) {
+    const EnergyLedger& e = sim.energy;
+    put(e.boundary), put(e.body), put(e.kinetic), put(e.contact_strain), put(e.bond_strain), put(e.friction);
+    put(e.damping), put(e.bond_break), put(e.lost_contact), put(e.residual());
   }
   for (std::uint32_t bit : group_bits_) {  // mean position and distance from the z axis
     Vec3 mean = Vec3::Zero();

@@ -297,6 +297,10 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   read_groups(root, s);
   read_output(root, s);
   read_stops(root, s);
+  if (auto m = root.optional_table("monitors")) {
+    s.energy = m->boolean("energy", false);
+    m->finish();
+  }
   root.finish();
   return s;
 }
@@ -380,6 +384,8 @@ PackingReport build_simulation(const Scene& scene, Simulation& sim) {
   sim.prepare();
   if (scene.bonds_install == "touching") sim.install_bonds(scene.bond_gap);
   sim.prepare();
+  sim.energy = EnergyLedger{};
+  sim.energy.on = scene.energy;  // the ledger covers the run, not genesis
   return report;
 }
 

@@ -80,6 +80,7 @@ struct Scene {
   std::vector<GroupSpec> groups;
   OutputSpec output;
   std::vector<StopRule> stops;
+  bool energy = false;                 ///< [monitors] energy: the energy ledger
   double skin = 0.0;                   ///< Verlet skin [m]; 0: 0.4 x mean radius
 };
 

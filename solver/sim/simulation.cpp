@@ -2,6 +2,7 @@
 #include "sim/simulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -162,8 +163,13 @@ void Simulation::cycle() {
     need_dt_ = true;
   }
   if (timestep.interval > 0 && step % timestep.interval == 0) need_dt_ = true;
+  const double kinetic_before = (energy.on && !energy.started) ? kinetic_energy() : 0.0;
   force_loop();
   ball_loop();
+  if (energy.on && !energy.started) {  // the energy present when the ledger starts
+    energy.initial = kinetic_before + energy.contact_strain + energy.bond_strain;
+    energy.started = true;
+  }
   update_walls();
   time += dt;
   ++step;
@@ -190,11 +196,18 @@ void Simulation::force_loop() {
   std::int64_t touching = 0, intact = 0;
   std::int64_t bad_pair = -1;  // a pair whose overlap exceeds the smaller radius
   std::vector<std::pair<std::int64_t, Crack>> broken;
+  // Energy sums per fixed block of pairs, added in block order: deterministic for any thread count.
+  const bool ledger = energy.on;
+  constexpr std::int64_t kPairBlock = 4096;
+  const std::int64_t nblocks = (np + kPairBlock - 1) / kPairBlock;
+  std::vector<std::array<double, 4>> block_energy(ledger ? nblocks : 0, {0.0, 0.0, 0.0, 0.0});
 #pragma omp parallel reduction(+ : touching, intact) reduction(max : bad_pair)
   {
     std::vector<std::pair<std::int64_t, Crack>> mine;
 #pragma omp for schedule(static) nowait
-    for (std::int64_t q = 0; q < np; ++q) {
+    for (std::int64_t blk = 0; blk < nblocks; ++blk) {
+     double e_strain = 0.0, e_bond = 0.0, e_slip = 0.0, e_lost = 0.0;
+     for (std::int64_t q = blk * kPairBlock; q < std::min(np, (blk + 1) * kPairBlock); ++q) {
       Pair& p = pairs[q];
       const Index a = p.a, b = p.b;
       const Vec3& xa = balls.x[a];
@@ -203,6 +216,7 @@ void Simulation::force_loop() {
       ParallelBond* pb = (p.bond >= 0 && bonds[p.bond].intact) ? &bonds[p.bond] : nullptr;
       const double sumR = Ra + Rb;
       if (!pb && (xb - xa).squaredNorm() > sumR * sumR) {  // fast path: apart and unbonded
+        if (ledger && p.touching) e_lost += 0.5 * p.Fs.squaredNorm() / series(balls.ks[a], balls.ks[b]);
         p.touching = 0;
         p.Fs.setZero();
         pair_force_[q].setZero();
@@ -222,11 +236,16 @@ void Simulation::force_loop() {
         const double mu = std::min(balls.mu[a], balls.mu[b]);
         const LinearContactResult r = linear_contact(Kn, Ks, mu, k, p.n_prev, !p.touching, p.Fs);
         F = r.Fn * k.n + p.Fs;
+        if (ledger) {
+          e_slip += r.slip_work;
+          e_strain += 0.5 * (r.Fn * r.Fn / Kn + (Ks > 0.0 ? p.Fs.squaredNorm() / Ks : 0.0));
+        }
         p.touching = 1;
         ++touching;
         if (k.Un > std::min(Ra, Rb)) bad_pair = std::max(bad_pair, q);
         if (want_dt) pair_ktr_[q] = std::max(Kn, Ks);
       } else if (p.touching) {
+        if (ledger) e_lost += 0.5 * p.Fs.squaredNorm() / series(balls.ks[a], balls.ks[b]);
         p.touching = 0;
         p.Fs.setZero();
       }
@@ -244,6 +263,7 @@ void Simulation::force_loop() {
           F += pb->Fn * k.n + pb->Fs;
           Mbar = pb->Mt * k.n + pb->Mb;
           ++intact;
+          if (ledger) e_bond += pb->strain_energy();
           if (want_dt) {
             pair_ktr_[q] += std::max(pb->kn, pb->ks) * pb->area();
             const double kb = std::max(pb->kn * pb->I(), pb->ks * pb->J());
@@ -263,6 +283,8 @@ void Simulation::force_loop() {
       pair_force_[q] = F;
       pair_moment_a_[q] = -(k.xc - xa).cross(F) - Mbar;  // physics.md 2.6 (corrects eq 3.6)
       pair_moment_b_[q] = (k.xc - xb).cross(F) + Mbar;
+     }
+     if (ledger) block_energy[blk] = {e_strain, e_bond, e_slip, e_lost};
     }
     if (!mine.empty()) {
 #pragma omp critical
@@ -281,6 +303,13 @@ void Simulation::force_loop() {
   }
   std::sort(broken.begin(), broken.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
   for (auto& c : broken) cracks.push_back(c.second);
+  if (ledger) {
+    energy.contact_strain = energy.bond_strain = 0.0;
+    for (const auto& e : block_energy) {
+      energy.contact_strain += e[0], energy.bond_strain += e[1], energy.friction += e[2], energy.lost_contact += e[3];
+    }
+    for (auto& c : broken) energy.bond_break += c.second.energy;
+  }
 }
 
 void Simulation::ball_loop() {
@@ -290,6 +319,9 @@ void Simulation::ball_loop() {
   std::vector<WallPartial> partial(nb * nw);
   const bool want_dt = need_dt_;
   if (want_dt) ball_dt_.assign(nb, std::numeric_limits<double>::infinity());
+  const bool ledger = energy.on;
+  // Per block: wall-contact strain, damping work, kinetic energy, body work, work of fixed balls.
+  std::vector<std::array<double, 5>> block_energy(ledger ? nb : 0, {0.0, 0.0, 0.0, 0.0, 0.0});
   // Variable-step central differences: v(t+dt/2) = v(t-dt/2) + a(t) (dt_last + dt)/2.
   const double h = dt, hv = 0.5 * (dt_last + dt), alpha = damping;
   for (Wall& w : walls) w.force.setZero(), w.normal_force = 0.0, w.k_sum = 0.0, w.n_contacts = 0;
@@ -297,6 +329,7 @@ void Simulation::ball_loop() {
   for (std::int64_t bk = 0; bk < nb; ++bk) {
     WallPartial* wp = &partial[bk * nw];
     double block_dt = std::numeric_limits<double>::infinity();
+    double e_wall = 0.0, e_damp = 0.0, e_kin = 0.0, e_body = 0.0, e_fixed = 0.0;
     for (std::int64_t i = bk * kBallBlock; i < std::min(n, (bk + 1) * kBallBlock); ++i) {
       Vec3 F = Vec3::Zero(), M = Vec3::Zero();
       double ktr = 0.0, krot = 0.0;
@@ -326,7 +359,10 @@ void Simulation::ball_loop() {
         wp[k].k += K;
         ++wp[k].count;
         if (want_dt) ktr += K;
+        if (ledger) e_wall += 0.5 * fn * fn / K;
       }
+      // Work done by a driven ball over the last step, mean of its forces at both ends.
+      if (ledger && balls.fixed[i]) e_fixed -= 0.5 * (F + balls.f[i] - balls.mass[i] * gravity).dot(balls.v[i]) * dt_last;
       F += balls.mass[i] * gravity;
       balls.f[i] = F;
       balls.m[i] = M;
@@ -342,6 +378,7 @@ void Simulation::ball_loop() {
       // Local non-viscous damping per component (thesis eq 3.14, physics.md 5).
       Vec3& v = balls.v[i];
       Vec3& w = balls.w[i];
+      const Vec3 F_undamped = F, M_undamped = M, v_old = v, w_old = w;
       if (alpha > 0.0) {
         for (int c = 0; c < 3; ++c) {
           if (v[c] != 0.0) F[c] -= alpha * std::abs(F[c]) * (v[c] > 0.0 ? 1.0 : -1.0);
@@ -352,8 +389,22 @@ void Simulation::ball_loop() {
       v += F * (hv / balls.mass[i]);
       w += M * (hv / balls.inertia[i]);
       balls.x[i] += v * h;
+      if (ledger) {  // work over the step with the mean of the two half-step velocities
+        const Vec3 vm = 0.5 * (v_old + v), wm = 0.5 * (w_old + w);
+        e_damp -= ((F - F_undamped).dot(vm) + (M - M_undamped).dot(wm)) * hv;
+        e_body += balls.mass[i] * gravity.dot(vm) * hv;
+        e_kin += 0.5 * balls.mass[i] * v.squaredNorm() + 0.5 * balls.inertia[i] * w.squaredNorm();
+      }
     }
     if (want_dt) ball_dt_[bk] = block_dt;
+    if (ledger) block_energy[bk] = {e_wall, e_damp, e_kin, e_body, e_fixed};
+  }
+  if (ledger) {
+    energy.kinetic = 0.0;
+    for (const auto& e : block_energy) {
+      energy.contact_strain += e[0], energy.damping += e[1], energy.kinetic += e[2], energy.body += e[3];
+      energy.boundary += e[4];
+    }
   }
   for (std::int64_t bk = 0; bk < nb; ++bk)
     for (std::size_t k = 0; k < nw; ++k) {
@@ -376,7 +427,18 @@ void Simulation::update_walls() {
     const double area = wall_area(w);
     w.stress = area > 0.0 ? w.normal_force / area : 0.0;
   }
+  if (energy.on) {
+    // Work done on the balls over the step that brought the walls here (velocity v_now of the
+    // last cycle), with the mean of the wall forces at its two ends: the same instants as the
+    // strain energy of this cycle, so the budget closes to O(dt^2).
+    for (Wall& w : walls) {
+      const Vec3 f = 0.5 * (w.force + w.force_prev);
+      const double fn = 0.5 * (w.normal_force + w.normal_force_prev);
+      energy.boundary -= (f.dot(w.v_now) + (w.shape == WallShape::Cylinder ? w.vr_now * fn : 0.0)) * dt_last;
+    }
+  }
   for (Wall& w : walls) {
+    w.force_prev = w.force, w.normal_force_prev = w.normal_force;
     double u;  // outward speed: positive moves the wall away from the balls
     if (w.servo.on && (w.servo.steps == 0 || step < w.servo.steps)) {
       if (w.n_contacts == 0 || w.k_sum <= 0.0) {
@@ -401,6 +463,7 @@ void Simulation::update_walls() {
 
 double Simulation::kinetic_energy() const {
   return deterministic_sum(static_cast<std::int64_t>(balls.size()), [this](std::int64_t i) {
+    if (balls.fixed[i]) return 0.0;  // driven balls' motion is prescribed, not part of the budget
     return 0.5 * balls.mass[i] * balls.v[i].squaredNorm() + 0.5 * balls.inertia[i] * balls.w[i].squaredNorm();
   });
 }

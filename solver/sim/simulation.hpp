@@ -14,6 +14,7 @@
 #include "core/material.hpp"
 #include "core/rng.hpp"
 #include "detect/neighbor_list.hpp"
+#include "monitor/energy_ledger.hpp"
 #include "walls/wall.hpp"
 
 namespace bpm {
@@ -41,6 +42,7 @@ class Simulation {
   Vec3 gravity = Vec3::Zero(); ///< [m/s^2]
   TimestepControl timestep;
   NeighborList neighbors;
+  EnergyLedger energy;         ///< on only when the scene asks for it
   Rng bond_rng{1};             ///< stream for bond strengths (separate from the packing stream)
 
   std::int64_t step = 0;
@@ -61,7 +63,7 @@ class Simulation {
   /// Critical time step estimate of physics.md section 6 from the current contacts [s].
   double estimate_critical_dt();
 
-  double kinetic_energy() const;  ///< translational + rotational [J]
+  double kinetic_energy() const;  ///< translational + rotational of the free balls [J]
   /// Ratio of mean unbalanced force to mean contact force (equilibrium measure).
   double unbalanced_ratio() const;
   /// Index of a wall by name, -1 if none.

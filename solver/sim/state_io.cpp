@@ -75,6 +75,7 @@ template <class IO, class W>
 void wall_io(IO& io, W& w) {
   io.vec(w.point), io.vec(w.normal), io.pod(w.radius), io.vec(w.v_now), io.pod(w.vr_now), io.vec(w.displacement);
   io.pod(w.radius0), io.pod(w.ramp_start), io.vec(w.force), io.pod(w.normal_force), io.pod(w.k_sum), io.pod(w.n_contacts), io.pod(w.stress);
+  io.vec(w.force_prev), io.pod(w.normal_force_prev);
 }
 
 }  // namespace
@@ -96,6 +97,7 @@ void Simulation::save_state(std::ostream& out) const {
   for (auto s : bond_rng.s_) io.pod(s);
   io.pod(bond_rng.has_spare_), io.pod(bond_rng.spare_);
   io.pod(neighbors.skin), io.list(neighbors.x_ref), io.list(neighbors.R_ref), io.pod(neighbors.builds), io.pod(neighbors.force_rebuild);
+  io.pod(energy);
 }
 
 void Simulation::load_state(std::istream& in) {
@@ -121,6 +123,7 @@ void Simulation::load_state(std::istream& in) {
   for (auto& s : bond_rng.s_) io.pod(s);
   io.pod(bond_rng.has_spare_), io.pod(bond_rng.spare_);
   io.pod(neighbors.skin), io.list(neighbors.x_ref), io.list(neighbors.R_ref), io.pod(neighbors.builds), io.pod(neighbors.force_rebuild);
+  io.pod(energy);
   neighbors.index(balls.size(), pairs);
 }
 

@@ -50,6 +50,8 @@ struct Wall {
   double k_sum = 0.0;            ///< sum of contact stiffnesses [N/m]
   std::int64_t n_contacts = 0;
   double stress = 0.0;           ///< normal_force / loaded area [Pa]
+  Vec3 force_prev = Vec3::Zero();  ///< force and normal force of the previous cycle (energy ledger)
+  double normal_force_prev = 0.0;
 
   /// Contact of a ball (centre x, radius R) with this wall: overlap and unit normal pointing
   /// from the wall toward the ball centre. Returns false when there is no contact.

@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: MIT
+// Energy ledger (physics.md section 12; thesis 3.2.5): where every joule goes. Switched on per
+// scene ([monitors] energy = true); when off, the cycle skips all of its sums.
+//   boundary work  E_w += -F_wall . v_wall dt  (+ work of velocity-controlled balls)
+//   body work      E_b += m g . v dt
+//   kinetic        E_k  = sum 1/2 m v^2 + 1/2 I w^2 (free balls, half-step velocities)
+//   contact strain E_c  = sum 1/2 (F_n^2/K_n + |F_s|^2/K_s), ball-ball and ball-wall (eq 3.19)
+//   bond strain    E_pb = sum of the four parallel-bond terms
+//   friction       E_mu += <F_s> . (F_s* - F_s) / K_s at slipping contacts
+//   damping        E_d  += -F_d . <v> dt of the local damping force
+//   bond break     E_bb += strain energy of each bond as it breaks
+//   lost contact   E_lc += 1/2 |F_s|^2 / K_s of each contact as it separates
+// Closure: residual = E_w + E_b + E_0 - (E_k + E_c + E_pb + E_mu + E_d + E_bb + E_lc), with E_0
+// the kinetic and strain energy present when the ledger started.
+#pragma once
+
+namespace bpm {
+
+struct EnergyLedger {
+  bool on = false;
+  bool started = false;
+  double boundary = 0.0, body = 0.0, friction = 0.0, damping = 0.0, bond_break = 0.0, lost_contact = 0.0;
+  double kinetic = 0.0, contact_strain = 0.0, bond_strain = 0.0;
+  double initial = 0.0;
+
+  double stored() const { return kinetic + contact_strain + bond_strain; }
+  double dissipated() const { return friction + damping + bond_break + lost_contact; }
+  double residual() const { return boundary + body + initial - stored() - dissipated(); }
+};
+
+}  // namespace bpm

@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: MIT
+// Energy ledger (physics.md 12): closure of the budget in elastic, damped, frictional and
+// breaking runs.
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <fstream>
+#include <map>
+
+#include "helpers.hpp"
+
+using namespace bpm;
+using bpm::test::add_ball;
+using bpm::test::thesis_material;
+
+namespace {
+constexpr double R = 2.5e-4;
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::string replace_all(std::string t, const std::string& from, const std::string& to) {
+  for (std::size_t p; (p = t.find(from)) != std::string::npos;) t.replace(p, from.size(), to);
+  return t;
+}
+
+/// The test block of tests/scenes/block.toml.in, built and ready to cycle, ledger on.
+void block(Simulation& s, double damping, double platen_speed) {
+  const std::string dir = std::string(BPM_TEST_DIR) + "/scenes/";
+  std::string balls = replace_all(replace_all(read_file(dir + "block_packing.toml.in"), "{rmin}", "0.09e-3"), "{rmax}", "0.15e-3");
+  std::string text = read_file(dir + "block.toml.in");
+  text = replace_all(text, "{balls}", balls);
+  text = replace_all(text, "{steps}", "10"), text = replace_all(text, "{damping}", std::to_string(damping));
+  text = replace_all(text, "{out}", bpm::test::scratch("energy.h5"));
+  text = replace_all(text, "{output}", "progress = false\n[monitors]\nenergy = true");
+  text = replace_all(text, "velocity = [0.0, 0.0, -0.05]", "velocity = [0.0, 0.0, " + std::to_string(-platen_speed) + "]");
+  build_simulation(parse_scene(text, "block"), s);
+  REQUIRE(s.energy.on);
+}
+}  // namespace
+
+TEST_CASE("energy ledger closes in an elastic compression of a bonded block", "[energy]") {
+  Simulation s;
+  block(s, 0.7, 0.05);
+  for (ParallelBond& pb : s.bonds) pb.sigma_c = pb.tau_c = 1e20;  // elastic: nothing breaks
+  for (int k = 0; k < 4000; ++k) s.cycle();
+  const EnergyLedger& e = s.energy;
+  std::printf("elastic block: E_w %.4e J, stored %.4e, friction %.3e, damping %.3e, lost contact %.3e, residual %.2e of E_w\n",
+              e.boundary, e.stored(), e.friction, e.damping, e.lost_contact, e.residual() / e.boundary);
+  REQUIRE(e.boundary > 0.0);
+  CHECK(e.bond_break == 0.0);
+  CHECK(e.damping > 0.0);
+  CHECK(e.friction >= 0.0);
+  CHECK(std::abs(e.residual()) < 1e-4 * e.boundary);
+}
+
+TEST_CASE("energy ledger closes within 1 % when the block is crushed and bonds break", "[energy]") {
+  Simulation s;
+  block(s, 0.7, 0.5);
+  for (int k = 0; k < 20000; ++k) s.cycle();
+  const EnergyLedger& e = s.energy;
+  std::printf("crushed block: %zu cracks, E_w %.4e J, bond break %.3e, friction %.3e, damping %.3e, residual %.2e of E_w\n",
+              s.cracks.size(), e.boundary, e.bond_break, e.friction, e.damping, e.residual() / e.boundary);
+  REQUIRE(s.cracks.size() > 100);
+  CHECK(e.bond_break > 0.0);
+  CHECK(e.friction > 0.0);
+  CHECK(std::abs(e.residual()) < 0.01 * e.boundary);
+}
+
+TEST_CASE("damping work equals the energy a damped oscillator loses", "[energy][damping]") {
+  Simulation s;
+  thesis_material(s, 0.05236);
+  s.bond.sigma_c_mean = s.bond.tau_c_mean = 1e15;
+  add_ball(s, Vec3(0, 0, 0), R, true);
+  add_ball(s, Vec3(2 * R + 1e-6, 0, 0), R);
+  s.prepare();
+  s.install_bonds(1e-2);
+  s.timestep.fixed = true, s.timestep.value = 2e-9;
+  s.prepare();
+  s.balls.v[1] = Vec3(1e-3, 0, 0);
+  s.energy.on = true;
+  const double E0 = s.kinetic_energy();
+  for (int k = 0; k < 20000; ++k) s.cycle();
+  const EnergyLedger& e = s.energy;
+  CHECK(e.stored() < 0.5 * E0);  // most of it is gone after ~7 cycles
+  CHECK(e.damping == Approx(E0 - e.stored()).epsilon(1e-3));
+  CHECK(std::abs(e.residual()) < 1e-3 * E0);
+}
+
+TEST_CASE("a driven ball's work goes into the bond and is released when it breaks", "[energy][bond]") {
+  Simulation s;
+  thesis_material(s, 0.0);
+  add_ball(s, Vec3(0, 0, 0), R, true);
+  add_ball(s, Vec3(2 * R, 0, 0), R, true);
+  s.timestep.fixed = true, s.timestep.value = 1e-8;
+  s.prepare();
+  s.install_bonds(1e-6);
+  s.energy.on = true;
+  const double u_star = 156e6 / s.bonds[0].kn;
+  s.balls.v[1] = Vec3(u_star / 1000 / s.dt, 0, 0);
+  for (int k = 0; k < 500; ++k) s.cycle();
+  const double half = 0.5 * s.bonds[0].kn * s.bonds[0].area() * std::pow(500 * u_star / 1000, 2);
+  CHECK(s.energy.bond_strain == Approx(half).epsilon(3e-3));
+  CHECK(s.energy.boundary == Approx(s.energy.bond_strain).epsilon(3e-3));
+  for (int k = 0; k < 700; ++k) s.cycle();
+  REQUIRE(s.cracks.size() == 1);
+  CHECK(s.energy.bond_strain == 0.0);
+  CHECK(s.energy.bond_break == Approx(s.cracks[0].energy));
+  CHECK(std::abs(s.energy.residual()) < 3e-3 * s.energy.boundary);
+}
