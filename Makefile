@@ -47,16 +47,18 @@ test: build
 	$(PY) -m pytest -q analysis tests/python
 
 # About 10,000 and 40,000 balls (scale 1 is the thesis cylinder, r 5 mm x h 20 mm), 1 and 2
-# threads; packed samples are cached in bench/out, results appended to bench/out/bench.jsonl.
+# threads, energy ledger off and on; packed samples are cached in bench/out, results appended
+# to bench/out/bench.jsonl.
 BENCH_SCALES ?= 1 1.5874
 BENCH_THREADS ?= 1 2
 BENCH_STEPS ?= 2000
+BENCH_ENERGY ?= 0 1
 bench: build
 	@mkdir -p bench/out
 	@rm -f bench/out/bench.jsonl
-	@for s in $(BENCH_SCALES); do for t in $(BENCH_THREADS); do \
-	  $(LAUNCH) $(BUILD)/solver/bpm_bench --scale $$s --threads $$t --steps $(BENCH_STEPS) \
-	    --sample bench/out/sample_$$s.h5 --out bench/out/bench.jsonl || exit 1; done; done
+	@for s in $(BENCH_SCALES); do for t in $(BENCH_THREADS); do for e in $(BENCH_ENERGY); do \
+	  $(LAUNCH) $(BUILD)/solver/bpm_bench --scale $$s --threads $$t --steps $(BENCH_STEPS) --energy $$e \
+	    --sample bench/out/sample_$$s.h5 --out bench/out/bench.jsonl || exit 1; done; done; done
 	@echo "results: bench/out/bench.jsonl"
 
 # Run one scene (default: the example bonded block); output lands in runs/.

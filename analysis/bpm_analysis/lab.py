@@ -20,6 +20,7 @@ import numpy as np
 class Curve:
     """Stress-strain history of one test (SI units, compression positive)."""
     time: np.ndarray
+    step: np.ndarray
     axial_stress: np.ndarray       # sigma_1 [Pa]
     confinement: np.ndarray        # sigma_3 [Pa] (0 for uniaxial)
     axial_strain: np.ndarray       # [-]
@@ -70,7 +71,7 @@ def read_curve(path, top="top", bottom="bottom", cylinder=None, gauge=None, spec
         if cylinder is not None:
             radial = -radial
         mode = f["cracks/mode"][:] if "cracks/mode" in f else np.zeros(0)
-        return Curve(t, 0.5 * (st + sb), conf, axial_strain, radial, h["cracks"][:].astype(float),
+        return Curve(t, h["step"][:], 0.5 * (st + sb), conf, axial_strain, radial, h["cracks"][:].astype(float),
                      int(np.sum(mode == 0)), int(np.sum(mode == 1)))
 
 
@@ -82,8 +83,8 @@ def _slope(x, y):
 def analyse(curve: Curve, lo=0.3, hi=0.6, f_ci=0.05, start=None) -> LabResult:
     """E, nu, peak and crack initiation of a compression test.
 
-    `start` is the index where axial loading begins (after confinement); by default the first
-    row whose axial strain exceeds 1e-6 beyond the minimum."""
+    `start` is the history row where axial loading begins (after confinement); by default the
+    first row whose axial strain exceeds 1e-6 beyond the minimum."""
     s1, s3 = curve.axial_stress, curve.confinement
     if start is None:
         start = int(np.argmax(curve.axial_strain > curve.axial_strain.min() + 1e-6))

@@ -15,6 +15,7 @@ def write_history(path, E, nu, sigma3, peak, n=400):
     with h5py.File(path, "w") as f:
         h = f.create_group("history")
         h["time"] = np.linspace(0, 1e-3, n)
+        h["step"] = np.arange(n) * 100
         cr = np.floor(1000 * (q / q.max()) ** 4)
         h["cracks"] = cr
         for name, z in (("top", 0.5 * h0 * (1 - ea)), ("bottom", -0.5 * h0 * (1 - ea))):

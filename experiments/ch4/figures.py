@@ -19,7 +19,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1] / "analysis"))
 sys.path.insert(0, str(HERE))
 from bpm_analysis import lab, mohr  # noqa: E402
-from scenes import CONFINEMENTS_MPA, RATIOS, SIZES, TABLE_4_3  # noqa: E402
+from scenes import CONFINE_STEPS, CONFINEMENTS_MPA, RATIOS, SIZES, TABLE_4_3  # noqa: E402
 
 REF = HERE / "reference"
 
@@ -88,11 +88,15 @@ def table_4_3(figdir):
 
 
 def compression_results(rundir, r0):
-    out = {}
-    out[0] = (lab.read_curve(rundir / "uniaxial.h5", gauge="gauge", specimen_radius=r0), None)
+    out = {0: lab.read_curve(rundir / "uniaxial.h5", gauge="gauge", specimen_radius=r0)}
     for s3 in CONFINEMENTS_MPA:
-        out[s3] = (lab.read_curve(rundir / f"triaxial_{s3}.h5", cylinder="cylinder"), None)
-    return {k: (c, lab.analyse(c)) for k, (c, _) in out.items()}
+        out[s3] = lab.read_curve(rundir / f"triaxial_{s3}.h5", cylinder="cylinder")
+    return {k: (c, lab.analyse(c, start=loading_start(c, k))) for k, c in out.items()}
+
+
+def loading_start(curve, sigma3):
+    """History row where axial loading starts: after the servo confinement of triaxial tests."""
+    return int(np.searchsorted(curve.step, CONFINE_STEPS)) if sigma3 else 0
 
 
 def table_4_5(res, figdir):
@@ -157,8 +161,8 @@ def fig_4_3(curve, r, figdir):
 def fig_4_4(res, figdir):
     fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
     for s3, (c, r) in sorted(res.items()):
-        i0 = int(np.argmax(c.axial_strain > c.axial_strain.min() + 1e-6)) if s3 else 0
-        ax.plot((c.axial_strain - c.axial_strain[i0]) * 100, c.axial_stress / 1e6, label=f"{s3} MPa")
+        i0 = loading_start(c, s3)
+        ax.plot((c.axial_strain[i0:] - c.axial_strain[i0]) * 100, c.axial_stress[i0:] / 1e6, label=f"{s3} MPa")
     ax.set_xlabel("axial strain [%] (from the start of axial loading)")
     ax.set_ylabel("axial stress sigma_1 [MPa]")
     ax.set_title("Stress against strain at different confinements (thesis Fig 4.4)")

@@ -16,9 +16,10 @@ SEED = 10000                    # thesis 5.2.3: "the default seed"
 CONFINEMENTS_MPA = [10, 20, 30, 50]
 RATIOS = [2.8, 5.0, 10.0, 15.0]  # Table 4.1, R_max fixed at 0.392 mm
 STRAIN_RATE = 5.0                # 1/s: 0.05 m/s per platen on the 20 mm cylinder (physics.md 7.2)
+CONFINE_STEPS = 20000            # triaxial: all walls servo-controlled at sigma_3 before loading
 
 SIZES = {
-    "small": dict(radius=2.87e-3, height=11.48e-3, sweep_radius=2.0e-3, sweep_height=8.0e-3,
+    "small": dict(radius=2.87e-3, height=11.48e-3, sweep_radius=1.6e-3, sweep_height=6.4e-3,
                   disc_radius=2.87e-3, disc_thickness=2.87e-3),
     "full": dict(radius=5.0e-3, height=20.0e-3, sweep_radius=5.0e-3, sweep_height=20.0e-3,
                  disc_radius=5.0e-3, disc_thickness=5.0e-3),
@@ -116,8 +117,7 @@ z_hi = {0.1 * h}
 """
         stop_wall = "top"
     else:
-        confine = 20000  # servo steps: all walls at sigma3 before the platens load
-        servo = f"servo = {{ stress = {sigma3}, vmax = 0.5, steps = {confine} }}"
+        servo = f"servo = {{ stress = {sigma3}, vmax = 0.5, steps = {CONFINE_STEPS} }}"
         walls = CONTAINER.format(r=r, zt=0.5 * h, zb=-0.5 * h, area='area_from = "cylinder"',
                                  cylinder_extra=f"servo = {{ stress = {sigma3}, vmax = 0.5 }}",
                                  top_extra=f"{servo}\nvelocity = [0.0, 0.0, {-v}]\nramp_steps = {ramp}",
@@ -186,11 +186,19 @@ velocity = [{v}, 0.0, 0.0]
 ramp_steps = 2000
 area = {2 * r * t}
 
+# The first load peak comes from the balls under the line loads settling (no cracks): a peak
+# counts only above 8 MPa of F/(D t), and the test ends at 2 % diametral strain at the latest.
 [[stop]]
 type = "post_peak"
 wall = "xplus"
 fraction = 0.7
-min_peak = 2.0e6
+min_peak = 8.0e6
+
+[[stop]]
+type = "axial_strain"
+wall_a = "xplus"
+wall_b = "xminus"
+strain = 0.02
 
 [output]
 file = "{name}.h5"
