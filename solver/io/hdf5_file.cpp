@@ -108,6 +108,7 @@ OutputFile::~OutputFile() {
 void OutputFile::define_channels(const Scene& scene, Simulation& sim) {
   history_.clear();
   cracks_.clear();
+  events_.clear();
   auto h = [&](const std::string& p, int cols = 1, bool integer = false) { history_.push_back(make_channel("/history/" + p, cols, integer)); };
   h("step", 1, true);
   h("time"), h("dt"), h("kinetic_energy"), h("unbalanced_ratio");
@@ -128,10 +129,15 @@ void OutputFile::define_channels(const Scene& scene, Simulation& sim) {
   auto c = [&](const std::string& p, int cols = 1, bool integer = false) { cracks_.push_back(make_channel("/cracks/" + p, cols, integer)); };
   c("step", 1, true), c("time"), c("position", 3), c("normal", 3), c("radius"), c("balls", 2, true);
   c("mode", 1, true), c("sigma"), c("tau"), c("Fn"), c("Fs"), c("Mt"), c("Mb"), c("energy");
+  if (sim.ae.on) {
+    auto e = [&](const std::string& p, int cols = 1, bool integer = false) { events_.push_back(make_channel("/events/" + p, cols, integer)); };
+    e("t_start"), e("t_end"), e("step", 1, true), e("location", 3), e("tensor", 6), e("M0"), e("Mw");
+    e("cracks", 1, true), e("tension", 1, true), e("shear", 1, true);
+  }
 }
 
 void OutputFile::open_channels() {
-  for (auto* list : {&history_, &cracks_})
+  for (auto* list : {&history_, &cracks_, &events_})
     for (Channel& ch : *list) {
       ensure_groups(file_, ch.path);
       hid_t type = ch.integer ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
@@ -173,14 +179,14 @@ void OutputFile::create(const std::string& path, const Scene& scene, Simulation&
 }
 
 void OutputFile::reopen(const std::string& path, const Scene& scene, Simulation& sim, std::int64_t history_rows,
-                        std::int64_t crack_rows, std::int64_t snapshots) {
+                        std::int64_t crack_rows, std::int64_t event_rows, std::int64_t snapshots) {
   close();
   file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   if (file_ < 0) throw InputError("restart error: cannot open output \"" + path + "\" for appending");
   define_channels(scene, sim);
   open_channels();
-  for (auto* list : {&history_, &cracks_}) {
-    const std::int64_t rows = list == &history_ ? history_rows : crack_rows;
+  for (auto* list : {&history_, &cracks_, &events_}) {
+    const std::int64_t rows = list == &history_ ? history_rows : list == &cracks_ ? crack_rows : event_rows;
     for (Channel& ch : *list) {
       hsize_t dims[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(ch.cols)};
       check(H5Dset_extent(ch.id, dims), "truncate " + ch.path);
@@ -229,7 +235,22 @@ void OutputFile::history_row(const Simulation& sim) {
   }
 }
 
-void OutputFile::collect_cracks(const Simulation& sim) {
+void OutputFile::collect_cracks(Simulation& sim) {
+  for (const AEEvent& ev : sim.ae.closed) {
+    std::size_t k = 0;
+    auto put = [&](double v) { events_[k++].buf.push_back(v); };
+    auto put_all = [&](std::initializer_list<double> v) {
+      auto& b = events_[k++].buf;
+      b.insert(b.end(), v);
+    };
+    const auto& m = ev.tensor;
+    put(ev.t_start), put(ev.t_end), put(static_cast<double>(ev.step_start));
+    put_all({ev.location.x(), ev.location.y(), ev.location.z()});
+    put_all({m[0], m[1], m[2], m[3], m[4], m[5]});
+    put(ev.M0), put(ev.Mw), put(static_cast<double>(ev.cracks)), put(static_cast<double>(ev.tension));
+    put(static_cast<double>(ev.shear));
+  }
+  sim.ae.closed.clear();
   for (; cracks_seen_ < sim.cracks.size(); ++cracks_seen_) {
     const Crack& c = sim.cracks[cracks_seen_];
     std::size_t k = 0;
@@ -246,7 +267,7 @@ void OutputFile::collect_cracks(const Simulation& sim) {
 
 void OutputFile::flush() {
   if (file_ < 0) return;
-  for (auto* list : {&history_, &cracks_})
+  for (auto* list : {&history_, &cracks_, &events_})
     for (Channel& ch : *list) {
       const hsize_t add = ch.buf.size() / ch.cols;
       if (add == 0) continue;
@@ -272,6 +293,7 @@ void OutputFile::flush() {
 
 std::int64_t OutputFile::history_rows() const { return history_.empty() ? 0 : history_[0].rows; }
 std::int64_t OutputFile::crack_rows() const { return cracks_.empty() ? 0 : cracks_[0].rows; }
+std::int64_t OutputFile::event_rows() const { return events_.empty() ? 0 : events_[0].rows; }
 
 std::int64_t OutputFile::snapshot(const Simulation& sim) {
   char name[64];
@@ -332,7 +354,7 @@ void OutputFile::set_attribute(const std::string& name, const std::string& value
 void OutputFile::close() {
   if (file_ < 0) return;
   flush();
-  for (auto* list : {&history_, &cracks_})
+  for (auto* list : {&history_, &cracks_, &events_})
     for (Channel& ch : *list)
       if (ch.id >= 0) H5Dclose(ch.id), ch.id = -1;
   H5Fclose(file_);

@@ -299,6 +299,11 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   read_stops(root, s);
   if (auto m = root.optional_table("monitors")) {
     s.energy = m->boolean("energy", false);
+    if (auto a = m->optional_table("acoustic_emission")) {
+      s.ae_shear_wave_speed = a->number("shear_wave_speed", Range::positive("m/s"));
+      s.ae_mw_constant = a->number("mw_constant", Range::closed(0.0, 20.0, "-"), 6.0);
+      a->finish();
+    }
     m->finish();
   }
   root.finish();
@@ -386,6 +391,13 @@ PackingReport build_simulation(const Scene& scene, Simulation& sim) {
   sim.prepare();
   sim.energy = EnergyLedger{};
   sim.energy.on = scene.energy;  // the ledger covers the run, not genesis
+  if (scene.ae_shear_wave_speed > 0.0 && b.size() > 0) {
+    double rmean = 0.0;
+    for (double r : b.R) rmean += r / static_cast<double>(b.size());
+    sim.ae.on = true;
+    sim.ae.event_duration = 4.0 * rmean / scene.ae_shear_wave_speed;  // thesis eq 3.17
+    sim.ae.mw_constant = scene.ae_mw_constant;
+  }
   return report;
 }
 

@@ -81,6 +81,8 @@ struct Scene {
   OutputSpec output;
   std::vector<StopRule> stops;
   bool energy = false;                 ///< [monitors] energy: the energy ledger
+  double ae_shear_wave_speed = 0.0;    ///< [monitors.acoustic_emission]: V_S [m/s]; 0: off
+  double ae_mw_constant = 6.0;
   double skin = 0.0;                   ///< Verlet skin [m]; 0: 0.4 x mean radius
 };
 

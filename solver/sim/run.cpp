@@ -20,7 +20,7 @@ namespace {
 constexpr char kMagic[8] = {'B', 'P', 'M', 'C', 'K', 'P', 'T', '1'};
 
 struct OutputCounters {
-  std::int64_t history_rows = 0, crack_rows = 0, snapshots = 0;
+  std::int64_t history_rows = 0, crack_rows = 0, event_rows = 0, snapshots = 0;
 };
 
 double platen_gap(const Simulation& sim, const StopRule& r) {
@@ -139,7 +139,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
     sim.contact = scene.contact, sim.bond = scene.bond, sim.damping = scene.damping;
     sim.gravity = scene.gravity, sim.timestep = scene.timestep;
     const OutputCounters c = load_checkpoint(ckpt, hash, sim, stops);
-    out.reopen(scene.output.file, scene, sim, c.history_rows, c.crack_rows, c.snapshots);
+    out.reopen(scene.output.file, scene, sim, c.history_rows, c.crack_rows, c.event_rows, c.snapshots);
     result.resumed = true;
     if (scene.output.progress) std::fprintf(stderr, "resuming %s from step %lld\n", scene.path.c_str(), static_cast<long long>(sim.step));
   } else {
@@ -177,7 +177,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
       }
       if (scene.output.checkpoint_interval > 0 && s % scene.output.checkpoint_interval == 0) {
         out.flush();
-        save_checkpoint(ckpt, hash, sim, {out.history_rows(), out.crack_rows(), out.snapshots()}, stops);
+        save_checkpoint(ckpt, hash, sim, {out.history_rows(), out.crack_rows(), out.event_rows(), out.snapshots()}, stops);
       }
       if (scene.output.progress && std::chrono::duration<double>(now - last_progress).count() > scene.output.progress_seconds) {
         last_progress = now;
@@ -204,6 +204,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   }
   if (scene.output.progress && tty) std::fprintf(stderr, "\n");
   if (sim.step % scene.output.history_interval != 0) out.history_row(sim);
+  sim.ae.close_all(sim);
   out.collect_cracks(sim);
   if (scene.output.snapshot_interval == 0 || sim.step % scene.output.snapshot_interval != 0) {
     const std::int64_t k = out.snapshot(sim);  // the last state, unless the interval just wrote it

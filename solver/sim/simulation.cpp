@@ -164,7 +164,9 @@ void Simulation::cycle() {
   }
   if (timestep.interval > 0 && step % timestep.interval == 0) need_dt_ = true;
   const double kinetic_before = (energy.on && !energy.started) ? kinetic_energy() : 0.0;
+  const std::size_t cracks_before = cracks.size();
   force_loop();
+  if (ae.on) ae.after_cycle(*this, cracks_before);  // forces and positions of this step
   ball_loop();
   if (energy.on && !energy.started) {  // the energy present when the ledger starts
     energy.initial = kinetic_before + energy.contact_strain + energy.bond_strain;

@@ -14,6 +14,7 @@
 #include "core/material.hpp"
 #include "core/rng.hpp"
 #include "detect/neighbor_list.hpp"
+#include "monitor/acoustic_emission.hpp"
 #include "monitor/energy_ledger.hpp"
 #include "walls/wall.hpp"
 
@@ -43,6 +44,7 @@ class Simulation {
   TimestepControl timestep;
   NeighborList neighbors;
   EnergyLedger energy;         ///< on only when the scene asks for it
+  AcousticEmission ae;         ///< on only when the scene asks for it
   Rng bond_rng{1};             ///< stream for bond strengths (separate from the packing stream)
 
   std::int64_t step = 0;
@@ -78,6 +80,8 @@ class Simulation {
   /// Whole dynamic state (balls, pairs with shear history, bonds, walls and servo, time step
   /// control, counters, random stream) in a portable binary form, for checkpoints.
   void save_state(std::ostream& out) const;
+  /// Force on ball B of each pair from the last cycle [N] (contact plus bond).
+  const std::vector<Vec3>& pair_forces() const { return pair_force_; }
   void load_state(std::istream& in);
 
  private:

@@ -98,6 +98,7 @@ void Simulation::save_state(std::ostream& out) const {
   io.pod(bond_rng.has_spare_), io.pod(bond_rng.spare_);
   io.pod(neighbors.skin), io.list(neighbors.x_ref), io.list(neighbors.R_ref), io.pod(neighbors.builds), io.pod(neighbors.force_rebuild);
   io.pod(energy);
+  ae.save(out);
 }
 
 void Simulation::load_state(std::istream& in) {
@@ -124,6 +125,7 @@ void Simulation::load_state(std::istream& in) {
   io.pod(bond_rng.has_spare_), io.pod(bond_rng.spare_);
   io.pod(neighbors.skin), io.list(neighbors.x_ref), io.list(neighbors.R_ref), io.pod(neighbors.builds), io.pod(neighbors.force_rebuild);
   io.pod(energy);
+  ae.load(in);
   neighbors.index(balls.size(), pairs);
 }
 

@@ -131,3 +131,29 @@ def test_example_scenes_are_valid(bpm):
     for s in scenes:
         r = subprocess.run([str(bpm), "check", str(s)], capture_output=True, text=True)
         assert r.returncode == 0, (s, r.stderr)
+
+
+def test_monitors_write_energy_history_and_event_catalogue(bpm, tmp_path):
+    out = tmp_path / "m.h5"
+    scene = write_scene(tmp_path / "m.toml", out, steps=6000,
+                        output="[monitors]\nenergy = true\n[monitors.acoustic_emission]\nshear_wave_speed = 2660.0")
+    scene.write_text(scene.read_text().replace("velocity = [0.0, 0.0, -0.05]", "velocity = [0.0, 0.0, -0.5]"))
+    r = run(bpm, scene)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out, "r") as f:
+        e = f["history/energy"]
+        w, res = e["boundary_work"][:], e["residual"][:]
+        assert w[-1] > 0 and abs(res[-1]) < 0.01 * w[-1]
+        ev = f["events"]
+        n = ev["M0"].shape[0]
+        assert n > 0 and ev["tensor"].shape == (n, 6) and ev["location"].shape == (n, 3)
+        assert np.all(ev["t_end"][:] >= ev["t_start"][:])
+        assert ev["cracks"][:].sum() == f["cracks/time"].shape[0]  # every crack belongs to one event
+        m = ev["tensor"][:]
+        m0 = np.sqrt(0.5 * (np.sum(m[:, :3] ** 2, axis=1) + 2 * np.sum(m[:, 3:] ** 2, axis=1)))
+        np.testing.assert_allclose(ev["M0"][:], m0, rtol=1e-12)
+    # Without the monitors the file has neither.
+    out2 = tmp_path / "plain.h5"
+    assert run(bpm, write_scene(tmp_path / "p.toml", out2, steps=100)).returncode == 0
+    with h5py.File(out2, "r") as f:
+        assert "energy" not in f["history"] and "events" not in f

@@ -1,0 +1,187 @@
+// SPDX-License-Identifier: MIT
+#include "monitor/acoustic_emission.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <istream>
+#include <limits>
+#include <ostream>
+
+#include "sim/simulation.hpp"
+
+namespace bpm {
+
+double scalar_moment(const std::array<double, 6>& m) {
+  const double diag = m[0] * m[0] + m[1] * m[1] + m[2] * m[2];
+  const double off = m[3] * m[3] + m[4] * m[4] + m[5] * m[5];
+  return std::sqrt(0.5 * (diag + 2.0 * off));
+}
+
+namespace {
+bool contains(const std::vector<Index>& v, Index x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+
+/// Force ball p exerts on its neighbour through CSR entry `ent`, and the neighbour's id.
+inline Vec3 force_by(const Simulation& sim, Index ent, Index& neighbour) {
+  const Pair& pr = sim.pairs[ent >> 1];
+  const Vec3& f = sim.pair_forces()[ent >> 1];  // force on B of the pair
+  if (ent & 1) {
+    neighbour = pr.a;
+    return -f;
+  }
+  neighbour = pr.b;
+  return f;
+}
+
+inline Vec3 contact_point(const Simulation& sim, const Pair& pr) {
+  const Vec3 l = sim.balls.x[pr.b] - sim.balls.x[pr.a];
+  const double d = l.norm();
+  const double Un = sim.balls.R[pr.a] + sim.balls.R[pr.b] - d;
+  return sim.balls.x[pr.a] + (sim.balls.R[pr.a] - 0.5 * Un) * (l / d);
+}
+}  // namespace
+
+void AcousticEmission::add_ball(Active& e, const Simulation& sim, Index p) {
+  if (contains(e.balls, p)) return;
+  e.balls.push_back(p);
+  const auto& nl = sim.neighbors;
+  for (Index k = nl.ball_start[p]; k < nl.ball_start[p + 1]; ++k) {
+    Index q;
+    const Vec3 f = force_by(sim, nl.ball_entry[k], q);
+    if (f.squaredNorm() > 0.0) e.baseline.push_back({p, q, f});
+  }
+  std::sort(e.baseline.begin(), e.baseline.end(),
+            [](const Baseline& l, const Baseline& r) { return l.ball != r.ball ? l.ball < r.ball : l.neighbour < r.neighbour; });
+}
+
+std::array<double, 6> AcousticEmission::tensor_now(const Active& e, const Simulation& sim) const {
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  const Vec3 xE = e.crack_sum / static_cast<double>(e.ev.cracks);
+  const auto& nl = sim.neighbors;
+  std::vector<std::uint8_t> seen(e.baseline.size(), 0);
+  auto find = [&](Index p, Index q) -> std::ptrdiff_t {
+    const auto it = std::lower_bound(e.baseline.begin(), e.baseline.end(), std::make_pair(p, q),
+                                     [](const Baseline& b, const std::pair<Index, Index>& k) {
+                                       return b.ball != k.first ? b.ball < k.first : b.neighbour < k.second;
+                                     });
+    return (it != e.baseline.end() && it->ball == p && it->neighbour == q) ? it - e.baseline.begin() : -1;
+  };
+  for (Index p : e.balls)
+    for (Index k = nl.ball_start[p]; k < nl.ball_start[p + 1]; ++k) {
+      Index q;
+      Vec3 dF = force_by(sim, nl.ball_entry[k], q);
+      if (contains(e.balls, q)) continue;  // internal to the source: cancels
+      const std::ptrdiff_t b = find(p, q);
+      if (b >= 0) dF -= e.baseline[b].force, seen[b] = 1;
+      if (dF.squaredNorm() == 0.0) continue;
+      M += dF * (contact_point(sim, sim.pairs[nl.ball_entry[k] >> 1]) - xE).transpose();
+    }
+  for (std::size_t b = 0; b < e.baseline.size(); ++b) {  // contacts that left the list: force now 0
+    const Baseline& bl = e.baseline[b];
+    if (seen[b] || contains(e.balls, bl.neighbour)) continue;
+    M -= bl.force * (0.5 * (sim.balls.x[bl.ball] + sim.balls.x[bl.neighbour]) - xE).transpose();
+  }
+  M = 0.5 * (M + M.transpose()).eval();
+  return {M(0, 0), M(1, 1), M(2, 2), M(0, 1), M(0, 2), M(1, 2)};
+}
+
+void AcousticEmission::close(Active& e) {
+  e.ev.t_end = e.t_last;
+  e.ev.location = e.crack_sum / static_cast<double>(e.ev.cracks);
+  e.ev.tensor = e.tensor;
+  e.ev.M0 = scalar_moment(e.tensor);
+  e.ev.Mw = e.ev.M0 > 0.0 ? 2.0 / 3.0 * std::log10(e.ev.M0) - mw_constant : std::numeric_limits<double>::quiet_NaN();
+  closed.push_back(e.ev);
+}
+
+void AcousticEmission::after_cycle(const Simulation& sim, std::size_t first) {
+  for (std::size_t c = first; c < sim.cracks.size(); ++c) {
+    const Crack& cr = sim.cracks[c];
+    std::vector<std::size_t> hit;
+    for (std::size_t k = 0; k < active_.size(); ++k)
+      if (contains(active_[k].balls, cr.a) || contains(active_[k].balls, cr.b)) hit.push_back(k);
+    if (hit.empty()) {
+      active_.emplace_back();
+      Active& e = active_.back();
+      e.ev.t_start = cr.time, e.ev.step_start = cr.step;
+      hit.push_back(active_.size() - 1);
+    }
+    Active& e = active_[hit[0]];
+    for (std::size_t h = hit.size(); h-- > 1;) {  // merge the others into the first
+      Active& o = active_[hit[h]];
+      for (Index p : o.balls)
+        if (!contains(e.balls, p)) e.balls.push_back(p);
+      for (const Baseline& b : o.baseline) e.baseline.push_back(b);
+      e.crack_sum += o.crack_sum;
+      e.ev.cracks += o.ev.cracks, e.ev.tension += o.ev.tension, e.ev.shear += o.ev.shear;
+      e.ev.t_start = std::min(e.ev.t_start, o.ev.t_start), e.ev.step_start = std::min(e.ev.step_start, o.ev.step_start);
+      if (scalar_moment(o.tensor) > scalar_moment(e.tensor)) e.tensor = o.tensor;
+      active_.erase(active_.begin() + static_cast<std::ptrdiff_t>(hit[h]));
+    }
+    std::sort(e.baseline.begin(), e.baseline.end(),
+              [](const Baseline& l, const Baseline& r) { return l.ball != r.ball ? l.ball < r.ball : l.neighbour < r.neighbour; });
+    add_ball(e, sim, cr.a);
+    add_ball(e, sim, cr.b);
+    e.crack_sum += cr.x;
+    ++e.ev.cracks;
+    (cr.mode == CrackMode::Tension ? e.ev.tension : e.ev.shear) += 1;
+    e.t_last = cr.time;
+  }
+  for (std::size_t k = 0; k < active_.size();) {
+    Active& e = active_[k];
+    const std::array<double, 6> m = tensor_now(e, sim);
+    if (scalar_moment(m) > scalar_moment(e.tensor)) e.tensor = m;
+    if (sim.time - e.t_last > event_duration) {
+      close(e);
+      active_.erase(active_.begin() + static_cast<std::ptrdiff_t>(k));
+    } else {
+      ++k;
+    }
+  }
+}
+
+void AcousticEmission::close_all(const Simulation&) {
+  for (Active& e : active_) close(e);
+  active_.clear();
+}
+
+namespace {
+template <class T>
+void put(std::ostream& o, const T& v) { o.write(reinterpret_cast<const char*>(&v), sizeof v); }
+template <class T>
+void get(std::istream& i, T& v) {
+  i.read(reinterpret_cast<char*>(&v), sizeof v);
+  if (!i) throw InputError("restart error: checkpoint is truncated (acoustic emission)");
+}
+}  // namespace
+
+void AcousticEmission::save(std::ostream& o) const {
+  put(o, on), put(o, event_duration), put(o, mw_constant);
+  put(o, static_cast<std::uint64_t>(active_.size()));
+  for (const Active& e : active_) {
+    put(o, e.ev), put(o, e.t_last), put(o, e.crack_sum), put(o, e.tensor);
+    put(o, static_cast<std::uint64_t>(e.balls.size()));
+    for (Index b : e.balls) put(o, b);
+    put(o, static_cast<std::uint64_t>(e.baseline.size()));
+    for (const Baseline& b : e.baseline) put(o, b);
+  }
+}
+
+void AcousticEmission::load(std::istream& i) {
+  get(i, on), get(i, event_duration), get(i, mw_constant);
+  std::uint64_t n;
+  get(i, n);
+  active_.assign(n, Active{});
+  for (Active& e : active_) {
+    get(i, e.ev), get(i, e.t_last), get(i, e.crack_sum), get(i, e.tensor);
+    std::uint64_t m;
+    get(i, m);
+    e.balls.resize(m);
+    for (Index& b : e.balls) get(i, b);
+    get(i, m);
+    e.baseline.resize(m);
+    for (Baseline& b : e.baseline) get(i, b);
+  }
+  closed.clear();
+}
+
+}  // namespace bpm

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: MIT
+// Acoustic emission: broken bonds clustered into events with Hazzard & Young (2004) moment
+// tensors (physics.md 13-14; thesis 3.2.4, 5.1.3). Switched on per scene.
+//  - Event duration T_ev = 4 r_mean / V_S (thesis eq 3.17): a rupture crossing one mean ball
+//    diameter at half the shear-wave speed.
+//  - A crack joins every active event (t - t_last <= T_ev) that holds one of its two balls and
+//    restarts its clock; several such events merge; otherwise it opens a new event.
+//  - When a ball joins an event, the force it exerts on each neighbour is stored as a baseline;
+//    every step, M_ij = sum over the source balls' contacts of dF_i (x^c_j - x_E,j) (eq 3.18),
+//    dF = force now - baseline, x_E the centroid of the event's cracks. Contacts between two
+//    source balls cancel and are skipped. The event keeps the tensor of largest scalar moment.
+//  - Work per step touches only the contacts of active events' balls.
+#pragma once
+#include <array>
+#include <iosfwd>
+#include <vector>
+
+#include "bond/parallel_bond.hpp"
+#include "core/types.hpp"
+
+namespace bpm {
+
+class Simulation;
+
+/// A closed event of the catalogue.
+struct AEEvent {
+  double t_start = 0.0, t_end = 0.0;
+  std::int64_t step_start = 0;
+  Vec3 location = Vec3::Zero();
+  std::array<double, 6> tensor{};  ///< M_xx, M_yy, M_zz, M_xy, M_xz, M_yz [N m]
+  double M0 = 0.0, Mw = 0.0;       ///< scalar moment sqrt(sum M_ij^2 / 2) [N m]; 2/3 log10 M0 - C
+  std::int64_t cracks = 0, tension = 0, shear = 0;
+};
+
+/// Scalar moment of a symmetric tensor, M0 = sqrt(sum_ij M_ij^2 / 2) (Silver & Jordan 1982).
+double scalar_moment(const std::array<double, 6>& m);
+
+class AcousticEmission {
+ public:
+  bool on = false;
+  double event_duration = 0.0;  ///< T_ev [s]
+  double mw_constant = 6.0;     ///< C of M_w = 2/3 log10 M0 - C (physics.md 14.3)
+
+  /// Take the cracks the last cycle logged (sim.cracks from index `first`) and update every
+  /// active event's tensor; close events whose window has passed.
+  void after_cycle(const Simulation& sim, std::size_t first);
+  /// Close all active events (end of run).
+  void close_all(const Simulation& sim);
+
+  std::vector<AEEvent> closed;   ///< events closed and not yet written
+  std::size_t active_count() const { return active_.size(); }
+
+  void save(std::ostream& o) const;
+  void load(std::istream& i);
+
+ private:
+  struct Baseline {
+    Index ball, neighbour;
+    Vec3 force;  ///< force `ball` exerted on `neighbour` when `ball` joined
+  };
+  struct Active {
+    AEEvent ev;
+    double t_last = 0.0;
+    std::vector<Index> balls;        ///< source balls
+    std::vector<Baseline> baseline;  ///< one entry per (source ball, neighbour)
+    Vec3 crack_sum = Vec3::Zero();   ///< sum of crack positions (centroid = sum / cracks)
+    std::array<double, 6> tensor{};  ///< tensor of the largest M0 so far
+  };
+  std::vector<Active> active_;
+
+  void add_ball(Active& e, const Simulation& sim, Index p);
+  std::array<double, 6> tensor_now(const Active& e, const Simulation& sim) const;
+  void close(Active& e);
+};
+
+}  // namespace bpm

@@ -1,0 +1,140 @@
+// SPDX-License-Identifier: MIT
+// Acoustic emission (physics.md 13, 14): the clustering rule on synthetic crack sequences, the
+// moment tensor of a known force change, and an opening crack in a bonded lattice.
+#include <catch2/catch.hpp>
+
+#include "helpers.hpp"
+
+using namespace bpm;
+using bpm::test::add_ball;
+using bpm::test::thesis_material;
+
+namespace {
+constexpr double R = 2.5e-4;
+
+Crack crack(Index a, Index b, double t) {
+  Crack c{};
+  c.a = a, c.b = b, c.time = t, c.step = static_cast<std::int64_t>(t * 1e9);
+  c.x = Vec3(0.5 * (a + b), 0, 0), c.mode = CrackMode::Tension;
+  return c;
+}
+}  // namespace
+
+TEST_CASE("cracks sharing a ball within the event duration form one event; others do not", "[ae]") {
+  Simulation s;
+  thesis_material(s);
+  for (int i = 0; i < 20; ++i) add_ball(s, Vec3(10 * R * i, 0, 0), R);  // far apart: no contacts
+  s.prepare();
+  s.ae.on = true, s.ae.event_duration = 1.0;
+  auto feed = [&](std::vector<Crack> cs, double t) {
+    const std::size_t first = s.cracks.size();
+    for (const Crack& c : cs) s.cracks.push_back(c);
+    s.time = t;
+    s.ae.after_cycle(s, first);
+  };
+  feed({crack(0, 1, 0.0)}, 0.0);
+  feed({crack(1, 2, 0.5)}, 0.5);         // shares ball 1: joins, clock restarts
+  feed({crack(5, 6, 0.6)}, 0.6);         // no shared ball: a second event
+  feed({crack(2, 3, 1.4)}, 1.4);         // within 1.0 of the last crack (0.5): joins the first
+  CHECK(s.ae.active_count() == 2);
+  feed({}, 1.7);                          // 1.1 after t = 0.6: the second event closes
+  REQUIRE(s.ae.closed.size() == 1);
+  CHECK(s.ae.closed[0].cracks == 1);
+  feed({crack(10, 11, 2.0), crack(12, 13, 2.0)}, 2.0);
+  CHECK(s.ae.active_count() == 3);
+  feed({crack(11, 12, 2.1)}, 2.1);       // bridges two events: they merge
+  CHECK(s.ae.active_count() == 2);
+  feed({}, 5.0);
+  REQUIRE(s.ae.closed.size() == 3);
+  CHECK(s.ae.closed[1].cracks == 3);     // 0-1, 1-2, 2-3
+  CHECK(s.ae.closed[1].t_start == 0.0);
+  CHECK(s.ae.closed[1].t_end == 1.4);
+  CHECK(s.ae.closed[2].cracks == 3);     // 10-11, 12-13, 11-12
+  CHECK(s.ae.closed[2].location.x() == Approx((10.5 + 12.5 + 11.5) / 3));
+  feed({crack(3, 4, 6.0)}, 6.0);         // ball 3 again, but its event has closed: a new event
+  feed({}, 8.0);
+  CHECK(s.ae.closed.size() == 4);
+  CHECK(s.ae.closed[3].cracks == 1);
+}
+
+TEST_CASE("a known force change gives the tensor M = dF d and M0 = |M| / sqrt(2)", "[ae]") {
+  // A - B - C in a row, bonds A-B and B-C stretched by the same tension T; B-C then breaks and B
+  // swings back: the force B exerts on A changes by up to -2 T at the A-B contact, a distance
+  // 2R from the crack, so M_xx = 2T x 2R and every other component vanishes.
+  Simulation s;
+  thesis_material(s, 0.0);
+  const double gap = 1e-6;  // keep the linear contacts open: bonds only
+  add_ball(s, Vec3(0, 0, 0), R, true);
+  add_ball(s, Vec3(2 * R + gap, 0, 0), R);
+  add_ball(s, Vec3(4 * R + 2 * gap, 0, 0), R, true);
+  s.prepare();
+  REQUIRE(s.install_bonds(1e-2) == 2);
+  const double kA = s.bonds[0].kn * s.bonds[0].area();
+  const double m = s.balls.mass[1];
+  s.timestep.fixed = true, s.timestep.value = 2 * M_PI * std::sqrt(m / (2 * kA)) / 2000;
+  s.prepare();
+  // Stretch both bonds by u: move C out by 2u quasi-statically (B follows to the middle).
+  const double u = 2e-8, T = kA * u;
+  s.damping = 0.7;
+  s.balls.v[2] = Vec3(2 * u / (20000 * s.dt), 0, 0);
+  for (int k = 0; k < 20000; ++k) s.cycle();
+  s.balls.v[2].setZero();
+  for (int k = 0; k < 20000; ++k) s.cycle();
+  CHECK(-s.bonds[0].Fn == Approx(T).epsilon(1e-3));
+  s.damping = 0.0;
+  s.ae.on = true, s.ae.event_duration = 1500 * s.dt;  // three quarters of B's period
+  s.bonds[1].sigma_c = s.bonds[1].tau_c = 1.0;           // B-C breaks at the next step
+  for (int k = 0; k < 2000; ++k) s.cycle();
+  REQUIRE(s.cracks.size() == 1);
+  REQUIRE(s.ae.closed.size() == 1);
+  const AEEvent& e = s.ae.closed[0];
+  const double expect = 2 * T * (2 * R + gap);
+  CHECK(e.tensor[0] == Approx(expect).epsilon(5e-3));
+  for (int c = 1; c < 6; ++c) CHECK(std::abs(e.tensor[c]) < 1e-6 * expect);
+  CHECK(e.M0 == Approx(expect / std::sqrt(2.0)).epsilon(5e-3));
+  CHECK(e.Mw == Approx(2.0 / 3.0 * std::log10(e.M0) - 6.0));
+}
+
+TEST_CASE("an opening crack in a stretched bonded lattice has a positive isotropic part", "[ae]") {
+  Simulation s;
+  thesis_material(s, 0.0);
+  const int n = 5;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) add_ball(s, Vec3(2 * R * i, 2 * R * j, 2 * R * k), R, k == 0 || k == n - 1);
+  s.prepare();
+  REQUIRE(s.install_bonds(1e-6) > 0);
+  s.timestep.fixed = true, s.timestep.value = 0.5 * s.estimate_critical_dt();
+  s.prepare();
+  // Pull the top layer up quasi-statically to about a third of the bond strength.
+  const double strain = 0.3 * 156e6 / s.bonds[0].kn / (2 * R);
+  const double lift = strain * 2 * R * (n - 1);
+  s.damping = 0.7;
+  for (std::size_t i = 0; i < s.balls.size(); ++i)
+    if (s.balls.x[i].z() > 2 * R * (n - 1.5)) s.balls.v[i] = Vec3(0, 0, lift / (20000 * s.dt));
+  for (int k = 0; k < 20000; ++k) s.cycle();
+  for (std::size_t i = 0; i < s.balls.size(); ++i)
+    if (s.balls.fixed[i]) s.balls.v[i].setZero();
+  for (int k = 0; k < 20000; ++k) s.cycle();
+  REQUIRE(s.cracks.empty());
+  // Break the vertical bond at the lattice centre.
+  const Vec3 c(2 * R * 2, 2 * R * 2, 2 * R * 1.5);
+  int centre = -1;
+  for (std::size_t q = 0; q < s.bonds.size(); ++q) {
+    const Vec3 mid = 0.5 * (s.balls.x[s.bonds[q].a] + s.balls.x[s.bonds[q].b]);
+    if ((mid - c).norm() < 0.5 * R) centre = static_cast<int>(q);
+  }
+  REQUIRE(centre >= 0);
+  s.damping = 0.05;
+  s.ae.on = true, s.ae.event_duration = 400 * s.dt;
+  s.bonds[centre].sigma_c = s.bonds[centre].tau_c = 1.0;
+  for (int k = 0; k < 800; ++k) s.cycle();
+  REQUIRE(s.cracks.size() == 1);
+  REQUIRE(s.ae.closed.size() == 1);
+  const AEEvent& e = s.ae.closed[0];
+  const double trace = e.tensor[0] + e.tensor[1] + e.tensor[2];
+  CHECK(trace > 0.0);
+  CHECK(e.tensor[2] > 0.0);  // the opening is along z
+  CHECK(e.tensor[2] > std::abs(e.tensor[0]));
+  CHECK(e.M0 > 0.0);
+}
