@@ -52,12 +52,14 @@ test: build
 BENCH_SCALES ?= 1 1.5874
 BENCH_THREADS ?= 1 2
 BENCH_STEPS ?= 2000
-BENCH_ENERGY ?= 0 1
+# monitors: none, energy ledger, energy ledger + acoustic emission
+BENCH_MONITORS ?= 0,0 1,0 1,1
 bench: build
 	@mkdir -p bench/out
 	@rm -f bench/out/bench.jsonl
-	@for s in $(BENCH_SCALES); do for t in $(BENCH_THREADS); do for e in $(BENCH_ENERGY); do \
-	  $(LAUNCH) $(BUILD)/solver/bpm_bench --scale $$s --threads $$t --steps $(BENCH_STEPS) --energy $$e \
+	@for s in $(BENCH_SCALES); do for t in $(BENCH_THREADS); do for m in $(BENCH_MONITORS); do \
+	  $(LAUNCH) $(BUILD)/solver/bpm_bench --scale $$s --threads $$t --steps $(BENCH_STEPS) \
+	    --energy $${m%,*} --ae $${m#*,} \
 	    --sample bench/out/sample_$$s.h5 --out bench/out/bench.jsonl || exit 1; done; done; done
 	@echo "results: bench/out/bench.jsonl"
 

@@ -3,7 +3,7 @@
 // micro-parameters under uniaxial compression. Prints and writes JSON: balls, contacts, bonds,
 // steps per second, contact updates per second (active contacts x steps / s; a bonded contact
 // counts once), nanoseconds per contact update and peak memory.
-//   bpm_bench --scale S --threads T --steps N --sample FILE --out FILE.json [--energy 1]
+//   bpm_bench --scale S --threads T --steps N --sample FILE --out FILE.json [--energy 1] [--ae 1]
 #include <omp.h>
 #include <sys/resource.h>
 
@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   int threads = 1;
   std::int64_t steps = 2000;
   std::string sample, out;
-  bool ledger = false;  // energy ledger on, to measure what it costs
+  bool ledger = false, ae = false;  // monitors on, to measure what they cost
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--scale")) scale = std::atof(argv[k + 1]);
     else if (!std::strcmp(argv[k], "--threads")) threads = std::atoi(argv[k + 1]);
@@ -57,8 +57,9 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[k], "--sample")) sample = argv[k + 1];
     else if (!std::strcmp(argv[k], "--out")) out = argv[k + 1];
     else if (!std::strcmp(argv[k], "--energy")) ledger = std::atoi(argv[k + 1]) != 0;
+    else if (!std::strcmp(argv[k], "--ae")) ae = std::atoi(argv[k + 1]) != 0;
     else {
-      std::fprintf(stderr, "usage: bpm_bench --scale S --threads T --steps N --sample FILE --out FILE.json [--energy 0|1]\n");
+      std::fprintf(stderr, "usage: bpm_bench --scale S --threads T --steps N --sample FILE --out FILE.json [--energy 0|1] [--ae 0|1]\n");
       return 2;
     }
   }
@@ -106,6 +107,11 @@ int main(int argc, char** argv) {
   s.install_bonds(1e-6);
   s.prepare();
   s.energy.on = ledger;
+  if (ae) {  // V_S of the Table 4.3 sandstone, about 2660 m/s (physics.md 13.1)
+    double rmean = 0.0;
+    for (double r : s.balls.R) rmean += r / static_cast<double>(s.balls.size());
+    s.ae.on = true, s.ae.event_duration = 4.0 * rmean / 2660.0;
+  }
   for (int k = 0; k < 200; ++k) s.cycle();  // warm-up
   const std::int64_t builds0 = s.neighbors.builds;
   std::int64_t active_sum = 0;
@@ -119,17 +125,18 @@ int main(int argc, char** argv) {
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::size_t cracks = s.cracks.size();
   const double active = static_cast<double>(active_sum) / static_cast<double>((steps + 99) / 100);
   const double sps = steps / wall, cups = active * sps;
   char json[1024];
   std::snprintf(json, sizeof json,
-                "{\"scale\": %g, \"threads\": %d, \"energy_ledger\": %s, \"balls\": %zu, \"contacts\": %.0f, \"bonds\": %lld, "
+                "{\"scale\": %g, \"threads\": %d, \"energy_ledger\": %s, \"acoustic_emission\": %s, \"balls\": %zu, \"contacts\": %.0f, \"bonds\": %lld, "
                 "\"verlet_pairs\": %zu, \"steps\": %lld, \"seconds\": %.3f, \"steps_per_second\": %.1f, "
-                "\"contact_updates_per_second\": %.4g, \"ns_per_contact_update\": %.2f, \"list_rebuilds\": %lld, "
+                "\"contact_updates_per_second\": %.4g, \"ns_per_contact_update\": %.2f, \"list_rebuilds\": %lld, \"cracks\": %zu, "
                 "\"dt\": %.4e, \"peak_memory_MiB\": %.1f}",
-                scale, threads, ledger ? "true" : "false", s.balls.size(), active, static_cast<long long>(s.n_bonds_intact), s.pairs.size(),
+                scale, threads, ledger ? "true" : "false", ae ? "true" : "false", s.balls.size(), active, static_cast<long long>(s.n_bonds_intact), s.pairs.size(),
                 static_cast<long long>(steps), wall, sps, cups, 1e9 * threads / cups,
-                static_cast<long long>(s.neighbors.builds - builds0), s.dt, peak_rss_kib() / 1024.0);
+                static_cast<long long>(s.neighbors.builds - builds0), cracks, s.dt, peak_rss_kib() / 1024.0);
   std::printf("%s\n", json);
   if (!out.empty()) std::ofstream(out, std::ios::app) << json << "\n";
   return 0;

@@ -185,8 +185,9 @@ int install_isotropic_stress(Simulation& sim, const PackingSpec& spec, double& s
   return changes;
 }
 
-/// Genesis step 3: grow each floater just enough to touch its third-nearest neighbour (among
-/// its Verlet pairs) with an overlap of about sigma0 pi R^2 / K_n (physics.md 8).
+/// Genesis step 3: grow each floater toward touching its third-nearest neighbour (among its
+/// Verlet pairs) with an overlap of about sigma0 pi R^2 / K_n (physics.md 8), by at most 10 % of
+/// its radius per round.
 void grow_floaters(Simulation& sim, const std::vector<Index>& fl, int min_contacts, double sigma0) {
   Balls& b = sim.balls;
   std::vector<std::vector<double>> gaps(b.size());
@@ -205,7 +206,9 @@ void grow_floaters(Simulation& sim, const std::vector<Index>& fl, int min_contac
     // Fewer candidates than needed: grow by half the skin and look again next round.
     const double grow = g.size() >= static_cast<std::size_t>(min_contacts) ? g[min_contacts - 1] + overlap
                                                                              : 0.5 * sim.neighbors.skin;
-    if (grow > 0.0) b.set_radius(i, b.R[i] + grow, sim.contact.Ec, sim.contact.kn_ks);
+    // At most 10 % of the radius per round: the growth adds to the overlaps the floater already
+    // has, and a small ball next to a far third neighbour would otherwise be swallowed.
+    if (grow > 0.0) b.set_radius(i, b.R[i] + std::min(grow, 0.1 * b.R[i]), sim.contact.Ec, sim.contact.kn_ks);
   }
 }
 

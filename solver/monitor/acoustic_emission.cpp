@@ -18,8 +18,6 @@ double scalar_moment(const std::array<double, 6>& m) {
 }
 
 namespace {
-bool contains(const std::vector<Index>& v, Index x) { return std::find(v.begin(), v.end(), x) != v.end(); }
-
 /// Force ball p exerts on its neighbour through CSR entry `ent`, and the neighbour's id.
 inline Vec3 force_by(const Simulation& sim, Index ent, Index& neighbour) {
   const Pair& pr = sim.pairs[ent >> 1];
@@ -41,7 +39,8 @@ inline Vec3 contact_point(const Simulation& sim, const Pair& pr) {
 }  // namespace
 
 void AcousticEmission::add_ball(Active& e, const Simulation& sim, Index p) {
-  if (contains(e.balls, p)) return;
+  if (owner_[p] == e.id) return;
+  owner_[p] = e.id;
   e.balls.push_back(p);
   const auto& nl = sim.neighbors;
   for (Index k = nl.ball_start[p]; k < nl.ball_start[p + 1]; ++k) {
@@ -49,8 +48,6 @@ void AcousticEmission::add_ball(Active& e, const Simulation& sim, Index p) {
     const Vec3 f = force_by(sim, nl.ball_entry[k], q);
     if (f.squaredNorm() > 0.0) e.baseline.push_back({p, q, f});
   }
-  std::sort(e.baseline.begin(), e.baseline.end(),
-            [](const Baseline& l, const Baseline& r) { return l.ball != r.ball ? l.ball < r.ball : l.neighbour < r.neighbour; });
 }
 
 std::array<double, 6> AcousticEmission::tensor_now(const Active& e, const Simulation& sim) const {
@@ -69,7 +66,7 @@ std::array<double, 6> AcousticEmission::tensor_now(const Active& e, const Simula
     for (Index k = nl.ball_start[p]; k < nl.ball_start[p + 1]; ++k) {
       Index q;
       Vec3 dF = force_by(sim, nl.ball_entry[k], q);
-      if (contains(e.balls, q)) continue;  // internal to the source: cancels
+      if (owner_[q] == e.id) continue;  // internal to the source: cancels
       const std::ptrdiff_t b = find(p, q);
       if (b >= 0) dF -= e.baseline[b].force, seen[b] = 1;
       if (dF.squaredNorm() == 0.0) continue;
@@ -77,7 +74,7 @@ std::array<double, 6> AcousticEmission::tensor_now(const Active& e, const Simula
     }
   for (std::size_t b = 0; b < e.baseline.size(); ++b) {  // contacts that left the list: force now 0
     const Baseline& bl = e.baseline[b];
-    if (seen[b] || contains(e.balls, bl.neighbour)) continue;
+    if (seen[b] || owner_[bl.neighbour] == e.id) continue;
     M -= bl.force * (0.5 * (sim.balls.x[bl.ball] + sim.balls.x[bl.neighbour]) - xE).transpose();
   }
   M = 0.5 * (M + M.transpose()).eval();
@@ -85,6 +82,7 @@ std::array<double, 6> AcousticEmission::tensor_now(const Active& e, const Simula
 }
 
 void AcousticEmission::close(Active& e) {
+  for (Index p : e.balls) owner_[p] = -1;
   e.ev.t_end = e.t_last;
   e.ev.location = e.crack_sum / static_cast<double>(e.ev.cracks);
   e.ev.tensor = e.tensor;
@@ -94,38 +92,57 @@ void AcousticEmission::close(Active& e) {
 }
 
 void AcousticEmission::after_cycle(const Simulation& sim, std::size_t first) {
+  if (owner_.size() != sim.balls.size()) {  // first call, or after a restart
+    owner_.assign(sim.balls.size(), -1);
+    for (const Active& e : active_)
+      for (Index p : e.balls) owner_[p] = e.id;
+  }
+  auto index_of = [&](int id) {
+    for (std::size_t k = 0; k < active_.size(); ++k)
+      if (active_[k].id == id) return k;
+    return active_.size();
+  };
+  std::vector<int> touched;  // events whose baselines grew: sorted again below
   for (std::size_t c = first; c < sim.cracks.size(); ++c) {
     const Crack& cr = sim.cracks[c];
-    std::vector<std::size_t> hit;
-    for (std::size_t k = 0; k < active_.size(); ++k)
-      if (contains(active_[k].balls, cr.a) || contains(active_[k].balls, cr.b)) hit.push_back(k);
-    if (hit.empty()) {
+    const int ia = owner_[cr.a], ib = owner_[cr.b];
+    std::size_t k;
+    if (ia < 0 && ib < 0) {  // a new event
       active_.emplace_back();
       Active& e = active_.back();
+      e.id = next_id_++;
       e.ev.t_start = cr.time, e.ev.step_start = cr.step;
-      hit.push_back(active_.size() - 1);
+      k = active_.size() - 1;
+    } else {
+      k = index_of(ia >= 0 ? ia : ib);
+      if (ia >= 0 && ib >= 0 && ia != ib) {  // the crack bridges two events: merge the second
+        const std::size_t o_k = index_of(ib);
+        Active& e = active_[k];
+        Active& o = active_[o_k];
+        for (Index p : o.balls) owner_[p] = e.id, e.balls.push_back(p);
+        e.baseline.insert(e.baseline.end(), o.baseline.begin(), o.baseline.end());
+        e.crack_sum += o.crack_sum;
+        e.ev.cracks += o.ev.cracks, e.ev.tension += o.ev.tension, e.ev.shear += o.ev.shear;
+        e.ev.t_start = std::min(e.ev.t_start, o.ev.t_start), e.ev.step_start = std::min(e.ev.step_start, o.ev.step_start);
+        if (scalar_moment(o.tensor) > scalar_moment(e.tensor)) e.tensor = o.tensor;
+        active_.erase(active_.begin() + static_cast<std::ptrdiff_t>(o_k));
+        if (o_k < k) --k;
+      }
     }
-    Active& e = active_[hit[0]];
-    for (std::size_t h = hit.size(); h-- > 1;) {  // merge the others into the first
-      Active& o = active_[hit[h]];
-      for (Index p : o.balls)
-        if (!contains(e.balls, p)) e.balls.push_back(p);
-      for (const Baseline& b : o.baseline) e.baseline.push_back(b);
-      e.crack_sum += o.crack_sum;
-      e.ev.cracks += o.ev.cracks, e.ev.tension += o.ev.tension, e.ev.shear += o.ev.shear;
-      e.ev.t_start = std::min(e.ev.t_start, o.ev.t_start), e.ev.step_start = std::min(e.ev.step_start, o.ev.step_start);
-      if (scalar_moment(o.tensor) > scalar_moment(e.tensor)) e.tensor = o.tensor;
-      active_.erase(active_.begin() + static_cast<std::ptrdiff_t>(hit[h]));
-    }
-    std::sort(e.baseline.begin(), e.baseline.end(),
-              [](const Baseline& l, const Baseline& r) { return l.ball != r.ball ? l.ball < r.ball : l.neighbour < r.neighbour; });
+    Active& e = active_[k];
     add_ball(e, sim, cr.a);
     add_ball(e, sim, cr.b);
     e.crack_sum += cr.x;
     ++e.ev.cracks;
     (cr.mode == CrackMode::Tension ? e.ev.tension : e.ev.shear) += 1;
     e.t_last = cr.time;
+    if (std::find(touched.begin(), touched.end(), e.id) == touched.end()) touched.push_back(e.id);
   }
+  for (Active& e : active_)  // baselines sorted by (ball, neighbour) for the look-ups of tensor_now
+    if (std::find(touched.begin(), touched.end(), e.id) != touched.end())
+      std::sort(e.baseline.begin(), e.baseline.end(), [](const Baseline& l, const Baseline& r) {
+        return l.ball != r.ball ? l.ball < r.ball : l.neighbour < r.neighbour;
+      });
   for (std::size_t k = 0; k < active_.size();) {
     Active& e = active_[k];
     const std::array<double, 6> m = tensor_now(e, sim);
@@ -155,10 +172,10 @@ void get(std::istream& i, T& v) {
 }  // namespace
 
 void AcousticEmission::save(std::ostream& o) const {
-  put(o, on), put(o, event_duration), put(o, mw_constant);
+  put(o, on), put(o, event_duration), put(o, mw_constant), put(o, next_id_);
   put(o, static_cast<std::uint64_t>(active_.size()));
   for (const Active& e : active_) {
-    put(o, e.ev), put(o, e.t_last), put(o, e.crack_sum), put(o, e.tensor);
+    put(o, e.id), put(o, e.ev), put(o, e.t_last), put(o, e.crack_sum), put(o, e.tensor);
     put(o, static_cast<std::uint64_t>(e.balls.size()));
     for (Index b : e.balls) put(o, b);
     put(o, static_cast<std::uint64_t>(e.baseline.size()));
@@ -167,12 +184,13 @@ void AcousticEmission::save(std::ostream& o) const {
 }
 
 void AcousticEmission::load(std::istream& i) {
-  get(i, on), get(i, event_duration), get(i, mw_constant);
+  get(i, on), get(i, event_duration), get(i, mw_constant), get(i, next_id_);
   std::uint64_t n;
   get(i, n);
   active_.assign(n, Active{});
+  owner_.clear();  // rebuilt from the events at the next cycle
   for (Active& e : active_) {
-    get(i, e.ev), get(i, e.t_last), get(i, e.crack_sum), get(i, e.tensor);
+    get(i, e.id), get(i, e.ev), get(i, e.t_last), get(i, e.crack_sum), get(i, e.tensor);
     std::uint64_t m;
     get(i, m);
     e.balls.resize(m);

@@ -59,6 +59,7 @@ class AcousticEmission {
     Vec3 force;  ///< force `ball` exerted on `neighbour` when `ball` joined
   };
   struct Active {
+    int id = 0;                      ///< label of its balls in owner_
     AEEvent ev;
     double t_last = 0.0;
     std::vector<Index> balls;        ///< source balls
@@ -67,6 +68,8 @@ class AcousticEmission {
     std::array<double, 6> tensor{};  ///< tensor of the largest M0 so far
   };
   std::vector<Active> active_;
+  std::vector<int> owner_;  ///< per ball: id of the active event holding it, -1 if none
+  int next_id_ = 0;
 
   void add_ball(Active& e, const Simulation& sim, Index p);
   std::array<double, 6> tensor_now(const Active& e, const Simulation& sim) const;
