@@ -289,6 +289,27 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   if (auto b = root.optional_table("bonds")) {
     s.bonds_install = b->string("install", {"none", "touching"});
     s.bond_gap = b->number("gap", Range::non_negative("-"), 1e-6);
+    for (SceneTable t : b->tables("exclude")) {
+      BondExclusion e;
+      const std::string shape = t.string("shape", {"sphere", "box", "slab", "cut"});
+      if (shape == "sphere") {
+        e.kind = BondExclusion::Kind::Sphere;
+        e.point = t.vec3("centre", "m");
+        e.radius = t.number("radius", Range::positive("m"));
+      } else if (shape == "box") {
+        e.kind = BondExclusion::Kind::Box;
+        e.lo = t.vec3("lo", "m");
+        e.hi = t.vec3("hi", "m");
+      } else {
+        e.kind = shape == "slab" ? BondExclusion::Kind::Slab : BondExclusion::Kind::Cut;
+        e.point = t.vec3("point", "m");
+        e.normal = unit(t, "normal", Vec3::UnitZ());
+        if (shape == "slab") e.thickness = t.number("thickness", Range::positive("m"));
+        else e.radius = t.number("radius", Range::non_negative("m"), 0.0);
+      }
+      t.finish();
+      s.bond_exclusions.push_back(e);
+    }
     b->finish();
     if (s.bonds_install == "touching" && s.bond.Ec == 0.0)
       throw InputError("scene error: bonds.install = \"touching\" needs a [material.parallel_bond] table");
@@ -387,7 +408,7 @@ PackingReport build_simulation(const Scene& scene, Simulation& sim) {
   }
   sim.neighbors.skin = scene.skin;
   sim.prepare();
-  if (scene.bonds_install == "touching") sim.install_bonds(scene.bond_gap);
+  if (scene.bonds_install == "touching") sim.install_bonds(scene.bond_gap, scene.bond_exclusions);
   sim.prepare();
   sim.energy = EnergyLedger{};
   sim.energy.on = scene.energy;  // the ledger covers the run, not genesis

@@ -76,6 +76,7 @@ struct Scene {
   BallSource balls;
   std::string bonds_install = "none";  ///< "none" | "touching"
   double bond_gap = 1e-6;              ///< relative gap tolerance for installing bonds
+  std::vector<BondExclusion> bond_exclusions;  ///< [[bonds.exclude]]: unbonded regions and cut planes
   std::vector<Wall> walls;
   std::vector<GroupSpec> groups;
   OutputSpec output;

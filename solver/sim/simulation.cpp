@@ -132,7 +132,7 @@ double Simulation::estimate_critical_dt() {
   return crit;
 }
 
-std::int64_t Simulation::install_bonds(double gap_ratio) {
+std::int64_t Simulation::install_bonds(double gap_ratio, const std::vector<BondExclusion>& exclusions) {
   if (neighbors.needs_rebuild(balls)) neighbors.rebuild(balls, pairs, bonds);
   std::int64_t added = 0;
   for (Pair& p : pairs) {
@@ -141,6 +141,10 @@ std::int64_t Simulation::install_bonds(double gap_ratio) {
     const Vec3 l = balls.x[p.b] - balls.x[p.a];
     const double d = l.norm();
     if (d - Ra - Rb > gap_ratio * 0.5 * (Ra + Rb)) continue;
+    const Vec3 xc = balls.x[p.a] + (Ra - 0.5 * (Ra + Rb - d)) * (l / d);
+    bool excluded = false;
+    for (const BondExclusion& e : exclusions) excluded = excluded || e.excludes(balls.x[p.a], balls.x[p.b], xc);
+    if (excluded) continue;
     ParallelBond pb;
     pb.a = p.a, pb.b = p.b;
     pb.R = bond.lambda * std::min(Ra, Rb);

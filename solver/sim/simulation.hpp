@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "bond/bond_exclusion.hpp"
 #include "bond/parallel_bond.hpp"
 #include "core/balls.hpp"
 #include "core/material.hpp"
@@ -60,8 +61,9 @@ class Simulation {
   /// Advance one time step.
   void cycle();
   /// Install a parallel bond between every pair whose surface gap is at most
-  /// gap_ratio * (R_A + R_B)/2, with strengths drawn from bond_rng (physics.md 4.4, 8 step 4).
-  std::int64_t install_bonds(double gap_ratio);
+  /// gap_ratio * (R_A + R_B)/2, with strengths drawn from bond_rng (physics.md 4.4, 8 step 4),
+  /// except where an exclusion (unbonded region, cut plane) applies.
+  std::int64_t install_bonds(double gap_ratio, const std::vector<BondExclusion>& exclusions = {});
   /// Critical time step estimate of physics.md section 6 from the current contacts [s].
   double estimate_critical_dt();
 

@@ -142,3 +142,32 @@ TEST_CASE("bond strengths are drawn per bond from a seeded normal distribution, 
   Rng r1(9), r2(9);
   for (int k = 0; k < 100; ++k) REQUIRE(r1.normal() == r2.normal());
 }
+
+TEST_CASE("bond exclusions: unbonded sphere, box and slab regions, and planes no bond crosses", "[bond]") {
+  // A simple cubic lattice of 5 x 5 x 5 touching balls holds 3 n^2 (n - 1) = 300 bonds.
+  auto lattice_bonds = [](const std::vector<BondExclusion>& ex) {
+    Simulation s;
+    thesis_material(s);
+    for (int i = 0; i < 5; ++i)
+      for (int j = 0; j < 5; ++j)
+        for (int k = 0; k < 5; ++k) add_ball(s, Vec3(2 * R * i, 2 * R * j, 2 * R * k), R);
+    s.prepare();
+    return s.install_bonds(1e-6, ex);
+  };
+  CHECK(lattice_bonds({}) == 300);
+  BondExclusion cut;
+  cut.kind = BondExclusion::Kind::Cut, cut.point = Vec3(0, 0, 3 * R), cut.normal = Vec3::UnitZ();
+  CHECK(lattice_bonds({cut}) == 300 - 25);  // every vertical bond between layers 1 and 2
+  cut.point = Vec3(4 * R, 4 * R, 3 * R), cut.radius = 2.5 * R;
+  CHECK(lattice_bonds({cut}) == 300 - 5);   // only those within the disc
+  BondExclusion slab;
+  slab.kind = BondExclusion::Kind::Slab, slab.point = Vec3(0, 0, 4 * R), slab.normal = Vec3::UnitZ(), slab.thickness = R;
+  CHECK(lattice_bonds({slab}) == 300 - 40);  // the horizontal bonds of layer 2
+  BondExclusion sphere;
+  sphere.kind = BondExclusion::Kind::Sphere, sphere.point = Vec3(4 * R, 4 * R, 4 * R), sphere.radius = 1.1 * R;
+  CHECK(lattice_bonds({sphere}) == 300 - 6);  // the six bonds of the centre ball
+  BondExclusion box;
+  box.kind = BondExclusion::Kind::Box, box.lo = Vec3(-R, -R, -R), box.hi = Vec3(9 * R, 9 * R, 0.5 * R);
+  CHECK(lattice_bonds({box}) == 300 - 40);   // the horizontal bonds of layer 0
+  CHECK(lattice_bonds({cut, sphere}) == 300 - 5 - 6 + 1);  // one bond is in both
+}

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: MIT
+// Where no parallel bond is installed (thesis 5.2.2 Fig 5.6 weak region, 6.1 joints):
+//  - region: an unbonded sphere, box, or slab of a thickness about a plane, judged by the
+//    contact point of the pair;
+//  - cut: a plane (optionally a disc of a radius about its point) that no bond may cross,
+//    judged by the two ball centres lying on opposite sides.
+#pragma once
+#include <cmath>
+
+#include "core/types.hpp"
+
+namespace bpm {
+
+struct BondExclusion {
+  enum class Kind { Sphere, Box, Slab, Cut } kind = Kind::Sphere;
+  Vec3 point = Vec3::Zero();   ///< sphere centre, slab or cut plane point [m]
+  Vec3 normal = Vec3::UnitZ(); ///< slab / cut plane unit normal
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  ///< box corners [m]
+  double radius = 0.0;         ///< sphere radius; cut: disc radius (0: infinite plane) [m]
+  double thickness = 0.0;      ///< slab thickness [m]
+
+  /// True if a bond between balls at xa and xb, touching at xc, is not to be installed.
+  bool excludes(const Vec3& xa, const Vec3& xb, const Vec3& xc) const {
+    switch (kind) {
+      case Kind::Sphere: return (xc - point).norm() <= radius;
+      case Kind::Box: return (xc.array() >= lo.array()).all() && (xc.array() <= hi.array()).all();
+      case Kind::Slab: return std::abs((xc - point).dot(normal)) <= 0.5 * thickness;
+      case Kind::Cut: {
+        const double da = (xa - point).dot(normal), db = (xb - point).dot(normal);
+        if ((da > 0.0) == (db > 0.0)) return false;
+        const Vec3 in_plane = (xc - point) - (xc - point).dot(normal) * normal;
+        return radius <= 0.0 || in_plane.norm() <= radius;
+      }
+    }
+    return false;
+  }
+};
+
+}  // namespace bpm
