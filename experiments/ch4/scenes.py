@@ -96,6 +96,22 @@ progress_seconds = 30
 """
 
 
+def tested_sample(sample, steps):
+    """Run, material and balls of a test on a genesis sample, bonded where the balls touch."""
+    return f"""[run]
+seed = {SEED}
+steps = {steps}
+
+{MATERIAL.format(**TABLE_4_3)}
+[balls]
+source = "file"
+file = "{sample}"
+
+[bonds]
+install = "touching"
+"""
+
+
 def compression(name, sample, r, h, sigma3, v, steps, checkpoint):
     """Uniaxial (sigma3 = 0: no cylinder, gauge balls) or triaxial (servo cylinder) test."""
     m = TABLE_4_3
@@ -123,18 +139,7 @@ z_hi = {0.1 * h}
                                  top_extra=f"{servo}\nvelocity = [0.0, 0.0, {-v}]\nramp_steps = {ramp}",
                                  bottom_extra=f"{servo}\nvelocity = [0.0, 0.0, {v}]\nramp_steps = {ramp}")
     return f"""# Chapter 4 {'uniaxial' if sigma3 == 0 else f'triaxial ({sigma3 / 1e6:g} MPa)'} compression (thesis 4.3, 4.6).
-[run]
-seed = {SEED}
-steps = {steps}
-
-{MATERIAL.format(**m)}
-[balls]
-source = "file"
-file = "{sample}"
-
-[bonds]
-install = "touching"
-
+{tested_sample(sample, steps)}
 {walls}
 {gauge}
 [[stop]]
@@ -154,20 +159,8 @@ progress_seconds = 30
 
 def brazilian(name, sample, r, t, v, steps, checkpoint):
     """Diametral compression of a disc between two planes (thesis 2.2.3, 4.3)."""
-    m = TABLE_4_3
     return f"""# Chapter 4 Brazilian test (thesis 4.3): disc of diameter {2 * r} m, thickness {t} m, loaded along x.
-[run]
-seed = {SEED}
-steps = {steps}
-
-{MATERIAL.format(**m)}
-[balls]
-source = "file"
-file = "{sample}"
-
-[bonds]
-install = "touching"
-
+{tested_sample(sample, steps)}
 [[walls]]
 name = "xplus"
 type = "plane"

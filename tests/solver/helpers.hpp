@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Small builders shared by the solver tests.
 #pragma once
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "io/scene.hpp"
@@ -41,6 +45,37 @@ inline double strain_energy(const Simulation& s) {
     if (p.bond >= 0 && s.bonds[p.bond].intact) e += s.bonds[p.bond].strain_energy();
   }
   return e;
+}
+
+/// Whole text of a file.
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/// Replace every {key} of a template.
+inline std::string fill(std::string text, const std::map<std::string, std::string>& values) {
+  for (const auto& [k, v] : values)
+    for (std::size_t p; (p = text.find("{" + k + "}")) != std::string::npos;) text.replace(p, k.size() + 2, v);
+  return text;
+}
+
+/// The test block of tests/scenes/block.toml.in: a bonded packing (radii rmin..rmax) in six
+/// walls with the top platen moving down at platen_speed; `output` goes into [output].
+inline std::string block_scene(const std::string& out, double rmin, double rmax, double damping, std::int64_t steps,
+                               const std::string& output = "", double platen_speed = 0.05) {
+  const std::string dir = std::string(BPM_TEST_DIR) + "/scenes/";
+  auto num = [](double x) {
+    std::ostringstream s;
+    s << x;
+    return s.str();
+  };
+  const std::string balls = fill(read_text(dir + "block_packing.toml.in"), {{"rmin", num(rmin)}, {"rmax", num(rmax)}});
+  std::string text = fill(read_text(dir + "block.toml.in"), {{"steps", std::to_string(steps)}, {"damping", num(damping)},
+                                                               {"balls", balls}, {"out", out}, {"output", "progress = false\n" + output}});
+  const std::string v = "velocity = [0.0, 0.0, -0.05]";
+  return text.replace(text.find(v), v.size(), "velocity = [0.0, 0.0, " + num(-platen_speed) + "]");
 }
 
 /// Path of a scratch file under the build tree.

@@ -3,8 +3,6 @@
 // breaking runs.
 #include <catch2/catch.hpp>
 #include <cstdio>
-#include <fstream>
-#include <map>
 
 #include "helpers.hpp"
 
@@ -15,26 +13,10 @@ using bpm::test::thesis_material;
 namespace {
 constexpr double R = 2.5e-4;
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-std::string replace_all(std::string t, const std::string& from, const std::string& to) {
-  for (std::size_t p; (p = t.find(from)) != std::string::npos;) t.replace(p, from.size(), to);
-  return t;
-}
-
-/// The test block of tests/scenes/block.toml.in, built and ready to cycle, ledger on.
+/// The test block, built and ready to cycle, ledger on.
 void block(Simulation& s, double damping, double platen_speed) {
-  const std::string dir = std::string(BPM_TEST_DIR) + "/scenes/";
-  std::string balls = replace_all(replace_all(read_file(dir + "block_packing.toml.in"), "{rmin}", "0.09e-3"), "{rmax}", "0.15e-3");
-  std::string text = read_file(dir + "block.toml.in");
-  text = replace_all(text, "{balls}", balls);
-  text = replace_all(text, "{steps}", "10"), text = replace_all(text, "{damping}", std::to_string(damping));
-  text = replace_all(text, "{out}", bpm::test::scratch("energy.h5"));
-  text = replace_all(text, "{output}", "progress = false\n[monitors]\nenergy = true");
-  text = replace_all(text, "velocity = [0.0, 0.0, -0.05]", "velocity = [0.0, 0.0, " + std::to_string(-platen_speed) + "]");
+  const std::string text = bpm::test::block_scene(bpm::test::scratch("energy.h5"), 0.09e-3, 0.15e-3, damping, 10,
+                                                  "[monitors]\nenergy = true", platen_speed);
   build_simulation(parse_scene(text, "block"), s);
   REQUIRE(s.energy.on);
 }

@@ -6,9 +6,6 @@
 #include <catch2/catch.hpp>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <map>
-#include <sstream>
 #include <set>
 
 #include "genesis/packing.hpp"
@@ -17,36 +14,10 @@
 #include "sim/run.hpp"
 
 using namespace bpm;
+using bpm::test::block_scene;
 using bpm::test::thesis_material;
 
 namespace {
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  REQUIRE(in);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-/// Replace every {key} of a template.
-std::string fill(std::string text, const std::map<std::string, std::string>& values) {
-  for (const auto& [k, v] : values)
-    for (std::size_t p; (p = text.find("{" + k + "}")) != std::string::npos;) text.replace(p, k.size() + 2, v);
-  return text;
-}
-
-/// The test block of tests/scenes/block.toml.in: a bonded packing in six walls, top platen moving down.
-std::string block_scene(const std::string& out, double rmin, double rmax, double damping, std::int64_t steps,
-                        const std::string& extra = "") {
-  const std::string dir = std::string(BPM_TEST_DIR) + "/scenes/";
-  auto num = [](double x) {
-    std::ostringstream s;
-    s << x;
-    return s.str();
-  };
-  const std::string balls = fill(read_text(dir + "block_packing.toml.in"), {{"rmin", num(rmin)}, {"rmax", num(rmax)}});
-  return fill(read_text(dir + "block.toml.in"), {{"steps", std::to_string(steps)}, {"damping", num(damping)},
-                                                  {"balls", balls}, {"out", out}, {"output", "progress = false\n" + extra}});
-}
 
 std::vector<double> read_dataset(const std::string& file, const std::string& name) {
   hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
