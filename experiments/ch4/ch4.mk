@@ -25,3 +25,9 @@ $(CH4_FIGDIR)/README.md: $(foreach r,$(CH4_RUNS),$(CH4_RUNDIR)/$(r).done) experi
 .PRECIOUS: $(CH4_RUNDIR)/%.toml $(CH4_RUNDIR)/%.done
 .PHONY: ch4
 ch4: $(CH4_FIGDIR)/README.md
+
+# Speed against error (not part of ch4: about 15 min at SIZE=small): the uniaxial test at
+# time-step safety factors 0.1 to 1.0 with the energy ledger on.
+.PHONY: ch4-timestep
+ch4-timestep: $(CH4_RUNDIR)/genesis.done | build
+	$(PY) experiments/ch4/timestep_study.py $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR) --bpm $(abspath $(BPM))
