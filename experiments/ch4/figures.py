@@ -260,8 +260,8 @@ def main(size, rundir, figdir):
              "", "Method: E and nu are least-squares slopes between 30 % and 60 % of the peak deviatoric stress; "
              "radial strain from gauge balls (uniaxial) or the servo cylinder (triaxial); crack initiation where the "
              "crack count reaches 5 % of its value at the peak; platen speed 0.5 x 5/s x h per platen.", "",
-             "Not yet here: the calibration command and Table 4.3 re-calibrated, Table 4.2 / Fig 4.2 (porosity-reduction "
-             "insertion), the loading-rate and resolution tables.", "",
+             "Not yet here: a re-calibrated Table 4.3 (`experiments/ch4/calibrate.py` exists but has not been run to "
+             "convergence), Table 4.2 / Fig 4.2 (porosity-reduction insertion), the loading-rate and resolution tables.", "",
              "Wall time of each run (s, 2 cores): " + ", ".join(f"{n} {t:.0f}" for n, t in times.items()) +
              f"; total {np.nansum(list(times.values())) / 60:.1f} min.", "",
              "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
