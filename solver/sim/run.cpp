@@ -160,13 +160,16 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   try {
     bool stopped = false;
     while (!stopped && !finished(scene, sim)) {
+      const double t_before = sim.time;
       sim.cycle();
       const std::int64_t s = sim.step;
       for (StopRule& r : stops) stopped = stop_reached(r, sim, stop_reason) || stopped;
       if (s % 100 == 0) sim.check_finite();
       if (s % scene.output.history_interval == 0) out.history_row(sim);
       out.collect_cracks(sim);
-      if (scene.output.snapshot_interval > 0 && s % scene.output.snapshot_interval == 0) {
+      bool snap = scene.output.snapshot_interval > 0 && s % scene.output.snapshot_interval == 0;
+      for (double t : scene.output.snapshot_times) snap = snap || (t_before < t && t <= sim.time);
+      if (snap) {
         const std::int64_t k = out.snapshot(sim);
         if (scene.output.vtk) write_vtk(vtk_path(scene, k), sim);
       }

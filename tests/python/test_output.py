@@ -13,7 +13,7 @@ from bpm_run import PACKING, run, write_scene
 
 def test_completed_run_has_the_documented_layout(bpm, tmp_path):
     out = tmp_path / "run.h5"
-    scene = write_scene(tmp_path / "s.toml", out, steps=400, output="snapshot_interval = 200")
+    scene = write_scene(tmp_path / "s.toml", out, steps=400, output="snapshot_interval = 200\nsnapshot_times = [0.3e-6]")
     r = run(bpm, scene)
     assert r.returncode == 0, r.stderr
     with h5py.File(out, "r") as f:
@@ -36,8 +36,11 @@ def test_completed_run_has_the_documented_layout(bpm, tmp_path):
         assert np.isclose(2e-3 - z[-1], 0.05 * (t[-1] - 100 * dt[0]), rtol=0.05)
         assert top["stress"][-1] > 0
         snaps = sorted(f["snapshots"])
-        assert snaps == ["000000", "000001", "000002"]
-        s = f["snapshots/000002"]
+        assert snaps == ["000000", "000001", "000002", "000003"]  # step 0, t = 0.3 us, steps 200 and 400
+        t1 = f["snapshots/000001"].attrs["time"]
+        assert 0.3e-6 <= t1 < 0.3e-6 + 2 * dt.max()
+        assert f["snapshots/000002"].attrs["step"] == 200
+        s = f["snapshots/000003"]
         n = s["radius"].shape[0]
         assert s["position"].shape == (n, 3) and s["velocity"].shape == (n, 3)
         assert s.attrs["step"] == 400
