@@ -10,13 +10,6 @@
 
 namespace bpm {
 
-bool Region::contains(const Vec3& x, double margin) const {
-  if (kind == Kind::Box)
-    return (x.array() >= lo.array() + margin).all() && (x.array() <= hi.array() - margin).all();
-  const Vec3 r = x - centre;
-  return r.head<2>().norm() <= radius - margin && std::abs(r.z()) <= 0.5 * height - margin;
-}
-
 Vec3 Region::random_point(Rng& rng, double margin) const {
   if (kind == Kind::Box) {
     Vec3 p;

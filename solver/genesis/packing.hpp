@@ -25,7 +25,6 @@ struct Region {
   double volume() const {
     return kind == Kind::Box ? (hi - lo).prod() : M_PI * radius * radius * height;
   }
-  bool contains(const Vec3& x, double margin = 0.0) const;
   Vec3 random_point(Rng& rng, double margin) const;
 };
 

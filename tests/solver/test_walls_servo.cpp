@@ -17,6 +17,16 @@ Wall plane(const std::string& name, const Vec3& p, const Vec3& n) {
   w.name = name, w.point = p, w.normal = n.normalized();
   return w;
 }
+/// One ball between a fixed floor and a servo-controlled top wall of 1 mm^2 loaded area.
+void one_ball_column(Simulation& s, const Servo& servo) {
+  thesis_material(s, 0.7);
+  add_ball(s, Vec3(0, 0, R), R);
+  s.walls.push_back(plane("bottom", Vec3::Zero(), Vec3::UnitZ()));
+  Wall top = plane("top", Vec3(0, 0, 2 * R + 1e-6), -Vec3::UnitZ());
+  top.area = 1e-6;
+  top.servo = servo;
+  s.walls.push_back(top);
+}
 }  // namespace
 
 TEST_CASE("finite walls act only over their extent; the cylinder pushes inward", "[wall]") {
@@ -41,13 +51,7 @@ TEST_CASE("finite walls act only over their extent; the cylinder pushes inward",
 
 TEST_CASE("servo on a one-ball column reaches the target stress within 1 % without overshoot", "[servo]") {
   Simulation s;
-  thesis_material(s, 0.7);
-  add_ball(s, Vec3(0, 0, R), R);
-  s.walls.push_back(plane("bottom", Vec3::Zero(), Vec3::UnitZ()));
-  Wall top = plane("top", Vec3(0, 0, 2 * R + 1e-6), -Vec3::UnitZ());
-  top.area = 1e-6;
-  top.servo.on = true, top.servo.target = 1e6, top.servo.alpha = 0.5, top.servo.vmax = 0.05;
-  s.walls.push_back(top);
+  one_ball_column(s, Servo{true, 1e6, 0.5, 0.05, 0});
   s.prepare();
   double max_stress = 0.0;
   for (int k = 0; k < 20000; ++k) {
@@ -100,14 +104,8 @@ TEST_CASE("cylinder servo holds 10 MPa within 1 % while platens compress a bonde
 
 TEST_CASE("a wall servo-controlled for N steps then moves at its ramped velocity", "[servo]") {
   Simulation s;
-  thesis_material(s, 0.7);
-  add_ball(s, Vec3(0, 0, R), R);
-  s.walls.push_back(plane("bottom", Vec3::Zero(), Vec3::UnitZ()));
-  Wall top = plane("top", Vec3(0, 0, 2 * R + 1e-6), -Vec3::UnitZ());
-  top.area = 1e-6;
-  top.servo = Servo{true, 1e6, 0.5, 0.05, 5000};
-  top.velocity = Vec3(0, 0, -0.01), top.ramp_steps = 100, top.ramp_start = 5000;
-  s.walls.push_back(top);
+  one_ball_column(s, Servo{true, 1e6, 0.5, 0.05, 5000});
+  s.walls[1].velocity = Vec3(0, 0, -0.01), s.walls[1].ramp_steps = 100, s.walls[1].ramp_start = 5000;
   s.prepare();
   for (int k = 0; k < 5000; ++k) s.cycle();
   CHECK(s.walls[1].stress == Approx(1e6).epsilon(0.01));  // the servo phase reached its target
