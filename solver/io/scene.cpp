@@ -324,6 +324,11 @@ Scene parse_scene(const std::string& text, const std::string& path) {
     if (auto a = m->optional_table("acoustic_emission")) {
       s.ae_shear_wave_speed = a->number("shear_wave_speed", Range::positive("m/s"));
       s.ae_mw_constant = a->number("mw_constant", Range::closed(0.0, 20.0, "-"), 6.0);
+      s.ae_p_wave_speed = a->number("p_wave_speed", Range::positive("m/s"), 0.0);
+      if (a->has("sphere_cap") && s.ae_p_wave_speed == 0.0)
+        a->fail("sphere_cap", "needs p_wave_speed, which switches the measurement sphere on");
+      s.ae_sphere_cap = a->number("sphere_cap", Range::positive("m"), 0.0);
+      s.ae_event_damping = a->number("event_damping", Range{0.0, 1.0, false, true, "-"}, -1.0);
       a->finish();
     }
     m->finish();
@@ -419,6 +424,10 @@ PackingReport build_simulation(const Scene& scene, Simulation& sim) {
     sim.ae.on = true;
     sim.ae.event_duration = 4.0 * rmean / scene.ae_shear_wave_speed;  // thesis eq 3.17
     sim.ae.mw_constant = scene.ae_mw_constant;
+    sim.ae.p_wave_speed = scene.ae_p_wave_speed;
+    // r_cap: the thesis gives none; default two single-crack radii V_P T_ev (physics.md 13.4)
+    sim.ae.sphere_cap = scene.ae_sphere_cap > 0.0 ? scene.ae_sphere_cap : 2.0 * scene.ae_p_wave_speed * sim.ae.event_duration;
+    sim.ae.event_damping = scene.ae_event_damping;
   }
   return report;
 }

@@ -85,6 +85,9 @@ struct Scene {
   bool energy = false;                 ///< [monitors] energy: the energy ledger
   double ae_shear_wave_speed = 0.0;    ///< [monitors.acoustic_emission]: V_S [m/s]; 0: off
   double ae_mw_constant = 6.0;
+  double ae_p_wave_speed = 0.0;        ///< V_P [m/s]: measurement-sphere estimate; 0: off
+  double ae_sphere_cap = 0.0;          ///< r_cap [m]; 0: 2 V_P T_ev
+  double ae_event_damping = -1.0;      ///< dynamic damping alpha near events; < 0: off
   double skin = 0.0;                   ///< Verlet skin [m]; 0: 0.4 x mean radius
 };
 

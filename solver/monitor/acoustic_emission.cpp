@@ -30,6 +30,11 @@ inline Vec3 force_by(const Simulation& sim, Index ent, Index& neighbour) {
   return f;
 }
 
+inline double ball_kinetic(const Simulation& sim, Index i) {
+  if (sim.balls.fixed[i]) return 0.0;
+  return 0.5 * sim.balls.mass[i] * sim.balls.v[i].squaredNorm() + 0.5 * sim.balls.inertia[i] * sim.balls.w[i].squaredNorm();
+}
+
 inline Vec3 contact_point(const Simulation& sim, const Pair& pr) {
   const Vec3 l = sim.balls.x[pr.b] - sim.balls.x[pr.a];
   const double d = l.norm();
@@ -43,11 +48,42 @@ void AcousticEmission::add_ball(Active& e, const Simulation& sim, Index p) {
   owner_[p] = e.id;
   e.balls.push_back(p);
   const auto& nl = sim.neighbors;
+  const bool dyn = dynamic_damping();
+  if (dyn) e.near.push_back(p), ++near_[p];
   for (Index k = nl.ball_start[p]; k < nl.ball_start[p + 1]; ++k) {
     Index q;
     const Vec3 f = force_by(sim, nl.ball_entry[k], q);
     if (f.squaredNorm() > 0.0) e.baseline.push_back({p, q, f});
+    if (dyn) e.near.push_back(q), ++near_[q];
   }
+}
+
+void AcousticEmission::gather(Active& e, const Simulation& sim, const Crack& c) {
+  // Breadth-first through the contact graph from the crack's balls, keeping balls within r_cap.
+  const auto& nl = sim.neighbors;
+  const double cap2 = sphere_cap * sphere_cap;
+  std::vector<Index> queue;
+  auto visit = [&](Index i) {
+    if (gatherer_[i] == e.id || (sim.balls.x[i] - c.x).squaredNorm() > cap2) return;
+    gatherer_[i] = e.id;
+    e.gathered.emplace_back(i, ball_kinetic(sim, i));
+    queue.push_back(i);
+  };
+  visit(c.a), visit(c.b);
+  for (std::size_t h = 0; h < queue.size(); ++h)
+    for (Index k = nl.ball_start[queue[h]]; k < nl.ball_start[queue[h] + 1]; ++k) {
+      const Pair& pr = sim.pairs[nl.ball_entry[k] >> 1];
+      visit(nl.ball_entry[k] & 1 ? pr.a : pr.b);
+    }
+}
+
+double AcousticEmission::sphere_change(const Active& e, const Simulation& sim) const {
+  const Vec3 xE = e.crack_sum / static_cast<double>(e.ev.cracks);
+  const double rm = std::min(static_cast<double>(e.ev.cracks) * p_wave_speed * event_duration, sphere_cap);
+  double change = 0.0;
+  for (const auto& [i, base] : e.gathered)
+    if ((sim.balls.x[i] - xE).squaredNorm() <= rm * rm) change += ball_kinetic(sim, i) - base;
+  return change;
 }
 
 std::array<double, 6> AcousticEmission::tensor_now(const Active& e, const Simulation& sim) const {
@@ -83,20 +119,31 @@ std::array<double, 6> AcousticEmission::tensor_now(const Active& e, const Simula
 
 void AcousticEmission::close(Active& e) {
   for (Index p : e.balls) owner_[p] = -1;
+  for (const auto& g : e.gathered) gatherer_[g.first] = -1;
+  for (Index p : e.near) --near_[p];
   e.ev.t_end = e.t_last;
   e.ev.location = e.crack_sum / static_cast<double>(e.ev.cracks);
   e.ev.tensor = e.tensor;
   e.ev.M0 = scalar_moment(e.tensor);
   e.ev.Mw = e.ev.M0 > 0.0 ? 2.0 / 3.0 * std::log10(e.ev.M0) - mw_constant : std::numeric_limits<double>::quiet_NaN();
+  e.ev.kanamori = e.ev.M0 > 0.0 ? kanamori_energy(e.ev.Mw) : 0.0;
   closed.push_back(e.ev);
 }
 
 void AcousticEmission::after_cycle(const Simulation& sim, std::size_t first) {
   if (owner_.size() != sim.balls.size()) {  // first call, or after a restart
     owner_.assign(sim.balls.size(), -1);
-    for (const Active& e : active_)
+    gatherer_.assign(p_wave_speed > 0.0 ? sim.balls.size() : 0, -1);
+    near_.assign(dynamic_damping() ? sim.balls.size() : 0, 0);
+    for (const Active& e : active_) {
       for (Index p : e.balls) owner_[p] = e.id;
+      for (const auto& g : e.gathered) gatherer_[g.first] = e.id;
+      for (Index p : e.near) ++near_[p];
+    }
   }
+  if (active_.empty() && first == sim.cracks.size()) return;
+  // Kinetic energy of the velocities at t - dt/2: the motion before this cycle's cracks act.
+  const double ek_now = sim.energy.on && sim.energy.started ? sim.energy.kinetic : sim.kinetic_energy();
   auto index_of = [&](int id) {
     for (std::size_t k = 0; k < active_.size(); ++k)
       if (active_[k].id == id) return k;
@@ -112,6 +159,7 @@ void AcousticEmission::after_cycle(const Simulation& sim, std::size_t first) {
       Active& e = active_.back();
       e.id = next_id_++;
       e.ev.t_start = cr.time, e.ev.step_start = cr.step;
+      e.ek_before = ek_now;
       k = active_.size() - 1;
     } else {
       k = index_of(ia >= 0 ? ia : ib);
@@ -123,7 +171,13 @@ void AcousticEmission::after_cycle(const Simulation& sim, std::size_t first) {
         e.baseline.insert(e.baseline.end(), o.baseline.begin(), o.baseline.end());
         e.crack_sum += o.crack_sum;
         e.ev.cracks += o.ev.cracks, e.ev.tension += o.ev.tension, e.ev.shear += o.ev.shear;
+        if (o.ev.t_start < e.ev.t_start) e.ek_before = o.ek_before;  // the earlier event's baseline
         e.ev.t_start = std::min(e.ev.t_start, o.ev.t_start), e.ev.step_start = std::min(e.ev.step_start, o.ev.step_start);
+        e.ev.kinetic_whole = std::max(e.ev.kinetic_whole, o.ev.kinetic_whole);
+        e.ev.kinetic_sphere = std::max(e.ev.kinetic_sphere, o.ev.kinetic_sphere);
+        for (const auto& g : o.gathered)
+          if (gatherer_[g.first] != e.id) gatherer_[g.first] = e.id, e.gathered.push_back(g);
+        e.near.insert(e.near.end(), o.near.begin(), o.near.end());
         if (scalar_moment(o.tensor) > scalar_moment(e.tensor)) e.tensor = o.tensor;
         active_.erase(active_.begin() + static_cast<std::ptrdiff_t>(o_k));
         if (o_k < k) --k;
@@ -132,6 +186,7 @@ void AcousticEmission::after_cycle(const Simulation& sim, std::size_t first) {
     Active& e = active_[k];
     add_ball(e, sim, cr.a);
     add_ball(e, sim, cr.b);
+    if (p_wave_speed > 0.0) gather(e, sim, cr);
     e.crack_sum += cr.x;
     ++e.ev.cracks;
     (cr.mode == CrackMode::Tension ? e.ev.tension : e.ev.shear) += 1;
@@ -147,6 +202,8 @@ void AcousticEmission::after_cycle(const Simulation& sim, std::size_t first) {
     Active& e = active_[k];
     const std::array<double, 6> m = tensor_now(e, sim);
     if (scalar_moment(m) > scalar_moment(e.tensor)) e.tensor = m;
+    e.ev.kinetic_whole = std::max(e.ev.kinetic_whole, ek_now - e.ek_before);
+    if (p_wave_speed > 0.0) e.ev.kinetic_sphere = std::max(e.ev.kinetic_sphere, sphere_change(e, sim));
     if (sim.time - e.t_last > event_duration) {
       close(e);
       active_.erase(active_.begin() + static_cast<std::ptrdiff_t>(k));
@@ -172,7 +229,8 @@ void get(std::istream& i, T& v) {
 }  // namespace
 
 void AcousticEmission::save(std::ostream& o) const {
-  put(o, on), put(o, event_duration), put(o, mw_constant), put(o, next_id_);
+  put(o, on), put(o, event_duration), put(o, mw_constant), put(o, p_wave_speed), put(o, sphere_cap);
+  put(o, event_damping), put(o, next_id_);
   put(o, static_cast<std::uint64_t>(active_.size()));
   for (const Active& e : active_) {
     put(o, e.id), put(o, e.ev), put(o, e.t_last), put(o, e.crack_sum), put(o, e.tensor);
@@ -180,11 +238,17 @@ void AcousticEmission::save(std::ostream& o) const {
     for (Index b : e.balls) put(o, b);
     put(o, static_cast<std::uint64_t>(e.baseline.size()));
     for (const Baseline& b : e.baseline) put(o, b);
+    put(o, e.ek_before);
+    put(o, static_cast<std::uint64_t>(e.gathered.size()));
+    for (const auto& g : e.gathered) put(o, g.first), put(o, g.second);
+    put(o, static_cast<std::uint64_t>(e.near.size()));
+    for (Index b : e.near) put(o, b);
   }
 }
 
 void AcousticEmission::load(std::istream& i) {
-  get(i, on), get(i, event_duration), get(i, mw_constant), get(i, next_id_);
+  get(i, on), get(i, event_duration), get(i, mw_constant), get(i, p_wave_speed), get(i, sphere_cap);
+  get(i, event_damping), get(i, next_id_);
   std::uint64_t n;
   get(i, n);
   active_.assign(n, Active{});
@@ -198,6 +262,13 @@ void AcousticEmission::load(std::istream& i) {
     get(i, m);
     e.baseline.resize(m);
     for (Baseline& b : e.baseline) get(i, b);
+    get(i, e.ek_before);
+    get(i, m);
+    e.gathered.resize(m);
+    for (auto& g : e.gathered) get(i, g.first), get(i, g.second);
+    get(i, m);
+    e.near.resize(m);
+    for (Index& b : e.near) get(i, b);
   }
   closed.clear();
 }

@@ -9,9 +9,18 @@
 //    every step, M_ij = sum over the source balls' contacts of dF_i (x^c_j - x_E,j) (eq 3.18),
 //    dF = force now - baseline, x_E the centroid of the event's cracks. Contacts between two
 //    source balls cancel and are skipped. The event keeps the tensor of largest scalar moment.
-//  - Work per step touches only the contacts of active events' balls.
+//  - Kinetic-energy estimates of the radiated energy (physics.md 13.4; thesis 5.1.4, 5.2.3):
+//    whole sample, E_K = max over the event's life of E_k(t) - E_k just before its first crack;
+//    measurement sphere, the same change summed over the balls within r_m = min(N_cracks V_P T_ev,
+//    r_cap) of the event's centroid, each ball against its kinetic energy when it was first
+//    gathered (balls within r_cap of a crack, found through the contact graph, at that crack).
+//  - Kanamori radiated energy log10 E_s = 1.5 M_w + 4.8 [J] (physics.md 14.5).
+//  - Dynamic damping (Hazzard et al. 2000; thesis 5.1.3): optionally, the source balls of active
+//    events and their neighbours are damped with their own, lower coefficient.
+//  - Work per step touches only the balls and contacts of active events.
 #pragma once
 #include <array>
+#include <cmath>
 #include <iosfwd>
 #include <vector>
 
@@ -30,7 +39,13 @@ struct AEEvent {
   std::array<double, 6> tensor{};  ///< M_xx, M_yy, M_zz, M_xy, M_xz, M_yz [N m]
   double M0 = 0.0, Mw = 0.0;       ///< scalar moment sqrt(sum M_ij^2 / 2) [N m]; 2/3 log10 M0 - C
   std::int64_t cracks = 0, tension = 0, shear = 0;
+  double kinetic_whole = 0.0;      ///< whole-sample kinetic-energy estimate [J]
+  double kinetic_sphere = 0.0;     ///< measurement-sphere estimate [J] (0 when the sphere is off)
+  double kanamori = 0.0;           ///< Kanamori radiated energy from M_w [J]
 };
+
+/// Kanamori (1977) radiated energy, log10 E_s = 1.5 M_w + 4.8 with E_s in joules (physics.md 14.5).
+inline double kanamori_energy(double Mw) { return std::pow(10.0, 1.5 * Mw + 4.8); }
 
 /// Scalar moment of a symmetric tensor, M0 = sqrt(sum_ij M_ij^2 / 2) (Silver & Jordan 1982).
 double scalar_moment(const std::array<double, 6>& m);
@@ -40,6 +55,9 @@ class AcousticEmission {
   bool on = false;
   double event_duration = 0.0;  ///< T_ev [s]
   double mw_constant = 6.0;     ///< C of M_w = 2/3 log10 M0 - C (physics.md 14.3)
+  double p_wave_speed = 0.0;    ///< V_P [m/s]; 0: no measurement-sphere estimate
+  double sphere_cap = 0.0;      ///< r_cap of the measurement sphere [m]
+  double event_damping = -1.0;  ///< dynamic damping: alpha near active events; < 0: off
 
   /// Take the cracks the last cycle logged (sim.cracks from index `first`) and update every
   /// active event's tensor; close events whose window has passed.
@@ -49,6 +67,9 @@ class AcousticEmission {
 
   std::vector<AEEvent> closed;   ///< events closed and not yet written
   std::size_t active_count() const { return active_.size(); }
+  /// Dynamic damping: true if ball i is a source ball of an active event or touches one.
+  bool near_event(Index i) const { return !near_.empty() && near_[i] > 0; }
+  bool dynamic_damping() const { return event_damping >= 0.0; }
 
   void save(std::ostream& o) const;
   void load(std::istream& i);
@@ -66,12 +87,19 @@ class AcousticEmission {
     std::vector<Baseline> baseline;  ///< one entry per (source ball, neighbour)
     Vec3 crack_sum = Vec3::Zero();   ///< sum of crack positions (centroid = sum / cracks)
     std::array<double, 6> tensor{};  ///< tensor of the largest M0 so far
+    double ek_before = 0.0;          ///< whole-sample kinetic energy just before the first crack [J]
+    std::vector<std::pair<Index, double>> gathered;  ///< sphere: balls and their baseline kinetic energy
+    std::vector<Index> near;         ///< dynamic damping: source balls and neighbours (with repeats)
   };
   std::vector<Active> active_;
-  std::vector<int> owner_;  ///< per ball: id of the active event holding it, -1 if none
+  std::vector<int> owner_;     ///< per ball: id of the active event holding it, -1 if none
+  std::vector<int> gatherer_;  ///< per ball: id of the active event that gathered it for its sphere
+  std::vector<std::uint16_t> near_;  ///< per ball: number of `near` entries of active events
   int next_id_ = 0;
 
   void add_ball(Active& e, const Simulation& sim, Index p);
+  void gather(Active& e, const Simulation& sim, const Crack& c);
+  double sphere_change(const Active& e, const Simulation& sim) const;
   std::array<double, 6> tensor_now(const Active& e, const Simulation& sim) const;
   void close(Active& e);
 };

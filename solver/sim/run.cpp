@@ -17,7 +17,7 @@ namespace bpm {
 
 namespace {
 
-constexpr char kMagic[8] = {'B', 'P', 'M', 'C', 'K', 'P', 'T', '1'};
+constexpr char kMagic[8] = {'B', 'P', 'M', 'C', 'K', 'P', 'T', '2'};  // format version 2
 
 struct OutputCounters {
   std::int64_t history_rows = 0, crack_rows = 0, event_rows = 0, snapshots = 0;
@@ -80,7 +80,7 @@ OutputCounters load_checkpoint(const std::string& path, std::uint64_t hash, Simu
   in.read(reinterpret_cast<char*>(&h), sizeof h);
   in.read(reinterpret_cast<char*>(&c), sizeof c);
   if (!in || std::string(magic, 8) != std::string(kMagic, 8))
-    throw InputError("restart error: \"" + path + "\" is not a bpm checkpoint; delete it or run with --fresh");
+    throw InputError("restart error: \"" + path + "\" is not a checkpoint of this bpm version; delete it or run with --fresh");
   if (h != hash)
     throw InputError("restart error: checkpoint \"" + path +
                      "\" was written for a different scene text; delete it or run with --fresh");

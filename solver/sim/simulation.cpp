@@ -329,7 +329,8 @@ void Simulation::ball_loop() {
   // Per block: wall-contact strain, damping work, kinetic energy, body work, work of fixed balls.
   std::vector<std::array<double, 5>> block_energy(ledger ? nb : 0, {0.0, 0.0, 0.0, 0.0, 0.0});
   // Variable-step central differences: v(t+dt/2) = v(t-dt/2) + a(t) (dt_last + dt)/2.
-  const double h = dt, hv = 0.5 * (dt_last + dt), alpha = damping;
+  const double h = dt, hv = 0.5 * (dt_last + dt), alpha_global = damping;
+  const bool dynamic = ae.on && ae.dynamic_damping();  // Hazzard et al. (2000): lower alpha near events
   for (Wall& w : walls) w.force.setZero(), w.normal_force = 0.0, w.k_sum = 0.0, w.n_contacts = 0;
 #pragma omp parallel for schedule(static)
   for (std::int64_t bk = 0; bk < nb; ++bk) {
@@ -385,6 +386,7 @@ void Simulation::ball_loop() {
       Vec3& v = balls.v[i];
       Vec3& w = balls.w[i];
       const Vec3 F_undamped = F, M_undamped = M, v_old = v, w_old = w;
+      const double alpha = dynamic && ae.near_event(static_cast<Index>(i)) ? ae.event_damping : alpha_global;
       if (alpha > 0.0) {
         for (int c = 0; c < 3; ++c) {
           if (v[c] != 0.0) F[c] -= alpha * std::abs(F[c]) * (v[c] > 0.0 ? 1.0 : -1.0);

@@ -139,7 +139,8 @@ def test_example_scenes_are_valid(bpm):
 def test_monitors_write_energy_history_and_event_catalogue(bpm, tmp_path):
     out = tmp_path / "m.h5"
     scene = write_scene(tmp_path / "m.toml", out, steps=6000,
-                        output="[monitors]\nenergy = true\n[monitors.acoustic_emission]\nshear_wave_speed = 2660.0")
+                        output="[monitors]\nenergy = true\n[monitors.acoustic_emission]\nshear_wave_speed = 2660.0\n"
+                               "p_wave_speed = 4500.0")
     scene.write_text(scene.read_text().replace("velocity = [0.0, 0.0, -0.05]", "velocity = [0.0, 0.0, -0.5]"))
     r = run(bpm, scene)
     assert r.returncode == 0, r.stderr
@@ -155,6 +156,9 @@ def test_monitors_write_energy_history_and_event_catalogue(bpm, tmp_path):
         m = ev["tensor"][:]
         m0 = np.sqrt(0.5 * (np.sum(m[:, :3] ** 2, axis=1) + 2 * np.sum(m[:, 3:] ** 2, axis=1)))
         np.testing.assert_allclose(ev["M0"][:], m0, rtol=1e-12)
+        np.testing.assert_allclose(ev["kanamori_energy"][:], 10 ** (1.5 * ev["Mw"][:] + 4.8), rtol=1e-12)
+        assert np.all(ev["kinetic_energy"][:] >= 0) and np.all(ev["kinetic_energy_sphere"][:] >= 0)
+        assert ev["kinetic_energy_sphere"][:].max() > 0
     # Without the monitors the file has neither.
     out2 = tmp_path / "plain.h5"
     assert run(bpm, write_scene(tmp_path / "p.toml", out2, steps=100)).returncode == 0

@@ -57,42 +57,86 @@ TEST_CASE("cracks sharing a ball within the event duration form one event; other
   CHECK(s.ae.closed[3].cracks == 1);
 }
 
-TEST_CASE("a known force change gives the tensor M = dF d and M0 = |M| / sqrt(2)", "[ae]") {
-  // A - B - C in a row, bonds A-B and B-C stretched by the same tension T; B-C then breaks and B
-  // swings back: the force B exerts on A changes by up to -2 T at the A-B contact, a distance
-  // 2R from the crack, so M_xx = 2T x 2R and every other component vanishes.
+// A - B - C in a row (A, C fixed), bonds A-B and B-C stretched by the same tension T = kA u;
+// then B-C is made to break at the next step and B swings back on A-B alone, undamped unless
+// the caller sets s.damping, for `steps` cycles. The AE monitor must be configured by `setup`.
+struct SwingingBall {
   Simulation s;
-  thesis_material(s, 0.0);
-  const double gap = 1e-6;  // keep the linear contacts open: bonds only
-  add_ball(s, Vec3(0, 0, 0), R, true);
-  add_ball(s, Vec3(2 * R + gap, 0, 0), R);
-  add_ball(s, Vec3(4 * R + 2 * gap, 0, 0), R, true);
-  s.prepare();
-  REQUIRE(s.install_bonds(1e-2) == 2);
-  const double kA = s.bonds[0].kn * s.bonds[0].area();
-  const double m = s.balls.mass[1];
-  s.timestep.fixed = true, s.timestep.value = 2 * M_PI * std::sqrt(m / (2 * kA)) / 2000;
-  s.prepare();
-  // Stretch both bonds by u: move C out by 2u quasi-statically (B follows to the middle).
-  const double u = 2e-8, T = kA * u;
-  s.damping = 0.7;
-  s.balls.v[2] = Vec3(2 * u / (20000 * s.dt), 0, 0);
-  for (int k = 0; k < 20000; ++k) s.cycle();
-  s.balls.v[2].setZero();
-  for (int k = 0; k < 20000; ++k) s.cycle();
-  CHECK(-s.bonds[0].Fn == Approx(T).epsilon(1e-3));
-  s.damping = 0.0;
-  s.ae.on = true, s.ae.event_duration = 1500 * s.dt;  // three quarters of B's period
-  s.bonds[1].sigma_c = s.bonds[1].tau_c = 1.0;           // B-C breaks at the next step
-  for (int k = 0; k < 2000; ++k) s.cycle();
-  REQUIRE(s.cracks.size() == 1);
-  REQUIRE(s.ae.closed.size() == 1);
-  const AEEvent& e = s.ae.closed[0];
-  const double expect = 2 * T * (2 * R + gap);
+  double u = 2e-8, kA = 0.0, T = 0.0, gap = 1e-6;
+  template <class Setup>
+  SwingingBall(Setup setup, int steps) {
+    thesis_material(s, 0.0);
+    add_ball(s, Vec3(0, 0, 0), R, true);  // gap keeps the linear contacts open: bonds only
+    add_ball(s, Vec3(2 * R + gap, 0, 0), R);
+    add_ball(s, Vec3(4 * R + 2 * gap, 0, 0), R, true);
+    s.prepare();
+    REQUIRE(s.install_bonds(1e-2) == 2);
+    kA = s.bonds[0].kn * s.bonds[0].area(), T = kA * u;
+    const double m = s.balls.mass[1];
+    s.timestep.fixed = true, s.timestep.value = 2 * M_PI * std::sqrt(m / (2 * kA)) / 2000;
+    s.prepare();
+    // Stretch both bonds by u: move C out by 2u quasi-statically (B follows to the middle).
+    s.damping = 0.7;
+    s.balls.v[2] = Vec3(2 * u / (20000 * s.dt), 0, 0);
+    for (int k = 0; k < 20000; ++k) s.cycle();
+    s.balls.v[2].setZero();
+    for (int k = 0; k < 20000; ++k) s.cycle();
+    CHECK(-s.bonds[0].Fn == Approx(T).epsilon(1e-3));
+    s.damping = 0.0;
+    s.ae.on = true, s.ae.event_duration = 1500 * s.dt;  // B's quarter period on one bond is 707 steps
+    setup(s);
+    s.bonds[1].sigma_c = s.bonds[1].tau_c = 1.0;  // B-C breaks at the next step
+    for (int k = 0; k < steps; ++k) s.cycle();
+    REQUIRE(s.cracks.size() == 1);
+  }
+  /// Strain energy of A-B at the break, all of which B's swing turns into kinetic energy.
+  double released() const { return 0.5 * kA * u * u; }
+};
+
+TEST_CASE("a known force change gives the tensor M = dF d and M0 = |M| / sqrt(2)", "[ae]") {
+  // The force B exerts on A changes by up to -2 T at the A-B contact, a distance 2R from the
+  // crack, so M_xx = 2T x 2R and every other component vanishes.
+  SwingingBall b([](Simulation&) {}, 2000);
+  REQUIRE(b.s.ae.closed.size() == 1);
+  const AEEvent& e = b.s.ae.closed[0];
+  const double expect = 2 * b.T * (2 * R + b.gap);
   CHECK(e.tensor[0] == Approx(expect).epsilon(5e-3));
   for (int c = 1; c < 6; ++c) CHECK(std::abs(e.tensor[c]) < 1e-6 * expect);
   CHECK(e.M0 == Approx(expect / std::sqrt(2.0)).epsilon(5e-3));
   CHECK(e.Mw == Approx(2.0 / 3.0 * std::log10(e.M0) - 6.0));
+  CHECK(e.kanamori == Approx(kanamori_energy(e.Mw)));
+  CHECK(e.kinetic_sphere == 0.0);  // the measurement sphere is off
+}
+
+TEST_CASE("Kanamori energy: log10 E = 1.5 Mw + 4.8 in joules", "[ae]") {
+  CHECK(kanamori_energy(-6.0) == Approx(6.31e-5).epsilon(1e-3));  // physics.md 14.5
+  CHECK(kanamori_energy(-7.7) == Approx(1.78e-7).epsilon(1e-2));
+}
+
+TEST_CASE("kinetic-energy estimates: the whole sample and a sphere that holds the swinging ball", "[ae]") {
+  // B starts at rest; its largest kinetic energy is the strain energy of A-B, 1/2 kA u^2.
+  SwingingBall whole([](Simulation& s) { s.ae.p_wave_speed = 4 * R / s.ae.event_duration, s.ae.sphere_cap = 10 * R; }, 2000);
+  REQUIRE(whole.s.ae.closed.size() == 1);
+  const AEEvent& e = whole.s.ae.closed[0];
+  CHECK(e.kinetic_whole == Approx(whole.released()).epsilon(5e-3));
+  CHECK(e.kinetic_sphere == Approx(whole.released()).epsilon(5e-3));
+  // A sphere capped at half a radius around the crack point (x = 3R) leaves B (at 2R) out.
+  SwingingBall small([](Simulation& s) { s.ae.p_wave_speed = 4 * R / s.ae.event_duration, s.ae.sphere_cap = 0.5 * R; }, 2000);
+  CHECK(small.s.ae.closed[0].kinetic_sphere == 0.0);
+  CHECK(small.s.ae.closed[0].kinetic_whole == Approx(whole.released()).epsilon(5e-3));
+}
+
+TEST_CASE("dynamic damping: balls near an active event swing with the event's damping, others with the global one", "[ae]") {
+  // Global alpha 0.7 loses 1 - (0.3/1.7)^2 = 97 % of B's energy per cycle; with event_damping 0
+  // the swing inside the event window is undamped, and damping returns once the event closes.
+  SwingingBall damped([](Simulation& s) { s.damping = 0.7; }, 2000);
+  SwingingBall dynamic([](Simulation& s) { s.damping = 0.7, s.ae.event_damping = 0.0; }, 2000);
+  const double full = damped.released();
+  CHECK(dynamic.s.ae.closed[0].kinetic_whole == Approx(full).epsilon(5e-3));
+  CHECK(damped.s.ae.closed[0].kinetic_whole < 0.7 * full);
+  // After the event (closed at step ~1500), 10 more periods at alpha 0.7 leave almost nothing.
+  for (int k = 0; k < 28000; ++k) dynamic.s.cycle();
+  CHECK(dynamic.s.kinetic_energy() + bpm::test::strain_energy(dynamic.s) < 1e-3 * full);
 }
 
 TEST_CASE("an opening crack in a stretched bonded lattice has a positive isotropic part", "[ae]") {
