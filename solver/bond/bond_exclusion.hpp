@@ -7,6 +7,7 @@
 #pragma once
 #include <cmath>
 
+#include "core/cut_plane.hpp"
 #include "core/types.hpp"
 
 namespace bpm {
@@ -25,12 +26,7 @@ struct BondExclusion {
       case Kind::Sphere: return (xc - point).norm() <= radius;
       case Kind::Box: return (xc.array() >= lo.array()).all() && (xc.array() <= hi.array()).all();
       case Kind::Slab: return std::abs((xc - point).dot(normal)) <= 0.5 * thickness;
-      case Kind::Cut: {
-        const double da = (xa - point).dot(normal), db = (xb - point).dot(normal);
-        if ((da > 0.0) == (db > 0.0)) return false;
-        const Vec3 in_plane = (xc - point) - (xc - point).dot(normal) * normal;
-        return radius <= 0.0 || in_plane.norm() <= radius;
-      }
+      case Kind::Cut: return CutPlane{point, normal, radius}.crossed_by(xa, xb, xc);
     }
     return false;
   }

@@ -21,7 +21,7 @@ bool NeighborList::needs_rebuild(const Balls& balls) const {
 }
 
 void NeighborList::rebuild(const Balls& balls, std::vector<Pair>& pairs,
-                           const std::vector<ParallelBond>& bonds) {
+                           const std::vector<ParallelBond>& bonds, std::vector<Index>* fresh_pairs) {
   const std::int64_t n = static_cast<std::int64_t>(balls.size());
   std::vector<Pair> fresh;
   if (n > 0) {
@@ -111,7 +111,7 @@ void NeighborList::rebuild(const Balls& balls, std::vector<Pair>& pairs,
     }
   }
   // Merge: both lists are sorted by (a, b); carry the state of persisting pairs and keep
-  // bonded pairs that left the cutoff.
+  // bonded pairs and joint contacts in range that left the cutoff.
   std::vector<Pair> merged;
   merged.reserve(fresh.size() + 16);
   auto key = [](const Pair& p) { return (static_cast<std::uint64_t>(p.a) << 32) | static_cast<std::uint32_t>(p.b); };
@@ -124,8 +124,10 @@ void NeighborList::rebuild(const Balls& balls, std::vector<Pair>& pairs,
       ++io, ++in;
     } else if (take_old) {
       const Pair& p = pairs[io++];
-      if (p.bond >= 0 && bonds[p.bond].intact) merged.push_back(p);
+      const bool joined = p.joint >= 0 && joint_in_range((balls.x[p.b] - balls.x[p.a]).norm(), balls.R[p.a], balls.R[p.b]);
+      if ((p.bond >= 0 && bonds[p.bond].intact) || joined) merged.push_back(p);
     } else {
+      if (fresh_pairs) fresh_pairs->push_back(static_cast<Index>(merged.size()));
       merged.push_back(fresh[in++]);
     }
   }

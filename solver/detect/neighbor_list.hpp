@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bond/parallel_bond.hpp"
+#include "contact/smooth_joint.hpp"
 #include "core/balls.hpp"
 #include "core/types.hpp"
 
@@ -15,7 +16,8 @@ namespace bpm {
 struct Pair {
   Index a = 0, b = 0;          ///< ball ids, a < b
   Index bond = -1;             ///< index into Simulation::bonds, -1 if none
-  std::uint8_t touching = 0;   ///< linear contact active (overlap >= 0) at the last step
+  Index joint = -1;            ///< index into Simulation::joint_contacts, -1 if none
+  std::uint8_t touching = 0;   ///< linear contact active (overlap >= 0), or joint contact loaded, at the last step
   Vec3 n_prev = Vec3::Zero();  ///< contact normal of the last step (valid if touching or bonded)
   Vec3 Fs = Vec3::Zero();      ///< shear force of the linear contact, on B [N]
 };
@@ -34,12 +36,14 @@ struct NeighborList {
   /// (or a rebuild was forced): no pair outside the list can have come into contact.
   bool needs_rebuild(const Balls& balls) const;
 
-  /// Rebuild pairs from the current positions, carrying the state of pairs that persist and
-  /// keeping every pair that still holds an intact bond even if it moved apart.
   /// Rebuild only the per-ball index of an existing pair list.
   void index(std::size_t n_balls, const std::vector<Pair>& pairs);
 
-  void rebuild(const Balls& balls, std::vector<Pair>& pairs, const std::vector<ParallelBond>& bonds);
+  /// Rebuild pairs from the current positions, carrying the state of pairs that persist and
+  /// keeping every pair that still holds an intact bond, or a joint contact in range, even if it
+  /// moved apart. `fresh_pairs`, if given, receives the indices of the pairs new to the list.
+  void rebuild(const Balls& balls, std::vector<Pair>& pairs, const std::vector<ParallelBond>& bonds,
+               std::vector<Index>* fresh_pairs = nullptr);
 };
 
 }  // namespace bpm

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 
 #include "contact/linear_contact.hpp"
@@ -60,6 +61,50 @@ std::vector<Index> spatial_sort(Balls& balls) {
 
 namespace {
 
+/// Sum of the ball volumes (overlaps ignored): porosity = 1 - this / region volume [m^3].
+double solid_volume(const Balls& b) {
+  double vs = 0.0;
+  for (double r : b.R) vs += 4.0 / 3.0 * M_PI * r * r * r;
+  return vs;
+}
+
+/// Hash grid of cubic cells of edge h over a box (points outside it fall into the border cells):
+/// every ball whose centre lies within h of a point is in the point's cell or the 26 around it.
+struct CellGrid {
+  Vec3 lo;
+  double h;
+  Eigen::Array3i dims;
+  std::vector<std::vector<Index>> cells;
+
+  CellGrid(const Vec3& lo_, const Vec3& hi, double h_) : lo(lo_), h(h_) {
+    dims = (((hi - lo) / h).array().floor() + 1.0).cast<int>();
+    cells.resize(static_cast<std::size_t>(dims.prod()));
+  }
+  Eigen::Array3i cell_of(const Vec3& x) const {
+    Eigen::Array3i c = ((x - lo) / h).array().floor().cast<int>();
+    return c.max(0).min(dims - 1);
+  }
+  std::size_t flat(const Eigen::Array3i& c) const {
+    return static_cast<std::size_t>((c.z() * dims.y() + c.y()) * dims.x() + c.x());
+  }
+  void add(Index i, const Vec3& x) { cells[flat(cell_of(x))].push_back(i); }
+  /// f(j) for the balls of the 27 cells around x, in a fixed order, until f returns false;
+  /// returns false when it did.
+  template <class F>
+  bool each_near(const Vec3& x, F f) const {
+    const Eigen::Array3i c = cell_of(x);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Eigen::Array3i q = c + Eigen::Array3i(dx, dy, dz);
+          if ((q < 0).any() || (q >= dims).any()) continue;
+          for (Index j : cells[flat(q)])
+            if (!f(j)) return false;
+        }
+    return true;
+  }
+};
+
 /// Random sequential placement: radii uniform in [rmin, rmax], centres uniform in the region,
 /// rejected while the ball at scale s0 would overlap one already placed (hash grid lookup).
 void place_without_overlap(Balls& b, const PackingSpec& spec, double s0, Rng& rng) {
@@ -67,13 +112,7 @@ void place_without_overlap(Balls& b, const PackingSpec& spec, double s0, Rng& rn
   const Region& reg = spec.region;
   const Vec3 lo = reg.kind == Region::Kind::Box ? reg.lo : reg.centre - Vec3(reg.radius, reg.radius, 0.5 * reg.height);
   const Vec3 hi = reg.kind == Region::Kind::Box ? reg.hi : reg.centre + Vec3(reg.radius, reg.radius, 0.5 * reg.height);
-  const double h = 2.0 * s0 * spec.rmax;
-  const Eigen::Array3i dims = (((hi - lo) / h).array().floor() + 1.0).cast<int>();
-  std::vector<std::vector<Index>> cells(static_cast<std::size_t>(dims.prod()));
-  auto cell_of = [&](const Vec3& x) {
-    Eigen::Array3i c = ((x - lo) / h).array().floor().cast<int>();
-    return c.max(0).min(dims - 1);
-  };
+  CellGrid grid(lo, hi, 2.0 * s0 * spec.rmax);
   for (std::int64_t i = 0; i < n; ++i) {
     b.R[i] = rng.uniform(spec.rmin, spec.rmax);
     for (int attempt = 0;; ++attempt) {
@@ -81,25 +120,36 @@ void place_without_overlap(Balls& b, const PackingSpec& spec, double s0, Rng& rn
         throw InputError("scene error: balls.packing could not place ball " + std::to_string(i) + " of " +
                          std::to_string(n) + " without overlap: the region is too small for this porosity and radius range");
       const Vec3 x = reg.random_point(rng, b.R[i]);
-      const Eigen::Array3i c = cell_of(x);
-      bool free = true;
-      for (int dz = -1; dz <= 1 && free; ++dz)
-        for (int dy = -1; dy <= 1 && free; ++dy)
-          for (int dx = -1; dx <= 1 && free; ++dx) {
-            const Eigen::Array3i q = c + Eigen::Array3i(dx, dy, dz);
-            if ((q < 0).any() || (q >= dims).any()) continue;
-            for (Index j : cells[(q.z() * dims.y() + q.y()) * dims.x() + q.x()])
-              if ((b.x[j] - x).norm() < s0 * (b.R[i] + b.R[j])) {
-                free = false;
-                break;
-              }
-          }
+      const bool free = grid.each_near(x, [&](Index j) { return !((b.x[j] - x).norm() < s0 * (b.R[i] + b.R[j])); });
       if (!free) continue;
       b.x[i] = x;
-      cells[(c.z() * dims.y() + c.y()) * dims.x() + c.x()].push_back(static_cast<Index>(i));
+      grid.add(static_cast<Index>(i), x);
       break;
     }
   }
+}
+
+/// Largest radius r of a ball centred at x + (R + r) d (touching the ball (x, R) in direction d)
+/// that does not overlap wall w: infinity when w does not limit it, negative when even r = 0
+/// does (the point x + R d lies beyond the wall). Discs and rectangles count as their whole plane.
+double wall_room(const Wall& w, const Vec3& x, double R, const Vec3& d) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  if (w.shape == WallShape::Cylinder) {
+    // |g + r e| <= radius - r with g, e the parts of x + R d - point and d across the axis:
+    // (1 - |e|^2) r^2 - 2 (g.e + radius) r - (|g|^2 - radius^2) >= 0; its smaller root.
+    const Vec3 rel = x - w.point;
+    const Vec3 e = d - d.dot(w.normal) * w.normal;
+    const Vec3 g = rel - rel.dot(w.normal) * w.normal + R * e;
+    const double c = g.squaredNorm() - w.radius * w.radius;
+    if (c >= 0.0) return -1.0;
+    const double a = 1.0 - e.squaredNorm(), b = g.dot(e) + w.radius;
+    return -c / (b + std::sqrt(std::max(0.0, b * b + a * c)));
+  }
+  const double dist = (x - w.point).dot(w.normal);  // the plane: distance of x + (R + r) d at least r
+  if (dist < 0.0) return inf;                        // a ball behind the plane: not its side
+  const double dn = d.dot(w.normal), room = dist + R * dn;
+  if (room < 0.0) return -1.0;
+  return dn < 1.0 ? room / (1.0 - dn) : inf;
 }
 
 }  // namespace
@@ -116,6 +166,63 @@ double mean_contact_stress(const Simulation& sim, double volume) {
     return l.dot(F);  // trace of (l_i F_j + l_j F_i)/2
   });
   return trace / (3.0 * volume);
+}
+
+std::int64_t insert_balls(Simulation& sim, const PorosityReduction& spec, double volume, Rng& rng,
+                          std::int64_t& inserted) {
+  Balls& b = sim.balls;
+  inserted = 0;
+  if (b.size() == 0) return 0;
+  // Grid edge: a ball j can overlap a new ball (radius <= r_max, centre within R_1 + r_max of
+  // x_1) only if |x_j - x_1| < R_1 + R_j + 2 r_max <= h; contacts of p1 are closer still.
+  double solid = solid_volume(b), rbig = spec.r_max;
+  Vec3 lo = b.x[0], hi = b.x[0];
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    rbig = std::max(rbig, b.R[i]);
+    lo = lo.cwiseMin(b.x[i]), hi = hi.cwiseMax(b.x[i]);
+  }
+  const double h = 2.0 * (rbig + spec.r_max);
+  CellGrid grid(lo - Vec3::Constant(h), hi + Vec3::Constant(h), h);
+  for (std::size_t i = 0; i < b.size(); ++i) grid.add(static_cast<Index>(i), b.x[i]);
+  const double cos_angle = std::cos(spec.angle);
+  auto reached = [&] {
+    return (spec.target_porosity > 0.0 && 1.0 - solid / volume <= spec.target_porosity) ||
+           (spec.count > 0 && inserted >= spec.count);
+  };
+  std::int64_t attempts = 0;
+  for (; attempts < spec.max_attempts && !reached(); ++attempts) {
+    const std::size_t n = b.size();
+    const std::size_t p1 = std::min(n - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(n)));
+    const double theta = rng.uniform(0.0, 2.0 * M_PI), phi = rng.uniform(0.0, 2.0 * M_PI);
+    const Vec3 d(std::sin(theta) * std::cos(phi), std::cos(theta) * std::cos(phi), std::sin(phi));  // eq 4.3
+    const Vec3 x1 = b.x[p1];
+    const double R1 = b.R[p1];
+    double r = std::numeric_limits<double>::infinity();
+    const bool open = grid.each_near(x1, [&](Index j) {
+      if (static_cast<std::size_t>(j) == p1) return true;
+      const Vec3 w = b.x[j] - x1;
+      const double dist = w.norm(), Rj = b.R[j];
+      if (dist <= (R1 + Rj) * (1.0 + 1e-9) && w.dot(d) >= cos_angle * dist) return false;  // near a contact
+      const double B = (w - R1 * d).squaredNorm() - Rj * Rj;
+      if (B <= 0.0) return false;  // x_1 + R_1 d inside ball j
+      const double A = 2.0 * (R1 - Rj - d.dot(w));
+      if (A < 0.0) r = std::min(r, B / -A);
+      return true;
+    });
+    if (!open) continue;
+    for (const Wall& w : sim.walls) r = std::min(r, wall_room(w, x1, R1, d));
+    if (!(r >= spec.r_min && r <= spec.r_max)) continue;
+    b.resize(n + 1);  // velocity, spin, force zero; free; no group
+    b.x[n] = x1 + (R1 + r) * d;
+    b.density[n] = b.density[p1];
+    b.set_radius(n, r, sim.contact.Ec, sim.contact.kn_ks);
+    b.mu[n] = b.mu[p1];
+    grid.add(static_cast<Index>(n), b.x[n]);
+    solid += 4.0 / 3.0 * M_PI * r * r * r;
+    ++inserted;
+  }
+  sim.neighbors.force_rebuild = true;
+  return attempts;
 }
 
 std::vector<Index> floaters(const Simulation& sim, int min_contacts) {
@@ -136,6 +243,40 @@ std::vector<Index> floaters(const Simulation& sim, int min_contacts) {
 }
 
 namespace {
+
+/// Genesis conditions (thesis 4.2): walls held still, friction off, damping 0.7, automatic time
+/// step. The constructor sets them; release() gives back the scene's (walls where they are now:
+/// they did not move) and leaves the balls at rest at step 0.
+class GenesisConditions {
+ public:
+  explicit GenesisConditions(Simulation& sim)
+      : sim_(sim), walls_(sim.walls), damping_(sim.damping), timestep_(sim.timestep) {
+    for (Wall& w : sim.walls) w.velocity.setZero(), w.radial_velocity = 0.0, w.servo.on = false;
+    sim.damping = 0.7;
+    sim.timestep = TimestepControl{};
+    std::fill(sim.balls.mu.begin(), sim.balls.mu.end(), 0.0);
+  }
+  void release() {
+    for (std::size_t k = 0; k < sim_.walls.size(); ++k) {
+      Wall& w = sim_.walls[k];
+      w.velocity = walls_[k].velocity, w.radial_velocity = walls_[k].radial_velocity, w.servo = walls_[k].servo;
+      w.displacement.setZero();
+    }
+    sim_.damping = damping_;
+    sim_.timestep = timestep_;
+    Balls& b = sim_.balls;
+    std::fill(b.mu.begin(), b.mu.end(), sim_.contact.mu);
+    for (std::size_t i = 0; i < b.size(); ++i) b.v[i].setZero(), b.w[i].setZero();
+    sim_.step = 0;
+    sim_.time = 0.0;
+  }
+
+ private:
+  Simulation& sim_;
+  const std::vector<Wall> walls_;
+  const double damping_;
+  const TimestepControl timestep_;
+};
 
 /// Cycle at least `steps` steps, then until equilibrium or another `steps`.
 void settle(Simulation& sim, std::int64_t steps, double tolerance) {
@@ -178,6 +319,11 @@ int install_isotropic_stress(Simulation& sim, const PackingSpec& spec, double& s
   return changes;
 }
 
+/// Overlap of a contact of ball i carrying about sigma0 pi R^2 at stiffness K_n/2 (physics.md 8) [m].
+double sigma0_overlap(const Balls& b, Index i, double sigma0) {
+  return sigma0 > 0.0 ? sigma0 * M_PI * b.R[i] * b.R[i] / (0.5 * b.kn[i]) : 0.0;
+}
+
 /// Genesis step 3: grow each floater toward touching its third-nearest neighbour (among its
 /// Verlet pairs) with an overlap of about sigma0 pi R^2 / K_n (physics.md 8), by at most 10 % of
 /// its radius per round.
@@ -195,7 +341,7 @@ void grow_floaters(Simulation& sim, const std::vector<Index>& fl, int min_contac
   for (Index i : fl) {
     std::vector<double>& g = gaps[i];
     std::sort(g.begin(), g.end());
-    const double overlap = sigma0 > 0.0 ? sigma0 * M_PI * b.R[i] * b.R[i] / (0.5 * b.kn[i]) : 0.0;
+    const double overlap = sigma0_overlap(b, i, sigma0);
     // Fewer candidates than needed: grow by half the skin and look again next round.
     const double grow = g.size() >= static_cast<std::size_t>(min_contacts) ? g[min_contacts - 1] + overlap
                                                                              : 0.5 * sim.neighbors.skin;
@@ -205,7 +351,117 @@ void grow_floaters(Simulation& sim, const std::vector<Index>& fl, int min_contac
   }
 }
 
+/// Thesis 4.4, floaters grown while all other balls are locked: "if [their contact forces] are
+/// too high, their radii are reduced". A ball of `grown` whose min_contacts-th strongest contact
+/// (ball-ball and ball-wall, by overlap) overlaps by more than twice the sigma0 overlap shrinks so
+/// that this contact is left at the sigma0 overlap: it keeps min_contacts contacts. Returns the
+/// number of balls shrunk.
+std::int64_t trim_overloaded(Simulation& sim, const std::vector<Index>& grown, int min_contacts, double sigma0) {
+  Balls& b = sim.balls;
+  std::vector<std::uint8_t> mine(b.size(), 0);
+  for (Index i : grown) mine[i] = 1;
+  std::vector<std::vector<double>> overlaps(b.size());
+  for (const Pair& p : sim.pairs) {
+    const double u = b.R[p.a] + b.R[p.b] - (b.x[p.b] - b.x[p.a]).norm();
+    if (u < 0.0) continue;
+    if (mine[p.a]) overlaps[p.a].push_back(u);
+    if (mine[p.b]) overlaps[p.b].push_back(u);
+  }
+  std::int64_t trimmed = 0;
+  for (Index i : grown) {
+    std::vector<double>& u = overlaps[i];
+    for (const Wall& w : sim.walls) {
+      double Un;
+      Vec3 n;
+      if (w.touch(b.x[i], b.R[i], Un, n)) u.push_back(Un);
+    }
+    if (u.size() < static_cast<std::size_t>(min_contacts)) continue;  // a floater: it grows instead
+    std::sort(u.begin(), u.end(), std::greater<double>());
+    const double weakest = u[min_contacts - 1], u0 = sigma0_overlap(b, i, sigma0);
+    if (weakest <= 2.0 * u0) continue;
+    b.set_radius(i, b.R[i] - (weakest - u0), sim.contact.Ec, sim.contact.kn_ks);
+    ++trimmed;
+  }
+  return trimmed;
+}
+
+/// Genesis step 3 on the floaters fl, round by round (at most spec.max_iterations): grow them and
+/// cycle. Free (locked = false): all radii are scaled back to sigma0 whenever the mean stress has
+/// risen above it by more than the tolerance; rounds end when no floater is left. Locked (every
+/// ball but fl fixed): the balls of the first fl are trimmed (trim_overloaded) instead; rounds end
+/// when none is a floater and none needs trimming. Returns the floaters left.
+std::vector<Index> treat_floaters(Simulation& sim, const PackingSpec& spec, std::vector<Index> fl, bool locked,
+                                  PackingReport& rep, bool progress, const char* what) {
+  const std::vector<Index> grown = locked ? fl : std::vector<Index>{};
+  for (int round = 0; round < spec.max_iterations; ++round) {
+    const std::int64_t trimmed = locked ? trim_overloaded(sim, grown, spec.floater_contacts, spec.sigma0) : 0;
+    if (fl.empty() && trimmed == 0) break;
+    grow_floaters(sim, fl, spec.floater_contacts, spec.sigma0);
+    sim.prepare();
+    settle(sim, spec.cycle_steps, spec.tolerance);
+    rep.mean_stress = mean_contact_stress(sim, spec.region.volume());
+    if (!locked && rep.mean_stress > (1.0 + spec.stress_tolerance) * spec.sigma0)  // grown floaters must not raise it
+      rep.stress_iterations += install_isotropic_stress(sim, spec, rep.mean_stress);
+    fl = floaters(sim, spec.floater_contacts);
+    if (progress && locked)
+      std::fprintf(stderr, "genesis: %s %d, %lld trimmed, %zu floaters left, mean stress %.4g Pa\n", what, round + 1,
+                   static_cast<long long>(trimmed), fl.size(), rep.mean_stress);
+    else if (progress)
+      std::fprintf(stderr, "genesis: %s %d, %zu floaters left, mean stress %.4g Pa\n", what, round + 1, fl.size(),
+                   rep.mean_stress);
+  }
+  return fl;
+}
+
 }  // namespace
+
+void reduce_porosity(Simulation& sim, const PackingSpec& packing, PackingReport& rep, bool progress) {
+  if (packing.sigma0 <= 0.0 || !(packing.reduction.r_min <= packing.reduction.r_max))
+    throw InputError("genesis: porosity reduction needs isotropic_stress > 0 and r_insert_min <= r_insert_max");
+  PackingSpec spec = packing;  // steps 2 and 3 as in the packing, with step 4's own number of rounds
+  if (packing.reduction.max_iterations > 0) spec.max_iterations = packing.reduction.max_iterations;
+  Balls& b = sim.balls;
+  const double V = spec.region.volume();
+  GenesisConditions genesis(sim);
+  Rng rng(spec.seed ^ 0x696e73657274ULL);  // "insert": a stream of its own, from the packing seed
+  rep.reduced = true;
+  rep.porosity_before_insertion = 1.0 - solid_volume(b) / V;
+  rep.insertion_attempts = insert_balls(sim, spec.reduction, V, rng, rep.inserted);
+  rep.porosity_after_insertion = 1.0 - solid_volume(b) / V;
+  // New order along the Morton curve: the pair list restarts (no bonds yet, and without friction
+  // no shear force to carry).
+  spatial_sort(b);
+  sim.pairs.clear();
+  sim.prepare();
+  std::vector<Index> fl = spec.floater_contacts > 0 ? floaters(sim, spec.floater_contacts) : std::vector<Index>{};
+  rep.floaters_after_insertion = static_cast<std::int64_t>(fl.size());
+  if (progress)
+    std::fprintf(stderr, "genesis: porosity reduction: %lld balls inserted in %lld attempts, porosity %.4f -> %.4f, %zu floaters\n",
+                 static_cast<long long>(rep.inserted), static_cast<long long>(rep.insertion_attempts),
+                 rep.porosity_before_insertion, rep.porosity_after_insertion, fl.size());
+  fl = treat_floaters(sim, spec, fl, false, rep, progress, "insertion floater round");
+  rep.floaters_locked = static_cast<std::int64_t>(fl.size());
+  if (!fl.empty()) {
+    const std::vector<std::uint8_t> was_fixed = b.fixed;
+    std::vector<std::uint8_t> free(b.size(), 0);
+    for (Index i : fl) free[i] = 1;
+    for (std::size_t i = 0; i < b.size(); ++i)
+      if (!free[i]) b.fixed[i] = 1, b.v[i].setZero(), b.w[i].setZero();
+    treat_floaters(sim, spec, fl, true, rep, progress, "locked floater round");
+    b.fixed = was_fixed;
+    for (std::size_t i = 0; i < b.size(); ++i) b.v[i].setZero(), b.w[i].setZero();
+  }
+  rep.stress_iterations += install_isotropic_stress(sim, spec, rep.mean_stress);
+  rep.floaters_final = static_cast<std::int64_t>(floaters(sim, spec.floater_contacts).size());
+  rep.balls = static_cast<std::int64_t>(b.size());
+  rep.porosity = 1.0 - solid_volume(b) / V;
+  rep.unbalanced_ratio = sim.unbalanced_ratio();
+  if (progress)
+    std::fprintf(stderr, "genesis: porosity reduction done, %lld balls, porosity %.4f, mean stress %.4g Pa, %lld floaters\n",
+                 static_cast<long long>(rep.balls), rep.porosity, rep.mean_stress,
+                 static_cast<long long>(rep.floaters_final));
+  genesis.release();
+}
 
 PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress) {
   PackingReport rep;
@@ -221,27 +477,16 @@ PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress
   spatial_sort(b);
   const std::vector<double> r_final = b.R;
 
-  // Walls stay still, friction is off and damping is 0.7 while packing (thesis 4.2).
-  const std::vector<Wall> saved = sim.walls;
-  for (Wall& w : sim.walls) w.velocity.setZero(), w.radial_velocity = 0.0, w.servo.on = false;
-  const double damping = sim.damping;
-  sim.damping = 0.7;
-  const TimestepControl timestep = sim.timestep;  // packing always runs at the automatic step
-  sim.timestep = TimestepControl{};
+  GenesisConditions genesis(sim);
   auto set_scale = [&](double s) {  // radius multiplier of thesis eq 4.2, applied to the final radii
     for (std::int64_t i = 0; i < n; ++i) b.set_radius(i, s * r_final[i], sim.contact.Ec, sim.contact.kn_ks);
   };
   double rmean = 0.0;
   for (double r : r_final) rmean += r / static_cast<double>(n);
-  std::fill(b.mu.begin(), b.mu.end(), 0.0);
   set_scale(s0);
   sim.neighbors.skin = 0.4 * rmean;
   sim.prepare();
-  auto porosity = [&] {
-    double vs = 0.0;
-    for (double r : b.R) vs += 4.0 / 3.0 * M_PI * r * r * r;
-    return 1.0 - vs / spec.region.volume();
-  };
+  auto porosity = [&] { return 1.0 - solid_volume(b) / spec.region.volume(); };
   // Step 1. Radii grow a little every step (not in jumps), so overlaps stay small even for wide
   // radius ratios; the time step is re-estimated at the end of each stage (it only grows).
   double s_prev = s0;
@@ -253,10 +498,10 @@ PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress
       sim.cycle();
     }
     s_prev = s_next;
-    sim.prepare();
     if (progress)
       std::fprintf(stderr, "genesis: growth stage %d/%d, %lld balls, unbalanced ratio %.2e\n", stage, spec.stages,
                    static_cast<long long>(n), sim.unbalanced_ratio());
+    sim.prepare();
   }
   std::int64_t settled = 0;
   while (settled < spec.max_settle_steps) {
@@ -274,18 +519,7 @@ PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress
     rep.stress_iterations = install_isotropic_stress(sim, spec, rep.mean_stress);
     std::vector<Index> fl = spec.floater_contacts > 0 ? floaters(sim, spec.floater_contacts) : std::vector<Index>{};
     rep.floaters_initial = static_cast<std::int64_t>(fl.size());
-    for (int round = 0; round < spec.max_iterations && !fl.empty(); ++round) {
-      grow_floaters(sim, fl, spec.floater_contacts, spec.sigma0);
-      sim.prepare();
-      settle(sim, spec.cycle_steps, spec.tolerance);
-      rep.mean_stress = mean_contact_stress(sim, spec.region.volume());
-      if (rep.mean_stress > (1.0 + spec.stress_tolerance) * spec.sigma0)  // grown floaters must not raise it
-        rep.stress_iterations += install_isotropic_stress(sim, spec, rep.mean_stress);
-      fl = floaters(sim, spec.floater_contacts);
-      if (progress)
-        std::fprintf(stderr, "genesis: floater round %d, %zu floaters left, mean stress %.4g Pa\n", round + 1,
-                     fl.size(), rep.mean_stress);
-    }
+    treat_floaters(sim, spec, fl, false, rep, progress, "floater round");
     // Floaters may have left the stress below sigma0: install it once more at the end.
     rep.stress_iterations += install_isotropic_stress(sim, spec, rep.mean_stress);
     rep.floaters_final = static_cast<std::int64_t>(floaters(sim, spec.floater_contacts).size());
@@ -295,18 +529,8 @@ PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress
   if (progress)
     std::fprintf(stderr, "genesis: %lld balls, porosity %.4f, mean stress %.4g Pa, %lld floaters\n",
                  static_cast<long long>(n), rep.porosity, rep.mean_stress, static_cast<long long>(rep.floaters_final));
-  // Restore the scene's walls where they are now (positions unchanged: they did not move).
-  for (std::size_t k = 0; k < sim.walls.size(); ++k) {
-    Wall& w = sim.walls[k];
-    w.velocity = saved[k].velocity, w.radial_velocity = saved[k].radial_velocity, w.servo = saved[k].servo;
-    w.displacement.setZero();
-  }
-  sim.damping = damping;
-  sim.timestep = timestep;
-  std::fill(b.mu.begin(), b.mu.end(), sim.contact.mu);
-  for (std::int64_t i = 0; i < n; ++i) b.v[i].setZero(), b.w[i].setZero();
-  sim.step = 0;
-  sim.time = 0.0;
+  genesis.release();
+  if (spec.reduction.on) reduce_porosity(sim, spec, rep, progress);  // step 4, on the finished sample
   return rep;
 }
 

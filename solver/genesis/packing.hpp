@@ -7,7 +7,11 @@
 //  2. isotropic stress: all radii scaled by the one-step linear estimate of physics.md 8 until
 //     the mean stress of the contacts is within a tolerance of sigma_0;
 //  3. floaters (balls with fewer than 3 contacts) grown to touch their third-nearest neighbour,
-//     then step 2 again, so the stress stays at sigma_0.
+//     then step 2 again, so the stress stays at sigma_0;
+//  4. optional: the thesis' porosity reduction (thesis 4.4, Table 4.2, Fig 4.2): balls inserted
+//     into the voids (insert_balls below), step 3 again, the floaters still left grown with every
+//     other ball locked (their radii reduced where their contacts grow too strong), then all
+//     released and step 2 again. The floaters that remain are reported, not removed.
 #pragma once
 #include <string>
 
@@ -28,6 +32,17 @@ struct Region {
   Vec3 random_point(Rng& rng, double margin) const;
 };
 
+/// Genesis step 4 (thesis 4.4): porosity reduction by inserting balls into the voids.
+struct PorosityReduction {
+  bool on = false;
+  double target_porosity = 0.0;     ///< stop inserting at this porosity [-]; 0: no porosity target
+  std::int64_t count = 0;           ///< stop after this many insertions; 0: no limit
+  double angle = M_PI / 3.0;        ///< a direction is open when farther than this from every contact vector [rad]
+  double r_min = 0.0, r_max = 0.0;  ///< an insertion is accepted when its radius lies in [r_min, r_max] [m]
+  std::int64_t max_attempts = 1'000'000;  ///< stop after this many attempts
+  int max_iterations = 0;  ///< floater rounds of step 4 (free, then locked), and its radius-servo budget; 0: the packing's
+};
+
 struct PackingSpec {
   Region region;
   double rmin = 0.0, rmax = 0.0;   ///< radius range [m]
@@ -43,26 +58,53 @@ struct PackingSpec {
   int floater_contacts = 3;        ///< floater: fewer contacts than this (0: skip step 3)
   int max_iterations = 40;         ///< radius-scaling iterations (step 2) and floater rounds (step 3)
   std::int64_t cycle_steps = 500;  ///< cycles after each radius change
+  PorosityReduction reduction;     ///< step 4 (off by default)
 };
 
 /// What genesis reached, for the sample's provenance and chapter 4 tables.
 struct PackingReport {
-  std::int64_t balls = 0;
+  std::int64_t balls = 0;         ///< final number of balls (inserted ones included)
   double porosity_packed = 0.0;   ///< after step 1
   double porosity = 0.0;          ///< final
   double mean_stress = 0.0;       ///< final sigma_m [Pa]
   int stress_iterations = 0;
   std::int64_t floaters_initial = 0, floaters_final = 0;
   double unbalanced_ratio = 0.0;
+  // Step 4 (set only when it ran):
+  bool reduced = false;
+  double porosity_before_insertion = 0.0;  ///< after step 3
+  double porosity_after_insertion = 0.0;   ///< right after the insertions, before any cycling
+  std::int64_t inserted = 0, insertion_attempts = 0;
+  std::int64_t floaters_after_insertion = 0;  ///< floaters among all balls right after the insertions
+  std::int64_t floaters_locked = 0;           ///< floaters left by step 3's treatment, grown with the others locked
 };
 
 /// Number of balls of a uniform radius distribution filling volume V at porosity n:
 /// N = V (1 - n) / (4/3 pi E[R^3]), E[R^3] = (Rmax^4 - Rmin^4) / (4 (Rmax - Rmin)) (physics.md 8).
 std::int64_t ball_count_for_porosity(double volume, double porosity, double rmin, double rmax);
 
-/// Fill sim.balls (which must be empty) by genesis steps 1-3 inside sim.walls. Porosities are
-/// one minus ball volume over region volume (overlaps ignored).
+/// Fill sim.balls (which must be empty) by genesis steps 1-3 inside sim.walls, then step 4 when
+/// spec.reduction.on. Porosities are one minus ball volume over region volume (overlaps ignored).
 PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress);
+
+/// Genesis step 4 (thesis 4.4) on a finished genesis sample (as pack_balls leaves it: at sigma0,
+/// at rest, inside its walls), under the genesis conditions (walls still, no friction, damping
+/// 0.7), which are given back at the end:
+///  a. insert_balls with the stream seeded by spec.seed ^ "insert" (apart from the placement's);
+///  b. the balls re-sorted along the Morton curve (the pair list restarts: no bonds yet, and no
+///     shear force without friction), then step 3's floater rounds with sigma0 held;
+///  c. if floaters remain: every other ball is locked (fixed, at rest) while, round by round,
+///     the floaters grow as in step 3 and are cycled, and a grown ball whose floater_contacts-th
+///     strongest contact (the third by default) overlaps by more than twice the sigma0 overlap
+///     sigma0 pi R^2 / (K_n/2) shrinks until that contact is left at this overlap ("if [the
+///     contact forces] are too high, their radii are reduced"); rounds end when none is a
+///     floater and none needs shrinking;
+///  d. all balls released at rest, and step 2 installs sigma0 again.
+/// Rounds in b and c and the budget of each radius servo (step 2: 4 x rounds x cycle_steps steps)
+/// follow spec.reduction.max_iterations when it is set, spec.max_iterations otherwise.
+/// Floaters left at the end are counted (rep.floaters_final), not removed. Fills rep's step-4
+/// fields and its final balls, porosity, mean stress, floaters and unbalanced ratio.
+void reduce_porosity(Simulation& sim, const PackingSpec& spec, PackingReport& rep, bool progress);
 
 /// Mean stress sigma_m = tr(sigma)/3 of the ball-ball contacts in a volume, from the average
 /// stress sigma_ij = (1/V) sum_c (l_i F_j + l_j F_i)/2, compression positive [Pa].
@@ -70,6 +112,27 @@ double mean_contact_stress(const Simulation& sim, double volume);
 
 /// Balls with fewer than `min_contacts` contacts (ball-ball and ball-wall).
 std::vector<Index> floaters(const Simulation& sim, int min_contacts);
+
+/// Genesis step 4a, the thesis' insertion (4.4), balls held where they are: repeat
+///  - pick a ball p1 uniformly among all balls (those inserted so far included) from `rng`;
+///  - draw theta, phi uniform in [0, 2 pi) and the direction of thesis eq 4.3,
+///    d = (sin theta cos phi, cos theta cos phi, sin phi): a unit vector, but NOT uniform on the
+///    sphere (it crowds toward the poles +-z); implemented as printed (physics.md 17 #7 notes it);
+///  - contact vectors: unit vectors from p1 to every ball that touches it (centre distance at most
+///    (R_1 + R_j)(1 + 1e-9), so balls inserted against p1 count); if the angle between d and any
+///    contact vector is at most `angle`, reject;
+///  - otherwise the new ball sits in that void against p1, centre x_1 + (R_1 + r) d, with the
+///    largest r that overlaps no ball and no wall; each neighbour j bounds r linearly,
+///    |x_1 + (R_1 + r) d - x_j| >= r + R_j  <=>  A r + B >= 0 with A = 2 (R_1 - R_j - d.w),
+///    B = |w - R_1 d|^2 - R_j^2, w = x_j - x_1; a plane (discs and rectangles taken as their whole
+///    plane) and the cylinder bound it in closed form; accepted when r lies in [r_min, r_max]
+///    (thesis: "smaller particles"), rejected otherwise (also when the point x_1 + R_1 d is already
+///    inside a ball or beyond a wall);
+/// until the porosity (ball volume over `volume`) is at most the target, `count` balls were
+/// inserted or `max_attempts` were made. New balls are appended (zero velocity, friction off, free)
+/// and the pair list is marked for a rebuild. Returns the number of attempts made.
+std::int64_t insert_balls(Simulation& sim, const PorosityReduction& spec, double volume, Rng& rng,
+                          std::int64_t& inserted);
 
 /// Reorder balls along a Morton (Z-order) curve for memory locality; returns the permutation.
 std::vector<Index> spatial_sort(Balls& balls);

@@ -344,6 +344,14 @@ void OutputFile::write_genesis(const PackingReport& r) {
   attr_number(g, "floaters_initial", r.floaters_initial);
   attr_number(g, "floaters_final", r.floaters_final);
   attr_number(g, "unbalanced_ratio", r.unbalanced_ratio);
+  if (r.reduced) {  // genesis step 4, porosity reduction (thesis 4.4)
+    attr_number(g, "porosity_before_insertion", r.porosity_before_insertion);
+    attr_number(g, "porosity_after_insertion", r.porosity_after_insertion);
+    attr_number(g, "inserted", r.inserted);
+    attr_number(g, "insertion_attempts", r.insertion_attempts);
+    attr_number(g, "floaters_after_insertion", r.floaters_after_insertion);
+    attr_number(g, "floaters_locked", r.floaters_locked);
+  }
   H5Gclose(g);
   check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush");
 }

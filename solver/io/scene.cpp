@@ -2,6 +2,7 @@
 #include "io/scene.hpp"
 
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "io/hdf5_file.hpp"
@@ -73,6 +74,30 @@ void read_balls(SceneTable& root, Scene& s) {
     ps.floater_contacts = static_cast<int>(p.integer("floater_contacts", 0, 12, 3));
     ps.max_iterations = static_cast<int>(p.integer("max_iterations", 1, 10000, 40));
     ps.cycle_steps = p.integer("cycle_steps", 1, 100'000'000, 500);
+    if (auto t = p.optional_table("porosity_reduction")) {  // genesis step 4 (thesis 4.4)
+      PorosityReduction& pr = ps.reduction;
+      pr.on = true;
+      if (ps.sigma0 <= 0.0) {
+        std::ostringstream msg;
+        msg << "= " << ps.sigma0 << " is out of range: allowed > 0 [Pa] with [balls.packing.porosity_reduction], which restores it";
+        p.fail("isotropic_stress", msg.str());
+      }
+      pr.target_porosity = t->number("target_porosity", Range{0.0, 1.0, true, true, "-"}, 0.0);
+      pr.count = t->integer("count", 1, 50'000'000, 0);
+      if (pr.target_porosity == 0.0 && pr.count == 0)
+        t->fail("target_porosity", "is missing: give target_porosity in (0, 1) or a count of balls to insert");
+      pr.angle = t->number("angle", Range{0.0, 180.0, false, true, "deg"}, 60.0) * M_PI / 180.0;
+      pr.r_min = t->number("r_insert_min", Range::positive("m"));
+      pr.r_max = t->number("r_insert_max", Range::positive("m"));
+      if (pr.r_max < pr.r_min) {
+        std::ostringstream msg;
+        msg << "= " << pr.r_max << " is out of range: allowed >= r_insert_min = " << pr.r_min << " [m]";
+        t->fail("r_insert_max", msg.str());
+      }
+      pr.max_attempts = t->integer("max_attempts", 1, INT64_MAX, 1'000'000);
+      pr.max_iterations = static_cast<int>(t->integer("max_iterations", 1, 10000, ps.max_iterations));
+      t->finish();
+    }
     p.finish();
   } else if (src == "list") {
     s.balls.kind = BallSource::Kind::List;
@@ -233,6 +258,7 @@ void read_stops(SceneTable& root, Scene& s) {
       r.wall = wall_named(t, "wall");
       r.fraction = t.number("fraction", Range{0.0, 1.0, true, true, "-"});
       r.min_peak = t.number("min_peak", Range::non_negative("Pa"), 0.0);
+      r.min_cracks = t.integer("min_cracks", 0, std::numeric_limits<std::int64_t>::max(), 0);
     } else {
       r.kind = StopRule::Kind::AxialStrain;
       r.wall_a = wall_named(t, "wall_a");
@@ -241,6 +267,46 @@ void read_stops(SceneTable& root, Scene& s) {
     }
     t.finish();
     s.stops.push_back(r);
+  }
+}
+
+void read_joints(SceneTable& root, Scene& s) {
+  constexpr double deg = M_PI / 180.0;
+  for (SceneTable t : root.tables("joints")) {
+    SmoothJoint j;
+    const std::string type = t.string("type", {"disc", "plane"});
+    j.plane.point = t.vec3("centre", "m");
+    const bool by_dip = t.has("dip") || t.has("dip_direction");
+    if (t.has("normal") && by_dip) t.fail("normal", "is not allowed with dip and dip_direction: give one of the two");
+    if (!t.has("normal") && !by_dip) t.fail("normal", "is missing: give normal = [x, y, z] or dip and dip_direction [deg]");
+    if (by_dip) {
+      const double dip = t.number("dip", Range::closed(0.0, 90.0, "deg")) * deg;
+      j.plane.normal = joint_normal(dip, t.number("dip_direction", Range{0.0, 360.0, false, true, "deg"}) * deg);
+    } else {
+      j.plane.normal = unit(t, "normal", Vec3::UnitZ());
+    }
+    if (type == "disc") j.plane.radius = t.number("radius", Range::positive("m"));
+    else if (t.has("radius")) t.fail("radius", "is not allowed with type = \"plane\" (unbounded): use type = \"disc\"");
+    j.kn = t.number("kn", Range::positive("Pa/m"), 0.0);
+    j.ks = t.number("ks", Range::positive("Pa/m"), 0.0);
+    if ((j.kn == 0.0 || j.ks == 0.0) && s.bond.Ec == 0.0)
+      t.fail(j.kn == 0.0 ? "kn" : "ks", "is missing: give kn and ks > 0 [Pa/m], or a [material.parallel_bond] table "
+                                        "(default: the pair's bond stiffness)");
+    j.mu = t.number("mu", Range::non_negative("-"));
+    j.dilation = t.number("dilation", Range{0.0, 90.0, false, true, "deg"}, 0.0) * deg;
+    j.bonded = t.boolean("bonded", false);
+    if (j.bonded) {
+      if (s.bonds_install != "touching")
+        t.fail("bonded", "= true needs bonds.install = \"touching\": a bonded joint contact takes the place of a parallel bond");
+      j.sigma_c = t.number("tensile_strength", Range::positive("Pa"));
+      j.cohesion = t.number("cohesion", Range::non_negative("Pa"));
+      j.friction_angle = t.number("friction_angle", Range{0.0, 90.0, false, true, "deg"}, 0.0) * deg;
+    } else {
+      for (const char* k : {"tensile_strength", "cohesion", "friction_angle"})
+        if (t.has(k)) t.fail(k, "is not allowed with bonded = false: only a bonded joint has strengths");
+    }
+    t.finish();
+    s.joints.push_back(j);
   }
 }
 
@@ -315,6 +381,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
     if (s.bonds_install == "touching" && s.bond.Ec == 0.0)
       throw InputError("scene error: bonds.install = \"touching\" needs a [material.parallel_bond] table");
   }
+  read_joints(root, s);
   read_walls(root, s);
   read_groups(root, s);
   read_output(root, s);
@@ -415,6 +482,8 @@ PackingReport build_simulation(const Scene& scene, Simulation& sim) {
   sim.neighbors.skin = scene.skin;
   sim.prepare();
   if (scene.bonds_install == "touching") sim.install_bonds(scene.bond_gap, scene.bond_exclusions);
+  sim.joints = scene.joints;
+  sim.install_joints();
   sim.prepare();
   sim.energy = EnergyLedger{};
   sim.energy.on = scene.energy;  // the ledger covers the run, not genesis

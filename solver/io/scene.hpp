@@ -43,6 +43,7 @@ struct StopRule {
   std::string wall;              ///< post_peak: the wall whose stress is watched
   double fraction = 0.8;         ///< post_peak: stop once stress <= fraction x peak
   double min_peak = 0.0;         ///< post_peak: a peak counts only above this stress [Pa]
+  std::int64_t min_cracks = 0;   ///< post_peak: stop only once this many bonds have broken
   std::string wall_a, wall_b;    ///< axial_strain: the two platens
   double strain = 0.0;           ///< axial_strain: stop at (h0 - h)/h0 >= strain
   // state
@@ -78,6 +79,7 @@ struct Scene {
   std::string bonds_install = "none";  ///< "none" | "touching"
   double bond_gap = 1e-6;              ///< relative gap tolerance for installing bonds
   std::vector<BondExclusion> bond_exclusions;  ///< [[bonds.exclude]]: unbonded regions and cut planes
+  std::vector<SmoothJoint> joints;     ///< [[joints]]: smooth joints, installed after the bonds
   std::vector<Wall> walls;
   std::vector<GroupSpec> groups;
   OutputSpec output;

@@ -4,12 +4,15 @@
 //   boundary work  E_w += -F_wall . v_wall dt  (+ work of velocity-controlled balls)
 //   body work      E_b += m g . v dt
 //   kinetic        E_k  = sum 1/2 m v^2 + 1/2 I w^2 (free balls, half-step velocities)
-//   contact strain E_c  = sum 1/2 (F_n^2/K_n + |F_s|^2/K_s), ball-ball and ball-wall (eq 3.19)
+//   contact strain E_c  = sum 1/2 (F_n^2/K_n + |F_s|^2/K_s), ball-ball and ball-wall (eq 3.19),
+//                         and 1/2 (F_n^2/(k_n A) + |F_s|^2/(k_s A)) of the smooth-joint contacts
 //   bond strain    E_pb = sum of the four parallel-bond terms
-//   friction       E_mu += <F_s> . (F_s* - F_s) / K_s at slipping contacts
+//   friction       E_mu += <F_s> . (F_s* - F_s) / K_s at slipping contacts (k_s A at joint contacts,
+//                         less the normal strain energy a dilating joint stores as it slips)
 //   damping        E_d  += -F_d . <v> dt of the local damping force
-//   bond break     E_bb += strain energy of each bond as it breaks
-//   lost contact   E_lc += 1/2 |F_s|^2 / K_s of each contact as it separates
+//   bond break     E_bb += strain energy of each bond (parallel or joint) as it breaks
+//   lost contact   E_lc += 1/2 |F_s|^2 / K_s of each contact as it separates (a joint contact as
+//                         it opens; all its strain energy if it leaves the range 2 min R)
 // Closure: residual = E_w + E_b + E_0 - (E_k + E_c + E_pb + E_mu + E_d + E_bb + E_lc), with E_0
 // the kinetic and strain energy present when the ledger started.
 #pragma once

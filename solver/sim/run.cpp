@@ -17,7 +17,7 @@ namespace bpm {
 
 namespace {
 
-constexpr char kMagic[8] = {'B', 'P', 'M', 'C', 'K', 'P', 'T', '2'};  // format version 2
+constexpr char kMagic[8] = {'B', 'P', 'M', 'C', 'K', 'P', 'T', '3'};  // format version 3 (joint contacts)
 
 struct OutputCounters {
   std::int64_t history_rows = 0, crack_rows = 0, event_rows = 0, snapshots = 0;
@@ -35,9 +35,10 @@ bool stop_reached(StopRule& r, const Simulation& sim, std::string& reason) {
   if (r.kind == StopRule::Kind::PostPeak) {
     const double s = sim.walls[sim.wall_index(r.wall)].stress;
     r.peak = std::max(r.peak, s);
-    if (r.peak > r.min_peak && s <= r.fraction * r.peak) {
-      std::snprintf(buf, sizeof buf, "post_peak: %s stress %.6g Pa <= %.3g x peak %.6g Pa", r.wall.c_str(), s,
-                    r.fraction, r.peak);
+    const std::int64_t cracks = sim.crack_offset + static_cast<std::int64_t>(sim.cracks.size());
+    if (r.peak > r.min_peak && s <= r.fraction * r.peak && cracks >= r.min_cracks) {
+      std::snprintf(buf, sizeof buf, "post_peak: %s stress %.6g Pa <= %.3g x peak %.6g Pa, %lld cracks", r.wall.c_str(),
+                    s, r.fraction, r.peak, static_cast<long long>(cracks));
       reason = buf;
       return true;
     }
@@ -135,7 +136,8 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   std::string stop_reason = "end of run";
   const bool resume = !options.fresh && std::filesystem::exists(ckpt) && std::filesystem::exists(scene.output.file);
   if (resume) {
-    sim.walls = scene.walls;  // static wall data; the dynamic part comes from the checkpoint
+    sim.walls = scene.walls;  // static wall and joint data; the dynamic part comes from the checkpoint
+    sim.joints = scene.joints;
     sim.contact = scene.contact, sim.bond = scene.bond, sim.damping = scene.damping;
     sim.gravity = scene.gravity, sim.timestep = scene.timestep;
     const OutputCounters c = load_checkpoint(ckpt, hash, sim, stops);

@@ -88,11 +88,17 @@ double Simulation::estimate_critical_dt() {
   // One force pass without integration is not free of side effects (shear increments), so the
   // estimate uses the stiffness of the present contacts directly.
   const std::int64_t n = static_cast<std::int64_t>(balls.size());
-  if (neighbors.needs_rebuild(balls)) neighbors.rebuild(balls, pairs, bonds);
+  if (neighbors.needs_rebuild(balls)) rebuild_list();
   std::vector<double> ktr(n, 0.0), krot(n, 0.0);
   for (const Pair& p : pairs) {
     const Index a = p.a, b = p.b;
     const double d = (balls.x[b] - balls.x[a]).norm();
+    if (p.joint >= 0) {  // a joint contact resists translation only (physics.md 9)
+      const JointContact& jc = joint_contacts[p.joint];
+      const double kt = joint_in_range(d, balls.R[a], balls.R[b]) ? std::max(jc.kn, jc.ks) * jc.area() : 0.0;
+      ktr[a] += kt, ktr[b] += kt;
+      continue;
+    }
     const bool touch = balls.R[a] + balls.R[b] - d >= 0.0;
     const bool bonded = p.bond >= 0 && bonds[p.bond].intact;
     if (!touch && !bonded) continue;
@@ -133,10 +139,10 @@ double Simulation::estimate_critical_dt() {
 }
 
 std::int64_t Simulation::install_bonds(double gap_ratio, const std::vector<BondExclusion>& exclusions) {
-  if (neighbors.needs_rebuild(balls)) neighbors.rebuild(balls, pairs, bonds);
+  if (neighbors.needs_rebuild(balls)) rebuild_list();
   std::int64_t added = 0;
   for (Pair& p : pairs) {
-    if (p.bond >= 0 && bonds[p.bond].intact) continue;
+    if ((p.bond >= 0 && bonds[p.bond].intact) || p.joint >= 0) continue;
     const double Ra = balls.R[p.a], Rb = balls.R[p.b];
     const Vec3 l = balls.x[p.b] - balls.x[p.a];
     const double d = l.norm();
@@ -161,9 +167,75 @@ std::int64_t Simulation::install_bonds(double gap_ratio, const std::vector<BondE
   return added;
 }
 
+bool Simulation::join(Pair& p, bool bonded) {
+  const Index a = p.a, b = p.b;
+  const double Ra = balls.R[a], Rb = balls.R[b];
+  const Vec3 l = balls.x[b] - balls.x[a];
+  const double d = l.norm();
+  const Vec3 xc = balls.x[a] + (Ra - 0.5 * (Ra + Rb - d)) * (d > 0.0 ? Vec3(l / d) : Vec3::UnitZ());
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    const SmoothJoint& j = joints[k];
+    if (!j.plane.crossed_by(balls.x[a], balls.x[b], xc)) continue;
+    JointContact jc;
+    jc.joint = static_cast<Index>(k);
+    jc.n = j.plane.normal.dot(l) > 0.0 ? j.plane.normal : Vec3(-j.plane.normal);  // n_j . (x_B - x_A) > 0
+    jc.R = bond.lambda * std::min(Ra, Rb);
+    const double kn_bar = bond.Ec / (Ra + Rb);  // the pair's parallel-bond stiffness (physics.md 3, 9)
+    jc.kn = j.kn > 0.0 ? j.kn : kn_bar;
+    jc.ks = j.ks > 0.0 ? j.ks : kn_bar / bond.kn_ks;
+    // The pair's overlap, less the approach over the step that brought it here, which the first update adds.
+    jc.Un = Ra + Rb - d + (balls.v[b] - balls.v[a]).dot(jc.n) * dt_last;
+    jc.bonded = bonded && j.bonded;
+    p.joint = static_cast<Index>(joint_contacts.size());
+    joint_contacts.push_back(jc);
+    p.touching = 0;
+    p.Fs.setZero();
+    return true;
+  }
+  return false;
+}
+
+std::int64_t Simulation::install_joints() {
+  if (joints.empty()) return 0;
+  if (neighbors.needs_rebuild(balls)) rebuild_list();
+  std::vector<std::uint8_t> removed(bonds.size(), 0);
+  std::int64_t made = 0;
+  for (Pair& p : pairs) {
+    if (p.joint >= 0) continue;
+    const bool cemented = p.bond >= 0 && bonds[p.bond].intact;
+    if (!join(p, cemented)) continue;
+    ++made;
+    if (cemented) removed[p.bond] = 1;
+  }
+  // Delete the parallel bonds the joint contacts replace, renumbering the others.
+  std::vector<Index> renumber(bonds.size(), -1);
+  std::vector<ParallelBond> kept;
+  for (std::size_t k = 0; k < bonds.size(); ++k)
+    if (!removed[k]) renumber[k] = static_cast<Index>(kept.size()), kept.push_back(bonds[k]);
+  bonds.swap(kept);
+  for (Pair& p : pairs)
+    if (p.bond >= 0) p.bond = renumber[p.bond];
+  need_dt_ = true;
+  return made;
+}
+
+void Simulation::rebuild_list() {
+  if (joints.empty()) {
+    neighbors.rebuild(balls, pairs, bonds);
+    return;
+  }
+  std::vector<Index> fresh;
+  neighbors.rebuild(balls, pairs, bonds, &fresh);
+  std::vector<JointContact> kept;  // in pair order, dropping those of the pairs that left
+  for (Pair& p : pairs)
+    if (p.joint >= 0) kept.push_back(joint_contacts[p.joint]), p.joint = static_cast<Index>(kept.size() - 1);
+  joint_contacts.swap(kept);
+  for (Index q : fresh) join(pairs[q], false);
+}
+
 void Simulation::cycle() {
   if (neighbors.needs_rebuild(balls)) {
-    neighbors.rebuild(balls, pairs, bonds);
+    rebuild_list();
     need_dt_ = true;
   }
   if (timestep.interval > 0 && step % timestep.interval == 0) need_dt_ = true;
@@ -219,8 +291,36 @@ void Simulation::force_loop() {
       const Vec3& xa = balls.x[a];
       const Vec3& xb = balls.x[b];
       const double Ra = balls.R[a], Rb = balls.R[b];
-      ParallelBond* pb = (p.bond >= 0 && bonds[p.bond].intact) ? &bonds[p.bond] : nullptr;
       const double sumR = Ra + Rb;
+      if (p.joint >= 0) {  // smooth-joint contact, in place of the linear contact and bond (physics.md 9)
+        JointContact& jc = joint_contacts[p.joint];
+        const Vec3 l = xb - xa;
+        const double d = l.norm();
+        const Vec3 xc = xa + (Ra - 0.5 * (sumR - d)) * (d > 0.0 ? Vec3(l / d) : Vec3::UnitZ());
+        Vec3 F = Vec3::Zero();
+        if (joint_in_range(d, Ra, Rb)) {
+          const SmoothJointStep r = jc.update(joints[jc.joint], (balls.v[b] - balls.v[a]) * dt_last);
+          if (r.broke)
+            mine.emplace_back(q, Crack{step, time, xc, jc.n, jc.R, a, b, r.mode, r.sigma, r.tau, r.Fn, r.Fs, 0.0, 0.0,
+                                       r.released});
+          const double Fn = jc.Fn();
+          F = Fn * jc.n + jc.Fs;
+          p.touching = Fn > 0.0;
+          touching += p.touching;
+          if (jc.Un > std::min(Ra, Rb)) bad_pair = std::max(bad_pair, q);
+          if (ledger) e_strain += jc.strain_energy(), e_slip += r.slip_work, e_lost += r.lost;
+          if (want_dt) pair_ktr_[q] = std::max(jc.kn, jc.ks) * jc.area();  // no rotational stiffness
+        } else {
+          const double e = jc.restart(sumR - d);
+          if (ledger) e_lost += e;
+          p.touching = 0;
+        }
+        pair_force_[q] = F;
+        pair_moment_a_[q] = -(xc - xa).cross(F);  // physics.md 2.6; the joint carries no moment
+        pair_moment_b_[q] = (xc - xb).cross(F);
+        continue;
+      }
+      ParallelBond* pb = (p.bond >= 0 && bonds[p.bond].intact) ? &bonds[p.bond] : nullptr;
       if (!pb && (xb - xa).squaredNorm() > sumR * sumR) {  // fast path: apart and unbonded
         if (ledger && p.touching) e_lost += 0.5 * p.Fs.squaredNorm() / series(balls.ks[a], balls.ks[b]);
         p.touching = 0;
@@ -477,6 +577,9 @@ double Simulation::kinetic_energy() const {
 }
 
 double Simulation::unbalanced_ratio() const {
+  // The pair forces belong to the pair list of the last cycle; a rebuild since then (prepare())
+  // leaves them unknown until the next cycle.
+  if (pair_force_.size() != pairs.size()) return std::numeric_limits<double>::quiet_NaN();
   const std::int64_t n = static_cast<std::int64_t>(balls.size());
   const double fsum = deterministic_sum(n, [this](std::int64_t i) { return balls.fixed[i] ? 0.0 : balls.f[i].norm(); });
   const double csum = deterministic_sum(static_cast<std::int64_t>(pairs.size()), [this](std::int64_t q) {

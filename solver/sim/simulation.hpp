@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The simulation state and its fixed cycle (physics.md section 1):
-//   (1) contact detection, (2) contact and bond force-displacement laws, (3) bond failure and
-//   crack logging, (4) wall forces and servo, (5) local damping and central-difference integration.
+//   (1) contact detection, (2) contact, smooth-joint and bond force-displacement laws, (3) bond
+//   failure and crack logging, (4) wall forces and servo, (5) local damping and central-difference
+//   integration.
 // All reductions run over fixed blocks of balls in a fixed order, so results are bit-identical
 // for any number of OpenMP threads.
 #pragma once
@@ -11,6 +12,7 @@
 
 #include "bond/bond_exclusion.hpp"
 #include "bond/parallel_bond.hpp"
+#include "contact/smooth_joint.hpp"
 #include "core/balls.hpp"
 #include "core/material.hpp"
 #include "core/rng.hpp"
@@ -33,6 +35,8 @@ class Simulation {
   Balls balls;
   std::vector<Pair> pairs;
   std::vector<ParallelBond> bonds;
+  std::vector<SmoothJoint> joints;             ///< smooth joints (physics.md 9)
+  std::vector<JointContact> joint_contacts;    ///< state of the pairs across them
   std::vector<Wall> walls;
   std::vector<std::string> group_names;
   std::vector<Crack> cracks;       ///< cracks logged since this process started the run segment
@@ -64,11 +68,17 @@ class Simulation {
   /// gap_ratio * (R_A + R_B)/2, with strengths drawn from bond_rng (physics.md 4.4, 8 step 4),
   /// except where an exclusion (unbonded region, cut plane) applies.
   std::int64_t install_bonds(double gap_ratio, const std::vector<BondExclusion>& exclusions = {});
+  /// Make every listed pair across a joint a smooth-joint contact, deleting its parallel bond and
+  /// linear contact (physics.md 9); it starts bonded where the joint is bonded and the pair held
+  /// an intact parallel bond. Pairs new to the list at later rebuilds join unbonded. Returns the
+  /// number of joint contacts made.
+  std::int64_t install_joints();
   /// Critical time step estimate of physics.md section 6 from the current contacts [s].
   double estimate_critical_dt();
 
   double kinetic_energy() const;  ///< translational + rotational of the free balls [J]
-  /// Ratio of mean unbalanced force to mean contact force (equilibrium measure).
+  /// Ratio of mean unbalanced force to mean contact force (equilibrium measure); NaN when the
+  /// contact list was rebuilt after the last cycle.
   double unbalanced_ratio() const;
   /// Index of a wall by name, -1 if none.
   int wall_index(const std::string& name) const;
@@ -79,8 +89,8 @@ class Simulation {
   /// Throws InstabilityError if a ball position or velocity is not finite.
   void check_finite() const;
 
-  /// Whole dynamic state (balls, pairs with shear history, bonds, walls and servo, time step
-  /// control, counters, random stream) in a portable binary form, for checkpoints.
+  /// Whole dynamic state (balls, pairs with shear history, bonds, joint contacts, walls and servo,
+  /// time step control, counters, random stream) in a portable binary form, for checkpoints.
   void save_state(std::ostream& out) const;
   /// Force on ball B of each pair from the last cycle [N] (contact plus bond).
   const std::vector<Vec3>& pair_forces() const { return pair_force_; }
@@ -94,6 +104,11 @@ class Simulation {
   bool need_dt_ = true;
   double pending_crit_ = 0.0;  ///< estimate found during a cycle, applied after it
 
+  /// Rebuild the Verlet list; with joints, keep the joint contacts of the pairs that stay and
+  /// test the new pairs against the joints.
+  void rebuild_list();
+  /// Make p a joint contact if it lies across a joint (the first one found); true if it does.
+  bool join(Pair& p, bool bonded);
   void force_loop();
   void ball_loop();
   void update_walls();

@@ -62,7 +62,12 @@ void balls_io(IO& io, B& b) {
 
 template <class IO, class P>
 void pair_io(IO& io, P& p) {
-  io.pod(p.a), io.pod(p.b), io.pod(p.bond), io.pod(p.touching), io.vec(p.n_prev), io.vec(p.Fs);
+  io.pod(p.a), io.pod(p.b), io.pod(p.bond), io.pod(p.joint), io.pod(p.touching), io.vec(p.n_prev), io.vec(p.Fs);
+}
+
+template <class IO, class JC>
+void joint_io(IO& io, JC& jc) {
+  io.pod(jc.joint), io.vec(jc.n), io.pod(jc.R), io.pod(jc.kn), io.pod(jc.ks), io.pod(jc.Un), io.vec(jc.Fs), io.pod(jc.bonded);
 }
 
 template <class IO, class PB>
@@ -87,6 +92,8 @@ void Simulation::save_state(std::ostream& out) const {
   for (const Pair& p : pairs) pair_io(io, p);
   io.pod(static_cast<std::uint64_t>(bonds.size()));
   for (const ParallelBond& pb : bonds) bond_io(io, pb);
+  io.pod(static_cast<std::uint64_t>(joint_contacts.size()));
+  for (const JointContact& jc : joint_contacts) joint_io(io, jc);
   io.pod(static_cast<std::uint64_t>(walls.size()));
   for (const Wall& w : walls) wall_io(io, w);
   io.pod(static_cast<std::uint64_t>(group_names.size()));
@@ -111,6 +118,9 @@ void Simulation::load_state(std::istream& in) {
   io.pod(n);
   bonds.resize(n);
   for (ParallelBond& pb : bonds) bond_io(io, pb);
+  io.pod(n);
+  joint_contacts.resize(n);
+  for (JointContact& jc : joint_contacts) joint_io(io, jc);
   io.pod(n);
   if (n != walls.size()) throw InputError("restart error: checkpoint has " + std::to_string(n) + " walls, scene has " + std::to_string(walls.size()));
   for (Wall& w : walls) wall_io(io, w);

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "io/hdf5_file.hpp"
 #include "io/scene.hpp"
 #include "sim/simulation.hpp"
 
@@ -76,6 +77,22 @@ inline std::string block_scene(const std::string& out, double rmin, double rmax,
                                                                {"balls", balls}, {"out", out}, {"output", "progress = false\n" + output}});
   const std::string v = "velocity = [0.0, 0.0, -0.05]";
   return text.replace(text.find(v), v.size(), "velocity = [0.0, 0.0, " + num(-platen_speed) + "]");
+}
+
+/// Every value of a dataset of an HDF5 file, as doubles.
+inline std::vector<double> read_dataset(const std::string& file, const std::string& name) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) throw std::runtime_error("cannot open " + file);
+  const hid_t d = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
+  if (d < 0) {
+    H5Fclose(f);
+    throw std::runtime_error("no dataset " + name + " in " + file);
+  }
+  const hid_t sp = H5Dget_space(d);
+  std::vector<double> out(H5Sget_simple_extent_npoints(sp));
+  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
+  H5Sclose(sp), H5Dclose(d), H5Fclose(f);
+  return out;
 }
 
 /// Path of a scratch file under the build tree.

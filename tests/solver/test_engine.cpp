@@ -15,22 +15,10 @@
 
 using namespace bpm;
 using bpm::test::block_scene;
+using bpm::test::read_dataset;
 using bpm::test::thesis_material;
 
 namespace {
-
-std::vector<double> read_dataset(const std::string& file, const std::string& name) {
-  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  REQUIRE(f >= 0);
-  hid_t d = H5Dopen2(f, name.c_str(), H5P_DEFAULT);
-  REQUIRE(d >= 0);
-  hid_t sp = H5Dget_space(d);
-  const hssize_t n = H5Sget_simple_extent_npoints(sp);
-  std::vector<double> out(n);
-  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
-  H5Sclose(sp), H5Dclose(d), H5Fclose(f);
-  return out;
-}
 
 bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   if (a.size() != b.size()) return false;

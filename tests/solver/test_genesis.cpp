@@ -88,3 +88,40 @@ progress = false
   CHECK(r.time == Approx(1e-5).epsilon(0.01));
   CHECK(r.steps < 400000);
 }
+
+TEST_CASE("post-peak stop: ends past the peak once enough bonds have broken", "[genesis][stop]") {
+  // A uniaxial test of the test block: packed in its six walls, then loaded between two platens only.
+  RunOptions fresh;
+  fresh.fresh = true;
+  const std::string sample = bpm::test::scratch("stop_sample.h5");
+  run_scene(parse_scene(bpm::test::block_scene(bpm::test::scratch("stop_genesis.h5"), 0.09e-3, 0.15e-3, 0.7, 1,
+                                               "sample = \"" + sample + "\""), "genesis"), fresh);
+  const std::string material = bpm::test::read_text(std::string(BPM_TEST_DIR) + "/scenes/block.toml.in");
+  auto scene = [&](const std::string& name, std::int64_t min_cracks) {
+    std::string text = material.substr(0, material.find("[balls]"));
+    text.replace(text.find("{steps}"), 7, "60000");
+    text.replace(text.find("{damping}"), 9, "0.7");
+    text += "[balls]\nsource = \"file\"\nfile = \"" + sample + "\"\n[bonds]\ninstall = \"touching\"\n"
+            "[[walls]]\nname = \"bottom\"\ntype = \"plane\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\narea = 4.0e-6\n"
+            "[[walls]]\nname = \"top\"\ntype = \"plane\"\npoint = [0.0, 0.0, 2.0e-3]\nnormal = [0.0, 0.0, -1.0]\n"
+            "velocity = [0.0, 0.0, -0.2]\nramp_steps = 200\narea = 4.0e-6\n"
+            "[[stop]]\ntype = \"post_peak\"\nwall = \"top\"\nfraction = 0.8\nmin_cracks = " + std::to_string(min_cracks) +
+            "\n[output]\nprogress = false\nhistory_interval = 1\nfile = \"" + bpm::test::scratch(name + ".h5") + "\"\n";
+    return parse_scene(text, name);
+  };
+  const RunResult r = run_scene(scene("stop_peak", 0), fresh);
+  REQUIRE(r.complete);
+  REQUIRE(r.steps < 60000);  // the rule, not the step limit, ended it
+  const std::vector<double> stress = bpm::test::read_dataset(bpm::test::scratch("stop_peak.h5"), "/history/walls/top/stress");
+  const std::vector<double> cracks = bpm::test::read_dataset(bpm::test::scratch("stop_peak.h5"), "/history/cracks");
+  const double peak = *std::max_element(stress.begin(), stress.end());
+  CHECK(stress.back() <= 0.8 * peak * (1 + 1e-12));  // a row every step: the rule's own peak and stop
+  CHECK(stress.end()[-2] > 0.8 * peak);
+  CHECK(std::max_element(stress.begin(), stress.end()) - stress.begin() < static_cast<std::ptrdiff_t>(stress.size()) - 2);
+  // The same test asking for more cracks than it had at that point runs on past it.
+  const auto needed = static_cast<std::int64_t>(cracks.back()) + 100;
+  const RunResult later = run_scene(scene("stop_peak_cracks", needed), fresh);
+  const std::vector<double> c2 = bpm::test::read_dataset(bpm::test::scratch("stop_peak_cracks.h5"), "/cracks/time");
+  CHECK(later.steps > r.steps);
+  if (later.steps < 60000) CHECK(c2.size() >= static_cast<std::size_t>(needed));
+}
