@@ -1,10 +1,10 @@
-# Chapter 4 (included by the top Makefile): genesis, uniaxial, triaxial and Brazilian tests,
-# porosity sweep; tables and figures in figures/ch4/$(SIZE). Runs live in runs/ch4/$(SIZE); each
+# Chapter 4 (included by the top Makefile): genesis, calibration, uniaxial (at the production
+# loading rate and at half of it), triaxial and Brazilian tests, porosity sweep; tables and figures in figures/ch4/$(SIZE). Runs live in runs/ch4/$(SIZE); each
 # is done when its .done stamp exists, and an interrupted run resumes from its checkpoint.
 CH4_RUNDIR := runs/ch4/$(SIZE)
 CH4_FIGDIR := figures/ch4/$(SIZE)
 CH4_SWEEP := $(foreach r,2.8 5 10 15,genesis_ratio_$(r))
-CH4_TESTS := uniaxial $(foreach s,10 20 30 50,triaxial_$(s))
+CH4_TESTS := uniaxial uniaxial_half_rate $(foreach s,10 20 30 50,triaxial_$(s))
 CH4_RUNS := genesis genesis_disc $(CH4_SWEEP) $(CH4_TESTS) brazilian
 
 # Scene files: rewritten only when their text changes, so finished runs are kept.
@@ -19,7 +19,15 @@ $(CH4_RUNDIR)/%.done: $(CH4_RUNDIR)/%.toml | build
 $(foreach t,$(CH4_TESTS),$(CH4_RUNDIR)/$(t).done): $(CH4_RUNDIR)/genesis.done
 $(CH4_RUNDIR)/brazilian.done: $(CH4_RUNDIR)/genesis_disc.done
 
-$(CH4_FIGDIR)/README.md: $(foreach r,$(CH4_RUNS),$(CH4_RUNDIR)/$(r).done) experiments/ch4/figures.py
+# Calibration to the Piceance sandstone (thesis 4.5) on the genesis sample; the laboratory tests
+# use the micro-parameters it finds (their scene files are written from calibration.json).
+$(CH4_RUNDIR)/calibration.json: $(CH4_RUNDIR)/genesis.done experiments/ch4/calibrate.py | build
+	@echo "ch4 $(SIZE): calibrating (log: $(CH4_RUNDIR)/calibration.log)"
+	@$(PY) experiments/ch4/calibrate.py $(SIZE) $(CH4_RUNDIR) --allow-unconverged --bpm "$(LAUNCH) $(abspath $(BPM))" \
+	  > $(CH4_RUNDIR)/calibration.log 2>&1 || { tail -n 5 $(CH4_RUNDIR)/calibration.log; exit 1; }
+$(foreach t,$(CH4_TESTS) brazilian,$(CH4_RUNDIR)/$(t).toml): $(CH4_RUNDIR)/calibration.json
+
+$(CH4_FIGDIR)/README.md: $(foreach r,$(CH4_RUNS),$(CH4_RUNDIR)/$(r).done) $(CH4_RUNDIR)/calibration.json experiments/ch4/figures.py
 	$(PY) experiments/ch4/figures.py $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)
 
 .PRECIOUS: $(CH4_RUNDIR)/%.toml $(CH4_RUNDIR)/%.done
@@ -31,3 +39,18 @@ ch4: $(CH4_FIGDIR)/README.md
 .PHONY: ch4-timestep
 ch4-timestep: $(CH4_RUNDIR)/genesis.done | build
 	$(PY) experiments/ch4/timestep_study.py $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR) --bpm $(abspath $(BPM))
+
+# Speed against error (not part of ch4: about an hour on 2 cores): uniaxial E, nu and UCS at about
+# 1,000, 2,000 and 4,000 balls, three seeds each, with the SIZE=small calibration.
+.PHONY: ch4-resolution
+ch4-resolution: runs/ch4/small/calibration.json | build
+	$(PY) experiments/ch4/resolution.py runs/ch4/small/calibration.json runs/ch4/resolution figures/ch4/resolution \
+	  --bpm "$(LAUNCH) $(abspath $(BPM))"
+
+# Porosity reduction (thesis 4.4, Table 4.2 and Fig 4.2; not part of ch4: about 20 min at
+# SIZE=small): the genesis sample with balls inserted into its voids, and its 10 MPa triaxial test.
+$(CH4_RUNDIR)/triaxial_10_reduced.done: $(CH4_RUNDIR)/genesis_reduced.done
+$(CH4_RUNDIR)/triaxial_10_reduced.toml: $(CH4_RUNDIR)/calibration.json
+.PHONY: ch4-porosity
+ch4-porosity: $(CH4_RUNDIR)/triaxial_10_reduced.done $(CH4_FIGDIR)/README.md
+	$(PY) experiments/ch4/figures.py $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)

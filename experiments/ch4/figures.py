@@ -4,6 +4,7 @@ Usage: python figures.py SIZE RUNDIR FIGDIR. Every table is written as CSV and M
 the thesis' numbers with relative differences; figures are PNG; FIGDIR/README.md summarises.
 """
 import csv
+import json
 import pathlib
 import re
 import sys
@@ -19,7 +20,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1] / "analysis"))
 sys.path.insert(0, str(HERE))
 from bpm_analysis import lab, mohr  # noqa: E402
-from scenes import CONFINE_STEPS, CONFINEMENTS_MPA, RATIOS, SIZES, TABLE_4_3  # noqa: E402
+from scenes import CONFINE_STEPS, CONFINEMENTS_MPA, RATIOS, SIZES, STRAIN_RATE, TABLE_4_3  # noqa: E402
 
 REF = HERE / "reference"
 
@@ -75,16 +76,81 @@ def table_4_1(rundir, figdir):
     return rows
 
 
-def table_4_3(figdir):
-    m = TABLE_4_3
-    rows = [["rho_p [kg/m3]", m["density"]], ["E_c [GPa]", m["Ec"] / 1e9], ["k_n/k_s", m["kn_ks"]], ["mu", m["mu"]],
-            ["lambda_bar", m["lam"]], ["E_c_bar [GPa]", m["Ec_bar"] / 1e9], ["k_n_bar/k_s_bar", m["kn_ks_bar"]],
-            ["sigma_c_bar [MPa]", f"{m['sigma_c'] / 1e6:g} +/- {m['sigma_sd'] / 1e6:g}"],
-            ["tau_c_bar [MPa]", f"{m['tau_c'] / 1e6:g} +/- {m['tau_sd'] / 1e6:g}"],
-            ["R_min, R_max [mm]", f"{m['rmin'] * 1e3:g}, {m['rmax'] * 1e3:g}"], ["sigma_0 [MPa]", m["sigma0"] / 1e6],
-            ["damping alpha", m["damping"]]]
-    write_table(figdir, "table_4_3", ["micro-parameter", "used here (= thesis Table 4.3)"], rows,
-                "Table 4.3: micro-parameters (thesis values, not yet re-calibrated)")
+def table_4_3(rundir, figdir):
+    """Thesis Table 4.3 beside the micro-parameters our calibration found, and its iterations."""
+    cal = json.loads((rundir / "calibration.json").read_text())
+    m, c = TABLE_4_3, {**TABLE_4_3, **cal["params"]}
+    rows = [["rho_p [kg/m3]", m["density"], c["density"]], ["E_c [GPa]", m["Ec"] / 1e9, c["Ec"] / 1e9],
+            ["k_n/k_s", m["kn_ks"], c["kn_ks"]], ["mu", m["mu"], c["mu"]], ["lambda_bar", m["lam"], c["lam"]],
+            ["E_c_bar [GPa]", m["Ec_bar"] / 1e9, c["Ec_bar"] / 1e9], ["k_n_bar/k_s_bar", m["kn_ks_bar"], c["kn_ks_bar"]],
+            ["sigma_c_bar mean [MPa]", m["sigma_c"] / 1e6, c["sigma_c"] / 1e6],
+            ["sigma_c_bar sd [MPa]", m["sigma_sd"] / 1e6, c["sigma_sd"] / 1e6],
+            ["tau_c_bar mean [MPa]", m["tau_c"] / 1e6, c["tau_c"] / 1e6], ["tau_c_bar sd [MPa]", m["tau_sd"] / 1e6, c["tau_sd"] / 1e6],
+            ["R_min [mm]", m["rmin"] * 1e3, c["rmin"] * 1e3], ["R_max [mm]", m["rmax"] * 1e3, c["rmax"] * 1e3],
+            ["sigma_0 [MPa]", m["sigma0"] / 1e6, c["sigma0"] / 1e6], ["damping alpha", m["damping"], c["damping"]]]
+    rows = [[k, a, b, rel(b, a)] for k, a, b in rows]
+    state = "converged" if cal["converged"] else "NOT converged"
+    write_table(figdir, "table_4_3", ["micro-parameter", "thesis Table 4.3", "calibrated here", "rel. diff"], rows,
+                f"Table 4.3: micro-parameters, thesis (PFC3D) and this work's calibration ({state}, "
+                f"{len(cal['iterations'])} uniaxial tests, tolerance {100 * cal['tolerance']:g} %)")
+    t = cal["targets"]
+    it = [[i["iteration"], i["E"] / 1e9, 100 * i["error"]["E"], i["nu"], 100 * i["error"]["nu"], i["ucs"] / 1e6,
+           100 * i["error"]["ucs"]] for i in cal["iterations"]]
+    write_table(figdir, "table_4_3_calibration", ["test", "E [GPa]", "E error [%]", "nu", "nu error [%]", "UCS [MPa]",
+                                                  "UCS error [%]"], it,
+                f"Calibration to the Piceance sandstone (Senseny 1983): E {t['E'] / 1e9:g} GPa, nu {t['nu']:g}, "
+                f"UCS {t['ucs'] / 1e6:g} MPa; test 1 uses thesis Table 4.3")
+    return cal
+
+
+def table_4_2(rundir, figdir, res):
+    """Porosity reduction (thesis 4.4): the 10 MPa triaxial test before and after inserting balls.
+    Written only when `make ch4-porosity` has run (None otherwise)."""
+    out = rundir / "triaxial_10_reduced.h5"
+    if not (rundir / "triaxial_10_reduced.done").exists():
+        return None
+    c = lab.read_curve(out, cylinder="cylinder")
+    after = lab.analyse(c, start=loading_start(c, 10))
+    (c0, before) = res[10]
+    g0, g1 = genesis_attrs(rundir / "genesis.h5"), genesis_attrs(rundir / "genesis_reduced.h5")
+    ref = {r["sample"]: r for r in read_ref("table_4_2.csv")}
+    rows = []
+    for label, g, r, t in (("before insertion", g0, before, ref["before_insertion"]), ("after insertion", g1, after, ref["after_insertion"])):
+        rows.append([label, int(g["balls"]), g["porosity"], float(t["porosity"]), r.peak_stress / 1e6, float(t["peak_stress_MPa"]),
+                     rel(r.peak_stress / 1e6, float(t["peak_stress_MPa"])), r.E / 1e9, float(t["E_GPa"]), r.nu, float(t["nu"]),
+                     int(g.get("floaters_final", 0))])
+    write_table(figdir, "table_4_2", ["sample", "balls", "porosity", "thesis porosity", "peak [MPa]", "thesis peak", "rel. diff",
+                                      "E [GPa]", "thesis E", "nu", "thesis nu", "floaters left"], rows,
+                "Table 4.2: 10 MPa triaxial test before and after the porosity-reduction insertion (thesis 4.4; the "
+                "thesis used an older parameter set, E about 17-18 GPa, so compare the changes, not the values)")
+    fig, axs = plt.subplots(1, 2, figsize=(10, 4.2), constrained_layout=True, sharey=True)
+    for ax, (curve, label, g) in zip(axs, ((c0, "before", g0), (c, "after", g1))):
+        i0 = loading_start(curve, 10)
+        e = curve.axial_strain[i0:] - curve.axial_strain[i0]
+        ax.plot(e * 100, curve.axial_stress[i0:] / 1e6)
+        ax.set_title(f"{label} insertion: {int(g['balls'])} balls, porosity {g['porosity']:.3f}", fontsize=10)
+        ax.set_xlabel("axial strain [%] (from the start of axial loading)")
+    axs[0].set_ylabel("axial stress sigma_1 [MPa]")
+    fig.suptitle("10 MPa triaxial test before and after porosity reduction (thesis Fig 4.2)")
+    fig.savefig(figdir / "fig_4_2_porosity_reduction.png", dpi=150)
+    plt.close(fig)
+    return rows
+
+
+def quasi_static(rundir, figdir, res, r0):
+    """Speed against error: the uniaxial test at the production loading rate and at half of it."""
+    half = lab.analyse(lab.read_curve(rundir / "uniaxial_half_rate.h5", gauge="gauge", specimen_radius=r0))
+    full = res[0][1]
+    rows = []
+    for name, a, b, unit, scale in (("UCS", full.peak_stress, half.peak_stress, "MPa", 1e-6), ("E", full.E, half.E, "GPa", 1e-9),
+                                    ("nu", full.nu, half.nu, "-", 1.0)):
+        rows.append([f"{name} [{unit}]", a * scale, b * scale, rel(a, b)])
+    rows.append(["run time [s]", wall_seconds(rundir, "uniaxial"), wall_seconds(rundir, "uniaxial_half_rate"),
+                 rel(wall_seconds(rundir, "uniaxial"), wall_seconds(rundir, "uniaxial_half_rate"))])
+    write_table(figdir, "quasi_static", ["quantity", "production rate", "half rate", "rel. diff"], rows,
+                "Quasi-static check: uniaxial test at the production platen speed (strain rate "
+                f"{STRAIN_RATE:g}/s) and at half of it (aim: UCS and E within 3 %)")
+    return rows
 
 
 def compression_results(rundir, r0):
@@ -226,8 +292,10 @@ def main(size, rundir, figdir):
     figdir.mkdir(parents=True, exist_ok=True)
     g = SIZES[size]
     t41 = table_4_1(rundir, figdir)
-    table_4_3(figdir)
+    cal = table_4_3(rundir, figdir)
     res = compression_results(rundir, g["radius"])
+    qs = quasi_static(rundir, figdir, res, g["radius"])
+    t42 = table_4_2(rundir, figdir, res)
     t45, thesis, labv = table_4_5(res, figdir)
     mc = envelope(res, thesis, labv, figdir)
     fig_4_3(*res[0], figdir)
@@ -237,20 +305,30 @@ def main(size, rundir, figdir):
     T0, T224 = brazilian(rundir, figdir, size)
     gen = genesis_attrs(rundir / "genesis.h5")
     u = res[0][1]
-    names = ["genesis", "genesis_disc"] + [f"genesis_ratio_{r:g}" for r in RATIOS] + ["uniaxial"] + \
+    names = ["genesis", "genesis_disc"] + [f"genesis_ratio_{r:g}" for r in RATIOS] + \
+            [f"calibration_{i['iteration']}" for i in cal["iterations"]] + ["uniaxial", "uniaxial_half_rate"] + \
             [f"triaxial_{s}" for s in CONFINEMENTS_MPA] + ["brazilian"]
     times = {n: wall_seconds(rundir, n) for n in names}
     lines = [f"# Chapter 4 reproduction, SIZE={size}", "",
              f"Generated by `make ch4 SIZE={size}` from the runs in `{rundir}`; thesis values from "
-             "`experiments/ch4/reference/`. Micro-parameters: thesis Table 4.3 as printed (no re-calibration yet).", "",
+             "`experiments/ch4/reference/`. The laboratory tests use the micro-parameters the calibration found.", "",
+             f"- Calibration to the Piceance sandstone (E 39.6 GPa, nu 0.26, UCS 175.6 MPa): "
+             f"{'converged' if cal['converged'] else 'not converged'} in {len(cal['iterations'])} uniaxial tests; thesis "
+             f"Table 4.3 gave E {cal['iterations'][0]['E'] / 1e9:.1f} GPa, nu {cal['iterations'][0]['nu']:.3f}, UCS "
+             f"{cal['iterations'][0]['ucs'] / 1e6:.1f} MPa here; the calibrated set scales E_c by "
+             f"{cal['params']['Ec'] / TABLE_4_3['Ec']:.3f}, k_n/k_s by {cal['params']['kn_ks'] / TABLE_4_3['kn_ks']:.3f} and "
+             f"the bond strengths by {cal['params']['sigma_c'] / TABLE_4_3['sigma_c']:.3f} (table_4_3).",
              f"- Sample: {int(gen['balls'])} balls in a cylinder r = {g['radius'] * 1e3:g} mm, h = {g['height'] * 1e3:g} mm; "
              f"porosity {gen['porosity_packed']:.4f} after packing and {gen['porosity']:.4f} after installing "
              f"{gen['mean_stress'] / 1e6:.3f} MPa of isotropic stress (target 1 MPa) with {int(gen['floaters_final'])} floaters left "
              f"(thesis: about 10,000 balls, final porosity 0.359).",
              f"- Uniaxial: UCS {u.peak_stress / 1e6:.1f} MPa, E {u.E / 1e9:.1f} GPa, nu {u.nu:.3f} "
-             f"(thesis 174.9 MPa, 39.0 GPa, 0.26: {100 * rel(u.peak_stress / 1e6, 174.9):+.0f} %, "
-             f"{100 * rel(u.E / 1e9, 39.0):+.0f} %, {100 * rel(u.nu, 0.26):+.0f} %); crack initiation "
+             f"(laboratory 175.6 MPa, 39.6 GPa, 0.26: {100 * rel(u.peak_stress / 1e6, 175.6):+.1f} %, "
+             f"{100 * rel(u.E / 1e9, 39.6):+.1f} %, {100 * rel(u.nu, 0.26):+.1f} %; thesis 174.9 MPa, 39.0 GPa, 0.26); crack initiation "
              f"{u.crack_initiation / 1e6:.1f} MPa ({u.crack_initiation / u.peak_stress:.2f} of the peak).",
+             f"- Quasi-static check: at half the loading rate UCS differs by {100 * qs[0][3]:+.1f} %, E by "
+             f"{100 * qs[1][3]:+.1f} % and nu by {100 * qs[2][3]:+.1f} % (aim: 3 %); the production rate runs in "
+             f"{qs[3][1]:.0f} s against {qs[3][2]:.0f} s.",
              "- Triaxial peaks: " + ", ".join(f"{r[0]} MPa: {r[1]:.1f} MPa (thesis {r[2]:.1f}, {100 * r[3]:+.0f} %)" for r in t45[1:]) + ".",
              f"- Mohr-Coulomb fit: this work C0 = {mc[0][1]:.0f} MPa, friction angle {mc[0][4]:.1f} deg; thesis "
              f"{mc[1][1]:.0f} MPa, {mc[1][4]:.1f} deg; laboratory {mc[2][1]:.0f} MPa, {mc[2][4]:.1f} deg.",
@@ -260,8 +338,11 @@ def main(size, rundir, figdir):
              "", "Method: E and nu are least-squares slopes between 30 % and 60 % of the peak deviatoric stress; "
              "radial strain from gauge balls (uniaxial) or the servo cylinder (triaxial); crack initiation where the "
              "crack count reaches 5 % of its value at the peak; platen speed 0.5 x 5/s x h per platen.", "",
-             "Not yet here: a re-calibrated Table 4.3 (`experiments/ch4/calibrate.py` exists but has not been run to "
-             "convergence), Table 4.2 / Fig 4.2 (porosity-reduction insertion), the loading-rate and resolution tables.", "",
+             ("- Porosity reduction (Table 4.2, `make ch4-porosity`): " + "; ".join(
+                 f"{r[0]}: {r[1]} balls, porosity {r[2]:.3f}, 10 MPa peak {r[4]:.1f} MPa, E {r[7]:.1f} GPa, nu {r[9]:.3f}, "
+                 f"{r[11]} floaters" for r in t42) + " (thesis: 0.3748 -> 0.2457, peak 175.2 -> 191.1 MPa, E 17.9 -> 17.1 GPa, "
+                 "nu 0.257 -> 0.174, on another parameter set)." if t42 else
+              "- Table 4.2 / Fig 4.2 (porosity reduction) are made by `make ch4-porosity`, not run at this size."), "",
              "Wall time of each run (s, 2 cores): " + ", ".join(f"{n} {t:.0f}" for n, t in times.items()) +
              f"; total {np.nansum(list(times.values())) / 60:.1f} min.", "",
              "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]

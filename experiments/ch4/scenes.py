@@ -4,6 +4,7 @@ Usage: python scenes.py SIZE OUTDIR. A file is rewritten only when its text chan
 does not redo finished runs. Sizes: `small` (CI: a 2,000-ball cylinder of the thesis' shape,
 radii as the thesis) and `full` (thesis scale: r 5 mm, h 20 mm, about 10,500 balls).
 """
+import json
 import math
 import pathlib
 import sys
@@ -17,6 +18,12 @@ CONFINEMENTS_MPA = [10, 20, 30, 50]
 RATIOS = [2.8, 5.0, 10.0, 15.0]  # Table 4.1, R_max fixed at 0.392 mm
 STRAIN_RATE = 5.0                # 1/s: 0.05 m/s per platen on the 20 mm cylinder (physics.md 7.2)
 CONFINE_STEPS = 20000            # triaxial: all walls servo-controlled at sigma_3 before loading
+# Thesis 4.4, Table 4.2 / Fig 4.2: the genesis sample again, then balls of 0.5-1 R_min inserted
+# into its voids (genesis step 4) down to porosity 0.34 (the floaters' growth then takes it lower;
+# thesis: 0.3748 -> 0.2457), with 6 floater rounds, which keep the small genesis to minutes; and
+# the 10 MPa triaxial test on both samples.
+REDUCTION = dict(target_porosity=0.34, r_insert_min=0.5 * TABLE_4_3["rmin"], r_insert_max=TABLE_4_3["rmin"],
+                 angle=60.0, max_attempts=2_000_000, max_iterations=6)
 
 SIZES = {
     "small": dict(radius=2.87e-3, height=11.48e-3, sweep_radius=1.6e-3, sweep_height=6.4e-3,
@@ -66,11 +73,16 @@ normal = [0.0, 0.0, 1.0]
 """
 
 
-def genesis(name, r, h, rmin, rmax, seed, sample):
+def genesis(name, r, h, rmin, rmax, seed, sample, reduction=None):
+    """Genesis steps 1-3; with `reduction` (keys of REDUCTION) step 4 after them, the same steps 1-3."""
     m = TABLE_4_3
     walls = CONTAINER.format(r=r, zt=0.5 * h, zb=-0.5 * h, area='area_from = "cylinder"', cylinder_extra="",
                              top_extra="", bottom_extra="")
-    return f"""# Chapter 4 genesis (thesis 4.2, physics.md 8): pack, install {m['sigma0']:.3g} Pa, remove floaters.
+    step4, then = "", ""
+    if reduction:
+        step4 = "\n[balls.packing.porosity_reduction]\n" + "".join(f"{k} = {v}\n" for k, v in reduction.items())
+        then = " Then insert balls into the voids (thesis 4.4)."
+    return f"""# Chapter 4 genesis (thesis 4.2, physics.md 8): pack, install {m['sigma0']:.3g} Pa, remove floaters.{then}
 [run]
 seed = {seed}
 steps = 1
@@ -87,7 +99,7 @@ rmin = {rmin}
 rmax = {rmax}
 porosity = {m['porosity']}
 isotropic_stress = {m['sigma0']}
-
+{step4}
 {walls}
 [output]
 file = "{name}.h5"
@@ -96,13 +108,13 @@ progress_seconds = 30
 """
 
 
-def tested_sample(sample, steps):
+def tested_sample(sample, steps, params):
     """Run, material and balls of a test on a genesis sample, bonded where the balls touch."""
     return f"""[run]
 seed = {SEED}
 steps = {steps}
 
-{MATERIAL.format(**TABLE_4_3)}
+{MATERIAL.format(**params)}
 [balls]
 source = "file"
 file = "{sample}"
@@ -112,9 +124,9 @@ install = "touching"
 """
 
 
-def compression(name, sample, r, h, sigma3, v, steps, checkpoint):
+def compression(name, sample, r, h, sigma3, v, steps, checkpoint, params=TABLE_4_3):
     """Uniaxial (sigma3 = 0: no cylinder, gauge balls) or triaxial (servo cylinder) test."""
-    m = TABLE_4_3
+    m = params
     ramp = 2000
     gauge = ""
     if sigma3 == 0:
@@ -139,7 +151,7 @@ z_hi = {0.1 * h}
                                  top_extra=f"{servo}\nvelocity = [0.0, 0.0, {-v}]\nramp_steps = {ramp}",
                                  bottom_extra=f"{servo}\nvelocity = [0.0, 0.0, {v}]\nramp_steps = {ramp}")
     return f"""# Chapter 4 {'uniaxial' if sigma3 == 0 else f'triaxial ({sigma3 / 1e6:g} MPa)'} compression (thesis 4.3, 4.6).
-{tested_sample(sample, steps)}
+{tested_sample(sample, steps, params)}
 {walls}
 {gauge}
 [[stop]]
@@ -157,10 +169,10 @@ progress_seconds = 30
 """
 
 
-def brazilian(name, sample, r, t, v, steps, checkpoint):
+def brazilian(name, sample, r, t, v, steps, checkpoint, params=TABLE_4_3):
     """Diametral compression of a disc between two planes (thesis 2.2.3, 4.3)."""
     return f"""# Chapter 4 Brazilian test (thesis 4.3): disc of diameter {2 * r} m, thickness {t} m, loaded along x.
-{tested_sample(sample, steps)}
+{tested_sample(sample, steps, params)}
 [[walls]]
 name = "xplus"
 type = "plane"
@@ -179,13 +191,14 @@ velocity = [{v}, 0.0, 0.0]
 ramp_steps = 2000
 area = {2 * r * t}
 
-# The first load peak comes from the balls under the line loads settling (no cracks): a peak
-# counts only above 8 MPa of F/(D t), and the test ends at 2 % diametral strain at the latest.
+# Load drops from the balls under the line loads settling break few bonds: the test ends at 70 %
+# of a peak above 8 MPa of F/(D t) once 20 bonds have broken, or at 2 % diametral strain.
 [[stop]]
 type = "post_peak"
 wall = "xplus"
 fraction = 0.7
 min_peak = 8.0e6
+min_cracks = 20
 
 [[stop]]
 type = "axial_strain"
@@ -201,7 +214,14 @@ progress_seconds = 30
 """
 
 
-def scenes(size):
+def calibrated(rundir):
+    """Table 4.3 with the micro-parameters the chapter's calibration found (calibrate.py), if it ran."""
+    p = pathlib.Path(rundir) / "calibration.json"
+    return {**TABLE_4_3, **(json.loads(p.read_text())["params"] if p.exists() else {})}
+
+
+def scenes(size, params=TABLE_4_3):
+    """Genesis scenes with Table 4.3; the laboratory tests with `params` (the calibrated set)."""
     g = SIZES[size]
     m = TABLE_4_3
     r, h = g["radius"], g["height"]
@@ -213,18 +233,25 @@ def scenes(size):
         out[f"genesis_ratio_{ratio:g}"] = genesis(f"genesis_ratio_{ratio:g}", g["sweep_radius"], g["sweep_height"],
                                                   m["rmax"] / ratio, m["rmax"], SEED, None)
     steps = 2_000_000  # upper bound; the post-peak rule ends each test
-    out["uniaxial"] = compression("uniaxial", "sample.h5", r, h, 0.0, v, steps, 50000)
+    out["uniaxial"] = compression("uniaxial", "sample.h5", r, h, 0.0, v, steps, 50000, params)
+    # quasi-static check (speed against error): the same test at half the loading rate
+    out["uniaxial_half_rate"] = compression("uniaxial_half_rate", "sample.h5", r, h, 0.0, 0.5 * v, steps, 50000, params)
     for s3 in CONFINEMENTS_MPA:
-        out[f"triaxial_{s3}"] = compression(f"triaxial_{s3}", "sample.h5", r, h, s3 * 1e6, v, steps, 50000)
+        out[f"triaxial_{s3}"] = compression(f"triaxial_{s3}", "sample.h5", r, h, s3 * 1e6, v, steps, 50000, params)
+    # Table 4.2 / Fig 4.2: triaxial_10 on sample.h5 against the same test on the reduced sample.
+    out["genesis_reduced"] = genesis("genesis_reduced", r, h, m["rmin"], m["rmax"], SEED, "sample_reduced.h5",
+                                     REDUCTION)
+    out["triaxial_10_reduced"] = compression("triaxial_10_reduced", "sample_reduced.h5", r, h, 10e6, v, steps, 50000,
+                                             params)
     out["brazilian"] = brazilian("brazilian", "sample_disc.h5", g["disc_radius"], g["disc_thickness"],
-                                 0.5 * STRAIN_RATE * g["disc_radius"], steps, 50000)
+                                 0.5 * STRAIN_RATE * g["disc_radius"], steps, 50000, params)
     return out
 
 
 def main(size, outdir):
     outdir = pathlib.Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
-    for name, text in scenes(size).items():
+    for name, text in scenes(size, calibrated(outdir)).items():
         p = outdir / f"{name}.toml"
         if not p.exists() or p.read_text() != text:
             p.write_text(text)

@@ -1,0 +1,98 @@
+"""Speed against error: what a smaller sample costs in accuracy (issue 3, resolution check).
+
+Usage: python resolution.py CALIBRATION RUNDIR FIGDIR [--bpm CMD] [--jobs N]. For three cylinder
+sizes of the thesis' shape (h = 4 r, radii as Table 4.3, so about 1,000, 2,000 (= SIZE=small) and
+4,000 balls) and three packing seeds each, runs (or reuses) a genesis and a uniaxial test with the same
+micro-parameters (the chapter's calibration, CALIBRATION = runs/ch4/small/calibration.json) and
+writes FIGDIR/resolution.{csv,md}: E, nu and UCS per run, their mean and standard deviation per
+size, and the run times. A run is done when its .done stamp exists; an interrupted uniaxial
+test resumes from its checkpoint.
+"""
+import argparse
+import concurrent.futures
+import os
+import pathlib
+import re
+import shlex
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+sys.path.insert(0, str(ROOT / "analysis"))
+sys.path.insert(0, str(HERE))
+import scenes  # noqa: E402
+from bpm_analysis import lab  # noqa: E402
+from figures import write_table  # noqa: E402
+
+RADII_MM = [2.28, 2.87, 3.62]
+SEEDS = [scenes.SEED, 7, 8]
+
+
+def run(bpm, rundir, name, text, threads):
+    scene, done = rundir / f"{name}.toml", rundir / f"{name}.done"
+    if not scene.exists() or scene.read_text() != text:
+        pathlib.Path(rundir / f"{name}.h5.ckpt").unlink(missing_ok=True)
+        done.unlink(missing_ok=True)
+        scene.write_text(text)
+    if not done.exists():
+        env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+        with open(rundir / f"{name}.log", "a") as log:
+            subprocess.run([*shlex.split(bpm), "run", scene.name], cwd=rundir, stderr=log, env=env, check=True)
+        done.touch()
+    return float(re.findall(r"([0-9.]+) s wall", (rundir / f"{name}.log").read_text())[-1])
+
+
+def sample(bpm, rundir, params, r_mm, seed, threads):
+    r, h = r_mm * 1e-3, 4 * r_mm * 1e-3
+    tag = f"r{r_mm:g}_s{seed}"
+    m = scenes.TABLE_4_3
+    t_gen = run(bpm, rundir, f"genesis_{tag}",
+                scenes.genesis(f"genesis_{tag}", r, h, m["rmin"], m["rmax"], seed, f"sample_{tag}.h5"), threads)
+    text = scenes.compression(f"uniaxial_{tag}", f"sample_{tag}.h5", r, h, 0.0, 0.5 * scenes.STRAIN_RATE * h,
+                              2_000_000, 50000, params)
+    t_uni = run(bpm, rundir, f"uniaxial_{tag}", text, threads)
+    res = lab.analyse(lab.read_curve(rundir / f"uniaxial_{tag}.h5", gauge="gauge", specimen_radius=r))
+    with h5py.File(rundir / f"genesis_{tag}.h5", "r") as f:
+        balls = int(f["genesis"].attrs["balls"])
+    return [r_mm, seed, balls, res.E / 1e9, res.nu, res.peak_stress / 1e6, t_gen, t_uni]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("calibration")
+    ap.add_argument("rundir")
+    ap.add_argument("figdir")
+    ap.add_argument("--bpm", default=str(ROOT / "build" / "solver" / "bpm"))
+    ap.add_argument("--jobs", type=int, default=2, help="runs at a time (each with cores/jobs threads)")
+    a = ap.parse_args()
+    rundir, figdir = pathlib.Path(a.rundir).resolve(), pathlib.Path(a.figdir)
+    rundir.mkdir(parents=True, exist_ok=True)
+    figdir.mkdir(parents=True, exist_ok=True)
+    params = scenes.calibrated(pathlib.Path(a.calibration).parent)
+    threads = max(1, (os.cpu_count() or 1) // a.jobs)
+    cases = [(r, s) for r in RADII_MM for s in SEEDS]
+    with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
+        rows = list(pool.map(lambda c: sample(a.bpm, rundir, params, c[0], c[1], threads), cases))
+    summary = []
+    for r in RADII_MM:
+        sel = np.array([row[2:] for row in rows if row[0] == r], dtype=float)
+        mean, sd = sel.mean(axis=0), sel.std(axis=0, ddof=1)
+        summary.append([r, f"{mean[0]:.0f}", mean[1], sd[1], mean[2], sd[2], mean[3], sd[3], mean[4] + mean[5]])
+    big = summary[-1]
+    table = [row[:1] + row[1:] + [(row[2] - big[2]) / big[2], (row[4] - big[4]) / big[4], (row[6] - big[6]) / big[6]]
+             for row in summary]
+    write_table(figdir, "resolution_runs", ["r [mm]", "seed", "balls", "E [GPa]", "nu", "UCS [MPa]", "genesis [s]",
+                                            "uniaxial [s]"], rows,
+                f"Resolution check: every run (threads per run: {threads})")
+    write_table(figdir, "resolution", ["r [mm]", "balls (mean)", "E [GPa]", "sd", "nu", "sd", "UCS [MPa]", "sd",
+                                       "run time [s]", "E vs largest", "nu vs largest", "UCS vs largest"], table,
+                f"Resolution check: uniaxial E, nu and UCS at three sample sizes (h = 4 r), {len(SEEDS)} seeds each, "
+                "same micro-parameters (the chapter's calibration at SIZE=small); run time = genesis + test")
+
+
+if __name__ == "__main__":
+    main()
