@@ -18,8 +18,9 @@ APT_PACKAGES := build-essential cmake pkg-config git libeigen3-dev libhdf5-dev c
 PY_PACKAGES := numpy scipy matplotlib h5py obspy pytest
 
 # Chapters whose pipelines exist; `make figures` rebuilds them all (CI: SIZE=small).
-CHAPTERS := ch4
+CHAPTERS := ch4 ch5
 include experiments/ch4/ch4.mk
+include experiments/ch5/ch5.mk
 
 .PHONY: deps build test bench run clean figures
 

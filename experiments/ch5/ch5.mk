@@ -1,0 +1,61 @@
+# Chapter 5 (included by the top Makefile): section 5.2 (five packings, seeds 7, 8, 9, 11, 12:
+# uniaxial at two dampings, 20 MPa triaxial to 1 % strain intact and with an unbonded weak region,
+# damping runs Q2/Q30/Q200 on the seed-10000 sample) and the un-jointed part of 5.1 (the Table 5.1
+# sandstone, calibrated with experiments/ch4/calibrate.py, triaxial at 0, 20, 40 MPa). Tables and
+# figures in figures/ch5/$(SIZE); runs in runs/ch5/$(SIZE), each done when its .done stamp exists,
+# an interrupted run resumes from its checkpoint. The run list is experiments/ch5/scenes.py's.
+CH5_RUNDIR := runs/ch5/$(SIZE)
+CH5_FIGDIR := figures/ch5/$(SIZE)
+CH5_SEEDS := 7 8 9 11 12
+# (the two calibration samples first: their calibrations are the critical path under make -j)
+CH5_GENESIS := s52_genesis_10000 s51_genesis $(foreach s,$(CH5_SEEDS),s52_genesis_$(s))
+CH5_51 := $(foreach s,0 20 40,s51_triax_$(s))
+# (the jointed runs of 5.1, scenes.JOINTED_51 = s51_joint{6,4,3,2}_{20,40}, join CH5_51 once scenes.py writes
+# their [[joints]] tables)
+CH5_52_UCS := $(foreach s,$(CH5_SEEDS),s52_ucs_$(s)_a0.7 s52_ucs_$(s)_a0.05236)
+CH5_52_TRIAX := $(foreach s,$(CH5_SEEDS),s52_S$(s) s52_S$(s)w) s52_Q2 s52_Q30 s52_Q200
+CH5_RUNS := $(CH5_GENESIS) $(CH5_52_TRIAX) $(CH5_51) $(CH5_52_UCS)
+CH5_CAL := $(CH5_RUNDIR)/cal51/calibration.json $(CH5_RUNDIR)/cal52/calibration.json
+
+# Scene files: rewritten only when their text changes, so finished runs are kept.
+$(CH5_RUNDIR)/%.toml: experiments/ch5/scenes.py experiments/ch4/scenes.py | deps
+	@$(PY) experiments/ch5/scenes.py $(SIZE) $(CH5_RUNDIR)
+$(CH5_RUNDIR)/cal51/start.json: experiments/ch5/scenes.py | deps
+	@$(PY) experiments/ch5/scenes.py $(SIZE) $(CH5_RUNDIR)
+
+$(CH5_RUNDIR)/%.done: $(CH5_RUNDIR)/%.toml | build
+	@echo "ch5 $(SIZE): running $* (log: $(CH5_RUNDIR)/$*.log)"
+	@cd $(CH5_RUNDIR) && $(LAUNCH) $(abspath $(BPM)) run $*.toml > $*.log 2>&1 || { tail -n 5 $*.log; exit 1; }
+	@touch $@
+
+# Each test needs its sample's genesis.
+$(foreach t,$(CH5_51),$(CH5_RUNDIR)/$(t).done): $(CH5_RUNDIR)/s51_genesis.done
+define CH5_SEED_DEPS
+$(foreach t,s52_ucs_$(1)_a0.7 s52_ucs_$(1)_a0.05236 s52_S$(1) s52_S$(1)w,$(CH5_RUNDIR)/$(t).done): $(CH5_RUNDIR)/s52_genesis_$(1).done
+endef
+$(foreach s,$(CH5_SEEDS),$(eval $(call CH5_SEED_DEPS,$(s))))
+$(foreach t,s52_Q2 s52_Q30 s52_Q200,$(CH5_RUNDIR)/$(t).done): $(CH5_RUNDIR)/s52_genesis_10000.done
+
+# Calibrations with the chapter-4 command on a copy of the section's calibration sample: 5.1 to
+# Table 5.2 from Table 5.1, 5.2 to the Piceance sandstone from Table 4.3 on the seed-10000 sample
+# (thesis 5.2.3). The tests' micro-parameters and V_P, V_S come from calibration.json.
+$(CH5_RUNDIR)/cal51/calibration.json: $(CH5_RUNDIR)/s51_genesis.done $(CH5_RUNDIR)/cal51/start.json
+$(CH5_RUNDIR)/cal52/calibration.json: $(CH5_RUNDIR)/s52_genesis_10000.done
+$(CH5_RUNDIR)/cal51/calibration.json: CH5_SAMPLE = s51_genesis
+$(CH5_RUNDIR)/cal52/calibration.json: CH5_SAMPLE = s52_genesis_10000
+$(CH5_CAL): experiments/ch4/calibrate.py experiments/ch5/scenes.py | build
+	@echo "ch5 $(SIZE): calibrating (log: $(@D)/calibration.log)"
+	@mkdir -p $(@D) && cp $(CH5_RUNDIR)/sample_$(CH5_SAMPLE).h5 $(@D)/sample.h5
+	@$(PY) experiments/ch4/calibrate.py $(SIZE) $(@D) \
+	  $$($(PY) experiments/ch5/scenes.py $(SIZE) $(CH5_RUNDIR) --calibration $(if $(findstring cal51,$@),5.1,5.2)) \
+	  --allow-unconverged --bpm "$(LAUNCH) $(abspath $(BPM))" > $(@D)/calibration.log 2>&1 \
+	  || { tail -n 5 $(@D)/calibration.log; exit 1; }
+$(foreach t,$(CH5_51),$(CH5_RUNDIR)/$(t).toml): $(CH5_RUNDIR)/cal51/calibration.json
+$(foreach t,$(CH5_52_UCS) $(CH5_52_TRIAX),$(CH5_RUNDIR)/$(t).toml): $(CH5_RUNDIR)/cal52/calibration.json
+
+$(CH5_FIGDIR)/README.md: $(foreach r,$(CH5_RUNS),$(CH5_RUNDIR)/$(r).done) $(CH5_CAL) experiments/ch5/figures.py
+	$(PY) experiments/ch5/figures.py $(SIZE) $(CH5_RUNDIR) $(CH5_FIGDIR)
+
+.PRECIOUS: $(CH5_RUNDIR)/%.toml $(CH5_RUNDIR)/%.done $(CH5_RUNDIR)/cal51/start.json
+.PHONY: ch5
+ch5: $(CH5_FIGDIR)/README.md

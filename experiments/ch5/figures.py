@@ -1,0 +1,859 @@
+"""Chapter 5 tables and figures (thesis 5.1 un-jointed, 5.2) from the runs of one size.
+
+Usage: python figures.py SIZE RUNDIR FIGDIR. Every table is written as CSV and Markdown beside
+the thesis' numbers (experiments/ch5/reference/) with relative differences; figures are PNG;
+FIGDIR/README.md states how the reproduction compares. Event statistics, source types, energies
+and plots come from analysis/bpm_analysis.
+"""
+import csv
+import json
+import pathlib
+import re
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.collections import EllipseCollection  # noqa: E402
+import numpy as np  # noqa: E402
+
+HERE = pathlib.Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parents[1] / "analysis"))
+sys.path.insert(0, str(HERE))
+from bpm_analysis import lab, plots, source, statistics  # noqa: E402
+import scenes as S  # noqa: E402  (experiments/ch5/scenes.py)
+
+REF = HERE / "reference"
+SEED_COLOURS = {7: "black", 8: "tab:red", 9: "tab:blue", 11: "tab:green", 12: "gold"}  # thesis Figs 5.7-5.13
+Q_COLOURS = {"Q2": "black", "Q30": "tab:red", "Q200": "tab:blue"}                       # thesis Fig 5.7 right
+B_RANGE = (-7.4, -6.3)  # thesis 5.2.4: b by least squares between these magnitudes
+N_WINDOWS = 4           # Figs 5.9, 5.12: windows of equal event counts (thesis: "the same number of events")
+
+
+# ----------------------------------------------------------------------------------------------
+# helpers
+def read_ref(name):
+    with open(REF / name, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def rel(a, b):
+    try:
+        return (a - b) / b if b else float("nan")
+    except TypeError:
+        return float("nan")
+
+
+def write_table(figdir, stem, header, rows, title, notes=()):
+    with open(figdir / f"{stem}.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        w.writerows(rows)
+
+    def fmt(x):
+        if isinstance(x, (float, np.floating)):
+            return "" if np.isnan(x) else f"{x:.4g}"
+        return str(x)
+
+    md = [f"# {title}", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    md += ["| " + " | ".join(fmt(x) for x in row) + " |" for row in rows]
+    md += [""] + list(notes) if notes else []
+    (figdir / f"{stem}.md").write_text("\n".join(md) + "\n")
+
+
+def wall_seconds(path):
+    m = re.search(r"([0-9.]+) s wall", path.read_text()) if path.exists() else None
+    return float(m.group(1)) if m else float("nan")
+
+
+def mean_sd(x):
+    x = np.asarray([v for v in x if np.isfinite(v)], float)
+    return (float(x.mean()), float(x.std(ddof=1)) if x.size > 1 else float("nan")) if x.size else (np.nan, np.nan)
+
+
+def pct(x):
+    return 100.0 * x
+
+
+def safe(f, *a, **k):
+    try:
+        return f(*a, **k)
+    except (ValueError, np.linalg.LinAlgError):
+        return None
+
+
+# ----------------------------------------------------------------------------------------------
+# one run
+class Run:
+    """A finished test: stress-strain curve and its analysis, event catalogue, energy ledger."""
+
+    def __init__(self, rundir, t, r0):
+        self.t, self.path = t, rundir / f"{t.name}.h5"
+        if t.sigma3 == 0:
+            self.curve = lab.read_curve(self.path, gauge="gauge", specimen_radius=r0)
+        else:
+            self.curve = lab.read_curve(self.path, cylinder="cylinder")
+        self.i0 = int(np.searchsorted(self.curve.step, S.CONFINE_STEPS)) if t.sigma3 else 0
+        self.res = lab.analyse(self.curve, start=self.i0)
+        self.wall = wall_seconds(rundir / f"{t.name}.log")
+        self.ev, self.en = {}, {}
+        with h5py.File(self.path, "r") as f:
+            if "events" in f:
+                self.ev = {k: f["events"][k][:] for k in f["events"]}
+            if "history/energy" in f:
+                self.en = {k: float(f["history/energy"][k][-1]) for k in f["history/energy"]}
+            self.n_cracks = len(f["cracks/mode"]) if "cracks/mode" in f else 0
+
+    # event statistics
+    @property
+    def mw(self):
+        return self.ev.get("Mw", np.zeros(0))
+
+    @property
+    def n_events(self):
+        return len(self.mw)
+
+    @property
+    def single_fraction(self):
+        return float(np.mean(self.ev["cracks"] == 1)) if self.n_events else np.nan
+
+    def b_lsq(self):
+        return safe(statistics.b_value_lsq, self.mw, *B_RANGE)
+
+    def b_mle(self):
+        if self.n_events < 10:
+            return None
+        return safe(statistics.b_value_mle, self.mw, statistics.completeness_magnitude(self.mw))
+
+    def D(self):
+        return safe(statistics.correlation_dimension, self.ev["location"]) if self.n_events >= 10 else None
+
+    def total(self, key):
+        return float(np.sum(self.ev[key])) if self.n_events else 0.0
+
+    @property
+    def strain(self):  # axial strain from the start of axial loading
+        c = self.curve
+        return c.axial_strain[self.i0:] - c.axial_strain[self.i0]
+
+    @property
+    def stress(self):
+        return self.curve.axial_stress[self.i0:]
+
+
+def stage_of(run):
+    """5.1 stages (Figs 5.4, 5.5; times not given in the thesis): I before the axial stress first
+    reaches 80 % of its peak, II from there to the peak, III after the peak."""
+    c, i0 = run.curve, run.i0
+    s = c.axial_stress
+    ipk = i0 + int(np.argmax(s[i0:]))
+    i80 = i0 + int(np.argmax(s[i0:] >= 0.8 * s[ipk]))
+    t80, tpk = c.time[i80], c.time[ipk]
+    t = run.ev["t_start"]
+    return np.where(t < t80, 0, np.where(t <= tpk, 1, 2)), (t80, tpk)
+
+
+def windows(n, k=N_WINDOWS):
+    """k consecutive index ranges of (nearly) equal size over n time-sorted events."""
+    edges = np.linspace(0, n, k + 1).round().astype(int)
+    return [slice(edges[i], edges[i + 1]) for i in range(k)]
+
+
+# ----------------------------------------------------------------------------------------------
+# section 5.1
+def calibration_tables(figdir, caldir, start, thesis_rows, stem, title, r0):
+    cal = json.loads((caldir / "calibration.json").read_text())
+    c = {**start, **cal["params"]}
+    keys = [("Ec", "E_c [GPa]", 1e-9), ("kn_ks", "k_n/k_s", 1), ("Ec_bar", "E_c_bar [GPa]", 1e-9),
+            ("kn_ks_bar", "k_n_bar/k_s_bar", 1), ("sigma_c", "sigma_c_bar mean [MPa]", 1e-6),
+            ("sigma_sd", "sigma_c_bar sd [MPa]", 1e-6), ("tau_c", "tau_c_bar mean [MPa]", 1e-6),
+            ("tau_sd", "tau_c_bar sd [MPa]", 1e-6), ("density", "rho_p [kg/m3]", 1), ("mu", "mu", 1),
+            ("lam", "lambda_bar", 1), ("rmin", "R_min [mm]", 1e3), ("rmax", "R_max [mm]", 1e3),
+            ("damping", "damping (calibration)", 1)]
+    rows = [[name, start[k] * f, c[k] * f, rel(c[k], start[k])] for k, name, f in keys]
+    state = "converged" if cal["converged"] else "NOT converged"
+    write_table(figdir, stem, ["micro-parameter", thesis_rows, "calibrated here", "rel. diff"], rows,
+                f"{title} ({state}, {len(cal['iterations'])} uniaxial tests, tolerance {100 * cal['tolerance']:g} %)")
+    t = cal["targets"]
+    it = [[i["iteration"], i["E"] / 1e9, pct(i["error"]["E"]), i["nu"], pct(i["error"]["nu"]), i["ucs"] / 1e6,
+           pct(i["error"]["ucs"])] for i in cal["iterations"]]
+    write_table(figdir, f"{stem}_calibration", ["test", "E [GPa]", "E error [%]", "nu", "nu error [%]", "UCS [MPa]",
+                                                "UCS error [%]"], it,
+                f"Calibration iterations (experiments/ch4/calibrate.py) to E {t['E'] / 1e9:g} GPa, nu {t['nu']:g}, "
+                f"UCS {t['ucs'] / 1e6:g} MPa; test 1 uses the thesis' micro-parameters")
+    last = caldir / f"calibration_{cal['iterations'][-1]['iteration']}.h5"
+    res = lab.analyse(lab.read_curve(last, gauge="gauge", specimen_radius=r0))
+    return cal, res
+
+
+def section_51(rundir, figdir, size, out):
+    g = S.geometry(size)
+    cal, res = calibration_tables(figdir, rundir / "cal51", S.TABLE_5_1, "thesis Table 5.1", "table_5_1",
+                                  "Table 5.1: micro-parameters of the section-5.1 sandstone, thesis (PFC3D) and "
+                                  "this work's calibration", g["radius"])
+    gen = genesis_attrs(rundir / "s51_genesis.h5")
+    rho_b = S.TABLE_5_1["density"] * (1 - gen["porosity"])
+    ref = {r["property"]: float(r["value"]) for r in read_ref("table_5_2.csv")}
+    rows = [["E [GPa]", res.E / 1e9, ref["E"]], ["nu", res.nu, ref["nu"]], ["sigma_f [MPa]", res.peak_stress / 1e6,
+                                                                             ref["sigma_f"]],
+            ["sigma_ci [MPa]", res.crack_initiation / 1e6, ref["sigma_ci"]], ["rho (bulk) [kg/m3]", rho_b, ref["rho"]]]
+    rows = [[a, b, c, rel(b, c)] for a, b, c in rows]
+    write_table(figdir, "table_5_2", ["property", "this work (last calibration test)", "thesis Table 5.2", "rel. diff"],
+                rows, "Table 5.2: macro-properties of the section-5.1 sample from its uniaxial test (damping 0.7)",
+                ["sigma_ci: axial stress where the crack count reaches 5 % of its value at the peak (thesis 5.1.2). "
+                 "rho: bulk density rho_p (1 - n) after genesis."])
+    out["t52"] = rows
+    out["cal51"] = cal
+    tests = [t for t in S.runs() if t.section == "5.1"]
+    R = {t.sigma3 / 1e6: Run(rundir, t, g["radius"]) for t in tests}
+    out["r51"] = R
+    # Table 5.3, intact rows (the jointed columns need the smooth joint: not run)
+    t53 = {(float(r["confinement_MPa"]), r["joint"], r["joint_radius_mm"]): float(r["absolute_peak_stress_MPa"])
+           for r in read_ref("table_5_3.csv")}
+    rows = []
+    for s3, r in sorted(R.items()):
+        th = t53.get((s3, "none", ""), np.nan)
+        rows.append([f"{s3:g}", r.res.peak_stress / 1e6, th, rel(r.res.peak_stress / 1e6, th),
+                     (r.res.peak_stress - r.res.confinement) / 1e6] +
+                    [f"not run (thesis {t53[(s3, 'smooth_joint', str(j))]:g})" if (s3, "smooth_joint", str(j)) in t53
+                     else "" for j in (6, 4, 3, 2)])
+    write_table(figdir, "table_5_3", ["sigma3 [MPa]", "no joint: peak [MPa]", "thesis", "rel. diff", "differential [MPa]",
+                                      "joint 6 mm", "joint 4 mm", "joint 3 mm", "joint 2 mm"], rows,
+                "Table 5.3: absolute peak axial stress, intact sample (jointed runs need the smooth-joint model)")
+    out["t53"] = rows
+    # Table 5.4 and 5.5, intact rows
+    t54 = {float(r["confinement_MPa"]): r for r in read_ref("table_5_4.csv") if r["jointed"] == "no"}
+    t55 = {float(r["confinement_MPa"]): r for r in read_ref("table_5_5.csv") if r["jointed"] == "no"}
+    rows4, rows5 = [], []
+    for s3, r in sorted(R.items()):
+        bw, ke = r.en["boundary_work"], r.total("kinetic_energy")
+        a = t54[s3]
+        rows4.append([r.t.label, ke, float(a["kinetic_energy_bond_breakages_J"]), bw, float(a["boundary_work_J"]),
+                      pct(ke / bw), float(a["brittle_failure_pct"]), rel(pct(ke / bw), float(a["brittle_failure_pct"])),
+                      r.total("kinetic_energy_sphere"), r.en["friction"], r.en["damping"], r.en["residual"]])
+        b, D = r.b_lsq(), r.D()
+        er = r.total("kanamori_energy")
+        c = t55[s3]
+        rows5.append([r.t.label, r.n_events, int(c["n_events"]), pct(r.single_fraction), float(c["single_bond_event_pct"]),
+                      er, float(c["radiated_energy_J"]), pct(er / bw), float(c["radiated_over_boundary_work_pct"]),
+                      b.b if b else np.nan, b.b_err if b else np.nan, float(c["b_value"]),
+                      D.D if D else np.nan, D.D_err if D else np.nan, float(c["D_value"])])
+    write_table(figdir, "table_5_4", ["experiment", "KE from bond breakages [J]", "thesis", "boundary work [J]", "thesis",
+                                      "brittle [%]", "thesis", "rel. diff", "measurement-sphere KE [J]", "friction [J]",
+                                      "damping [J]", "closure residual [J]"], rows4,
+                "Table 5.4: energy content at the end of the simulations (intact rows; stop at 80 % of the peak after it)",
+                ["KE from bond breakages: sum over events of the whole-sample kinetic-energy rise (physics.md 13.4a); "
+                 "brittle % = that / boundary work. Absolute energies scale with the sample volume: compare the "
+                 "percentages at SIZE=small."])
+    write_table(figdir, "table_5_5", ["sample", "events", "thesis", "single-bond [%]", "thesis", "radiated E_s [J]", "thesis",
+                                      "E_s / boundary work [%]", "thesis", "b", "b err", "thesis b", "D", "D err",
+                                      "thesis D"], rows5,
+                "Table 5.5: microseismicity (intact rows)",
+                [f"E_s: Kanamori, log10 E[J] = 1.5 Mw + 4.8 (thesis eq 5.1 prints the erg constant, physics.md 17 #5). "
+                 f"b: least squares on cumulative counts over Mw {B_RANGE[0]} to {B_RANGE[1]}; D: correlation "
+                 "dimension of the event locations (bpm_analysis.statistics, automatic fit range)."])
+    out["t54"], out["t55"] = rows4, rows5
+    fig_5_2(R, figdir)
+    fig_5_4_5_5(R, figdir, g)
+
+
+def mean_radius(sample):
+    with h5py.File(sample, "r") as f:
+        return float(np.mean(f["balls/radius"][:]))
+
+
+def overlap_fraction(run):
+    """Fraction of a run's events that begin while an earlier event is still open."""
+    o = np.argsort(run.ev["t_start"], kind="stable")
+    ts, te = run.ev["t_start"][o], run.ev["t_end"][o]
+    return float(np.mean(ts[1:] <= np.maximum.accumulate(te)[:-1])) if len(ts) > 1 else np.nan
+
+
+def genesis_attrs(path):
+    with h5py.File(path, "r") as f:
+        return {k: float(v) for k, v in f["genesis"].attrs.items()}
+
+
+def fig_5_2(R, figdir):
+    fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
+    for s3, r in sorted(R.items()):
+        ax.plot(100 * r.strain, (r.stress - r.curve.confinement[r.i0:]) / 1e6, label=f"{s3:g} MPa")
+    ax.set_xlabel("axial strain [%] (from the start of axial loading)")
+    ax.set_ylabel("differential stress sigma_1 - sigma_3 [MPa]")
+    ax.set_title("Fig 5.2a: intact section-5.1 sandstone (5.2b, smooth joint: not run)", fontsize=10)
+    ax.legend(title="sigma_3")
+    ax.set_xlim(left=0)
+    fig.savefig(figdir / "fig_5_2a_stress_strain.png", dpi=150)
+    plt.close(fig)
+
+
+def fig_5_4_5_5(R, figdir, g):
+    names = ("stage I (< 80 % of peak)", "stage II (80 % to peak)", "stage III (post-peak)")
+    cols = ("tab:blue", "tab:orange", "tab:red")
+    show = [s for s in (0.0, 40.0) if s in R]
+    hfig, haxs = plt.subplots(1, len(show), figsize=(6 * len(show), 5), constrained_layout=True, squeeze=False)
+    for k, s3 in enumerate(show):
+        r = R[s3]
+        st, (t80, tpk) = stage_of(r)
+        fig = plt.figure(figsize=(8.5, 10), constrained_layout=True)
+        axs = fig.subplots(3, 3)
+        for i in range(3):
+            sel = st == i
+            plots.event_locations_plot(r.ev["location"][sel], radius=g["radius"], height=g["height"], axes=axs[i],
+                                       color=cols[i], s=8)
+            axs[i][0].set_title(f"{names[i]}: {sel.sum()} events\nmap view", fontsize=9)
+        fig.suptitle(f"Fig 5.4: event locations, {s3:g} MPa intact (stage II from {1e3 * t80:.2f} ms, peak at "
+                     f"{1e3 * tpk:.2f} ms)")
+        fig.savefig(figdir / f"fig_5_4_locations_{s3:g}MPa.png", dpi=110)
+        plt.close(fig)
+        ax = haxs[0][k]
+        plots.hudson_grid(ax)
+        u, v = source.hudson_uv(r.ev["tensor"])
+        for i in range(3):
+            sel = st == i
+            ax.scatter(u[sel], v[sel], s=10, color=cols[i], alpha=0.7, lw=0, zorder=3, label=f"{names[i]} ({sel.sum()})")
+        ax.set_title(f"{s3:g} MPa, no joint", pad=14)
+        ax.legend(fontsize=7, loc="upper right", frameon=False)
+    hfig.suptitle("Fig 5.5: source types on Hudson plots by stage (the jointed panel needs the smooth joint)")
+    hfig.savefig(figdir / "fig_5_5_hudson.png", dpi=130)
+    plt.close(hfig)
+
+
+# ----------------------------------------------------------------------------------------------
+# section 5.2
+def section_52(rundir, figdir, size, out):
+    g = S.geometry(size)
+    cal, res_cal = calibration_tables(figdir, rundir / "cal52", S.TABLE_4_3, "thesis Table 4.3", "table_4_3_s52",
+                                      "Section 5.2 micro-parameters (thesis: Table 4.3, calibrated to the Piceance "
+                                      "sandstone on the seed-10000 sample)", g["radius"])
+    out["cal52"] = cal
+    tests = {t.name: t for t in S.runs() if t.section == "5.2"}
+    R = {n: Run(rundir, t, g["radius"]) for n, t in tests.items()}
+    out["r52"] = R
+    table_5_6(R, figdir, out)
+    table_5_7(R, figdir, out)
+    table_5_8(R, figdir, out)
+    table_damping(R, figdir, out)
+    energy_magnitude(R, figdir, out)
+    fig_5_6(rundir, figdir, g)
+    fig_5_7(R, figdir)
+    fig_5_8(R, figdir)
+    fig_5_9_5_12(R, figdir, g)
+    fig_5_10(R, figdir)
+    fig_5_11(R, figdir, out)
+
+
+def table_5_6(R, figdir, out):
+    ref = {int(r["seed"]): r for r in read_ref("table_5_6.csv")}
+    rows, cols = [], {"E": [], "nu": [], "UCS": []}
+    for s in S.SEEDS:
+        r = R[f"s52_ucs_{s}_a{S.ALPHA_CAL:g}"].res
+        t = ref[s]
+        E, nu, ucs = r.E / 1e9, r.nu, r.peak_stress / 1e6
+        cols["E"].append(E), cols["nu"].append(nu), cols["UCS"].append(ucs)
+        rows.append([f"S{s}", E, float(t["E_GPa"]), rel(E, float(t["E_GPa"])), nu, float(t["nu"]), rel(nu, float(t["nu"])),
+                     ucs, float(t["UCS_MPa"]), rel(ucs, float(t["UCS_MPa"]))])
+    th = {k: mean_sd([float(ref[s][c]) for s in S.SEEDS]) for k, c in (("E", "E_GPa"), ("nu", "nu"), ("UCS", "UCS_MPa"))}
+    me = {k: mean_sd(v) for k, v in cols.items()}
+    rows.append(["mean", me["E"][0], th["E"][0], rel(me["E"][0], th["E"][0]), me["nu"][0], th["nu"][0],
+                 rel(me["nu"][0], th["nu"][0]), me["UCS"][0], th["UCS"][0], rel(me["UCS"][0], th["UCS"][0])])
+    rows.append(["sd", me["E"][1], th["E"][1], rel(me["E"][1], th["E"][1]), me["nu"][1], th["nu"][1],
+                 rel(me["nu"][1], th["nu"][1]), me["UCS"][1], th["UCS"][1], rel(me["UCS"][1], th["UCS"][1])])
+    write_table(figdir, "table_5_6", ["sample", "E [GPa]", "thesis", "rel. diff", "nu", "thesis", "rel. diff", "UCS [MPa]",
+                                      "thesis", "rel. diff"], rows,
+                "Table 5.6: uniaxial tests on the five packings, damping 0.7 (identical micro-parameters)",
+                ["Our packings are not PFC's even with the same seeds: compare the mean and the spread (sd, n - 1), "
+                 "not the rows."])
+    out["t56"] = (me, th)
+    # the same five samples at damping 0.05236 (5.2.3 prints only the means)
+    fig_ = {r["item"]: float(r["value"]) for r in read_ref("figures_numbers.csv")}
+    low = {"E": [], "nu": [], "UCS": []}
+    for s in S.SEEDS:
+        r = R[f"s52_ucs_{s}_a{S.ALPHA_RUN:g}"].res
+        low["E"].append(r.E / 1e9), low["nu"].append(r.nu), low["UCS"].append(r.peak_stress / 1e6)
+    ml = {k: mean_sd(v) for k, v in low.items()}
+    rows = []
+    for k, unit, key in (("UCS", "MPa", "UCS"), ("E", "GPa", "E"), ("nu", "-", "nu")):
+        tm, ts = fig_[f"s52_{key}_mean_alpha0.05236"], fig_[f"s52_{key}_sd_alpha0.05236"]
+        rows.append([f"{k} [{unit}]", ml[k][0], tm, rel(ml[k][0], tm), ml[k][1], ts, me[k][0], rel(ml[k][0], me[k][0]),
+                     rel(tm, th[k][0])])
+    write_table(figdir, "table_5_6_low_damping", ["quantity", "mean, alpha 0.05236", "thesis mean", "rel. diff", "sd",
+                                                  "thesis sd", "mean, alpha 0.7", "change 0.7 -> 0.05236",
+                                                  "thesis change"], rows,
+                "Section 5.2.3: the five samples at damping 0.05236 (the thesis prints only the means and spreads)")
+    out["t56low"] = rows
+
+
+def table_5_7(R, figdir, out):
+    ref = {r["sample"]: r for r in read_ref("table_5_7.csv")}
+    cols = [("peak [MPa]", "peak_stress_MPa"), ("boundary work [J]", "boundary_work_J"),
+            ("friction [J]", "frictional_work_J"), ("total KE [J]", "total_kinetic_energy_J"), ("E_K [J]", "E_K_J"),
+            ("E_R [J]", "E_R_J")]
+    rows, frac_rows, vals = [], [], {}
+    for lab_ in [f"S{s}" for s in S.SEEDS] + [f"S{s}w" for s in S.SEEDS]:
+        r = R[f"s52_{lab_}"]
+        bw = r.en["boundary_work"]
+        v = [r.res.peak_stress / 1e6, bw, r.en["friction"], r.total("kinetic_energy"), r.total("kinetic_energy_sphere"),
+             r.total("kanamori_energy")]
+        vals[lab_] = v
+        t = [float(ref[lab_][c]) for _, c in cols]
+        row = [lab_]
+        for a, b in zip(v, t):
+            row += [a, b, rel(a, b)]
+        rows.append(row + [r.en["damping"], r.en["contact_strain"] + r.en["bond_strain"], r.en["residual"],
+                           r.en["residual"] / bw])
+        frac_rows.append([lab_] + sum(([a / bw, b / t[1], rel(a / bw, b / t[1])] for a, b in zip(v[2:], t[2:])), []) +
+                         [r.en["damping"] / bw, (r.en["contact_strain"] + r.en["bond_strain"]) / bw, r.en["residual"] / bw])
+    for grp, keys in (("intact", [f"S{s}" for s in S.SEEDS]), ("weak", [f"S{s}w" for s in S.SEEDS])):
+        for stat in (0, 1):
+            name = f"{grp} {'mean' if stat == 0 else 'sd'}"
+            row = [name]
+            for j, (_, c) in enumerate(cols):
+                a = mean_sd([vals[k][j] for k in keys])[stat]
+                b = mean_sd([float(ref[k][c]) for k in keys])[stat]
+                row += [a, b, rel(a, b)]
+            ex = [mean_sd([R[f"s52_{k}"].en[e] for k in keys])[stat] for e in ("damping",)]
+            ex.append(mean_sd([R[f"s52_{k}"].en["contact_strain"] + R[f"s52_{k}"].en["bond_strain"] for k in keys])[stat])
+            ex.append(mean_sd([R[f"s52_{k}"].en["residual"] for k in keys])[stat])
+            ex.append(mean_sd([R[f"s52_{k}"].en["residual"] / R[f"s52_{k}"].en["boundary_work"] for k in keys])[stat])
+            rows.append(row + ex)
+            fr = [name]
+            for j, (_, c) in enumerate(cols[2:], start=2):
+                a = mean_sd([vals[k][j] / vals[k][1] for k in keys])[stat]
+                b = mean_sd([float(ref[k][c]) / float(ref[k]["boundary_work_J"]) for k in keys])[stat]
+                fr += [a, b, rel(a, b)]
+            fr += [mean_sd([R[f"s52_{k}"].en[e] / R[f"s52_{k}"].en["boundary_work"] for k in keys])[stat]
+                   for e in ("damping",)]
+            fr += [mean_sd([(R[f"s52_{k}"].en["contact_strain"] + R[f"s52_{k}"].en["bond_strain"]) /
+                            R[f"s52_{k}"].en["boundary_work"] for k in keys])[stat]]
+            fr += [mean_sd([R[f"s52_{k}"].en["residual"] / R[f"s52_{k}"].en["boundary_work"] for k in keys])[stat]]
+            frac_rows.append(fr)
+    head = ["sample"]
+    for name, _ in cols:
+        head += [name, "thesis", "rel. diff"]
+    write_table(figdir, "table_5_7", head + ["damping [J]", "strain energy at end [J]", "closure residual [J]",
+                                             "residual / boundary work"], rows,
+                "Table 5.7: peak stress and energies, 20 MPa triaxial to 1 % axial strain, damping 0.05236, "
+                "extended with the damping work and the energy ledger's closure residual",
+                ["total KE: sum over events of the whole-sample kinetic-energy rise; E_K: measurement-sphere estimate "
+                 "(radius min(N_cracks V_P T_ev, 2 V_P T_ev)); E_R: Kanamori 10^(1.5 Mw + 4.8) J summed over events "
+                 "(physics.md 13.4, 14.5). Absolute energies scale with the sample volume: at SIZE=small compare "
+                 "table_5_7_fractions."])
+    head = ["sample"]
+    for name, _ in cols[2:]:
+        head += [name.split(" [")[0] + " / BW", "thesis", "rel. diff"]
+    write_table(figdir, "table_5_7_fractions", head + ["damping / BW", "strain energy / BW", "residual / BW"], frac_rows,
+                "Table 5.7 as fractions of the boundary work (BW), the comparison that holds at any sample size")
+    out["t57"], out["t57f"] = rows, frac_rows
+
+
+def table_5_8(R, figdir, out):
+    ref = {r["simulation"]: r for r in read_ref("table_5_8.csv")}
+    rows, bs = [], {"intact": [], "weak": []}
+    for lab_ in [f"S{s}" for s in S.SEEDS] + [f"S{s}w" for s in S.SEEDS]:
+        r = R[f"s52_{lab_}"]
+        b, m = r.b_lsq(), r.b_mle()
+        t = ref[lab_]
+        bs["weak" if lab_.endswith("w") else "intact"].append(b.b if b else np.nan)
+        rows.append([lab_, r.n_events, pct(r.single_fraction), b.b if b else np.nan, b.b_err if b else np.nan,
+                     float(t["b_value"]), float(t["b_err"]), rel(b.b if b else np.nan, float(t["b_value"])),
+                     m.b if m else np.nan, m.b_err if m else np.nan, m.mc if m else np.nan])
+    th = {"intact": mean_sd([float(ref[f"S{s}"]["b_value"]) for s in S.SEEDS]),
+          "weak": mean_sd([float(ref[f"S{s}w"]["b_value"]) for s in S.SEEDS])}
+    for grp in ("intact", "weak"):
+        m = mean_sd(bs[grp])
+        rows.append([f"{grp} mean (sd)", "", "", m[0], m[1], th[grp][0], th[grp][1], rel(m[0], th[grp][0]), "", "", ""])
+    write_table(figdir, "table_5_8", ["simulation", "events", "single-bond [%]", "b (LSQ)", "b err", "thesis b",
+                                      "thesis err", "rel. diff", "b (MLE)", "MLE err", "Mc"], rows,
+                f"Table 5.8: b-values, least squares on cumulative counts over Mw {B_RANGE[0]} to {B_RANGE[1]} "
+                "(thesis 5.2.4), and Aki-Utsu maximum likelihood above Mc (max curvature + 0.2) as a check")
+    out["t58"] = (bs, th)
+
+
+def table_damping(R, figdir, out):
+    fig_ = {r["item"]: float(r["value"]) for r in read_ref("figures_numbers.csv")}
+    thesis = {"Q2": fig_["s52_Q2.2_KE_over_boundary_work"], "Q200": fig_["s52_Q200_KE_over_boundary_work"]}
+    rows = []
+    for q, a in (("Q2", S.ALPHA_Q2), ("Q30", S.ALPHA_RUN), ("Q200", S.ALPHA_Q200)):
+        r = R[f"s52_{q}"]
+        bw = r.en["boundary_work"]
+        b = r.b_lsq()
+        rows.append([q, a, np.pi / (2 * a), r.res.peak_stress / 1e6, bw, pct(r.total("kinetic_energy_sphere") / bw),
+                     thesis.get(q, np.nan), pct(r.total("kinetic_energy") / bw), pct(r.en["damping"] / bw),
+                     pct(r.en["friction"] / bw), r.n_events, pct(r.single_fraction), b.b if b else np.nan])
+    write_table(figdir, "table_5_damping", ["sample", "alpha", "Q = pi/(2 alpha)", "peak [MPa]", "boundary work [J]",
+                                            "E_K / BW [%]", "thesis as printed [%]", "total KE / BW [%]",
+                                            "damping / BW [%]", "friction / BW [%]", "events", "single-bond [%]",
+                                            "b (LSQ)"], rows,
+                "Damping runs on the seed-10000 sample (thesis 5.2.3-5.2.4), 20 MPa to 1 % strain",
+                [f"Thesis: 'Q200 and Q2.2 ... {thesis['Q200']:g} % and {thesis['Q2']:g} %, respectively'; almost certainly "
+                 "swapped (low damping must release more kinetic energy, physics.md 17 #21); Q2 has "
+                 f"{fig_['s52_Q2_single_bond_fraction']:g} % single-bond events. 'Q = 10' of "
+                 "the thesis figures is read as the alpha = 0.05236 run, Q30."])
+    out["tq"] = rows
+
+
+def energy_magnitude(R, figdir, out):
+    mw, ek, sd, wk = [], [], [], []
+    for s in S.SEEDS:
+        for w in ("", "w"):
+            r = R[f"s52_S{s}{w}"]
+            mw.append(r.mw), ek.append(r.ev["kinetic_energy_sphere"]), sd.append(np.full(r.n_events, s))
+            wk.append(np.full(r.n_events, w == "w"))
+    mw, ek, sd, wk = map(np.concatenate, (mw, ek, sd, wk))
+    fit = statistics.energy_magnitude_fit(mw, ek)
+    fw = statistics.energy_magnitude_fit(mw, np.concatenate([R[f"s52_S{s}{w}"].ev["kinetic_energy"]
+                                                             for s in S.SEEDS for w in ("", "w")]))
+    fig_ = {r["item"]: float(r["value"]) for r in read_ref("figures_numbers.csv")}
+    ts, ti = fig_["eq5.6_slope"], fig_["eq5.6_intercept"]
+    rows = [["slope", fit.slope, fit.slope_err, ts, rel(fit.slope, ts), fw.slope, 1.5],
+            ["intercept", fit.intercept, fit.intercept_err, ti, rel(fit.intercept, ti), fw.intercept, 4.8],
+            ["events with E_K > 0", fit.n, "", "", "", fw.n, ""], ["all events", len(mw), "", "", "", len(mw), ""],
+            ["correlation r", fit.r, "", "", "", fw.r, ""]]
+    write_table(figdir, "table_energy_magnitude", ["log10 E_K = intercept + slope Mw", "measurement sphere", "std. error",
+                                                   "thesis eq 5.6", "rel. diff", "whole sample (per event)",
+                                                   "Kanamori"], rows,
+                "Energy-magnitude relation (thesis eq 5.6, Fig 5.13): least squares over all events of the ten "
+                "20 MPa runs with E_K > 0")
+    out["emw"] = (fit, fw, (ek <= 0).mean())
+    fig, ax = plt.subplots(figsize=(6.5, 5), constrained_layout=True)
+    keep = ek > 0
+    for s in S.SEEDS:
+        for w, mk in ((False, "o"), (True, "^")):
+            sel = keep & (sd == s) & (wk == w)
+            ax.scatter(mw[sel], ek[sel], s=9, marker=mk, color=SEED_COLOURS[s], alpha=0.55, lw=0,
+                       label=f"S{s}{'w' if w else ''}")
+    x = np.linspace(np.nanmin(mw[keep]), np.nanmax(mw[keep]), 20)
+    ax.plot(x, 10 ** (fit.intercept + fit.slope * x), "--", color="0.4", lw=1.6,
+            label=f"LSQ: log E = {fit.slope:.2f} Mw + {fit.intercept:.2f}")
+    ax.plot(x, source.energy_thesis_eq56(x, ts, ti), ":", color="tab:purple", lw=1.5,
+            label=f"thesis eq 5.6: {ts:g} Mw + {ti:g}")
+    ax.plot(x, source.radiated_energy_kanamori(x), "-.", color="tab:brown", lw=1.2, label="Kanamori: 1.5 Mw + 4.8")
+    ax.set_yscale("log")
+    ax.set_xlabel("moment magnitude Mw")
+    ax.set_ylabel("event kinetic energy E_K (measurement sphere) [J]")
+    ax.set_title("Fig 5.13: event energy against magnitude (circles intact, triangles weak)", fontsize=10)
+    ax.legend(fontsize=7, ncol=2)
+    fig.savefig(figdir / "fig_5_13_energy_magnitude.png", dpi=150)
+    plt.close(fig)
+
+
+def fig_5_6(rundir, figdir, g):
+    t = next(t for t in S.runs() if t.name == f"s52_S{S.SEEDS[0]}w")
+    with h5py.File(rundir / f"{t.name}.h5", "r") as f:
+        s = f["snapshots/000000"]
+        x, rad = s["position"][:], s["radius"][:]
+        bb, intact = s["bonds/balls"][:], s["bonds/intact"][:].astype(bool)
+    nb = np.bincount(bb[intact].ravel(), minlength=len(rad))
+    centres, rs = S.weak_spheres(g["radius"])
+    d = np.min(np.linalg.norm(x[:, None, :] - np.asarray(centres)[None], axis=2), axis=1)
+    weak = d <= rs  # ball centre inside the unbonded region
+    half = 1.5 * S.TABLE_4_3["rmax"]
+    fig, axs = plt.subplots(1, 2, figsize=(8, 7.5), constrained_layout=True, sharey=True)
+    for ax, (i, j, name) in zip(axs, ((0, 1, "x"), (1, 0, "y"))):
+        front = np.abs(x[:, j]) < half  # a slice through the axis
+        for sel, col in ((front & ~weak, "0.8"), (front & weak, "tab:red")):
+            ax.add_collection(EllipseCollection(2e3 * rad[sel], 2e3 * rad[sel], 0, units="xy",
+                                                offsets=x[sel][:, [i, 2]] * 1e3, offset_transform=ax.transData,
+                                                facecolors=col, edgecolors="0.35", linewidths=0.3))
+        ax.set_xlim(-g["radius"] * 1.05e3, g["radius"] * 1.05e3)
+        ax.set_ylim(-g["height"] * 0.52e3, g["height"] * 0.52e3)
+        ax.set_aspect("equal")
+        ax.set_xlabel(f"{name} [mm] (balls with |{'yx'[i]}| < {half * 1e3:.2f} mm)")
+    axs[0].set_ylabel("z [mm]")
+    fig.suptitle(f"Fig 5.6: sample S{S.SEEDS[0]}w, balls in the unbonded region in red ({weak.sum()} of {len(rad)}; "
+                 f"{int(np.sum(nb == 0))} balls have no bond)\nweak disc at {S.WEAK_DIP_DEG:g} deg to the axis, radius "
+                 f"{S.WEAK_RADIUS_FRACTION:g} x specimen radius, {S.WEAK_THICKNESS * 1e3:g} mm thick", fontsize=9)
+    fig.savefig(figdir / "fig_5_6_weak_sample.png", dpi=150)
+    plt.close(fig)
+
+
+def fig_5_7(R, figdir):
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4.8), constrained_layout=True, sharey=True)
+    for s in S.SEEDS:
+        for w, ls in (("", "-"), ("w", "--")):
+            r = R[f"s52_S{s}{w}"]
+            axs[0].plot(100 * r.strain, r.stress / 1e6, ls, color=SEED_COLOURS[s], lw=1.1, label=f"S{s}{w}")
+    for q, c in Q_COLOURS.items():
+        r = R[f"s52_{q}"]
+        axs[1].plot(100 * r.strain, r.stress / 1e6, color=c, lw=1.2, label=f"{q} (alpha {r.t.damping:g})")
+    for ax, title in zip(axs, ("5 intact (solid) and 5 weakened (dashed) samples", "seed 10000, three dampings")):
+        ax.set_xlabel("axial strain [%] (from the start of axial loading)")
+        ax.set_title(title, fontsize=10)
+        ax.legend(fontsize=7, ncol=2)
+        ax.set_xlim(left=0)
+    axs[0].set_ylabel("axial stress sigma_1 [MPa] (sigma_3 = 20 MPa)")
+    fig.suptitle("Fig 5.7: stress-strain curves")
+    fig.savefig(figdir / "fig_5_7_stress_strain.png", dpi=150)
+    plt.close(fig)
+
+
+def fig_5_8(R, figdir):
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4.6), constrained_layout=True)
+    r = R[f"s52_S{S.SEEDS[0]}"]
+    plots.events_stress_plot(r.ev["t_start"], r.curve.time, r.curve.axial_stress, ax=axs[0])
+    axs[0].set_title(f"S{S.SEEDS[0]}: axial stress and cumulative events", fontsize=10)
+    for q, c in Q_COLOURS.items():
+        t = np.sort(R[f"s52_{q}"].ev["t_start"]) * 1e3
+        axs[1].step(np.r_[0, t], np.r_[0, np.arange(1, t.size + 1)], where="post", color=c, label=q)
+    axs[1].set_xlabel("Time [ms]")
+    axs[1].set_ylabel("Cumulative number of events")
+    axs[1].set_title("seed 10000 at three dampings", fontsize=10)
+    axs[1].legend()
+    fig.suptitle("Fig 5.8: events against time")
+    fig.savefig(figdir / "fig_5_8_events_time.png", dpi=150)
+    plt.close(fig)
+
+
+def fig_5_9_5_12(R, figdir, g):
+    for tag, lab_ in (("a", f"S{S.SEEDS[0]}"), ("b", f"S{S.SEEDS[0]}w")):
+        r = R[f"s52_{lab_}"]
+        order = np.argsort(r.ev["t_start"], kind="stable")
+        fig = plt.figure(figsize=(8.5, 3.2 * N_WINDOWS), constrained_layout=True)
+        axs = fig.subplots(N_WINDOWS, 3)
+        for i, w in enumerate(windows(len(order))):
+            idx = order[w]
+            plots.event_locations_plot(r.ev["location"][idx], radius=g["radius"], height=g["height"], axes=axs[i], s=8)
+            t = r.ev["t_start"][idx] * 1e3
+            axs[i][0].set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)\nmap view", fontsize=9, color="tab:red")
+        fig.suptitle(f"Fig 5.9{tag}: event locations of {lab_} in {N_WINDOWS} windows of equal event counts")
+        fig.savefig(figdir / f"fig_5_9{tag}_locations_{lab_}.png", dpi=110)
+        plt.close(fig)
+    r = R[f"s52_S{S.SEEDS[0]}"]
+    order = np.argsort(r.ev["t_start"], kind="stable")
+    ncol = 2
+    fig = plt.figure(figsize=(11, 4.6 * ((N_WINDOWS + ncol - 1) // ncol)), constrained_layout=True)
+    axs = fig.subplots((N_WINDOWS + ncol - 1) // ncol, ncol).ravel()
+    for ax, w in zip(axs, windows(len(order))):
+        idx = order[w]
+        plots.hudson_plot(r.ev["tensor"][idx], ax=ax, s=10)
+        t = r.ev["t_start"][idx] * 1e3
+        ax.set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)", color="tab:red", fontsize=10)
+    fig.suptitle(f"Fig 5.12: source types of S{S.SEEDS[0]} on Hudson plots, {N_WINDOWS} windows of equal event counts")
+    fig.savefig(figdir / "fig_5_12_hudson_S7.png", dpi=120)
+    plt.close(fig)
+
+
+def fig_5_10(R, figdir):
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4.8), constrained_layout=True)
+    for s in S.SEEDS:
+        for w, mk in (("", "o"), ("w", "^")):
+            r = R[f"s52_S{s}{w}"]
+            plots.frequency_magnitude_plot(r.mw, fit=None, ax=axs[0], color=SEED_COLOURS[s], incremental=False)
+            axs[0].lines[-1].set_marker(mk)
+            axs[0].lines[-1].set_label(f"S{s}{w}")
+    for q, c in Q_COLOURS.items():
+        plots.frequency_magnitude_plot(R[f"s52_{q}"].mw, fit=None, ax=axs[1], color=c, incremental=False)
+        axs[1].lines[-1].set_label(q)
+    for ax in axs:
+        ax.axvspan(*B_RANGE, fc="0.93", ec="0.8", zorder=0, lw=0.8)
+        ax.legend(fontsize=7, ncol=2, frameon=False)
+    axs[0].set_title("10 runs (circles intact, triangles weak); shaded: b-value range", fontsize=10)
+    axs[1].set_title("seed 10000 at three dampings", fontsize=10)
+    fig.suptitle("Fig 5.10: frequency-magnitude distributions (cumulative)")
+    fig.savefig(figdir / "fig_5_10_frequency_magnitude.png", dpi=150)
+    plt.close(fig)
+
+
+def temporal_window(n):
+    """Events per window of the temporal b-value (Fig 5.11; the thesis gives no window): a fifth of
+    the catalogue, at least 50, 50 % overlap."""
+    return max(50, n // 5)
+
+
+def fig_5_11(R, figdir, out):
+    fig, ax = plt.subplots(figsize=(7.5, 4.8), constrained_layout=True)
+    mins = []
+    for s in S.SEEDS:
+        for w, mk in (("", "o"), ("w", "^")):
+            r = R[f"s52_S{s}{w}"]
+            tb = statistics.b_value_temporal(r.ev["t_start"], r.mw, window=temporal_window(r.n_events), method="lsq",
+                                             m_lo=B_RANGE[0], m_hi=B_RANGE[1])
+            ax.plot(tb.t_mid * 1e3, tb.b, mk + "-", color=SEED_COLOURS[s], ms=4, lw=0.8, label=f"S{s}{w}")
+            ok = np.isfinite(tb.b)
+            if ok.any():
+                tpk = r.curve.time[r.i0 + int(np.argmax(r.stress))]
+                mins.append((tb.t_mid[ok][np.argmin(tb.b[ok])], tpk))
+    r = R[f"s52_S{S.SEEDS[0]}"]
+    ax2 = ax.twinx()
+    ax2.plot(r.curve.time * 1e3, r.curve.axial_stress / 1e6, color="0.6", lw=1, label=f"S{S.SEEDS[0]} stress")
+    ax2.set_ylabel("axial stress of S7 [MPa] (grey)")
+    ax.set_zorder(ax2.get_zorder() + 1)  # b-values over the stress curve
+    ax.patch.set_visible(False)
+    ax.set_xlabel("time [ms] (window mean)")
+    ax.set_ylabel(f"b (LSQ, Mw {B_RANGE[0]} to {B_RANGE[1]})")
+    ax.set_title("Fig 5.11: temporal b-value, windows of max(50, N/5) events with 50 % overlap", fontsize=10)
+    ax.legend(fontsize=7, ncol=2, loc="upper left")
+    fig.savefig(figdir / "fig_5_11_temporal_b.png", dpi=150)
+    plt.close(fig)
+    out["bmin_vs_peak"] = mins
+
+
+# ----------------------------------------------------------------------------------------------
+def fmt_ms(m, s, f="{:.1f}"):
+    return f"{f.format(m)} +/- {f.format(s)}"
+
+
+def readme(size, rundir, figdir, out, times):
+    g = S.geometry(size)
+    gens = {n: genesis_attrs(rundir / f"{n}.h5") for n in ["s51_genesis"] + [f"s52_genesis_{s}" for s in S.SEEDS + [S.DEFAULT_SEED]]}
+    me, th = out["t56"]
+    low = out["t56low"]
+    f57 = {r[0]: r for r in out["t57f"]}
+    t57 = {r[0]: r for r in out["t57"]}
+    bs, bth = out["t58"]
+    fit, fw, zero = out["emw"]
+    fig_ = {r["item"]: float(r["value"]) for r in read_ref("figures_numbers.csv")}
+    emw_t = (fig_["eq5.6_slope"], fig_["eq5.6_intercept"])
+    cal51, cal52 = out["cal51"], out["cal52"]
+    _, vs51, w51 = S.wave_speeds(rundir / "cal51", rundir / "s51_genesis.h5", S.TABLE_5_1["density"], S.TARGETS_5_1)
+    vp52, vs52, w52 = S.wave_speeds(rundir / "cal52", rundir / f"s52_genesis_{S.DEFAULT_SEED}.h5", S.TABLE_4_3["density"],
+                                    S.TARGETS_5_2)
+    rbar = mean_radius(rundir / f"sample_s52_genesis_{S.DEFAULT_SEED}.h5")
+    cap52 = 2.0 * vp52 * 4.0 * rbar / vs52  # default sphere cap 2 V_P T_ev, T_ev = 4 r_mean / V_S (physics.md 13)
+    t53 = out["t53"]
+    t54, t55 = out["t54"], out["t55"]
+    q = {r[0]: r for r in out["tq"]}
+    mb = {k: mean_sd(v) for k, v in bs.items()}
+    nb = [int(a["balls"]) for k, a in gens.items() if k != "s51_genesis"]
+    L = [f"# Chapter 5 reproduction, SIZE={size}", "",
+         f"Generated by `make ch5 SIZE={size}` from the runs in `{rundir}`; thesis values from "
+         "`experiments/ch5/reference/`. Tables are CSV + Markdown beside the thesis' numbers; figures PNG.", "",
+         "## What was run", "",
+         f"- Samples: cylinders r = {g['radius'] * 1e3:g} mm, h = {g['height'] * 1e3:g} mm (thesis 5 x 20 mm), radii "
+         f"0.14-0.392 mm as the thesis; section 5.2: seeds 7, 8, 9, 11, 12 and 10000 with "
+         f"{f'{min(nb)} balls each' if min(nb) == max(nb) else f'{min(nb)}-{max(nb)} balls'}, "
+         f"porosity {min(a['porosity'] for k, a in gens.items() if k != 's51_genesis'):.3f}-"
+         f"{max(a['porosity'] for k, a in gens.items() if k != 's51_genesis'):.3f} after genesis (thesis about 10,000 "
+         f"balls, 0.359); section 5.1: {int(gens['s51_genesis']['balls'])} balls of the Table 5.1 sandstone (seed 10000).",
+         f"- Section 5.2 micro-parameters: thesis Table 4.3 calibrated here to the Piceance sandstone (E 39.6 GPa, nu 0.26, "
+         f"UCS 175.6 MPa) on the seed-10000 sample with `experiments/ch4/calibrate.py` "
+         f"({'converged' if cal52['converged'] else 'NOT converged'} in {len(cal52['iterations'])} tests; last: E "
+         f"{cal52['iterations'][-1]['E'] / 1e9:.1f} GPa, nu {cal52['iterations'][-1]['nu']:.3f}, UCS "
+         f"{cal52['iterations'][-1]['ucs'] / 1e6:.1f} MPa); the same set for all five packings (table_4_3_s52).",
+         f"- Section 5.1 micro-parameters: thesis Table 5.1 calibrated to Table 5.2 (E 14.5 GPa, nu 0.30, UCS 105 MPa) "
+         f"with the same command ({'converged' if cal51['converged'] else 'NOT converged'} in "
+         f"{len(cal51['iterations'])} tests; table_5_1, table_5_2).",
+         f"- Acoustic emission (physics.md 13): V_S = sqrt(E / (2 (1 + nu) rho_b)) and V_P = sqrt((1 - nu) E / ((1 + nu)"
+         f"(1 - 2 nu) rho_b)) (physics.md 11.5) from the E and nu of each section's last calibration test and the bulk "
+         f"density rho_b = rho_p (1 - n) of its calibration sample: section 5.2 V_S = {vs52:.0f} m/s, V_P = {vp52:.0f} "
+         f"m/s (E {w52['E'] / 1e9:.1f} GPa, nu {w52['nu']:.3f}, rho_b {w52['rho_b']:.0f} kg/m3); section 5.1 V_S = "
+         f"{vs51:.0f} m/s (E {w51['E'] / 1e9:.1f} GPa, nu {w51['nu']:.3f}, rho_b {w51['rho_b']:.0f} kg/m3). Event "
+         "duration 4 r_mean / V_S; Mw = 2/3 log10 M0 - 6; constant local damping (the monitor's optional dynamic "
+         "damping, `event_damping`, is off: physics.md 17 #18).",
+         "- Tests: chapter 4's protocol (platens at 5/s, servo cylinder, 20,000 servo steps before loading). Section 5.2: "
+         "uniaxial tests of the five packings at damping 0.7 and 0.05236 (to 80 % of the peak after it); 20 MPa triaxial "
+         "tests to 1 % axial strain at damping 0.05236 on S7..S12 and on S7w..S12w; Q2 (0.7854), Q30 (0.05236, the "
+         "figures' 'Q = 10', physics.md 17 #21) and Q200 (0.00785) on the seed-10000 sample. Section 5.1: triaxial at "
+         "0, 20, 40 MPa to 80 % of the peak after it, damping 0.05236 (not stated in the thesis).",
+         f"- Weak region of S7w..S12w (Fig 5.6 gives no geometry; our choice): an unbonded disc-shaped band through "
+         f"the centre, plane at {S.WEAK_DIP_DEG:g} deg to the axis, radius {S.WEAK_RADIUS_FRACTION:g} x the specimen "
+         f"radius, {S.WEAK_THICKNESS * 1e3:g} mm thick (overlapping `[[bonds.exclude]]` spheres).",
+         "- **Not run: the jointed runs of 5.1** (smooth joint radius 6 mm at 27 deg, friction 0.2, at 20 and 40 MPa; "
+         "Table 5.3's 2, 3, 4 mm joints): left out of this pipeline for now (the smooth-joint `[[joints]]` scene "
+         "table was built alongside it); "
+         "`scenes.JOINTED_51` lists them. So Fig 5.2b, Fig 5.3, the jointed rows of Tables 5.3-5.5 and the jointed "
+         "panels of Figs 5.4/5.5 are missing.", "",
+         "## How it compares (numbers)", "",
+         f"- Table 5.6 (damping 0.7, five packings): UCS {fmt_ms(*me['UCS'])} MPa (thesis {fmt_ms(*th['UCS'])}), E "
+         f"{fmt_ms(*me['E'], '{:.2f}')} GPa (thesis {fmt_ms(*th['E'], '{:.2f}')}), nu {fmt_ms(*me['nu'], '{:.3f}')} "
+         f"(thesis {fmt_ms(*th['nu'], '{:.3f}')}). The mean UCS differs by {pct(rel(me['UCS'][0], th['UCS'][0])):+.1f} % "
+         f"and our spread is {me['UCS'][1] / th['UCS'][1]:.1f}x the thesis'.",
+         f"- Damping 0.05236: UCS {low[0][1]:.1f} +/- {low[0][4]:.1f} MPa (thesis {low[0][2]:g} +/- {low[0][5]:g}), "
+         f"change from 0.7 {pct(low[0][7]):+.1f} % (thesis {pct(low[0][8]):+.1f} %); E {low[1][1]:.1f} +/- "
+         f"{low[1][4]:.1f} GPa (thesis {low[1][2]:g} +/- {low[1][5]:g}), nu {low[2][1]:.3f} +/- {low[2][4]:.3f} "
+         f"(thesis {low[2][2]:g} +/- {low[2][5]:g}).",
+         f"- Table 5.7 peaks (20 MPa): intact {t57['intact mean'][1]:.1f} +/- {t57['intact sd'][1]:.1f} MPa (thesis "
+         f"{t57['intact mean'][2]:.1f} +/- {t57['intact sd'][2]:.1f}, {pct(t57['intact mean'][3]):+.1f} %), weakened "
+         f"{t57['weak mean'][1]:.1f} +/- {t57['weak sd'][1]:.1f} MPa (thesis {t57['weak mean'][2]:.1f} +/- "
+         f"{t57['weak sd'][2]:.1f}); the weak region lowers the peak by "
+         f"{pct(1 - t57['weak mean'][1] / t57['intact mean'][1]):.1f} % (thesis "
+         f"{pct(1 - t57['weak mean'][2] / t57['intact mean'][2]):.1f} %).",
+         f"- Energy budget, intact mean (fractions of the boundary work; thesis in brackets): friction "
+         f"{pct(f57['intact mean'][1]):.1f} % ({pct(f57['intact mean'][2]):.1f} %), whole-sample KE "
+         f"{pct(f57['intact mean'][4]):.2f} % ({pct(f57['intact mean'][5]):.2f} %), E_K (measurement sphere) "
+         f"{pct(f57['intact mean'][7]):.2f} % ({pct(f57['intact mean'][8]):.2f} %), E_R (Kanamori) "
+         f"{pct(f57['intact mean'][10]):.3f} % ({pct(f57['intact mean'][11]):.3f} %); damping {pct(f57['intact mean'][13]):.1f} %, "
+         f"strain energy left {pct(f57['intact mean'][14]):.1f} %, closure residual {f57['intact mean'][15]:.1e} of the "
+         f"boundary work (the thesis did not track damping). E_K / E_R = "
+         f"{f57['intact mean'][7] / f57['intact mean'][10]:.1f} (thesis {f57['intact mean'][8] / f57['intact mean'][11]:.1f}). "
+         f"Boundary work {t57['intact mean'][4]:.3g} J against the thesis' {t57['intact mean'][5]:.3g} J "
+         f"(sample volume ratio {(g['radius'] / 5e-3) ** 2 * g['height'] / 20e-3:.3f}).",
+         f"- Table 5.8 b (LSQ, Mw -7.4 to -6.3): intact {mb['intact'][0]:.2f} +/- {mb['intact'][1]:.2f} (thesis "
+         f"{bth['intact'][0]:.2f} +/- {bth['intact'][1]:.2f}), weakened {mb['weak'][0]:.2f} +/- {mb['weak'][1]:.2f} "
+         f"(thesis {bth['weak'][0]:.2f} +/- {bth['weak'][1]:.2f}).",
+         f"- Energy-magnitude fit (Fig 5.13, measurement-sphere E_K of {fit.n} events with E_K > 0, "
+         f"{pct(zero):.0f} % of events have E_K = 0): log10 E_K = {fit.slope:.2f} (+/- {fit.slope_err:.2f}) Mw + "
+         f"{fit.intercept:.2f} (+/- {fit.intercept_err:.2f}), thesis {emw_t[0]:g} Mw + {emw_t[1]:g}; the whole-sample per-event "
+         f"estimate gives {fw.slope:.2f} Mw + {fw.intercept:.2f}.",
+         f"- Damping runs (E_K / boundary work): Q2 {q['Q2'][5]:.2f} %, Q30 {q['Q30'][5]:.2f} %, Q200 {q['Q200'][5]:.2f} % "
+         f"(thesis as printed: Q200 {q['Q200'][6]:g} %, Q2.2 {q['Q2'][6]:g} %, probably swapped); single-bond events Q2 "
+         f"{q['Q2'][11]:.0f} % (thesis {fig_['s52_Q2_single_bond_fraction']:g} %), Q30 {q['Q30'][11]:.0f} %, Q200 "
+         f"{q['Q200'][11]:.0f} %.",
+         "- Section 5.1: Table 5.2 from the last calibration test: " +
+         ", ".join(f"{r[0]} {r[1]:.3g} (thesis {r[2]:g}, {pct(r[3]):+.0f} %)" for r in out["t52"]) + "; Table 5.3 peaks: " +
+         ", ".join(f"{r[0]} MPa {r[1]:.1f} MPa" + (f" (thesis {r[2]:.1f}, {pct(r[3]):+.0f} %)" if np.isfinite(r[2]) else "")
+                   for r in t53) + "; Table 5.4 brittle %: " +
+         ", ".join(f"{r[0]} {r[5]:.2f} % (thesis {r[6]:.2f} %)" for r in t54) + "; Table 5.5: " +
+         ", ".join(f"{r[0]}: {r[1]} events (thesis {r[2]}), {r[3]:.0f} % single (thesis {r[4]:g}), b {r[9]:.2f} "
+                   f"(thesis {r[11]:g}), D {r[12]:.2f} (thesis {r[14]:g})" for r in t55) + ".", "",
+         "## Where it differs and why (likely)", "",
+         "- Our packings cannot be PFC's even with the same seeds, so rows are not compared one to one; the means and "
+         "spreads over the five seeds are. "
+         + (f"At SIZE={size} the samples hold about {int(np.mean(nb))} balls instead of about 10,000: more of each "
+            "sample lies within a ball or two of the walls (higher porosity), strengths and moduli scatter more between "
+            "seeds, and large events (which need many bonds) are rarer, which steepens the magnitude distribution and "
+            "makes b and the energy fit noisy. Absolute energies scale with the volume; compare fractions of the "
+            "boundary work." if size != "full" else "SIZE=full is the thesis scale."),
+         f"- The kinetic-energy estimates sum each event's kinetic-energy rise over its window. "
+         f"{pct(overlap_fraction(out['r52'][f's52_S{S.SEEDS[0]}'])):.0f} % of the events of S{S.SEEDS[0]} begin while "
+         f"another is active (Q2: {pct(overlap_fraction(out['r52']['s52_Q2'])):.0f} %), and in Q200 the "
+         f"measurement-sphere sum ({q['Q200'][5]:.1f} % of the boundary work) exceeds all the damping and friction work of "
+         f"the run ({q['Q200'][8] + q['Q200'][9]:.1f} %): the sums count kinetic energy more than once (concurrent events "
+         "share it; kinetic energy that returns to strain energy is counted again). The measurement sphere's cap, "
+         f"2 V_P T_ev = {1e3 * cap52:.2f} mm here, is {cap52 / g['radius']:.1f}x the specimen radius, so at this size "
+         "most events see the whole sample, while in the thesis' 5 mm specimen the sphere is local; E_K, the "
+         "whole-sample sum and the E-Mw intercept are therefore likely to depend on the sample size (not checked: "
+         "SIZE=full was not run for this report)." if size != "full" else
+         f"- The kinetic-energy estimates sum each event's kinetic-energy rise over its window; "
+         f"{pct(overlap_fraction(out['r52'][f's52_S{S.SEEDS[0]}'])):.0f} % of the events of S{S.SEEDS[0]} begin while "
+         "another is active, so concurrent events share (and count again) the same kinetic energy.",
+         "- Calibration is automatic here (calibrate.py: E, nu, UCS to 3 %) and by hand in the thesis; where it did not "
+         "converge the macro-properties carry its last error.",
+         "- Event clustering, the measurement sphere (its cap, 2 V_P T_ev, is not stated in the thesis) and which kinetic "
+         "energy fills which column of Table 5.7 are our readings of the thesis (physics.md 13, 17 #19, #21); E_R uses "
+         "Kanamori's formula in joules (the thesis prints the erg constant, physics.md 17 #5).", "",
+         "## Method", "",
+         "E and nu: least-squares slopes between 30 % and 60 % of the peak deviatoric stress on the loading branch; "
+         "radial strain from gauge balls (uniaxial) or the servo cylinder (triaxial); crack initiation where the crack "
+         "count reaches 5 % of its value at the peak. Peaks are absolute axial stress. Energies from the solver's "
+         "ledger ([monitors] energy = true) at the end of each run; event energies summed over the /events catalogue. "
+         f"b: bpm_analysis.statistics.b_value_lsq over Mw {B_RANGE[0]} to {B_RANGE[1]}; D: correlation_dimension; "
+         "Hudson coordinates: bpm_analysis.source.hudson_uv.", "",
+         "Wall time of each run (s, 2 cores shared, OMP_NUM_THREADS as set by the caller): " +
+         ", ".join(f"{n} {t:.0f}" for n, t in times.items()) + f"; total {np.nansum(list(times.values())) / 60:.1f} min "
+         "of run time.", "",
+         "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
+    (figdir / "README.md").write_text("\n".join(L) + "\n")
+
+
+def main(size, rundir, figdir):
+    rundir, figdir = pathlib.Path(rundir), pathlib.Path(figdir)
+    figdir.mkdir(parents=True, exist_ok=True)
+    out = {}
+    section_52(rundir, figdir, size, out)
+    section_51(rundir, figdir, size, out)
+    names = [g.name for g in S.geneses()] + [t.name for t in S.runs()]
+    times = {n: wall_seconds(rundir / f"{n}.log") for n in names}
+    for c in ("cal51", "cal52"):
+        for log in sorted((rundir / c).glob("calibration_*.log")):
+            times[f"{c}/{log.stem}"] = wall_seconds(log)
+    readme(size, rundir, figdir, out, times)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 4:
+        sys.exit(f"usage: {sys.argv[0]} SIZE RUNDIR FIGDIR")
+    main(*sys.argv[1:])

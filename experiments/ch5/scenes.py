@@ -1,0 +1,302 @@
+"""Write the scene files of chapter 5 (thesis 5.1 and 5.2) for one size into a run folder.
+
+Usage: python scenes.py SIZE OUTDIR writes them; with --calibration 5.1|5.2 it prints the
+arguments of experiments/ch4/calibrate.py for that section instead. A file is rewritten only when
+its text changes, so Make does not redo finished runs. Sizes: `small` (CI: about 500 balls in a
+cylinder of the thesis' shape, radii as the thesis), `full` (thesis scale: r 5 mm, h 20 mm, about
+10,500 balls) and `tiny` (about 200 balls, for development only).
+
+The loading protocol is chapter 4's (experiments/ch4/scenes.py: platens at 5/s, servo cylinder,
+servo-confined for 20,000 steps before loading, gauge balls for the radial strain of uniaxial
+tests); its text builders are reused here and only the parts chapter 5 changes are replaced
+(material, stop rule, monitors, unbonded weak region).
+
+Runs are listed as specs (`geneses()`, `runs()`): section 5.2 (five packings, seeds 7, 8, 9, 11, 12, and the
+default seed 10000 for the damping runs) and the un-jointed part of 5.1 (the Table 5.1 sandstone).
+The jointed runs of 5.1 (smooth joint, Table 5.3) are listed in JOINTED_51 but not written yet: the
+smooth-joint `[[joints]]` scene table was being built alongside this pipeline; writing their scenes
+(test_scene) and adding them to ch5.mk and figures.py is the next step.
+"""
+import importlib.util
+import json
+import math
+import os
+import pathlib
+import sys
+from dataclasses import dataclass, field
+
+import h5py
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+sys.path.insert(0, str(ROOT / "analysis"))
+from bpm_analysis import mohr  # noqa: E402
+
+
+def _load_ch4_scenes():
+    spec = importlib.util.spec_from_file_location("ch4_scenes", ROOT / "experiments" / "ch4" / "scenes.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+ch4 = _load_ch4_scenes()
+TABLE_4_3 = ch4.TABLE_4_3
+STRAIN_RATE = ch4.STRAIN_RATE
+CONFINE_STEPS = ch4.CONFINE_STEPS
+
+# Thesis Table 5.1 (section 5.1 sandstone, Chorney et al. 2012). Not stated there: R_min (the
+# chapter-4 radii, R_max/R_min = 2.8 as printed, physics.md 17 #10), sigma_0 and the genesis
+# porosity (chapter 4's), the calibration damping (0.7, the thesis' default, 5.2.3).
+TABLE_5_1 = dict(density=3000.0, Ec=16e9, kn_ks=8.423, mu=0.5, lam=1.0, Ec_bar=16e9, kn_ks_bar=8.423,
+                 sigma_c=112e6, sigma_sd=33e6, tau_c=112e6, tau_sd=33e6, rmin=TABLE_4_3["rmin"],
+                 rmax=TABLE_4_3["rmax"], sigma0=TABLE_4_3["sigma0"], porosity=TABLE_4_3["porosity"], damping=0.7)
+TARGETS_5_1 = dict(E=14.5e9, nu=0.30, ucs=105e6)    # Table 5.2 (sigma_ci 47 MPa is compared, not a target)
+TARGETS_5_2 = dict(E=39.6e9, nu=0.26, ucs=175.6e6)  # Piceance sandstone (Senseny 1983), thesis 5.2.3
+
+SEEDS = [7, 8, 9, 11, 12]   # thesis 5.2.3: samples S7, S8, S9, S11, S12
+DEFAULT_SEED = 10000        # thesis 5.2.3: "the default seed"; the Q2/Q200 runs and the 5.1 sample
+ALPHA_CAL = 0.7             # calibration damping (5.2.3)
+ALPHA_RUN = 0.05236         # the AE runs (5.2.3), Q = pi/(2 alpha) = 30
+ALPHA_Q2 = 0.7854           # sample Q2 (5.2.3)
+ALPHA_Q200 = 0.00785        # sample Q200 (5.2.3)
+SIGMA3_52 = 20e6            # all triaxial runs of 5.2 [Pa]
+STRAIN_STOP_52 = 0.01       # 5.2.3: "run until the axial strain is larger than 1%"
+CONFINEMENTS_51 = [0, 20, 40]  # MPa, Fig 5.2a; stop at 80 % of the peak after the peak (5.1.4)
+MW_CONSTANT = 6.0           # M_w = 2/3 log10 M0 - 6 (physics.md 14.3)
+
+# The unbonded weak region of S7w..S12w (thesis Fig 5.6, "a region of unbonded particles enclosed
+# inside", "plane weakness"; no size, thickness or angle given): a disc-shaped band through the
+# specimen centre, its plane containing the y axis at WEAK_DIP_DEG to the specimen axis (the
+# orientation of a Coulomb shear plane), radius WEAK_RADIUS_FRACTION x the specimen radius, built
+# as overlapping unbonded spheres of radius WEAK_THICKNESS/2 on a triangular grid of that spacing,
+# 0.9 mm thick like the thick joint of thesis 6.1. A modelling choice, not the thesis' geometry.
+WEAK_DIP_DEG = 30.0
+WEAK_RADIUS_FRACTION = 0.5
+WEAK_THICKNESS = 0.9e-3
+
+# Sizes: cylinder of the thesis' aspect ratio 1:4; fewer floater rounds and calibration tests
+# below full to keep `make ch5 SIZE=small` within minutes.
+SIZES = {
+    "tiny": dict(radius=1.34e-3, height=5.36e-3, floater_iterations=10, calibration_tests=3),
+    "small": dict(radius=1.81e-3, height=7.24e-3, floater_iterations=15, calibration_tests=5),
+    "full": dict(radius=5.0e-3, height=20.0e-3, floater_iterations=40, calibration_tests=8),
+}
+
+MAX_STEPS = 4_000_000   # upper bound; the stop rules end each test
+CHECKPOINT = 50000
+
+
+@dataclass
+class Test:
+    """One laboratory test of chapter 5 (a spec: scenes() turns it into a scene text)."""
+    name: str               # file stem in the run folder
+    section: str            # "5.1" or "5.2"
+    sample: str             # genesis run whose sample it loads
+    seed: int               # run seed (bond strengths); the packing seed of its sample
+    sigma3: float           # confinement [Pa]; 0: uniaxial (no cylinder, gauge balls)
+    damping: float          # local damping alpha
+    stop: str               # "post_peak" (80 % after the peak) or "strain" (1 % axial strain)
+    monitors: bool          # energy ledger and acoustic emission
+    weak: bool = False      # unbonded weak region (S7w..S12w)
+    joint: dict = None      # smooth joint (5.1, Table 5.3): a [[joints]] table, not yet written
+    label: str = ""         # thesis name (S7, S7w, Q2, ...)
+    extra: dict = field(default_factory=dict)
+
+
+@dataclass
+class Genesis:
+    name: str
+    section: str
+    seed: int
+    material: dict
+
+
+def geometry(size):
+    return SIZES[size]
+
+
+def geneses():
+    out = [Genesis("s51_genesis", "5.1", DEFAULT_SEED, TABLE_5_1)]
+    out += [Genesis(f"s52_genesis_{s}", "5.2", s, TABLE_4_3) for s in SEEDS + [DEFAULT_SEED]]
+    return out
+
+
+def runs():
+    """Every test of the chapter, in table order."""
+    out = []
+    for s3 in CONFINEMENTS_51:  # 5.1, intact: Fig 5.2a, Tables 5.3-5.5
+        out.append(Test(f"s51_triax_{s3}", "5.1", "s51_genesis", DEFAULT_SEED, s3 * 1e6, ALPHA_RUN, "post_peak",
+                        True, label=f"{s3} MPa - No joint"))
+    for s in SEEDS:  # 5.2: Table 5.6 (alpha 0.7) and the low-damping uniaxial means (5.2.3)
+        for a in (ALPHA_CAL, ALPHA_RUN):
+            out.append(Test(f"s52_ucs_{s}_a{a:g}", "5.2", f"s52_genesis_{s}", s, 0.0, a, "post_peak", False,
+                            label=f"S{s}"))
+    for s in SEEDS:  # 5.2: Tables 5.7, 5.8 (intact and weakened)
+        out.append(Test(f"s52_S{s}", "5.2", f"s52_genesis_{s}", s, SIGMA3_52, ALPHA_RUN, "strain", True, label=f"S{s}"))
+    for s in SEEDS:
+        out.append(Test(f"s52_S{s}w", "5.2", f"s52_genesis_{s}", s, SIGMA3_52, ALPHA_RUN, "strain", True, weak=True,
+                        label=f"S{s}w"))
+    # damping runs on the default-seed sample (Figs 5.7, 5.8, 5.10 right): Q2, "Q = 10" read as the
+    # alpha = 0.05236 run (Q = 30, physics.md 17 #21), Q200
+    for lab, a in (("Q2", ALPHA_Q2), ("Q30", ALPHA_RUN), ("Q200", ALPHA_Q200)):
+        out.append(Test(f"s52_{lab}", "5.2", f"s52_genesis_{DEFAULT_SEED}", DEFAULT_SEED, SIGMA3_52, a, "strain", True,
+                        label=lab))
+    return out
+
+
+# 5.1 jointed runs (Table 5.3; Figs 5.2b, 5.3): circular smooth joint through the centre, plane at 27
+# deg to the axis (physics.md 17 #28), friction 0.2; radius 6 mm at 20 and 40 MPa with the AE
+# monitor (Tables 5.4, 5.5), 2, 3, 4 mm for the peaks only. Not written yet (test_scene refuses them).
+JOINTED_51 = [Test(f"s51_joint{r}_{s3}", "5.1", "s51_genesis", DEFAULT_SEED, s3 * 1e6, ALPHA_RUN, "post_peak", r == 6,
+                   joint=dict(radius=r * 1e-3, angle_from_axis_deg=27.0, friction=0.2), label=f"{s3} MPa - Joint {r} mm")
+              for r in (6, 4, 3, 2) for s3 in (20, 40)]
+
+
+def weak_spheres(r_specimen):
+    """Centres of the unbonded spheres making the weak disc (see WEAK_*), radius WEAK_THICKNESS/2."""
+    rs = 0.5 * WEAK_THICKNESS
+    R = WEAK_RADIUS_FRACTION * r_specimen
+    b = math.radians(WEAK_DIP_DEG)
+    e1, e2 = (0.0, 1.0, 0.0), (math.sin(b), 0.0, math.cos(b))  # in-plane directions
+    pts = []
+    n = int(R / rs) + 1
+    for j in range(-2 * n, 2 * n + 1):  # triangular grid of spacing rs
+        for i in range(-2 * n, 2 * n + 1):
+            u, v = (i + 0.5 * (j % 2)) * rs, j * rs * math.sqrt(3.0) / 2.0
+            if u * u + v * v <= R * R:
+                pts.append(tuple(u * e1[k] + v * e2[k] for k in range(3)))
+    return pts, rs
+
+
+def calibrated(caldir, start):
+    """Starting micro-parameters with those the section's calibration found (calibrate.py), if it ran."""
+    p = pathlib.Path(caldir) / "calibration.json"
+    return {**start, **(json.loads(p.read_text())["params"] if p.exists() else {})}
+
+
+def wave_speeds(caldir, genesis_h5, density, targets):
+    """V_P, V_S (physics.md 11.5: V_S = sqrt(E / (2 (1 + nu) rho_b)), V_P = sqrt((1 - nu) E /
+    ((1 + nu)(1 - 2 nu) rho_b))) from the E and nu the calibration measured last and the bulk
+    density rho_b = rho_p (1 - n), n the sample's porosity after genesis; before those exist, the
+    calibration targets and porosity 0.36 stand in (the scene is rewritten once they do)."""
+    E, nu, n = targets["E"], targets["nu"], 0.36
+    p = pathlib.Path(caldir) / "calibration.json"
+    if p.exists():
+        last = json.loads(p.read_text())["iterations"][-1]
+        E, nu = last["E"], last["nu"]
+    if pathlib.Path(genesis_h5).exists():
+        with h5py.File(genesis_h5, "r") as f:
+            if "genesis" in f and "porosity" in f["genesis"].attrs:
+                n = float(f["genesis"].attrs["porosity"])
+    rho_b = float(mohr.bulk_density(density, n))
+    vp, vs = mohr.wave_speeds(E, nu, rho_b)
+    return float(vp), float(vs), dict(E=E, nu=nu, porosity=n, rho_b=rho_b)
+
+
+def genesis_scene(g, size):
+    """Chapter 4's genesis (P&C 2004 steps 1-3) with the section's material and floater rounds."""
+    geo = geometry(size)
+    text = ch4.genesis(g.name, geo["radius"], geo["height"], g.material["rmin"], g.material["rmax"], g.seed,
+                       f"sample_{g.name}.h5")
+    text = _replace(text, ch4.MATERIAL.format(**TABLE_4_3), ch4.MATERIAL.format(**g.material))
+    iso = f"isotropic_stress = {g.material['sigma0']}\n"
+    text = _replace(text, iso, iso + f"max_iterations = {geo['floater_iterations']}\n")
+    head = (f"# Chapter 5 genesis, section {g.section} sample (seed {g.seed}): chapter 4's genesis (thesis 4.2, "
+            "physics.md 8),\n# pack, install sigma_0, expand floaters.\n")
+    return head + text.split("\n", 1)[1]
+
+
+def test_scene(t, size, params, speeds):
+    """Chapter 4's compression test with chapter 5's damping, stop rule, monitors and weak region."""
+    if t.joint is not None:  # 5.1 smooth joint: its [[joints]] table is to be added here (JOINTED_51)
+        raise NotImplementedError(f"{t.name}: the [[joints]] table of the jointed runs is not written yet")
+    geo = geometry(size)
+    r, h = geo["radius"], geo["height"]
+    p = {**params, "damping": t.damping}
+    text = ch4.compression(t.name, f"sample_{t.sample}.h5", r, h, t.sigma3, 0.5 * STRAIN_RATE * h, MAX_STEPS,
+                           CHECKPOINT, p)
+    text = _replace(text, f"[run]\nseed = {ch4.SEED}\n", f"[run]\nseed = {t.seed}\n")  # bond strengths: the sample's seed
+    if t.stop == "strain":  # 5.2.3: to 1 % axial strain, past the peak
+        i, j = text.index("[[stop]]"), text.index("[output]")
+        text = text[:i] + (f'[[stop]]\ntype = "axial_strain"\nwall_a = "top"\nwall_b = "bottom"\n'
+                           f"strain = {STRAIN_STOP_52}\n\n") + text[j:]
+    if t.weak:
+        pts, rs = weak_spheres(r)
+        ex = "".join(f'\n[[bonds.exclude]]\nshape = "sphere"\ncentre = [{x:.6e}, {y:.6e}, {z:.6e}]\nradius = {rs}\n'
+                     for x, y, z in pts)
+        text = _replace(text, 'install = "touching"\n', 'install = "touching"\n' + ex)
+    if t.monitors:
+        vp, vs, _ = speeds
+        text += (f"\n[monitors]\nenergy = true\n\n[monitors.acoustic_emission]\n"
+                 f"shear_wave_speed = {vs:.1f}   # V_S from the calibrated E, nu and bulk density (physics.md 11.5)\n"
+                 f"p_wave_speed = {vp:.1f}       # V_P: measurement-sphere kinetic energy (physics.md 13.4)\n"
+                 f"mw_constant = {MW_CONSTANT}\n")
+    kind = "uniaxial" if t.sigma3 == 0 else f"triaxial ({t.sigma3 / 1e6:g} MPa)"
+    stop = "to 80 % of the peak after the peak" if t.stop == "post_peak" else f"to {100 * STRAIN_STOP_52:g} % axial strain"
+    head = (f"# Chapter 5 section {t.section}, {t.label or t.name}: {kind} compression {stop}, damping {t.damping:g}"
+            f"{', unbonded weak region (Fig 5.6)' if t.weak else ''}.\n")
+    return head + text.split("\n", 1)[1]
+
+
+def _replace(text, old, new):
+    if text.count(old) != 1:
+        raise RuntimeError(f"chapter 4 scene text changed: {old[:40]!r} not found once")
+    return text.replace(old, new)
+
+
+def caldirs(outdir):
+    return {"5.1": pathlib.Path(outdir) / "cal51", "5.2": pathlib.Path(outdir) / "cal52"}
+
+
+def scenes(size, outdir):
+    """All scene texts, keyed by run name, and the 5.1 calibration's starting parameters."""
+    outdir = pathlib.Path(outdir)
+    cd = caldirs(outdir)
+    start = {"5.1": TABLE_5_1, "5.2": TABLE_4_3}
+    params = {s: calibrated(cd[s], start[s]) for s in cd}
+    speeds = {"5.1": wave_speeds(cd["5.1"], outdir / "s51_genesis.h5", TABLE_5_1["density"], TARGETS_5_1),
+              "5.2": wave_speeds(cd["5.2"], outdir / f"s52_genesis_{DEFAULT_SEED}.h5", TABLE_4_3["density"], TARGETS_5_2)}
+    out = {g.name: genesis_scene(g, size) for g in geneses()}
+    for t in runs():
+        out[t.name] = test_scene(t, size, params[t.section], speeds[t.section])
+    return out
+
+
+def write_if_changed(path, text):
+    """Atomically (make -j may run this script twice at once), and only when the text changes."""
+    path = pathlib.Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not path.exists() or path.read_text() != text:
+        tmp = path.with_name(f".{path.name}.{os.getpid()}")
+        tmp.write_text(text)
+        os.replace(tmp, path)
+
+
+def calibration_args(size, outdir, section):
+    """Arguments of experiments/ch4/calibrate.py for a section's calibration (printed for ch5.mk)."""
+    geo = geometry(size)
+    tg = TARGETS_5_1 if section == "5.1" else TARGETS_5_2
+    args = ["--radius", repr(geo["radius"]), "--height", repr(geo["height"]), "--max-iter",
+            str(geo["calibration_tests"]), "--E", repr(tg["E"]), "--nu", repr(tg["nu"]), "--ucs", repr(tg["ucs"])]
+    if section == "5.1":
+        args += ["--start", str(caldirs(outdir)["5.1"].resolve() / "start.json")]
+    return args
+
+
+def main(size, outdir):
+    outdir = pathlib.Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    for name, text in scenes(size, outdir).items():
+        write_if_changed(outdir / f"{name}.toml", text)
+    # starting micro-parameters of the 5.1 calibration (calibrate.py --start)
+    write_if_changed(caldirs(outdir)["5.1"] / "start.json", json.dumps(TABLE_5_1, indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) not in (3, 5) or sys.argv[1] not in SIZES or (len(sys.argv) == 5 and sys.argv[3] != "--calibration"):
+        sys.exit(f"usage: {sys.argv[0]} {{{'|'.join(SIZES)}}} OUTDIR [--calibration 5.1|5.2]")
+    if len(sys.argv) == 5:
+        print(" ".join(calibration_args(sys.argv[1], sys.argv[2], sys.argv[4])))
+    else:
+        main(sys.argv[1], sys.argv[2])
