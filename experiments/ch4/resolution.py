@@ -68,17 +68,18 @@ def main():
     ap.add_argument("figdir")
     ap.add_argument("--bpm", default=str(ROOT / "build" / "solver" / "bpm"))
     ap.add_argument("--jobs", type=int, default=2, help="runs at a time (each with cores/jobs threads)")
+    ap.add_argument("--radii", type=float, nargs="+", default=RADII_MM, help="cylinder radii [mm]")
     a = ap.parse_args()
     rundir, figdir = pathlib.Path(a.rundir).resolve(), pathlib.Path(a.figdir)
     rundir.mkdir(parents=True, exist_ok=True)
     figdir.mkdir(parents=True, exist_ok=True)
     params = scenes.calibrated(pathlib.Path(a.calibration).parent)
     threads = max(1, (os.cpu_count() or 1) // a.jobs)
-    cases = [(r, s) for r in RADII_MM for s in SEEDS]
+    cases = [(r, s) for r in a.radii for s in SEEDS]
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
         rows = list(pool.map(lambda c: sample(a.bpm, rundir, params, c[0], c[1], threads), cases))
     summary = []
-    for r in RADII_MM:
+    for r in a.radii:
         sel = np.array([row[2:] for row in rows if row[0] == r], dtype=float)
         mean, sd = sel.mean(axis=0), sel.std(axis=0, ddof=1)
         summary.append([r, f"{mean[0]:.0f}", mean[1], sd[1], mean[2], sd[2], mean[3], sd[3], mean[4] + mean[5]])
@@ -90,7 +91,7 @@ def main():
                 f"Resolution check: every run (threads per run: {threads})")
     write_table(figdir, "resolution", ["r [mm]", "balls (mean)", "E [GPa]", "sd", "nu", "sd", "UCS [MPa]", "sd",
                                        "run time [s]", "E vs largest", "nu vs largest", "UCS vs largest"], table,
-                f"Resolution check: uniaxial E, nu and UCS at three sample sizes (h = 4 r), {len(SEEDS)} seeds each, "
+                f"Resolution check: uniaxial E, nu and UCS at {len(a.radii)} sample sizes (h = 4 r), {len(SEEDS)} seeds each, "
                 "same micro-parameters (the chapter's calibration at SIZE=small); run time = genesis + test")
 
 
