@@ -342,8 +342,10 @@ def main(size, rundir, figdir):
                  f"{r[0]}: {r[1]} balls, porosity {r[2]:.3f}, 10 MPa peak {r[4]:.1f} MPa, E {r[7]:.1f} GPa, nu {r[9]:.3f}, "
                  f"{r[11]} floaters" for r in t42) + " (thesis: 0.3748 -> 0.2457, peak 175.2 -> 191.1 MPa, E 17.9 -> 17.1 GPa, "
                  "nu 0.257 -> 0.174, on another parameter set)." if t42 else
-              "- Table 4.2 / Fig 4.2 (porosity reduction) are made by `make ch4-porosity`, not run at this size."), "",
-             "Wall time of each run (s, 2 cores): " + ", ".join(f"{n} {t:.0f}" for n, t in times.items()) +
+              "- Table 4.2 / Fig 4.2 (porosity reduction) are made by `make ch4-porosity`, not run at this size."),
+             "- Also: `make ch4-timestep` (time-step safety against error) and `make ch4-resolution` (sample size against "
+             "error) write their tables beside these; the time-step study predates the calibration (Table 4.3 as printed).", "",
+             "Wall time of each run (s, on 2 cores shared by the runs Make starts together): " + ", ".join(f"{n} {t:.0f}" for n, t in times.items()) +
              f"; total {np.nansum(list(times.values())) / 60:.1f} min.", "",
              "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
     (figdir / "README.md").write_text("\n".join(lines) + "\n")
