@@ -3,7 +3,10 @@
 // a joint slide along the joint plane whatever the orientation of their own contact, which removes
 // the rugosity of a surface of spheres (thesis 5.1).
 //   joint normal   n_j = (sin dip sin dd, sin dip cos dd, cos dip), oriented along x_B - x_A
-//   increments     du = (v_B - v_A) dt (translation only), dn = -du.n_j, dus = du + dn n_j
+//   increments     du = relative velocity of the contact point x dt, spins included (physics.md 9
+//                  takes translation only, but the force acts at x_c and its moments do work on the
+//                  spins: with translation only a jointed sample gained energy under confinement),
+//                  dn = -du.n_j, dus = du + dn n_j
 //   forces         F_n = k_n A U_n, F_s* = F_s - k_s A dus, A = pi (lambda min(R_A, R_B))^2
 //   bonded         breaks in tension at -F_n/A >= sigma_c (forces deleted), in shear at
 //                  |F_s*|/A >= c + max(F_n/A, 0) tan phi (forces kept, unbonded from then on)
@@ -80,7 +83,7 @@ struct JointContact {
     return e;
   }
 
-  /// Force-displacement update over one step with the relative translation du = (v_B - v_A) dt.
+  /// Force-displacement update over one step with the relative contact-point displacement du.
   SmoothJointStep update(const SmoothJoint& j, const Vec3& du) {
     SmoothJointStep r;
     const double A = area(), knA = kn * A, ksA = ks * A;

@@ -93,10 +93,12 @@ double Simulation::estimate_critical_dt() {
   for (const Pair& p : pairs) {
     const Index a = p.a, b = p.b;
     const double d = (balls.x[b] - balls.x[a]).norm();
-    if (p.joint >= 0) {  // a joint contact resists translation only (physics.md 9)
+    if (p.joint >= 0) {  // a joint contact: its springs act at the contact point (physics.md 9)
       const JointContact& jc = joint_contacts[p.joint];
       const double kt = joint_in_range(d, balls.R[a], balls.R[b]) ? std::max(jc.kn, jc.ks) * jc.area() : 0.0;
+      const double la = balls.R[a] - 0.5 * (balls.R[a] + balls.R[b] - d), lb = d - la;
       ktr[a] += kt, ktr[b] += kt;
+      krot[a] += kt * la * la, krot[b] += kt * lb * lb;
       continue;
     }
     const bool touch = balls.R[a] + balls.R[b] - d >= 0.0;
@@ -299,7 +301,10 @@ void Simulation::force_loop() {
         const Vec3 xc = xa + (Ra - 0.5 * (sumR - d)) * (d > 0.0 ? Vec3(l / d) : Vec3::UnitZ());
         Vec3 F = Vec3::Zero();
         if (joint_in_range(d, Ra, Rb)) {
-          const SmoothJointStep r = jc.update(joints[jc.joint], (balls.v[b] - balls.v[a]) * dt_last);
+          // Relative motion of the contact point, spins included: the force acts at x_c, so its
+          // moments do work on the spins, and the joint's springs must see that motion too.
+          const Vec3 dU = (balls.v[b] + balls.w[b].cross(xc - xb) - balls.v[a] - balls.w[a].cross(xc - xa)) * dt_last;
+          const SmoothJointStep r = jc.update(joints[jc.joint], dU);
           if (r.broke)
             mine.emplace_back(q, Crack{step, time, xc, jc.n, jc.R, a, b, r.mode, r.sigma, r.tau, r.Fn, r.Fs, 0.0, 0.0,
                                        r.released});
@@ -309,14 +314,19 @@ void Simulation::force_loop() {
           touching += p.touching;
           if (jc.Un > std::min(Ra, Rb)) bad_pair = std::max(bad_pair, q);
           if (ledger) e_strain += jc.strain_energy(), e_slip += r.slip_work, e_lost += r.lost;
-          if (want_dt) pair_ktr_[q] = std::max(jc.kn, jc.ks) * jc.area();  // no rotational stiffness
+          if (want_dt) {
+            const double k = std::max(jc.kn, jc.ks) * jc.area();
+            pair_ktr_[q] = k;
+            pair_krot_a_[q] = k * (xc - xa).squaredNorm();
+            pair_krot_b_[q] = k * (xc - xb).squaredNorm();
+          }
         } else {
           const double e = jc.restart(sumR - d);
           if (ledger) e_lost += e;
           p.touching = 0;
         }
         pair_force_[q] = F;
-        pair_moment_a_[q] = -(xc - xa).cross(F);  // physics.md 2.6; the joint carries no moment
+        pair_moment_a_[q] = -(xc - xa).cross(F);  // physics.md 2.6 (lever arms); no joint moment
         pair_moment_b_[q] = (xc - xb).cross(F);
         continue;
       }

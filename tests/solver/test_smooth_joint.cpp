@@ -122,20 +122,25 @@ TEST_CASE("a block on a joint dipping at theta sticks when tan theta < mu", "[sm
   const Vec3 x0 = b.centroid();
   for (int k = 0; k < 3000; ++k) b.s.cycle();  // settle onto the joint, damped
   b.s.damping = 0.0;
-  double u_max = 0.0;
+  double u_first = 0.0, u_second = 0.0;  // largest down-dip displacement in each half of the window
   for (int k = 0; k < 6000; ++k) {
     b.s.cycle();
-    u_max = std::max(u_max, std::abs((b.centroid() - x0).dot(b.down)));
+    double& u = k < 3000 ? u_first : u_second;
+    u = std::max(u, std::abs((b.centroid() - x0).dot(b.down)));
   }
+  const double u_max = std::max(u_first, u_second);
   // Static shear displacement of the joint: the block's weight along the dip over 9 k_s A.
   const JointContact& jc = b.s.joint_contacts[0];
   const double u_el = b.weight() * std::sin(theta) / (9 * jc.ks * jc.area());
   std::printf("block at 15 deg, mu 0.4: largest down-dip displacement %.3e m, elastic joint shear %.3e m (%.2f x)\n",
               u_max, u_el, u_max / u_el);
-  // A load applied at once moves an elastic system at most twice its static displacement; the
-  // block's own shear strain adds less than that again.
-  CHECK(u_max < 3 * u_el);
-  CHECK(std::abs(b.velocity().dot(b.down)) * b.s.time < 3 * u_el);
+  // Sticking: the displacement stays at the elastic scale (joint shear plus the rolling of the
+  // balls on it, which the spring sees at the contact point) and does not grow: a slide would
+  // move on as t^2.
+  std::printf("  first half %.3e m, second half %.3e m\n", u_first, u_second);
+  CHECK(u_max < 10 * u_el);
+  CHECK(u_second < 1.1 * u_first);
+  CHECK(std::abs(b.velocity().dot(b.down)) * b.s.time < 10 * u_el);
 }
 
 TEST_CASE("a block on a joint dipping at theta slides with g (sin theta - mu cos theta) when tan theta > mu",
