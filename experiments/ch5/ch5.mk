@@ -1,7 +1,7 @@
 # Chapter 5 (included by the top Makefile): section 5.2 (five packings, seeds 7, 8, 9, 11, 12:
 # uniaxial at two dampings, 20 MPa triaxial to 1 % strain intact and with an unbonded weak region,
-# damping runs Q2/Q30/Q200 on the seed-10000 sample) and the un-jointed part of 5.1 (the Table 5.1
-# sandstone, calibrated with experiments/ch4/calibrate.py, triaxial at 0, 20, 40 MPa). Tables and
+# damping runs Q2/Q30/Q200 on the seed-10000 sample) and 5.1 (the Table 5.1 sandstone, calibrated with
+# experiments/ch4/calibrate.py, triaxial at 0, 20, 40 MPa, and with a smooth joint at 20 and 40 MPa). Tables and
 # figures in figures/ch5/$(SIZE); runs in runs/ch5/$(SIZE), each done when its .done stamp exists,
 # an interrupted run resumes from its checkpoint. The run list is experiments/ch5/scenes.py's.
 CH5_RUNDIR := runs/ch5/$(SIZE)
@@ -10,8 +10,10 @@ CH5_SEEDS := 7 8 9 11 12
 # (the two calibration samples first: their calibrations are the critical path under make -j)
 CH5_GENESIS := s52_genesis_10000 s51_genesis $(foreach s,$(CH5_SEEDS),s52_genesis_$(s))
 CH5_51 := $(foreach s,0 20 40,s51_triax_$(s))
-# (the jointed runs of 5.1, scenes.JOINTED_51 = s51_joint{6,4,3,2}_{20,40}, join CH5_51 once scenes.py writes
-# their [[joints]] tables)
+# the jointed runs of 5.1 (smooth joint, Table 5.3), as scenes.jointed(SIZE): all four radii at full, only the
+# 6 mm joint (scaled to the specimen) below
+CH5_51J := $(if $(filter full,$(SIZE)),$(foreach r,6 4 3 2,$(foreach s,20 40,s51_joint$(r)_$(s))),s51_joint6_20 s51_joint6_40)
+CH5_51 += $(CH5_51J)
 CH5_52_UCS := $(foreach s,$(CH5_SEEDS),s52_ucs_$(s)_a0.7 s52_ucs_$(s)_a0.05236)
 CH5_52_TRIAX := $(foreach s,$(CH5_SEEDS),s52_S$(s) s52_S$(s)w) s52_Q2 s52_Q30 s52_Q200
 CH5_RUNS := $(CH5_GENESIS) $(CH5_52_TRIAX) $(CH5_51) $(CH5_52_UCS)

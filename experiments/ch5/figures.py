@@ -1,4 +1,4 @@
-"""Chapter 5 tables and figures (thesis 5.1 un-jointed, 5.2) from the runs of one size.
+"""Chapter 5 tables and figures (thesis 5.1 intact and jointed, 5.2) from the runs of one size.
 
 Usage: python figures.py SIZE RUNDIR FIGDIR. Every table is written as CSV and Markdown beside
 the thesis' numbers (experiments/ch5/reference/) with relative differences; figures are PNG;
@@ -96,7 +96,15 @@ class Run:
         else:
             self.curve = lab.read_curve(self.path, cylinder="cylinder")
         self.i0 = int(np.searchsorted(self.curve.step, S.CONFINE_STEPS)) if t.sigma3 else 0
-        self.res = lab.analyse(self.curve, start=self.i0)
+        self.loaded = self.i0 < len(self.curve.step) - 1  # False: the stop rule ended it while confining
+        if not self.loaded:
+            self.i0 = 0
+        if self.loaded:
+            self.res = lab.analyse(self.curve, start=self.i0)
+        else:  # no loading branch: the peak axial stress of the run, no moduli
+            c, ipk = self.curve, int(np.argmax(self.curve.axial_stress))
+            self.res = lab.LabResult(float(c.axial_stress[ipk]), float(c.axial_strain[ipk]), np.nan, np.nan, np.nan,
+                                     int(c.cracks[ipk]), float(np.mean(c.confinement[:ipk + 1])))
         self.wall = wall_seconds(rundir / f"{t.name}.log")
         self.ev, self.en = {}, {}
         with h5py.File(self.path, "r") as f:
@@ -209,33 +217,48 @@ def section_51(rundir, figdir, size, out):
     tests = [t for t in S.runs() if t.section == "5.1"]
     R = {t.sigma3 / 1e6: Run(rundir, t, g["radius"]) for t in tests}
     out["r51"] = R
-    # Table 5.3, intact rows (the jointed columns need the smooth joint: not run)
+    # jointed runs (scenes.jointed: Table 5.3's thesis radius, scaled by r_specimen / 5 mm in the scene)
+    J = {(round(t.joint["radius"] * 1e3), t.sigma3 / 1e6): Run(rundir, t, g["radius"]) for t in S.jointed(size)}
+    out["r51j"] = J
+    scale = g["radius"] / S.THESIS_RADIUS_51
+    # Table 5.3
     t53 = {(float(r["confinement_MPa"]), r["joint"], r["joint_radius_mm"]): float(r["absolute_peak_stress_MPa"])
            for r in read_ref("table_5_3.csv")}
+
+    def joint_cell(s3, j):
+        th = t53.get((s3, "smooth_joint", str(j)))
+        if (j, s3) in J:
+            pk = J[(j, s3)].res.peak_stress / 1e6
+            cell = f"{pk:.1f} (thesis {th:g}, {pct(rel(pk, th)):+.0f} %)" if th else f"{pk:.1f}"
+            return cell + ("" if J[(j, s3)].loaded else "; ended while confining, before axial loading")
+        return f"not run at this size (thesis {th:g})" if th else ""
     rows = []
     for s3, r in sorted(R.items()):
         th = t53.get((s3, "none", ""), np.nan)
         rows.append([f"{s3:g}", r.res.peak_stress / 1e6, th, rel(r.res.peak_stress / 1e6, th),
-                     (r.res.peak_stress - r.res.confinement) / 1e6] +
-                    [f"not run (thesis {t53[(s3, 'smooth_joint', str(j))]:g})" if (s3, "smooth_joint", str(j)) in t53
-                     else "" for j in (6, 4, 3, 2)])
+                     (r.res.peak_stress - r.res.confinement) / 1e6] + [joint_cell(s3, j) for j in (6, 4, 3, 2)])
     write_table(figdir, "table_5_3", ["sigma3 [MPa]", "no joint: peak [MPa]", "thesis", "rel. diff", "differential [MPa]",
                                       "joint 6 mm", "joint 4 mm", "joint 3 mm", "joint 2 mm"], rows,
-                "Table 5.3: absolute peak axial stress, intact sample (jointed runs need the smooth-joint model)")
+                "Table 5.3: absolute peak axial stress, intact and with a circular smooth joint",
+                [f"Joint columns: the thesis' radius (5 mm specimen); the joint run here has radius x r_specimen / 5 mm "
+                 f"= x {scale:.3f} (r_specimen {g['radius'] * 1e3:g} mm), plane at 27 deg to the axis (dip 63), "
+                 "through the centre, mu_j 0.2 (physics.md 17 #28). Jointed cells: measured peak (thesis, rel. diff)."])
     out["t53"] = rows
-    # Table 5.4 and 5.5, intact rows
-    t54 = {float(r["confinement_MPa"]): r for r in read_ref("table_5_4.csv") if r["jointed"] == "no"}
-    t55 = {float(r["confinement_MPa"]): r for r in read_ref("table_5_5.csv") if r["jointed"] == "no"}
+    # Table 5.4 and 5.5: intact rows, then the jointed runs with the monitors (6 mm joint)
+    t54 = {(float(r["confinement_MPa"]), r["jointed"]): r for r in read_ref("table_5_4.csv")}
+    t55 = {(float(r["confinement_MPa"]), r["jointed"]): r for r in read_ref("table_5_5.csv")}
     rows4, rows5 = [], []
-    for s3, r in sorted(R.items()):
+    both = [(s3, "no", r) for s3, r in sorted(R.items())] + \
+        [(s3, "yes", r) for (j, s3), r in sorted(J.items()) if r.t.monitors]
+    for s3, jn, r in both:
         bw, ke = r.en["boundary_work"], r.total("kinetic_energy")
-        a = t54[s3]
+        a = t54[(s3, jn)]
         rows4.append([r.t.label, ke, float(a["kinetic_energy_bond_breakages_J"]), bw, float(a["boundary_work_J"]),
                       pct(ke / bw), float(a["brittle_failure_pct"]), rel(pct(ke / bw), float(a["brittle_failure_pct"])),
                       r.total("kinetic_energy_sphere"), r.en["friction"], r.en["damping"], r.en["residual"]])
         b, D = r.b_lsq(), r.D()
         er = r.total("kanamori_energy")
-        c = t55[s3]
+        c = t55[(s3, jn)]
         rows5.append([r.t.label, r.n_events, int(c["n_events"]), pct(r.single_fraction), float(c["single_bond_event_pct"]),
                       er, float(c["radiated_energy_J"]), pct(er / bw), float(c["radiated_over_boundary_work_pct"]),
                       b.b if b else np.nan, b.b_err if b else np.nan, float(c["b_value"]),
@@ -243,20 +266,25 @@ def section_51(rundir, figdir, size, out):
     write_table(figdir, "table_5_4", ["experiment", "KE from bond breakages [J]", "thesis", "boundary work [J]", "thesis",
                                       "brittle [%]", "thesis", "rel. diff", "measurement-sphere KE [J]", "friction [J]",
                                       "damping [J]", "closure residual [J]"], rows4,
-                "Table 5.4: energy content at the end of the simulations (intact rows; stop at 80 % of the peak after it)",
+                "Table 5.4: energy content at the end of the simulations (stop at 80 % of the peak after it; jointed: "
+                "6 mm joint, scaled to the specimen)",
                 ["KE from bond breakages: sum over events of the whole-sample kinetic-energy rise (physics.md 13.4a); "
                  "brittle % = that / boundary work. Absolute energies scale with the sample volume: compare the "
-                 "percentages at SIZE=small."])
+                 "percentages at SIZE=small."] +
+                [f"{r.t.label}: closure residual {r.en['residual']:.3g} J against boundary work {r.en['boundary_work']:.3g} J "
+                 "(the ledger does not close: its energy columns are not usable)" for _, jn, r in both
+                 if jn == "yes" and abs(r.en["residual"]) > 0.05 * abs(r.en["boundary_work"])])
     write_table(figdir, "table_5_5", ["sample", "events", "thesis", "single-bond [%]", "thesis", "radiated E_s [J]", "thesis",
                                       "E_s / boundary work [%]", "thesis", "b", "b err", "thesis b", "D", "D err",
                                       "thesis D"], rows5,
-                "Table 5.5: microseismicity (intact rows)",
+                "Table 5.5: microseismicity (jointed: 6 mm joint, scaled to the specimen)",
                 [f"E_s: Kanamori, log10 E[J] = 1.5 Mw + 4.8 (thesis eq 5.1 prints the erg constant, physics.md 17 #5). "
                  f"b: least squares on cumulative counts over Mw {B_RANGE[0]} to {B_RANGE[1]}; D: correlation "
                  "dimension of the event locations (bpm_analysis.statistics, automatic fit range)."])
     out["t54"], out["t55"] = rows4, rows5
     fig_5_2(R, figdir)
-    fig_5_4_5_5(R, figdir, g)
+    fig_5_2b(R, J, figdir, scale)
+    fig_5_4_5_5(R, figdir, g, J.get((6, 40.0)))
 
 
 def mean_radius(sample):
@@ -282,20 +310,43 @@ def fig_5_2(R, figdir):
         ax.plot(100 * r.strain, (r.stress - r.curve.confinement[r.i0:]) / 1e6, label=f"{s3:g} MPa")
     ax.set_xlabel("axial strain [%] (from the start of axial loading)")
     ax.set_ylabel("differential stress sigma_1 - sigma_3 [MPa]")
-    ax.set_title("Fig 5.2a: intact section-5.1 sandstone (5.2b, smooth joint: not run)", fontsize=10)
+    ax.set_title("Fig 5.2a: intact section-5.1 sandstone", fontsize=10)
     ax.legend(title="sigma_3")
     ax.set_xlim(left=0)
     fig.savefig(figdir / "fig_5_2a_stress_strain.png", dpi=150)
     plt.close(fig)
 
 
-def fig_5_4_5_5(R, figdir, g):
+def fig_5_2b(R, J, figdir, scale):
+    """Jointed samples (solid), the intact ones at the same confinement for reference (grey, dashed)."""
+    fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
+    for s3, ls in zip(sorted({s for _, s in J}), ("--", ":", "-.")):
+        if s3 in R:
+            r = R[s3]
+            ax.plot(100 * r.strain, (r.stress - r.curve.confinement[r.i0:]) / 1e6, color="0.5", ls=ls, lw=1,
+                    label=f"{s3:g} MPa, no joint")
+    for (j, s3), r in sorted(J.items()):
+        ax.plot(100 * r.strain, (r.stress - r.curve.confinement[r.i0:]) / 1e6,
+                label=f"{s3:g} MPa, joint {j} mm" + ("" if r.loaded else " (ended while confining: from step 0)"))
+    ax.set_xlabel("axial strain [%] (from the start of axial loading)")
+    ax.set_ylabel("differential stress sigma_1 - sigma_3 [MPa]")
+    ax.set_title(f"Fig 5.2b: circular smooth joint, 27 deg to the axis, mu_j 0.2\n(thesis radius; run with radius "
+                 f"x {scale:.3f} = r_specimen / 5 mm)", fontsize=10)
+    ax.legend(fontsize=8)
+    ax.set_xlim(left=0)
+    fig.savefig(figdir / "fig_5_2b_stress_strain_jointed.png", dpi=150)
+    plt.close(fig)
+
+
+def fig_5_4_5_5(R, figdir, g, jointed=None):
+    """Intact 0 and 40 MPa and, when it ran with the monitors, the 40 MPa sample with the 6 mm joint."""
     names = ("stage I (< 80 % of peak)", "stage II (80 % to peak)", "stage III (post-peak)")
     cols = ("tab:blue", "tab:orange", "tab:red")
-    show = [s for s in (0.0, 40.0) if s in R]
+    show = [(R[s], f"{s:g} MPa, no joint", f"{s:g}MPa", f"{s:g} MPa intact") for s in (0.0, 40.0) if s in R]
+    if jointed is not None and jointed.n_events:
+        show.append((jointed, "40 MPa, smooth joint 6 mm", "40MPa_joint6mm", "40 MPa, 6 mm smooth joint"))
     hfig, haxs = plt.subplots(1, len(show), figsize=(6 * len(show), 5), constrained_layout=True, squeeze=False)
-    for k, s3 in enumerate(show):
-        r = R[s3]
+    for k, (r, title, tag, what) in enumerate(show):
         st, (t80, tpk) = stage_of(r)
         fig = plt.figure(figsize=(8.5, 10), constrained_layout=True)
         axs = fig.subplots(3, 3)
@@ -304,9 +355,9 @@ def fig_5_4_5_5(R, figdir, g):
             plots.event_locations_plot(r.ev["location"][sel], radius=g["radius"], height=g["height"], axes=axs[i],
                                        color=cols[i], s=8)
             axs[i][0].set_title(f"{names[i]}: {sel.sum()} events\nmap view", fontsize=9)
-        fig.suptitle(f"Fig 5.4: event locations, {s3:g} MPa intact (stage II from {1e3 * t80:.2f} ms, peak at "
+        fig.suptitle(f"Fig 5.4: event locations, {what} (stage II from {1e3 * t80:.2f} ms, peak at "
                      f"{1e3 * tpk:.2f} ms)")
-        fig.savefig(figdir / f"fig_5_4_locations_{s3:g}MPa.png", dpi=110)
+        fig.savefig(figdir / f"fig_5_4_locations_{tag}.png", dpi=110)
         plt.close(fig)
         ax = haxs[0][k]
         plots.hudson_grid(ax)
@@ -314,9 +365,9 @@ def fig_5_4_5_5(R, figdir, g):
         for i in range(3):
             sel = st == i
             ax.scatter(u[sel], v[sel], s=10, color=cols[i], alpha=0.7, lw=0, zorder=3, label=f"{names[i]} ({sel.sum()})")
-        ax.set_title(f"{s3:g} MPa, no joint", pad=14)
+        ax.set_title(title, pad=14)
         ax.legend(fontsize=7, loc="upper right", frameon=False)
-    hfig.suptitle("Fig 5.5: source types on Hudson plots by stage (the jointed panel needs the smooth joint)")
+    hfig.suptitle("Fig 5.5: source types on Hudson plots by stage")
     hfig.savefig(figdir / "fig_5_5_hudson.png", dpi=130)
     plt.close(hfig)
 
@@ -751,11 +802,27 @@ def readme(size, rundir, figdir, out, times):
          f"- Weak region of S7w..S12w (Fig 5.6 gives no geometry; our choice): an unbonded disc-shaped band through "
          f"the centre, plane at {S.WEAK_DIP_DEG:g} deg to the axis, radius {S.WEAK_RADIUS_FRACTION:g} x the specimen "
          f"radius, {S.WEAK_THICKNESS * 1e3:g} mm thick (overlapping `[[bonds.exclude]]` spheres).",
-         "- **Not run: the jointed runs of 5.1** (smooth joint radius 6 mm at 27 deg, friction 0.2, at 20 and 40 MPa; "
-         "Table 5.3's 2, 3, 4 mm joints): left out of this pipeline for now (the smooth-joint `[[joints]]` scene "
-         "table was built alongside it); "
-         "`scenes.JOINTED_51` lists them. So Fig 5.2b, Fig 5.3, the jointed rows of Tables 5.3-5.5 and the jointed "
-         "panels of Figs 5.4/5.5 are missing.", "",
+         f"- Jointed runs of 5.1 (Table 5.3, Fig 5.2b): a circular smooth joint (`[[joints]]` type disc, unbonded, "
+         f"stiffness the parallel bonds', no dilation) through the specimen centre, its plane at 27 deg to the axis "
+         f"(\"27 degrees from the vertical axis\" read as the plane: dip 63 deg, dip direction "
+         f"{S.JOINT_DIP_DIRECTION:g}, physics.md 17 #28), friction 0.2, at 20 and 40 MPa like the intact triaxial "
+         f"runs. The thesis' radii are for its 5 mm specimen; here each is scaled by r_specimen / 5 mm = "
+         f"{g['radius'] / S.THESIS_RADIUS_51:.3f}"
+         + (" (the 6 mm joint is clipped by the specimen, as in the thesis). Run at this size: "
+            + ", ".join(f"{j} mm ({j * g['radius'] / S.THESIS_RADIUS_51:.2f} mm here) at {s3:g} MPa"
+                        for j, s3 in sorted(out["r51j"]))
+            + ("; Table 5.3's 4, 3 and 2 mm joints only at SIZE=full (CI time)" if size != "full" else "")) +
+         ". Energy and AE monitors on the 6 mm runs (Tables 5.4, 5.5, Fig 5.5 right). Not made: Fig 5.3 (sample "
+         "pictures).",
+         *[f"- **{r.t.label}**: " + ("" if r.loaded else "the post-peak stop rule ended it at step "
+                                     f"{int(r.curve.step[-1])}, while confining (before axial loading, step "
+                                     f"{S.CONFINE_STEPS}), after a dynamic failure under the servo confinement; its "
+                                     "'peak' is that transient, not a strength. ")
+           + f"Energy ledger: closure residual {r.en['residual']:.3g} J, boundary work {r.en['boundary_work']:.3g} J"
+           + (" (does not close: energy appears in the jointed sample, so its Table 5.4 row is not usable; a smooth-joint "
+              "solver issue to investigate, not a result)" if abs(r.en["residual"]) > 0.05 * abs(r.en["boundary_work"])
+              else "") + "."
+           for _, r in sorted(out["r51j"].items()) if r.en], "",
          "## How it compares (numbers)", "",
          f"- Table 5.6 (damping 0.7, five packings): UCS {fmt_ms(*me['UCS'])} MPa (thesis {fmt_ms(*th['UCS'])}), E "
          f"{fmt_ms(*me['E'], '{:.2f}')} GPa (thesis {fmt_ms(*th['E'], '{:.2f}')}), nu {fmt_ms(*me['nu'], '{:.3f}')} "
@@ -795,7 +862,9 @@ def readme(size, rundir, figdir, out, times):
          "- Section 5.1: Table 5.2 from the last calibration test: " +
          ", ".join(f"{r[0]} {r[1]:.3g} (thesis {r[2]:g}, {pct(r[3]):+.0f} %)" for r in out["t52"]) + "; Table 5.3 peaks: " +
          ", ".join(f"{r[0]} MPa {r[1]:.1f} MPa" + (f" (thesis {r[2]:.1f}, {pct(r[3]):+.0f} %)" if np.isfinite(r[2]) else "")
-                   for r in t53) + "; Table 5.4 brittle %: " +
+                   for r in t53) + "; jointed peaks (Table 5.3): " +
+         ", ".join(f"{s3:g} MPa joint {j} mm {r.res.peak_stress / 1e6:.1f} MPa" for (j, s3), r in sorted(out["r51j"].items()))
+         + "; Table 5.4 brittle %: " +
          ", ".join(f"{r[0]} {r[5]:.2f} % (thesis {r[6]:.2f} %)" for r in t54) + "; Table 5.5: " +
          ", ".join(f"{r[0]}: {r[1]} events (thesis {r[2]}), {r[3]:.0f} % single (thesis {r[4]:g}), b {r[9]:.2f} "
                    f"(thesis {r[11]:g}), D {r[12]:.2f} (thesis {r[14]:g})" for r in t55) + ".", "",
@@ -845,7 +914,7 @@ def main(size, rundir, figdir):
     out = {}
     section_52(rundir, figdir, size, out)
     section_51(rundir, figdir, size, out)
-    names = [g.name for g in S.geneses()] + [t.name for t in S.runs()]
+    names = [g.name for g in S.geneses()] + [t.name for t in S.runs() + S.jointed(size)]
     times = {n: wall_seconds(rundir / f"{n}.log") for n in names}
     for c in ("cal51", "cal52"):
         for log in sorted((rundir / c).glob("calibration_*.log")):

@@ -13,9 +13,8 @@ tests); its text builders are reused here and only the parts chapter 5 changes a
 
 Runs are listed as specs (`geneses()`, `runs()`): section 5.2 (five packings, seeds 7, 8, 9, 11, 12, and the
 default seed 10000 for the damping runs) and the un-jointed part of 5.1 (the Table 5.1 sandstone).
-The jointed runs of 5.1 (smooth joint, Table 5.3) are listed in JOINTED_51 but not written yet: the
-smooth-joint `[[joints]]` scene table was being built alongside this pipeline; writing their scenes
-(test_scene) and adding them to ch5.mk and figures.py is the next step.
+The jointed runs of 5.1 (smooth joint, Table 5.3) are JOINTED_51, of which `jointed(size)` runs: all
+eight at SIZE=full, only the 6 mm joint (scaled to the specimen) at 20 and 40 MPa below (CI time).
 """
 import importlib.util
 import json
@@ -99,7 +98,7 @@ class Test:
     stop: str               # "post_peak" (80 % after the peak) or "strain" (1 % axial strain)
     monitors: bool          # energy ledger and acoustic emission
     weak: bool = False      # unbonded weak region (S7w..S12w)
-    joint: dict = None      # smooth joint (5.1, Table 5.3): a [[joints]] table, not yet written
+    joint: dict = None      # smooth joint (5.1, Table 5.3): a [[joints]] table (joint_table)
     label: str = ""         # thesis name (S7, S7w, Q2, ...)
     extra: dict = field(default_factory=dict)
 
@@ -147,10 +146,29 @@ def runs():
 
 # 5.1 jointed runs (Table 5.3; Figs 5.2b, 5.3): circular smooth joint through the centre, plane at 27
 # deg to the axis (physics.md 17 #28), friction 0.2; radius 6 mm at 20 and 40 MPa with the AE
-# monitor (Tables 5.4, 5.5), 2, 3, 4 mm for the peaks only. Not written yet (test_scene refuses them).
+# monitor (Tables 5.4, 5.5), 2, 3, 4 mm for the peaks only.
 JOINTED_51 = [Test(f"s51_joint{r}_{s3}", "5.1", "s51_genesis", DEFAULT_SEED, s3 * 1e6, ALPHA_RUN, "post_peak", r == 6,
                    joint=dict(radius=r * 1e-3, angle_from_axis_deg=27.0, friction=0.2), label=f"{s3} MPa - Joint {r} mm")
               for r in (6, 4, 3, 2) for s3 in (20, 40)]
+THESIS_RADIUS_51 = 5.0e-3   # Table 5.3: "Sample radius is 5mm"; joint radii are scaled by r_specimen / this
+JOINT_DIP_DIRECTION = 90.0  # normal in the x-z plane, the plane containing the y axis (like the weak region)
+
+
+def jointed(size):
+    """The jointed 5.1 runs made at a size: all of Table 5.3 at full; below, only the 6 mm joint (CI time)."""
+    return [t for t in JOINTED_51 if size == "full" or t.joint["radius"] == 6e-3]
+
+
+def joint_table(joint, r_specimen):
+    """The [[joints]] table of a 5.1 jointed test: a smooth-joint disc through the specimen centre, its plane at
+    angle_from_axis_deg to the axis, i.e. dip = 90 - that = 63 deg (physics.md 17 #28), dip direction
+    JOINT_DIP_DIRECTION; unbonded, stiffness the parallel bonds' (solver default), no dilation. The radius is the
+    thesis' (5 mm specimen) scaled by r_specimen / 5 mm, so a 6 mm joint is clipped by the specimen at every size."""
+    radius = joint["radius"] * r_specimen / THESIS_RADIUS_51
+    return (f'\n[[joints]]   # thesis 5.1: circular smooth joint, {joint["angle_from_axis_deg"]:g} deg from the axis, '
+            f'radius {joint["radius"] * 1e3:g} mm x r_specimen / 5 mm\ntype = "disc"\ncentre = [0.0, 0.0, 0.0]\n'
+            f'dip = {90.0 - joint["angle_from_axis_deg"]:g}\ndip_direction = {JOINT_DIP_DIRECTION:g}\n'
+            f'radius = {radius:.6e}\nmu = {joint["friction"]:g}\n')
 
 
 def weak_spheres(r_specimen):
@@ -209,8 +227,6 @@ def genesis_scene(g, size):
 
 def test_scene(t, size, params, speeds):
     """Chapter 4's compression test with chapter 5's damping, stop rule, monitors and weak region."""
-    if t.joint is not None:  # 5.1 smooth joint: its [[joints]] table is to be added here (JOINTED_51)
-        raise NotImplementedError(f"{t.name}: the [[joints]] table of the jointed runs is not written yet")
     geo = geometry(size)
     r, h = geo["radius"], geo["height"]
     p = {**params, "damping": t.damping}
@@ -226,6 +242,8 @@ def test_scene(t, size, params, speeds):
         ex = "".join(f'\n[[bonds.exclude]]\nshape = "sphere"\ncentre = [{x:.6e}, {y:.6e}, {z:.6e}]\nradius = {rs}\n'
                      for x, y, z in pts)
         text = _replace(text, 'install = "touching"\n', 'install = "touching"\n' + ex)
+    if t.joint is not None:
+        text += joint_table(t.joint, r)
     if t.monitors:
         vp, vs, _ = speeds
         text += (f"\n[monitors]\nenergy = true\n\n[monitors.acoustic_emission]\n"
@@ -235,7 +253,8 @@ def test_scene(t, size, params, speeds):
     kind = "uniaxial" if t.sigma3 == 0 else f"triaxial ({t.sigma3 / 1e6:g} MPa)"
     stop = "to 80 % of the peak after the peak" if t.stop == "post_peak" else f"to {100 * STRAIN_STOP_52:g} % axial strain"
     head = (f"# Chapter 5 section {t.section}, {t.label or t.name}: {kind} compression {stop}, damping {t.damping:g}"
-            f"{', unbonded weak region (Fig 5.6)' if t.weak else ''}.\n")
+            f"{', unbonded weak region (Fig 5.6)' if t.weak else ''}"
+            f"{', smooth joint (Table 5.3)' if t.joint is not None else ''}.\n")
     return head + text.split("\n", 1)[1]
 
 
@@ -258,7 +277,7 @@ def scenes(size, outdir):
     speeds = {"5.1": wave_speeds(cd["5.1"], outdir / "s51_genesis.h5", TABLE_5_1["density"], TARGETS_5_1),
               "5.2": wave_speeds(cd["5.2"], outdir / f"s52_genesis_{DEFAULT_SEED}.h5", TABLE_4_3["density"], TARGETS_5_2)}
     out = {g.name: genesis_scene(g, size) for g in geneses()}
-    for t in runs():
+    for t in runs() + jointed(size):
         out[t.name] = test_scene(t, size, params[t.section], speeds[t.section])
     return out
 
