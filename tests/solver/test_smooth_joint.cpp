@@ -461,3 +461,32 @@ TEST_CASE("malformed [[joints]] entries are refused with the key, the value and 
   CHECK_THAT(e, Contains("joints[0].kn") && Contains("missing"));
   CHECK(error_of(joint_scene(ok + "kn = 1e14\nks = 5e13\n", true)).empty());
 }
+
+TEST_CASE("a spinning pair on an oblique joint keeps its energy: the springs see the contact point's motion", "[smooth_joint][energy]") {
+  // Two balls touching across a joint whose normal is 45 deg off their centre line, undamped,
+  // spinning and pressed together until they part: the joint force acts at the contact point, so
+  // its moments work on the spins, and energy closes only if the springs follow that point.
+  // Measured: the residual changes by 6.7e-3 of the initial energy over the collision (7.0e-2
+  // with the translation-only increment of physics.md 9).
+  Scene sc = parse_scene(joint_scene("[[joints]]\ntype = \"plane\"\ncentre = [0.0, 0.0, 0.0]\n"
+                                     "normal = [0.7071067811865476, 0.0, 0.7071067811865476]\nmu = 10.0\n"
+                                     "[monitors]\nenergy = true\n"),
+                         "spin");
+  Simulation s;
+  build_simulation(sc, s);
+  REQUIRE(s.joint_contacts.size() == 1);
+  s.damping = 0.0;
+  s.balls.v[0] = Vec3(0.0, 0.0, 0.02), s.balls.v[1] = Vec3(0.0, 0.0, -0.02);
+  s.balls.w[0] = Vec3(0.0, 300.0, 0.0), s.balls.w[1] = Vec3(200.0, -100.0, 50.0);
+  s.prepare();
+  const double e0 = s.kinetic_energy();
+  s.cycle();  // the first step's increment is not a motion that happened: measure from after it
+  const double r1 = s.energy.residual();
+  for (int k = 0; k < 20000; ++k) s.cycle();
+  const EnergyLedger& e = s.energy;
+  std::printf("spinning pair on a 45 deg joint: initial %.4e J, kinetic %.4e, lost at parting %.3e, residual change %.2e of it\n",
+              e0, e.kinetic, e.lost_contact, (e.residual() - r1) / e0);
+  CHECK(s.joint_contacts[0].Fn() == 0.0);  // they have parted
+  CHECK(e.friction == 0.0);                // mu 10: no slip
+  CHECK(std::abs(e.residual() - r1) < 2e-2 * e0);
+}
