@@ -20,6 +20,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1] / "analysis"))
 sys.path.insert(0, str(HERE))
 from bpm_analysis import lab, mohr  # noqa: E402
+from bpm_analysis.tables import rel, write_table  # noqa: E402
 from scenes import CONFINE_STEPS, CONFINEMENTS_MPA, RATIOS, SIZES, STRAIN_RATE, TABLE_4_3  # noqa: E402
 
 REF = HERE / "reference"
@@ -28,26 +29,6 @@ REF = HERE / "reference"
 def read_ref(name):
     with open(REF / name, newline="") as f:
         return list(csv.DictReader(f))
-
-
-def rel(a, b):
-    return (a - b) / b if b else float("nan")
-
-
-def write_table(figdir, stem, header, rows, title):
-    with open(figdir / f"{stem}.csv", "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(header)
-        w.writerows(rows)
-
-    def fmt(x):
-        if isinstance(x, float):
-            return "" if np.isnan(x) else f"{x:.4g}"
-        return str(x)
-
-    md = [f"# {title}", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    md += ["| " + " | ".join(fmt(x) for x in row) + " |" for row in rows]
-    (figdir / f"{stem}.md").write_text("\n".join(md) + "\n")
 
 
 def wall_seconds(rundir, name):

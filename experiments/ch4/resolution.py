@@ -26,7 +26,7 @@ sys.path.insert(0, str(ROOT / "analysis"))
 sys.path.insert(0, str(HERE))
 import scenes  # noqa: E402
 from bpm_analysis import lab  # noqa: E402
-from figures import write_table  # noqa: E402
+from bpm_analysis.tables import write_table  # noqa: E402
 
 RADII_MM = [2.28, 2.87, 3.62]
 SEEDS = [scenes.SEED, 7, 8]

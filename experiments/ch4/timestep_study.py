@@ -20,7 +20,7 @@ sys.path.insert(0, str(ROOT / "analysis"))
 sys.path.insert(0, str(HERE))
 import scenes  # noqa: E402
 from bpm_analysis import lab  # noqa: E402
-from figures import write_table  # noqa: E402
+from bpm_analysis.tables import write_table  # noqa: E402
 
 SAFETY = [0.1, 0.2, 0.4, 0.6, 0.8, 1.0]
 

@@ -23,6 +23,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1] / "analysis"))
 sys.path.insert(0, str(HERE))
 from bpm_analysis import lab, plots, source, statistics  # noqa: E402
+from bpm_analysis.tables import rel, write_table  # noqa: E402
 import scenes as S  # noqa: E402  (experiments/ch5/scenes.py)
 
 REF = HERE / "reference"
@@ -37,30 +38,6 @@ N_WINDOWS = 4           # Figs 5.9, 5.12: windows of equal event counts (thesis:
 def read_ref(name):
     with open(REF / name, newline="") as f:
         return list(csv.DictReader(f))
-
-
-def rel(a, b):
-    try:
-        return (a - b) / b if b else float("nan")
-    except TypeError:
-        return float("nan")
-
-
-def write_table(figdir, stem, header, rows, title, notes=()):
-    with open(figdir / f"{stem}.csv", "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(header)
-        w.writerows(rows)
-
-    def fmt(x):
-        if isinstance(x, (float, np.floating)):
-            return "" if np.isnan(x) else f"{x:.4g}"
-        return str(x)
-
-    md = [f"# {title}", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    md += ["| " + " | ".join(fmt(x) for x in row) + " |" for row in rows]
-    md += [""] + list(notes) if notes else []
-    (figdir / f"{stem}.md").write_text("\n".join(md) + "\n")
 
 
 def wall_seconds(path):
