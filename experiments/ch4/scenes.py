@@ -6,6 +6,7 @@ radii as the thesis) and `full` (thesis scale: r 5 mm, h 20 mm, about 10,500 bal
 """
 import json
 import math
+import os
 import pathlib
 import sys
 
@@ -248,13 +249,21 @@ def scenes(size, params=TABLE_4_3):
     return out
 
 
+def write_if_changed(path, text):
+    """Atomically (make -j may run a chapter's scenes.py twice at once), and only when the text changes."""
+    path = pathlib.Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not path.exists() or path.read_text() != text:
+        tmp = path.with_name(f".{path.name}.{os.getpid()}")
+        tmp.write_text(text)
+        os.replace(tmp, path)
+
+
 def main(size, outdir):
     outdir = pathlib.Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     for name, text in scenes(size, calibrated(outdir)).items():
-        p = outdir / f"{name}.toml"
-        if not p.exists() or p.read_text() != text:
-            p.write_text(text)
+        write_if_changed(outdir / f"{name}.toml", text)
 
 
 if __name__ == "__main__":

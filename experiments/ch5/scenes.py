@@ -19,7 +19,6 @@ eight at SIZE=full, only the 6 mm joint (scaled to the specimen) at 20 and 40 MP
 import importlib.util
 import json
 import math
-import os
 import pathlib
 import sys
 from dataclasses import dataclass, field
@@ -282,16 +281,6 @@ def scenes(size, outdir):
     return out
 
 
-def write_if_changed(path, text):
-    """Atomically (make -j may run this script twice at once), and only when the text changes."""
-    path = pathlib.Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if not path.exists() or path.read_text() != text:
-        tmp = path.with_name(f".{path.name}.{os.getpid()}")
-        tmp.write_text(text)
-        os.replace(tmp, path)
-
-
 def calibration_args(size, outdir, section):
     """Arguments of experiments/ch4/calibrate.py for a section's calibration (printed for ch5.mk)."""
     geo = geometry(size)
@@ -307,9 +296,9 @@ def main(size, outdir):
     outdir = pathlib.Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     for name, text in scenes(size, outdir).items():
-        write_if_changed(outdir / f"{name}.toml", text)
+        ch4.write_if_changed(outdir / f"{name}.toml", text)
     # starting micro-parameters of the 5.1 calibration (calibrate.py --start)
-    write_if_changed(caldirs(outdir)["5.1"] / "start.json", json.dumps(TABLE_5_1, indent=1) + "\n")
+    ch4.write_if_changed(caldirs(outdir)["5.1"] / "start.json", json.dumps(TABLE_5_1, indent=1) + "\n")
 
 
 if __name__ == "__main__":

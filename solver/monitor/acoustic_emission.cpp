@@ -35,11 +35,13 @@ inline double ball_kinetic(const Simulation& sim, Index i) {
   return 0.5 * sim.balls.mass[i] * sim.balls.v[i].squaredNorm() + 0.5 * sim.balls.inertia[i] * sim.balls.w[i].squaredNorm();
 }
 
-inline Vec3 contact_point(const Simulation& sim, const Pair& pr) {
-  const Vec3 l = sim.balls.x[pr.b] - sim.balls.x[pr.a];
+/// Contact point of balls a and b, x_a + (R_a - U_n/2) n (symmetric in a, b); for a pair that has
+/// separated (U_n < 0), the middle of the gap.
+inline Vec3 contact_point(const Simulation& sim, Index a, Index b) {
+  const Vec3 l = sim.balls.x[b] - sim.balls.x[a];
   const double d = l.norm();
-  const double Un = sim.balls.R[pr.a] + sim.balls.R[pr.b] - d;
-  return sim.balls.x[pr.a] + (sim.balls.R[pr.a] - 0.5 * Un) * (l / d);
+  const double Un = sim.balls.R[a] + sim.balls.R[b] - d;
+  return sim.balls.x[a] + (sim.balls.R[a] - 0.5 * Un) * (l / d);
 }
 }  // namespace
 
@@ -87,32 +89,40 @@ double AcousticEmission::sphere_change(const Active& e, const Simulation& sim) c
 }
 
 std::array<double, 6> AcousticEmission::tensor_now(const Active& e, const Simulation& sim) const {
-  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  // Eq 3.18 with dF = F(t) - F(t0), split into two sums that need no look-up of a contact's
+  // baseline: the forces now on the source's outer contacts, minus the baseline forces, each at
+  // its contact point now (a contact that has left the list has F(t) = 0: only its baseline term).
+  // Contacts between two source balls cancel and are skipped in both. The sums run over fixed
+  // blocks, in parallel for large events, and the blocks are added in order: the result does not
+  // depend on the number of threads.
+  constexpr std::size_t kBalls = 512, kBaselines = 4096;  // block sizes
   const Vec3 xE = e.crack_sum / static_cast<double>(e.ev.cracks);
   const auto& nl = sim.neighbors;
-  std::vector<std::uint8_t> seen(e.baseline.size(), 0);
-  auto find = [&](Index p, Index q) -> std::ptrdiff_t {
-    const auto it = std::lower_bound(e.baseline.begin(), e.baseline.end(), std::make_pair(p, q),
-                                     [](const Baseline& b, const std::pair<Index, Index>& k) {
-                                       return b.ball != k.first ? b.ball < k.first : b.neighbour < k.second;
-                                     });
-    return (it != e.baseline.end() && it->ball == p && it->neighbour == q) ? it - e.baseline.begin() : -1;
-  };
-  for (Index p : e.balls)
-    for (Index k = nl.ball_start[p]; k < nl.ball_start[p + 1]; ++k) {
-      Index q;
-      Vec3 dF = force_by(sim, nl.ball_entry[k], q);
-      if (owner_[q] == e.id) continue;  // internal to the source: cancels
-      const std::ptrdiff_t b = find(p, q);
-      if (b >= 0) dF -= e.baseline[b].force, seen[b] = 1;
-      if (dF.squaredNorm() == 0.0) continue;
-      M += dF * (contact_point(sim, sim.pairs[nl.ball_entry[k] >> 1]) - xE).transpose();
+  const std::size_t nb = (e.balls.size() + kBalls - 1) / kBalls, nl_b = (e.baseline.size() + kBaselines - 1) / kBaselines;
+  std::vector<Eigen::Matrix3d> part(nb + nl_b, Eigen::Matrix3d::Zero());
+#pragma omp parallel for schedule(static) if (nb + nl_b > 2)
+  for (std::size_t blk = 0; blk < nb + nl_b; ++blk) {
+    Eigen::Matrix3d& M = part[blk];
+    if (blk < nb) {
+      for (std::size_t s = blk * kBalls; s < std::min(e.balls.size(), (blk + 1) * kBalls); ++s) {
+        const Index p = e.balls[s];
+        for (Index k = nl.ball_start[p]; k < nl.ball_start[p + 1]; ++k) {
+          Index q;
+          const Vec3 F = force_by(sim, nl.ball_entry[k], q);
+          if (owner_[q] == e.id || F.squaredNorm() == 0.0) continue;
+          M += F * (contact_point(sim, p, q) - xE).transpose();
+        }
+      }
+    } else {
+      const std::size_t b0 = (blk - nb) * kBaselines;
+      for (std::size_t b = b0; b < std::min(e.baseline.size(), b0 + kBaselines); ++b) {
+        const Baseline& bl = e.baseline[b];
+        if (owner_[bl.neighbour] != e.id) M -= bl.force * (contact_point(sim, bl.ball, bl.neighbour) - xE).transpose();
+      }
     }
-  for (std::size_t b = 0; b < e.baseline.size(); ++b) {  // contacts that left the list: force now 0
-    const Baseline& bl = e.baseline[b];
-    if (seen[b] || owner_[bl.neighbour] == e.id) continue;
-    M -= bl.force * (0.5 * (sim.balls.x[bl.ball] + sim.balls.x[bl.neighbour]) - xE).transpose();
   }
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  for (const Eigen::Matrix3d& m : part) M += m;
   M = 0.5 * (M + M.transpose()).eval();
   return {M(0, 0), M(1, 1), M(2, 2), M(0, 1), M(0, 2), M(1, 2)};
 }
@@ -149,7 +159,6 @@ void AcousticEmission::after_cycle(const Simulation& sim, std::size_t first) {
       if (active_[k].id == id) return k;
     return active_.size();
   };
-  std::vector<int> touched;  // events whose baselines grew: sorted again below
   for (std::size_t c = first; c < sim.cracks.size(); ++c) {
     const Crack& cr = sim.cracks[c];
     const int ia = owner_[cr.a], ib = owner_[cr.b];
@@ -191,13 +200,14 @@ void AcousticEmission::after_cycle(const Simulation& sim, std::size_t first) {
     ++e.ev.cracks;
     (cr.mode == CrackMode::Tension ? e.ev.tension : e.ev.shear) += 1;
     e.t_last = cr.time;
-    if (std::find(touched.begin(), touched.end(), e.id) == touched.end()) touched.push_back(e.id);
   }
-  for (Active& e : active_)  // baselines sorted by (ball, neighbour) for the look-ups of tensor_now
-    if (std::find(touched.begin(), touched.end(), e.id) != touched.end())
-      std::sort(e.baseline.begin(), e.baseline.end(), [](const Baseline& l, const Baseline& r) {
-        return l.ball != r.ball ? l.ball < r.ball : l.neighbour < r.neighbour;
-      });
+  for (Active& e : active_)  // the balls that joined this cycle merged into the sorted list: O(balls)
+    if (e.balls_sorted < e.balls.size()) {
+      const auto mid = e.balls.begin() + static_cast<std::ptrdiff_t>(e.balls_sorted);
+      std::sort(mid, e.balls.end());
+      std::inplace_merge(e.balls.begin(), mid, e.balls.end());
+      e.balls_sorted = e.balls.size();
+    }
   for (std::size_t k = 0; k < active_.size();) {
     Active& e = active_[k];
     const std::array<double, 6> m = tensor_now(e, sim);
@@ -259,6 +269,7 @@ void AcousticEmission::load(std::istream& i) {
     get(i, m);
     e.balls.resize(m);
     for (Index& b : e.balls) get(i, b);
+    e.balls_sorted = e.balls.size();
     get(i, m);
     e.baseline.resize(m);
     for (Baseline& b : e.baseline) get(i, b);

@@ -83,7 +83,8 @@ class AcousticEmission {
     int id = 0;                      ///< label of its balls in owner_
     AEEvent ev;
     double t_last = 0.0;
-    std::vector<Index> balls;        ///< source balls
+    std::vector<Index> balls;        ///< source balls, in ascending order after each cycle (memory locality)
+    std::size_t balls_sorted = 0;    ///< length of the sorted prefix of `balls`
     std::vector<Baseline> baseline;  ///< one entry per (source ball, neighbour)
     Vec3 crack_sum = Vec3::Zero();   ///< sum of crack positions (centroid = sum / cracks)
     std::array<double, 6> tensor{};  ///< tensor of the largest M0 so far

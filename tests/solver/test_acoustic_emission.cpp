@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Acoustic emission (physics.md 13, 14): the clustering rule on synthetic crack sequences, the
 // moment tensor of a known force change, and an opening crack in a bonded lattice.
+#include <omp.h>
+
 #include <catch2/catch.hpp>
 
 #include "helpers.hpp"
@@ -181,4 +183,95 @@ TEST_CASE("an opening crack in a stretched bonded lattice has a positive isotrop
   CHECK(e.tensor[2] > 0.0);  // the opening is along z
   CHECK(e.tensor[2] > std::abs(e.tensor[0]));
   CHECK(e.M0 > 0.0);
+}
+
+namespace {
+/// Contact point of balls a and b at positions x, x_a + (R_a - U_n/2) n.
+Vec3 contact_point(const Simulation& s, const std::vector<Vec3>& x, Index a, Index b) {
+  const Vec3 l = x[b] - x[a];
+  const double d = l.norm();
+  return x[a] + (s.balls.R[a] - 0.5 * (s.balls.R[a] + s.balls.R[b] - d)) * (l / d);
+}
+}  // namespace
+
+TEST_CASE("a burst over hundreds of balls: the event tensor is the contact-by-contact force-change sum, on 1 and 2 threads alike", "[ae]") {
+  // A 14 x 14 x 10 bonded lattice with fixed faces, every bond carrying the same tension (an
+  // equilibrium of the lattice); the bonds among the four middle layers are made weak and all
+  // break in one cycle: one event of 784 source balls, whose tensor the monitor sums in blocks.
+  // The test recomputes eq 3.18 the direct way every step: for each (source ball, outer ball)
+  // contact, dF = F(t) - F(t0) at its contact point now, with F(t0) taken when the balls joined.
+  const int threads = omp_get_max_threads();
+  auto run = [](int nthreads, std::array<double, 6>* direct) {
+    omp_set_num_threads(nthreads);
+    Simulation s;
+    thesis_material(s, 0.05);
+    const int nx = 14, nz = 10;
+    for (int i = 0; i < nx; ++i)
+      for (int j = 0; j < nx; ++j)
+        for (int k = 0; k < nz; ++k)
+          add_ball(s, Vec3(2 * R * i, 2 * R * j, 2 * R * k), R, i == 0 || j == 0 || k == 0 || i == nx - 1 || j == nx - 1 || k == nz - 1);
+    s.prepare();
+    REQUIRE(s.install_bonds(1e-6) > 0);
+    s.timestep.fixed = true, s.timestep.value = 0.5 * s.estimate_critical_dt();
+    s.prepare();
+    std::size_t weak = 0;
+    for (ParallelBond& b : s.bonds) {
+      b.Fn = -5e6 * b.area();  // 5 MPa tension
+      const auto layer = [&](Index i) { return std::lround(s.balls.x[i].z() / (2 * R)); };
+      if (layer(b.a) >= 3 && layer(b.a) <= 6 && layer(b.b) >= 3 && layer(b.b) <= 6) b.sigma_c = b.tau_c = 1.0, ++weak;
+    }
+    s.ae.on = true, s.ae.event_duration = 100 * s.dt;
+    s.cycle();
+    REQUIRE(s.cracks.size() == weak);
+    std::vector<std::uint8_t> source(s.balls.size(), 0);
+    Vec3 xE = Vec3::Zero();
+    for (const Crack& c : s.cracks) source[c.a] = source[c.b] = 1, xE += c.x / static_cast<double>(weak);
+    std::size_t n_source = 0;
+    for (auto f : source) n_source += f;
+    REQUIRE(n_source == 784);
+    // F(t0): the force each source ball exerts on each outer ball, at the end of the crack's cycle.
+    std::map<std::pair<Index, Index>, Vec3> base;
+    auto forces_now = [&] {
+      std::map<std::pair<Index, Index>, Vec3> f;
+      for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+        const Pair& p = s.pairs[k];
+        const Vec3& onB = s.pair_forces()[k];
+        if (onB.squaredNorm() == 0.0 || source[p.a] == source[p.b]) continue;
+        if (source[p.a]) f[{p.a, p.b}] = onB;
+        else f[{p.b, p.a}] = -onB;
+      }
+      return f;
+    };
+    base = forces_now();
+    std::array<double, 6> best{};
+    while (s.ae.closed.empty()) {
+      const std::vector<Vec3> x = s.balls.x;  // the cycle's forces act at these positions
+      s.cycle();
+      const auto now = forces_now();
+      Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+      auto add = [&](const std::pair<Index, Index>& pq, const Vec3& dF) {
+        M += dF * (contact_point(s, x, pq.first, pq.second) - xE).transpose();
+      };
+      for (const auto& [pq, F0] : base) add(pq, (now.count(pq) ? now.at(pq) : Vec3::Zero()) - F0);
+      for (const auto& [pq, F] : now)
+        if (!base.count(pq)) add(pq, F);
+      M = 0.5 * (M + M.transpose()).eval();
+      const std::array<double, 6> m{M(0, 0), M(1, 1), M(2, 2), M(0, 1), M(0, 2), M(1, 2)};
+      if (scalar_moment(m) > scalar_moment(best)) best = m;
+    }
+    REQUIRE(s.ae.closed.size() == 1);
+    if (direct) *direct = best;
+    return s.ae.closed[0];
+  };
+  std::array<double, 6> direct{};
+  const AEEvent two = run(2, &direct), one = run(1, nullptr);
+  omp_set_num_threads(threads);
+  CHECK(two.cracks == 14 * 14 * 3 + 4 * 2 * 14 * 13);  // vertical bonds across 3 gaps, horizontal ones in 4 layers
+  REQUIRE(two.M0 > 0.0);
+  INFO("M0 " << two.M0 << " N m, direct " << scalar_moment(direct));
+  for (int c = 0; c < 6; ++c) {
+    CHECK(std::abs(two.tensor[c] - direct[c]) <= 1e-9 * two.M0);
+    CHECK(two.tensor[c] == one.tensor[c]);  // bit-identical
+  }
+  CHECK(two.tensor[2] > 0.0);  // an opening: the released tension pulls the outer layers apart
 }
