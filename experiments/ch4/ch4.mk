@@ -3,7 +3,8 @@
 # is done when its .done stamp exists, and an interrupted run resumes from its checkpoint.
 CH4_RUNDIR := runs/ch4/$(SIZE)
 CH4_FIGDIR := figures/ch4/$(SIZE)
-CH4_SWEEP := $(foreach r,2.8 5 10 15,genesis_ratio_$(r))
+# Table 4.1 (as scenes.sweep_run): at full size the sweep's cylinder is the sample's, and its 2.8 row is genesis
+CH4_SWEEP := $(foreach r,$(if $(filter full,$(SIZE)),,2.8) 5 10 15,genesis_ratio_$(r))
 CH4_TESTS := uniaxial uniaxial_half_rate $(foreach s,10 20 30 50,triaxial_$(s))
 CH4_RUNS := genesis genesis_disc $(CH4_SWEEP) $(CH4_TESTS) brazilian
 

@@ -21,7 +21,7 @@ sys.path.insert(0, str(HERE.parents[1] / "analysis"))
 sys.path.insert(0, str(HERE))
 from bpm_analysis import lab, mohr  # noqa: E402
 from bpm_analysis.tables import rel, write_table  # noqa: E402
-from scenes import CONFINE_STEPS, CONFINEMENTS_MPA, RATIOS, SIZES, STRAIN_RATE, TABLE_4_3  # noqa: E402
+from scenes import CONFINE_STEPS, CONFINEMENTS_MPA, RATIOS, SIZES, STRAIN_RATE, TABLE_4_3, sweep_run  # noqa: E402
 
 REF = HERE / "reference"
 
@@ -42,11 +42,11 @@ def genesis_attrs(path):
         return {k: float(v) for k, v in f["genesis"].attrs.items()}
 
 
-def table_4_1(rundir, figdir):
+def table_4_1(size, rundir, figdir):
     ref = {float(r["Rmax_over_Rmin"]): r for r in read_ref("table_4_1.csv")}
     rows = []
     for ratio in RATIOS:
-        g = genesis_attrs(rundir / f"genesis_ratio_{ratio:g}.h5")
+        g = genesis_attrs(rundir / f"{sweep_run(size, ratio)}.h5")
         t = ref[ratio]
         ti, tf = float(t["initial_porosity"]), float(t["final_porosity"])
         rows.append([ratio, int(g["balls"]), g["porosity_packed"], ti, rel(g["porosity_packed"], ti), g["porosity"], tf,
@@ -272,7 +272,7 @@ def main(size, rundir, figdir):
     rundir, figdir = pathlib.Path(rundir), pathlib.Path(figdir)
     figdir.mkdir(parents=True, exist_ok=True)
     g = SIZES[size]
-    t41 = table_4_1(rundir, figdir)
+    t41 = table_4_1(size, rundir, figdir)
     cal = table_4_3(rundir, figdir)
     res = compression_results(rundir, g["radius"])
     qs = quasi_static(rundir, figdir, res, g["radius"])
@@ -286,7 +286,7 @@ def main(size, rundir, figdir):
     T0, T224 = brazilian(rundir, figdir, size)
     gen = genesis_attrs(rundir / "genesis.h5")
     u = res[0][1]
-    names = ["genesis", "genesis_disc"] + [f"genesis_ratio_{r:g}" for r in RATIOS] + \
+    names = ["genesis", "genesis_disc"] + [sweep_run(size, r) for r in RATIOS if sweep_run(size, r) != "genesis"] + \
             [f"calibration_{i['iteration']}" for i in cal["iterations"]] + ["uniaxial", "uniaxial_half_rate"] + \
             [f"triaxial_{s}" for s in CONFINEMENTS_MPA] + ["brazilian"]
     times = {n: wall_seconds(rundir, n) for n in names}

@@ -221,6 +221,14 @@ def calibrated(rundir):
     return {**TABLE_4_3, **(json.loads(p.read_text())["params"] if p.exists() else {})}
 
 
+def sweep_run(size, ratio):
+    """The run of Table 4.1's row `ratio`. Where the sweep's cylinder is the sample's (SIZE=full), the
+    R_max/R_min = 2.8 row (Table 4.3's radii, the same seed) is the genesis sample itself."""
+    g = SIZES[size]
+    same = (g["sweep_radius"], g["sweep_height"]) == (g["radius"], g["height"])
+    return "genesis" if same and ratio == RATIOS[0] else f"genesis_ratio_{ratio:g}"
+
+
 def scenes(size, params=TABLE_4_3):
     """Genesis scenes with Table 4.3; the laboratory tests with `params` (the calibrated set)."""
     g = SIZES[size]
@@ -231,8 +239,9 @@ def scenes(size, params=TABLE_4_3):
            "genesis_disc": genesis("genesis_disc", g["disc_radius"], g["disc_thickness"], m["rmin"], m["rmax"],
                                    SEED, "sample_disc.h5")}
     for ratio in RATIOS:
-        out[f"genesis_ratio_{ratio:g}"] = genesis(f"genesis_ratio_{ratio:g}", g["sweep_radius"], g["sweep_height"],
-                                                  m["rmax"] / ratio, m["rmax"], SEED, None)
+        name = sweep_run(size, ratio)
+        if name != "genesis":
+            out[name] = genesis(name, g["sweep_radius"], g["sweep_height"], m["rmax"] / ratio, m["rmax"], SEED, None)
     steps = 2_000_000  # upper bound; the post-peak rule ends each test
     out["uniaxial"] = compression("uniaxial", "sample.h5", r, h, 0.0, v, steps, 50000, params)
     # quasi-static check (speed against error): the same test at half the loading rate
