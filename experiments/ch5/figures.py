@@ -262,6 +262,9 @@ def section_51(rundir, figdir, size, out):
     fig_5_2(R, figdir)
     fig_5_2b(R, J, figdir, scale)
     fig_5_4_5_5(R, figdir, g, J.get((6, 40.0)))
+    fig_5_1(rundir, figdir, g)
+    if (6, 40.0) in J:
+        fig_5_3(rundir, figdir, g)
 
 
 def mean_radius(sample):
@@ -568,6 +571,106 @@ def energy_magnitude(R, figdir, out):
     plt.close(fig)
 
 
+SLICE_HALF = 1.5 * S.TABLE_4_3["rmax"]  # half-thickness of the slices through the axis in the sample pictures
+
+
+def slice_balls(ax, x, rad, g, i, groups, edge="0.35"):
+    """Balls within SLICE_HALF of the plane through the axis that holds axis i (0: x-z, 1: y-z), drawn
+    to scale, one colour per (mask, colour) group; returns the slice mask."""
+    front = np.abs(x[:, 1 - i]) < SLICE_HALF
+    for sel, col in groups:
+        sel = front & sel
+        ax.add_collection(EllipseCollection(2e3 * rad[sel], 2e3 * rad[sel], 0, units="xy",
+                                            offsets=x[sel][:, [i, 2]] * 1e3, offset_transform=ax.transData,
+                                            facecolors=col, edgecolors=edge, linewidths=0.3))
+    ax.set_xlim(-g["radius"] * 1.05e3, g["radius"] * 1.05e3)
+    ax.set_ylim(-g["height"] * 0.52e3, g["height"] * 0.52e3)
+    ax.set_aspect("equal")
+    ax.set_xlabel(f"{'xy'[i]} [mm] (balls with |{'yx'[i]}| < {SLICE_HALF * 1e3:.2f} mm)")
+    return front
+
+
+def snapshot(path, which):
+    """Positions, radii and the crack table of a run's first (0) or last (-1) snapshot."""
+    with h5py.File(path, "r") as f:
+        snap = f["snapshots"][sorted(f["snapshots"])[which]]
+        out = dict(x=snap["position"][:], rad=snap["radius"][:], step=int(snap.attrs["step"]))
+        out["cracks"] = f["cracks/position"][:] if "cracks/position" in f else np.zeros((0, 3))
+        out["mode"] = f["cracks/mode"][:] if "cracks/mode" in f else np.zeros(0, int)
+    return out
+
+
+def draw_cracks(ax, c, i):
+    """All cracks projected on the view plane: tension red, shear black (thesis Figs 5.1c, 5.3b)."""
+    for m, col, name in ((0, "tab:red", "tension"), (1, "black", "shear")):
+        sel = c["mode"] == m
+        ax.scatter(c["cracks"][sel, i] * 1e3, c["cracks"][sel, 2] * 1e3, s=6, c=col, lw=0, zorder=3,
+                   label=f"{name} ({sel.sum()})")
+
+
+def fig_5_1(rundir, figdir, g):
+    """The 5.1 sample: (a) balls and the confining walls, (b) contact-force chains before loading (linear
+    contacts, F_n = k_n U_n with k_n the series stiffness of 4 E_c R per ball, thesis eq 3.12; bonds carry no
+    force yet), (c) the cracks after the 40 MPa test."""
+    from scipy.spatial import cKDTree
+    a = snapshot(rundir / "s51_triax_40.h5", 0)
+    c = snapshot(rundir / "s51_triax_40.h5", -1)
+    x, rad = a["x"], a["rad"]
+    fig, axs = plt.subplots(1, 3, figsize=(11, 6.5), constrained_layout=True, sharey=True)
+    slice_balls(axs[0], x, rad, g, 0, [(np.ones(len(rad), bool), "0.75")])
+    for sx in (-1, 1):  # the cylinder wall's trace and the platens
+        axs[0].axvline(sx * g["radius"] * 1e3, color="tab:blue", lw=2)
+        axs[0].axhline(sx * g["height"] * 0.5e3, color="0.2", lw=3)
+    axs[0].set_title("a) sample, cylinder wall (blue)\nand platens", fontsize=9)
+    pairs = cKDTree(x).query_pairs(2 * rad.max(), output_type="ndarray")
+    d = np.linalg.norm(x[pairs[:, 1]] - x[pairs[:, 0]], axis=1)
+    un = rad[pairs[:, 0]] + rad[pairs[:, 1]] - d
+    k1, k2 = rad[pairs[:, 0]], rad[pairs[:, 1]]
+    F = k1 * k2 / (k1 + k2) * un  # proportional to the normal force (4 E_c cancels in the scaling)
+    mid = 0.5 * (x[pairs[:, 0]] + x[pairs[:, 1]])
+    sel = (un > 0) & (np.abs(mid[:, 1]) < SLICE_HALF)
+    slice_balls(axs[1], x, rad, g, 0, [(np.ones(len(rad), bool), "none")], edge="0.8")
+    for (p, q), f in zip(pairs[sel], F[sel]):
+        axs[1].plot(x[[p, q], 0] * 1e3, x[[p, q], 2] * 1e3, color="tab:green", lw=0.3 + 3.0 * f / F[sel].max())
+    axs[1].set_title(f"b) contact-force chains before loading\n({sel.sum()} contacts in the slice, width ~ F_n)",
+                     fontsize=9)
+    slice_balls(axs[2], c["x"], c["rad"], g, 0, [(np.ones(len(c["rad"]), bool), "0.9")], edge="0.75")
+    draw_cracks(axs[2], c, 0)
+    axs[2].set_title("c) cracks after the 40 MPa test\n(all, projected)", fontsize=9)
+    axs[2].legend(fontsize=8, loc="lower left")
+    axs[0].set_ylabel("z [mm]")
+    fig.suptitle(f"Fig 5.1: the section-5.1 sandstone sample ({len(rad)} balls)")
+    fig.savefig(figdir / "fig_5_1_sample.png", dpi=150)
+    plt.close(fig)
+
+
+def fig_5_3(rundir, figdir, g):
+    """The 40 MPa sample with the 6 mm smooth joint: (a) before the test, balls on either side of the joint
+    plane in two shades, the joint disc's trace; (b) after it, with all cracks (thesis Fig 5.3)."""
+    import tomllib
+    name = "s51_joint6_40"
+    jt = tomllib.loads((rundir / f"{name}.toml").read_text())["joints"][0]
+    dip, ddir = np.radians(jt["dip"]), np.radians(jt["dip_direction"])
+    n = np.array([np.sin(dip) * np.sin(ddir), np.sin(dip) * np.cos(ddir), np.cos(dip)])  # physics.md 9
+    a, c = snapshot(rundir / f"{name}.h5", 0), snapshot(rundir / f"{name}.h5", -1)
+    t = np.array([-n[2], 0.0, n[0]]) / np.hypot(n[0], n[2])  # the disc's trace in the x-z plane
+    fig, axs = plt.subplots(1, 2, figsize=(8.5, 7.5), constrained_layout=True, sharey=True)
+    for ax, s_, title in ((axs[0], a, "a) before the test"), (axs[1], c, "b) after the 40 MPa test")):
+        side = s_["x"] @ n > 0
+        slice_balls(ax, s_["x"], s_["rad"], g, 0, [(side, "0.65" if s_ is a else "0.9"),
+                                                   (~side, "0.85" if s_ is a else "0.97")], edge="0.6")
+        ax.plot(np.array([-1, 1]) * jt["radius"] * t[0] * 1e3, np.array([-1, 1]) * jt["radius"] * t[2] * 1e3,
+                color="tab:blue", lw=2, label=f"joint (radius {jt['radius'] * 1e3:.2f} mm)")
+        ax.set_title(title, fontsize=10)
+    draw_cracks(axs[1], c, 0)
+    axs[1].legend(fontsize=8, loc="lower left")
+    axs[0].set_ylabel("z [mm]")
+    fig.suptitle(f"Fig 5.3: circular smooth joint at {90 - jt['dip']:g} deg to the axis, mu_j {jt['mu']:g} "
+                 f"\n(thesis: radius 6 mm in a 5 mm-radius sample; here 6 mm x r_specimen / 5 mm)", fontsize=10)
+    fig.savefig(figdir / "fig_5_3_joint_sample.png", dpi=150)
+    plt.close(fig)
+
+
 def fig_5_6(rundir, figdir, g):
     t = next(t for t in S.runs() if t.name == f"s52_S{S.SEEDS[0]}w")
     with h5py.File(rundir / f"{t.name}.h5", "r") as f:
@@ -578,18 +681,9 @@ def fig_5_6(rundir, figdir, g):
     centres, rs = S.weak_spheres(g["radius"])
     d = np.min(np.linalg.norm(x[:, None, :] - np.asarray(centres)[None], axis=2), axis=1)
     weak = d <= rs  # ball centre inside the unbonded region
-    half = 1.5 * S.TABLE_4_3["rmax"]
     fig, axs = plt.subplots(1, 2, figsize=(8, 7.5), constrained_layout=True, sharey=True)
-    for ax, (i, j, name) in zip(axs, ((0, 1, "x"), (1, 0, "y"))):
-        front = np.abs(x[:, j]) < half  # a slice through the axis
-        for sel, col in ((front & ~weak, "0.8"), (front & weak, "tab:red")):
-            ax.add_collection(EllipseCollection(2e3 * rad[sel], 2e3 * rad[sel], 0, units="xy",
-                                                offsets=x[sel][:, [i, 2]] * 1e3, offset_transform=ax.transData,
-                                                facecolors=col, edgecolors="0.35", linewidths=0.3))
-        ax.set_xlim(-g["radius"] * 1.05e3, g["radius"] * 1.05e3)
-        ax.set_ylim(-g["height"] * 0.52e3, g["height"] * 0.52e3)
-        ax.set_aspect("equal")
-        ax.set_xlabel(f"{name} [mm] (balls with |{'yx'[i]}| < {half * 1e3:.2f} mm)")
+    for ax, i in zip(axs, (0, 1)):
+        slice_balls(ax, x, rad, g, i, [(~weak, "0.8"), (weak, "tab:red")])
     axs[0].set_ylabel("z [mm]")
     fig.suptitle(f"Fig 5.6: sample S{S.SEEDS[0]}w, balls in the unbonded region in red ({weak.sum()} of {len(rad)}; "
                  f"{int(np.sum(nb == 0))} balls have no bond)\nweak disc at {S.WEAK_DIP_DEG:g} deg to the axis, radius "
@@ -789,8 +883,9 @@ def readme(size, rundir, figdir, out, times):
             + ", ".join(f"{j} mm ({j * g['radius'] / S.THESIS_RADIUS_51:.2f} mm here) at {s3:g} MPa"
                         for j, s3 in sorted(out["r51j"]))
             + ("; Table 5.3's 4, 3 and 2 mm joints only at SIZE=full (CI time)" if size != "full" else "")) +
-         ". Energy and AE monitors on the 6 mm runs (Tables 5.4, 5.5, Fig 5.5 right). Not made: Fig 5.3 (sample "
-         "pictures).",
+         ". Energy and AE monitors on the 6 mm runs (Tables 5.4, 5.5, Fig 5.5 right). Sample pictures: Fig 5.1 "
+         "(the 5.1 sample, its contact-force chains before loading, its cracks after the 40 MPa test) and Fig 5.3 "
+         "(the 6 mm joint's sample before and after the 40 MPa test), as slices through the axis.",
          *[f"- **{r.t.label}**: " + ("" if r.loaded else "the post-peak stop rule ended it at step "
                                      f"{int(r.curve.step[-1])}, while confining (before axial loading, step "
                                      f"{S.CONFINE_STEPS}), after a dynamic failure under the servo confinement; its "
