@@ -390,10 +390,12 @@ std::int64_t trim_overloaded(Simulation& sim, const std::vector<Index>& grown, i
 /// risen above it by more than the tolerance; rounds end when no floater is left. Locked (every
 /// ball but fl fixed): the balls of the first fl are trimmed (trim_overloaded) instead; rounds end
 /// when none is a floater and none needs trimming. Returns the floaters left.
+/// Floater rounds from round `first` on; `after_round(rounds done, floaters left)` after each.
 std::vector<Index> treat_floaters(Simulation& sim, const PackingSpec& spec, std::vector<Index> fl, bool locked,
-                                  PackingReport& rep, bool progress, const char* what) {
+                                  PackingReport& rep, bool progress, const char* what, int first = 0,
+                                  const std::function<void(int, const std::vector<Index>&)>& after_round = {}) {
   const std::vector<Index> grown = locked ? fl : std::vector<Index>{};
-  for (int round = 0; round < spec.max_iterations; ++round) {
+  for (int round = first; round < spec.max_iterations; ++round) {
     const std::int64_t trimmed = locked ? trim_overloaded(sim, grown, spec.floater_contacts, spec.sigma0) : 0;
     if (fl.empty() && trimmed == 0) break;
     grow_floaters(sim, fl, spec.floater_contacts, spec.sigma0);
@@ -409,6 +411,7 @@ std::vector<Index> treat_floaters(Simulation& sim, const PackingSpec& spec, std:
     else if (progress)
       std::fprintf(stderr, "genesis: %s %d, %zu floaters left, mean stress %.4g Pa\n", what, round + 1, fl.size(),
                    rep.mean_stress);
+    if (after_round) after_round(round + 1, fl);
   }
   return fl;
 }
@@ -463,72 +466,90 @@ void reduce_porosity(Simulation& sim, const PackingSpec& packing, PackingReport&
   genesis.release();
 }
 
-PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress) {
-  PackingReport rep;
-  Rng rng(spec.seed);
-  const std::int64_t n = spec.count > 0 ? spec.count
-                                        : ball_count_for_porosity(spec.region.volume(), spec.porosity, spec.rmin, spec.rmax);
-  rep.balls = n;
+PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress, const GenesisCheckpoint& ck) {
+  GenesisStage st;
+  PackingReport& rep = st.rep;
   Balls& b = sim.balls;
-  b.resize(n);
-  const double s0 = 0.5;  // start at half size: solid fraction (1 - n)/8
-  place_without_overlap(b, spec, s0, rng);
-  for (std::int64_t i = 0; i < n; ++i) b.density[i] = sim.contact.density;
-  spatial_sort(b);
-  const std::vector<double> r_final = b.R;
-
-  GenesisConditions genesis(sim);
-  auto set_scale = [&](double s) {  // radius multiplier of thesis eq 4.2, applied to the final radii
-    for (std::int64_t i = 0; i < n; ++i) b.set_radius(i, s * r_final[i], sim.contact.Ec, sim.contact.kn_ks);
+  GenesisConditions genesis(sim);  // walls still, damping 0.7, automatic time step; friction off below
+  auto save = [&] {
+    if (ck.save) ck.save(st, sim);
   };
-  double rmean = 0.0;
-  for (double r : r_final) rmean += r / static_cast<double>(n);
-  set_scale(s0);
-  sim.neighbors.skin = 0.4 * rmean;
-  sim.prepare();
-  auto porosity = [&] { return 1.0 - solid_volume(b) / spec.region.volume(); };
-  // Step 1. Radii grow a little every step (not in jumps), so overlaps stay small even for wide
-  // radius ratios; the time step is re-estimated at the end of each stage (it only grows).
-  double s_prev = s0;
-  for (int stage = 1; stage <= spec.stages; ++stage) {
-    const double s_next = s0 + (1.0 - s0) * stage / spec.stages;
-    for (std::int64_t k = 1; k <= spec.steps_per_stage; ++k) {
-      const double s = s_prev + (s_next - s_prev) * static_cast<double>(k) / static_cast<double>(spec.steps_per_stage);
-      set_scale(s);
-      sim.cycle();
-    }
-    s_prev = s_next;
+  if (ck.load && ck.load(st, sim)) {
     if (progress)
-      std::fprintf(stderr, "genesis: growth stage %d/%d, %lld balls, unbalanced ratio %.2e\n", stage, spec.stages,
-                   static_cast<long long>(n), sim.unbalanced_ratio());
+      std::fprintf(stderr, "genesis: resuming after stage %d (%d floater rounds done)\n", st.stage, st.round);
+  } else {
+    Rng rng(spec.seed);
+    const std::int64_t n = spec.count > 0 ? spec.count
+                                          : ball_count_for_porosity(spec.region.volume(), spec.porosity, spec.rmin, spec.rmax);
+    rep.balls = n;
+    b.resize(n);
+    const double s0 = 0.5;  // start at half size: solid fraction (1 - n)/8
+    place_without_overlap(b, spec, s0, rng);
+    for (std::int64_t i = 0; i < n; ++i) b.density[i] = sim.contact.density;
+    spatial_sort(b);
+    std::fill(b.mu.begin(), b.mu.end(), 0.0);
+    const std::vector<double> r_final = b.R;
+    auto set_scale = [&](double s) {  // radius multiplier of thesis eq 4.2, applied to the final radii
+      for (std::int64_t i = 0; i < n; ++i) b.set_radius(i, s * r_final[i], sim.contact.Ec, sim.contact.kn_ks);
+    };
+    double rmean = 0.0;
+    for (double r : r_final) rmean += r / static_cast<double>(n);
+    set_scale(s0);
+    sim.neighbors.skin = 0.4 * rmean;
     sim.prepare();
+    // Step 1. Radii grow a little every step (not in jumps), so overlaps stay small even for wide
+    // radius ratios; the time step is re-estimated at the end of each stage (it only grows).
+    double s_prev = s0;
+    for (int stage = 1; stage <= spec.stages; ++stage) {
+      const double s_next = s0 + (1.0 - s0) * stage / spec.stages;
+      for (std::int64_t k = 1; k <= spec.steps_per_stage; ++k) {
+        const double s = s_prev + (s_next - s_prev) * static_cast<double>(k) / static_cast<double>(spec.steps_per_stage);
+        set_scale(s);
+        sim.cycle();
+      }
+      s_prev = s_next;
+      if (progress)
+        std::fprintf(stderr, "genesis: growth stage %d/%d, %lld balls, unbalanced ratio %.2e\n", stage, spec.stages,
+                     static_cast<long long>(n), sim.unbalanced_ratio());
+      sim.prepare();
+    }
+    std::int64_t settled = 0;
+    while (settled < spec.max_settle_steps) {
+      for (int k = 0; k < 100; ++k) sim.cycle();
+      settled += 100;
+      if (sim.unbalanced_ratio() < spec.tolerance) break;
+    }
+    rep.porosity_packed = 1.0 - solid_volume(b) / spec.region.volume();
+    if (progress)
+      std::fprintf(stderr, "genesis: settled after %lld steps, porosity %.4f, unbalanced ratio %.2e, mean stress %.3g Pa\n",
+                   static_cast<long long>(settled), rep.porosity_packed, sim.unbalanced_ratio(),
+                   mean_contact_stress(sim, spec.region.volume()));
+    st.stage = 1;
+    save();
   }
-  std::int64_t settled = 0;
-  while (settled < spec.max_settle_steps) {
-    for (int k = 0; k < 100; ++k) sim.cycle();
-    settled += 100;
-    if (sim.unbalanced_ratio() < spec.tolerance) break;
-  }
-  rep.porosity_packed = porosity();
-  if (progress)
-    std::fprintf(stderr, "genesis: settled after %lld steps, porosity %.4f, unbalanced ratio %.2e, mean stress %.3g Pa\n",
-                 static_cast<long long>(settled), rep.porosity_packed, sim.unbalanced_ratio(),
-                 mean_contact_stress(sim, spec.region.volume()));
   if (spec.sigma0 > 0.0) {
     // Steps 2 and 3; the stress is installed again whenever grown floaters raise it too far.
-    rep.stress_iterations = install_isotropic_stress(sim, spec, rep.mean_stress);
-    std::vector<Index> fl = spec.floater_contacts > 0 ? floaters(sim, spec.floater_contacts) : std::vector<Index>{};
-    rep.floaters_initial = static_cast<std::int64_t>(fl.size());
-    treat_floaters(sim, spec, fl, false, rep, progress, "floater round");
+    if (st.stage < 2) {
+      rep.stress_iterations = install_isotropic_stress(sim, spec, rep.mean_stress);
+      st.floaters = spec.floater_contacts > 0 ? floaters(sim, spec.floater_contacts) : std::vector<Index>{};
+      rep.floaters_initial = static_cast<std::int64_t>(st.floaters.size());
+      st.stage = 2;
+      save();
+    }
+    treat_floaters(sim, spec, st.floaters, false, rep, progress, "floater round", st.round,
+                   [&](int rounds, const std::vector<Index>& fl) {
+                     st.stage = 3, st.round = rounds, st.floaters = fl;
+                     save();
+                   });
     // Floaters may have left the stress below sigma0: install it once more at the end.
     rep.stress_iterations += install_isotropic_stress(sim, spec, rep.mean_stress);
     rep.floaters_final = static_cast<std::int64_t>(floaters(sim, spec.floater_contacts).size());
   }
-  rep.porosity = porosity();
+  rep.porosity = 1.0 - solid_volume(b) / spec.region.volume();
   rep.unbalanced_ratio = sim.unbalanced_ratio();
   if (progress)
     std::fprintf(stderr, "genesis: %lld balls, porosity %.4f, mean stress %.4g Pa, %lld floaters\n",
-                 static_cast<long long>(n), rep.porosity, rep.mean_stress, static_cast<long long>(rep.floaters_final));
+                 static_cast<long long>(rep.balls), rep.porosity, rep.mean_stress, static_cast<long long>(rep.floaters_final));
   genesis.release();
   if (spec.reduction.on) reduce_porosity(sim, spec, rep, progress);  // step 4, on the finished sample
   return rep;

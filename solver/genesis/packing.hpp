@@ -13,6 +13,7 @@
 //     other ball locked (their radii reduced where their contacts grow too strong), then all
 //     released and step 2 again. The floaters that remain are reported, not removed.
 #pragma once
+#include <functional>
 #include <string>
 
 #include "core/rng.hpp"
@@ -83,9 +84,27 @@ struct PackingReport {
 /// N = V (1 - n) / (4/3 pi E[R^3]), E[R^3] = (Rmax^4 - Rmin^4) / (4 (Rmax - Rmin)) (physics.md 8).
 std::int64_t ball_count_for_porosity(double volume, double porosity, double rmin, double rmax);
 
+/// Where a genesis stands at the end of one of its stages (steps 1-3): 1 packed and settled, 2
+/// stress installed, 3 floater rounds (`round` of them done, `floaters` left).
+struct GenesisStage {
+  int stage = 0;  ///< 0: nothing done yet
+  int round = 0;
+  PackingReport rep;
+  std::vector<Index> floaters;
+};
+
+/// Genesis checkpoints: `save` is called at the end of every stage with the simulation as it then
+/// is; `load`, called first, fills the stage and the simulation from an earlier save and returns
+/// true, or returns false to start from the beginning. Either may be empty.
+struct GenesisCheckpoint {
+  std::function<void(const GenesisStage&, const Simulation&)> save;
+  std::function<bool(GenesisStage&, Simulation&)> load;
+};
+
 /// Fill sim.balls (which must be empty) by genesis steps 1-3 inside sim.walls, then step 4 when
 /// spec.reduction.on. Porosities are one minus ball volume over region volume (overlaps ignored).
-PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress);
+/// With checkpoints, a genesis resumed from a stage ends bit-identical to one never interrupted.
+PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress, const GenesisCheckpoint& ck = {});
 
 /// Genesis step 4 (thesis 4.4) on a finished genesis sample (as pack_balls leaves it: at sigma0,
 /// at rest, inside its walls), under the genesis conditions (walls still, no friction, damping

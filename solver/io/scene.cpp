@@ -430,7 +430,7 @@ bool in_group(const GroupSpec& g, const Vec3& x, std::int64_t id) {
 }
 }  // namespace
 
-PackingReport build_simulation(const Scene& scene, Simulation& sim) {
+PackingReport build_simulation(const Scene& scene, Simulation& sim, const GenesisCheckpoint& ck) {
   PackingReport report;
   sim.contact = scene.contact;
   sim.bond = scene.bond;
@@ -442,7 +442,7 @@ PackingReport build_simulation(const Scene& scene, Simulation& sim) {
   Balls& b = sim.balls;
   switch (scene.balls.kind) {
     case BallSource::Kind::Packing:
-      report = pack_balls(sim, scene.balls.packing, scene.output.progress);
+      report = pack_balls(sim, scene.balls.packing, scene.output.progress, ck);
       break;
     case BallSource::Kind::List: {
       b.resize(scene.balls.list.size());

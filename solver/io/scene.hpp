@@ -98,8 +98,9 @@ Scene load_scene(const std::string& path);
 Scene parse_scene(const std::string& text, const std::string& path);
 
 /// Build the simulation (balls, groups, bonds, walls) described by a scene; returns what
-/// genesis reached when the balls come from a packing (all zero otherwise).
-PackingReport build_simulation(const Scene& scene, Simulation& sim);
+/// genesis reached when the balls come from a packing (all zero otherwise), which saves and
+/// resumes through `ck`.
+PackingReport build_simulation(const Scene& scene, Simulation& sim, const GenesisCheckpoint& ck = {});
 
 /// 64-bit FNV-1a hash of a text (scene identity in checkpoints).
 std::uint64_t text_hash(const std::string& text);

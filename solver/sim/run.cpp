@@ -18,6 +18,10 @@ namespace bpm {
 namespace {
 
 constexpr char kMagic[8] = {'B', 'P', 'M', 'C', 'K', 'P', 'T', '3'};  // format version 3 (joint contacts)
+constexpr char kGenesisMagic[8] = {'B', 'P', 'M', 'G', 'E', 'N', 'C', '1'};  // genesis checkpoints, version 1
+
+/// A testing hook's way out of a genesis, as if the process were killed after a stage.
+struct GenesisAbandoned {};
 
 struct OutputCounters {
   std::int64_t history_rows = 0, crack_rows = 0, event_rows = 0, snapshots = 0;
@@ -91,6 +95,55 @@ OutputCounters load_checkpoint(const std::string& path, std::uint64_t hash, Simu
   return c;
 }
 
+/// Genesis checkpoints at `path`: written atomically at the end of each stage, read back when
+/// the file exists (and was written for the same scene text).
+GenesisCheckpoint genesis_checkpoint(const std::string& path, std::uint64_t hash, int abandon_at, int& saves) {
+  GenesisCheckpoint ck;
+  ck.save = [=, &saves](const GenesisStage& st, const Simulation& sim) {
+    const std::string tmp = path + ".tmp";
+    {
+      std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
+      o.write(kGenesisMagic, sizeof kGenesisMagic);
+      o.write(reinterpret_cast<const char*>(&hash), sizeof hash);
+      o.write(reinterpret_cast<const char*>(&st.stage), sizeof st.stage);
+      o.write(reinterpret_cast<const char*>(&st.round), sizeof st.round);
+      o.write(reinterpret_cast<const char*>(&st.rep), sizeof st.rep);
+      const std::uint64_t n = st.floaters.size();
+      o.write(reinterpret_cast<const char*>(&n), sizeof n);
+      o.write(reinterpret_cast<const char*>(st.floaters.data()), static_cast<std::streamsize>(n * sizeof(Index)));
+      sim.save_state(o);
+      o.flush();
+      if (!o) throw std::runtime_error("cannot write genesis checkpoint " + tmp);
+    }
+    std::filesystem::rename(tmp, path);
+    if (++saves == abandon_at) throw GenesisAbandoned{};
+  };
+  ck.load = [=](GenesisStage& st, Simulation& sim) {
+    if (!std::filesystem::exists(path)) return false;
+    std::ifstream in(path, std::ios::binary);
+    char magic[8];
+    std::uint64_t h = 0, n = 0;
+    in.read(magic, sizeof magic);
+    in.read(reinterpret_cast<char*>(&h), sizeof h);
+    if (!in || std::string(magic, 8) != std::string(kGenesisMagic, 8))
+      throw InputError("restart error: \"" + path + "\" is not a genesis checkpoint of this bpm version; delete it or run with --fresh");
+    if (h != hash)
+      throw InputError("restart error: genesis checkpoint \"" + path +
+                       "\" was written for a different scene text; delete it or run with --fresh");
+    in.read(reinterpret_cast<char*>(&st.stage), sizeof st.stage);
+    in.read(reinterpret_cast<char*>(&st.round), sizeof st.round);
+    in.read(reinterpret_cast<char*>(&st.rep), sizeof st.rep);
+    in.read(reinterpret_cast<char*>(&n), sizeof n);
+    if (!in || n > (1ULL << 40)) throw InputError("restart error: genesis checkpoint \"" + path + "\" is truncated");
+    st.floaters.resize(n);
+    in.read(reinterpret_cast<char*>(st.floaters.data()), static_cast<std::streamsize>(n * sizeof(Index)));
+    sim.load_state(in);
+    if (!in) throw InputError("restart error: genesis checkpoint \"" + path + "\" is truncated");
+    return true;
+  };
+  return ck;
+}
+
 std::string vtk_path(const Scene& s, std::int64_t index) {
   std::string stem = s.output.file;
   if (stem.size() > 3 && stem.substr(stem.size() - 3) == ".h5") stem.resize(stem.size() - 3);
@@ -122,6 +175,7 @@ double fraction_done(const Scene& s, const Simulation& sim) {
 }  // namespace
 
 std::string checkpoint_path(const Scene& scene) { return scene.output.file + ".ckpt"; }
+std::string genesis_checkpoint_path(const Scene& scene) { return scene.output.file + ".genesis.ckpt"; }
 
 RunResult run_scene(const Scene& scene, const RunOptions& options) {
   using clock = std::chrono::steady_clock;
@@ -146,7 +200,15 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
     if (scene.output.progress) std::fprintf(stderr, "resuming %s from step %lld\n", scene.path.c_str(), static_cast<long long>(sim.step));
   } else {
     std::filesystem::remove(ckpt);
-    const PackingReport genesis = build_simulation(scene, sim);
+    const std::string gckpt = genesis_checkpoint_path(scene);
+    if (options.fresh) std::filesystem::remove(gckpt);
+    int saves = 0;
+    PackingReport genesis;
+    try {
+      genesis = build_simulation(scene, sim, genesis_checkpoint(gckpt, hash, options.abandon_genesis_at, saves));
+    } catch (const GenesisAbandoned&) {
+      return result;  // as if killed after a genesis stage: its checkpoint kept
+    }
     out.create(scene.output.file, scene, sim);
     if (scene.balls.kind == BallSource::Kind::Packing) out.write_genesis(genesis);
     for (StopRule& r : stops)
@@ -220,6 +282,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   out.close();
   if (!scene.output.sample.empty()) write_sample(scene.output.sample, scene, sim);
   std::filesystem::remove(ckpt);
+  std::filesystem::remove(genesis_checkpoint_path(scene));
   result.steps = sim.step;
   result.time = sim.time;
   result.complete = true;

@@ -10,6 +10,7 @@ namespace bpm {
 struct RunOptions {
   bool fresh = false;            ///< ignore an existing checkpoint and start over
   std::int64_t abandon_at = -1;  ///< testing: stop without finishing after this step, as a killed run would
+  int abandon_genesis_at = -1;   ///< testing: the same, after this many genesis stages
 };
 
 struct RunResult {
@@ -22,9 +23,12 @@ struct RunResult {
 
 /// Checkpoint file of a scene's run: the output file name with ".ckpt" appended.
 std::string checkpoint_path(const Scene& scene);
+/// Checkpoint file of a scene's genesis (written at the end of each of its stages, removed when
+/// the run completes): the output file name with ".genesis.ckpt" appended.
+std::string genesis_checkpoint_path(const Scene& scene);
 
 /// Run a scene to its end. If the scene's checkpoint exists (and options.fresh is false), the
-/// run continues from it. Throws InputError (bad scene or checkpoint) or InstabilityError.
+/// run continues from it; otherwise a genesis continues from its own checkpoint, if there is one. Throws InputError (bad scene or checkpoint) or InstabilityError.
 RunResult run_scene(const Scene& scene, const RunOptions& options);
 
 }  // namespace bpm

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Material genesis (physics.md 8): ball count of corrected eq 4.1, isotropic stress installed
 // within its tolerance, floaters removed, and lab-test stop rules.
+#include <filesystem>
+
 #include <catch2/catch.hpp>
 
 #include "genesis/packing.hpp"
@@ -124,4 +126,46 @@ TEST_CASE("post-peak stop: ends past the peak once enough bonds have broken", "[
   const std::vector<double> c2 = bpm::test::read_dataset(bpm::test::scratch("stop_peak_cracks.h5"), "/cracks/time");
   CHECK(later.steps > r.steps);
   if (later.steps < 60000) CHECK(c2.size() >= static_cast<std::size_t>(needed));
+}
+
+TEST_CASE("a genesis interrupted after a stage or a floater round resumes to the same sample, bit for bit", "[genesis][checkpoint]") {
+  // The test block packed at 1 MPa with floater rounds; killed (the testing hook) after stage 2
+  // (stress installed) and after the first floater round, each resumed by running it again.
+  auto scene = [](const std::string& name) {
+    std::string text = bpm::test::block_scene(bpm::test::scratch(name + ".h5"), 0.12e-3, 0.2e-3, 0.7, 1,
+                                              "sample = \"" + bpm::test::scratch(name + "_sample.h5") + "\"");
+    const std::string key = "max_settle_steps = 2000\n";
+    text.replace(text.find(key), key.size(), key + "isotropic_stress = 1.0e6\nmax_iterations = 3\ncycle_steps = 100\n");
+    return parse_scene(text, name);
+  };
+  RunOptions fresh;
+  fresh.fresh = true;
+  const Scene whole = scene("gck_whole");
+  REQUIRE(run_scene(whole, fresh).complete);
+  const std::vector<double> x = bpm::test::read_dataset(bpm::test::scratch("gck_whole_sample.h5"), "/balls/position");
+  const std::vector<double> r = bpm::test::read_dataset(bpm::test::scratch("gck_whole_sample.h5"), "/balls/radius");
+  REQUIRE(x.size() > 100);
+  for (int stages : {2, 3}) {  // 2: after the stress; 3: after the first floater round
+    INFO("killed after " << stages << " genesis checkpoints");
+    const std::string name = "gck_" + std::to_string(stages);
+    const Scene part = scene(name);
+    RunOptions kill = fresh;
+    kill.abandon_genesis_at = stages;
+    const RunResult k = run_scene(part, kill);
+    REQUIRE(!k.complete);
+    REQUIRE(std::filesystem::exists(genesis_checkpoint_path(part)));
+    const RunResult again = run_scene(part, RunOptions{});
+    REQUIRE(again.complete);
+    CHECK(!std::filesystem::exists(genesis_checkpoint_path(part)));
+    CHECK(bpm::test::read_dataset(bpm::test::scratch(name + "_sample.h5"), "/balls/position") == x);
+    CHECK(bpm::test::read_dataset(bpm::test::scratch(name + "_sample.h5"), "/balls/radius") == r);
+  }
+  // A checkpoint of another scene text is refused with a clear message, not used.
+  const Scene part = scene("gck_other");
+  RunOptions kill = fresh;
+  kill.abandon_genesis_at = 1;
+  run_scene(part, kill);
+  Scene other = part;
+  other.text += "\n# edited\n";
+  CHECK_THROWS_WITH(run_scene(other, RunOptions{}), Catch::Contains("written for a different scene text"));
 }
