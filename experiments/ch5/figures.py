@@ -232,7 +232,8 @@ def section_51(rundir, figdir, size, out):
         a = t54[(s3, jn)]
         rows4.append([r.t.label, ke, float(a["kinetic_energy_bond_breakages_J"]), bw, float(a["boundary_work_J"]),
                       pct(ke / bw), float(a["brittle_failure_pct"]), rel(pct(ke / bw), float(a["brittle_failure_pct"])),
-                      r.total("kinetic_energy_sphere"), r.en["friction"], r.en["damping"], r.en["residual"]])
+                      r.total("kinetic_energy_sphere"), r.en["friction"], r.en["damping"], r.en["residual"],
+                      r.total("kinetic_energy_per_crack")])
         b, D = r.b_lsq(), r.D()
         er = r.total("kanamori_energy")
         c = t55[(s3, jn)]
@@ -242,7 +243,7 @@ def section_51(rundir, figdir, size, out):
                       D.D if D else np.nan, D.D_err if D else np.nan, float(c["D_value"])])
     write_table(figdir, "table_5_4", ["experiment", "KE from bond breakages [J]", "thesis", "boundary work [J]", "thesis",
                                       "brittle [%]", "thesis", "rel. diff", "measurement-sphere KE [J]", "friction [J]",
-                                      "damping [J]", "closure residual [J]"], rows4,
+                                      "damping [J]", "closure residual [J]", "KE per breakage [J]"], rows4,
                 "Table 5.4: energy content at the end of the simulations (stop at 80 % of the peak after it; jointed: "
                 "6 mm joint, scaled to the specimen)",
                 ["KE from bond breakages: sum over events of the whole-sample kinetic-energy rise (physics.md 13.4a); "
@@ -433,10 +434,12 @@ def table_5_7(R, figdir, out):
         row = [lab_]
         for a, b in zip(v, t):
             row += [a, b, rel(a, b)]
+        ke_pc = r.total("kinetic_energy_per_crack")
         rows.append(row + [r.en["damping"], r.en["contact_strain"] + r.en["bond_strain"], r.en["residual"],
-                           r.en["residual"] / bw])
+                           r.en["residual"] / bw, ke_pc])
         frac_rows.append([lab_] + sum(([a / bw, b / t[1], rel(a / bw, b / t[1])] for a, b in zip(v[2:], t[2:])), []) +
-                         [r.en["damping"] / bw, (r.en["contact_strain"] + r.en["bond_strain"]) / bw, r.en["residual"] / bw])
+                         [r.en["damping"] / bw, (r.en["contact_strain"] + r.en["bond_strain"]) / bw, r.en["residual"] / bw,
+                          ke_pc / bw])
     for grp, keys in (("intact", [f"S{s}" for s in S.SEEDS]), ("weak", [f"S{s}w" for s in S.SEEDS])):
         for stat in (0, 1):
             name = f"{grp} {'mean' if stat == 0 else 'sd'}"
@@ -449,6 +452,7 @@ def table_5_7(R, figdir, out):
             ex.append(mean_sd([R[f"s52_{k}"].en["contact_strain"] + R[f"s52_{k}"].en["bond_strain"] for k in keys])[stat])
             ex.append(mean_sd([R[f"s52_{k}"].en["residual"] for k in keys])[stat])
             ex.append(mean_sd([R[f"s52_{k}"].en["residual"] / R[f"s52_{k}"].en["boundary_work"] for k in keys])[stat])
+            ex.append(mean_sd([R[f"s52_{k}"].total("kinetic_energy_per_crack") for k in keys])[stat])
             rows.append(row + ex)
             fr = [name]
             for j, (_, c) in enumerate(cols[2:], start=2):
@@ -460,22 +464,27 @@ def table_5_7(R, figdir, out):
             fr += [mean_sd([(R[f"s52_{k}"].en["contact_strain"] + R[f"s52_{k}"].en["bond_strain"]) /
                             R[f"s52_{k}"].en["boundary_work"] for k in keys])[stat]]
             fr += [mean_sd([R[f"s52_{k}"].en["residual"] / R[f"s52_{k}"].en["boundary_work"] for k in keys])[stat]]
+            fr += [mean_sd([R[f"s52_{k}"].total("kinetic_energy_per_crack") / R[f"s52_{k}"].en["boundary_work"]
+                            for k in keys])[stat]]
             frac_rows.append(fr)
     head = ["sample"]
     for name, _ in cols:
         head += [name, "thesis", "rel. diff"]
     write_table(figdir, "table_5_7", head + ["damping [J]", "strain energy at end [J]", "closure residual [J]",
-                                             "residual / boundary work"], rows,
+                                             "residual / boundary work", "total KE per breakage [J]"], rows,
                 "Table 5.7: peak stress and energies, 20 MPa triaxial to 1 % axial strain, damping 0.05236, "
                 "extended with the damping work and the energy ledger's closure residual",
-                ["total KE: sum over events of the whole-sample kinetic-energy rise; E_K: measurement-sphere estimate "
+                ["total KE: sum over events of the whole-sample kinetic-energy rise; total KE per breakage: the same "
+                 "rise summed over each crack's own window [t_c, t_c + T_ev], as the thesis summed it (overlapping "
+                 "windows count the same motion again; physics.md 13.4a); E_K: measurement-sphere estimate "
                  "(radius min(N_cracks V_P T_ev, 2 V_P T_ev)); E_R: Kanamori 10^(1.5 Mw + 4.8) J summed over events "
                  "(physics.md 13.4, 14.5). Absolute energies scale with the sample volume: at SIZE=small compare "
                  "table_5_7_fractions."])
     head = ["sample"]
     for name, _ in cols[2:]:
         head += [name.split(" [")[0] + " / BW", "thesis", "rel. diff"]
-    write_table(figdir, "table_5_7_fractions", head + ["damping / BW", "strain energy / BW", "residual / BW"], frac_rows,
+    write_table(figdir, "table_5_7_fractions", head + ["damping / BW", "strain energy / BW", "residual / BW",
+                                                       "total KE per breakage / BW"], frac_rows,
                 "Table 5.7 as fractions of the boundary work (BW), the comparison that holds at any sample size")
     out["t57"], out["t57f"] = rows, frac_rows
 
@@ -819,6 +828,11 @@ def fmt_ms(m, s, f="{:.1f}"):
 
 
 def readme(size, rundir, figdir, out, times):
+    intact = [out["r52"][f"s52_S{sd}"] for sd in S.SEEDS]
+    ke_compare = ("Summed per breakage instead, over each crack's own window as the thesis did, the intact samples' "
+                  f"total is {pct(np.mean([r.total('kinetic_energy_per_crack') / r.en['boundary_work'] for r in intact])):.1f} % "
+                  f"of the boundary work against {pct(np.mean([r.total('kinetic_energy') / r.en['boundary_work'] for r in intact])):.1f} % "
+                  "per event (mean of S7..S12, Table 5.7's last column). ")
     g = S.geometry(size)
     gens = {n: genesis_attrs(rundir / f"{n}.h5") for n in ["s51_genesis"] + [f"s52_genesis_{s}" for s in S.SEEDS + [S.DEFAULT_SEED]]}
     me, th = out["t56"]
@@ -948,7 +962,7 @@ def readme(size, rundir, figdir, out, times):
             "seeds, and large events (which need many bonds) are rarer, which steepens the magnitude distribution and "
             "makes b and the energy fit noisy. Absolute energies scale with the volume; compare fractions of the "
             "boundary work." if size != "full" else "SIZE=full is the thesis scale."),
-         f"- The kinetic-energy estimates sum each event's kinetic-energy rise over its window. "
+         f"- The kinetic-energy estimates sum each event's kinetic-energy rise over its window. " + ke_compare +
          f"{pct(overlap_fraction(out['r52'][f's52_S{S.SEEDS[0]}'])):.0f} % of the events of S{S.SEEDS[0]} begin while "
          f"another is active (Q2: {pct(overlap_fraction(out['r52']['s52_Q2'])):.0f} %), and in Q200 the "
          f"measurement-sphere sum ({q['Q200'][5]:.1f} % of the boundary work) exceeds all the damping and friction work of "
@@ -958,7 +972,7 @@ def readme(size, rundir, figdir, out, times):
          "most events see the whole sample, while in the thesis' 5 mm specimen the sphere is local; E_K, the "
          "whole-sample sum and the E-Mw intercept are therefore likely to depend on the sample size (not checked: "
          "SIZE=full was not run for this report)." if size != "full" else
-         f"- The kinetic-energy estimates sum each event's kinetic-energy rise over its window; "
+         f"- The kinetic-energy estimates sum each event's kinetic-energy rise over its window. " + ke_compare +
          f"{pct(overlap_fraction(out['r52'][f's52_S{S.SEEDS[0]}'])):.0f} % of the events of S{S.SEEDS[0]} begin while "
          "another is active, so concurrent events share (and count again) the same kinetic energy.",
          "- Calibration is automatic here (calibrate.py: E, nu, UCS to 3 %) and by hand in the thesis; where it did not "

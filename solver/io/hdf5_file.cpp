@@ -133,7 +133,7 @@ void OutputFile::define_channels(const Scene& scene, Simulation& sim) {
     auto e = [&](const std::string& p, int cols = 1, bool integer = false) { events_.push_back(make_channel("/events/" + p, cols, integer)); };
     e("t_start"), e("t_end"), e("step", 1, true), e("location", 3), e("tensor", 6), e("M0"), e("Mw");
     e("cracks", 1, true), e("tension", 1, true), e("shear", 1, true);
-    e("kinetic_energy"), e("kinetic_energy_sphere"), e("kanamori_energy");
+    e("kinetic_energy"), e("kinetic_energy_per_crack"), e("kinetic_energy_sphere"), e("kanamori_energy");
   }
 }
 
@@ -250,7 +250,7 @@ void OutputFile::collect_cracks(Simulation& sim) {
     put_all({m[0], m[1], m[2], m[3], m[4], m[5]});
     put(ev.M0), put(ev.Mw), put(static_cast<double>(ev.cracks)), put(static_cast<double>(ev.tension));
     put(static_cast<double>(ev.shear));
-    put(ev.kinetic_whole), put(ev.kinetic_sphere), put(ev.kanamori);
+    put(ev.kinetic_whole), put(ev.kinetic_per_crack), put(ev.kinetic_sphere), put(ev.kanamori);
   }
   sim.ae.closed.clear();
   for (; cracks_seen_ < sim.cracks.size(); ++cracks_seen_) {

@@ -127,7 +127,21 @@ std::array<double, 6> AcousticEmission::tensor_now(const Active& e, const Simula
   return {M(0, 0), M(1, 1), M(2, 2), M(0, 1), M(0, 2), M(1, 2)};
 }
 
+void AcousticEmission::update_windows(Active& e, double t, double ek_now) const {
+  // A window past t_c + T_ev (or every window, at t = +inf) adds its rise and is dropped.
+  auto closed_now = [&](Active::CrackWindow& w) {
+    if (t - w.t > event_duration) {
+      e.ev.kinetic_per_crack += w.ek_max - w.ek_before;
+      return true;
+    }
+    w.ek_max = std::max(w.ek_max, ek_now);
+    return false;
+  };
+  e.windows.erase(std::remove_if(e.windows.begin(), e.windows.end(), closed_now), e.windows.end());
+}
+
 void AcousticEmission::close(Active& e) {
+  update_windows(e, std::numeric_limits<double>::infinity(), 0.0);
   for (Index p : e.balls) owner_[p] = -1;
   for (const auto& g : e.gathered) gatherer_[g.first] = -1;
   for (Index p : e.near) --near_[p];
@@ -183,6 +197,8 @@ void AcousticEmission::after_cycle(const Simulation& sim, std::size_t first) {
         if (o.ev.t_start < e.ev.t_start) e.ek_before = o.ek_before;  // the earlier event's baseline
         e.ev.t_start = std::min(e.ev.t_start, o.ev.t_start), e.ev.step_start = std::min(e.ev.step_start, o.ev.step_start);
         e.ev.kinetic_whole = std::max(e.ev.kinetic_whole, o.ev.kinetic_whole);
+        e.ev.kinetic_per_crack += o.ev.kinetic_per_crack;
+        e.windows.insert(e.windows.end(), o.windows.begin(), o.windows.end());
         e.ev.kinetic_sphere = std::max(e.ev.kinetic_sphere, o.ev.kinetic_sphere);
         for (const auto& g : o.gathered)
           if (gatherer_[g.first] != e.id) gatherer_[g.first] = e.id, e.gathered.push_back(g);
@@ -197,6 +213,7 @@ void AcousticEmission::after_cycle(const Simulation& sim, std::size_t first) {
     add_ball(e, sim, cr.b);
     if (p_wave_speed > 0.0) gather(e, sim, cr);
     e.crack_sum += cr.x;
+    e.windows.push_back({cr.time, ek_now, ek_now});
     ++e.ev.cracks;
     (cr.mode == CrackMode::Tension ? e.ev.tension : e.ev.shear) += 1;
     e.t_last = cr.time;
@@ -213,6 +230,7 @@ void AcousticEmission::after_cycle(const Simulation& sim, std::size_t first) {
     const std::array<double, 6> m = tensor_now(e, sim);
     if (scalar_moment(m) > scalar_moment(e.tensor)) e.tensor = m;
     e.ev.kinetic_whole = std::max(e.ev.kinetic_whole, ek_now - e.ek_before);
+    update_windows(e, sim.time, ek_now);
     if (p_wave_speed > 0.0) e.ev.kinetic_sphere = std::max(e.ev.kinetic_sphere, sphere_change(e, sim));
     if (sim.time - e.t_last > event_duration) {
       close(e);
@@ -253,6 +271,8 @@ void AcousticEmission::save(std::ostream& o) const {
     for (const auto& g : e.gathered) put(o, g.first), put(o, g.second);
     put(o, static_cast<std::uint64_t>(e.near.size()));
     for (Index b : e.near) put(o, b);
+    put(o, static_cast<std::uint64_t>(e.windows.size()));
+    for (const auto& w : e.windows) put(o, w);
   }
 }
 
@@ -280,6 +300,9 @@ void AcousticEmission::load(std::istream& i) {
     get(i, m);
     e.near.resize(m);
     for (Index& b : e.near) get(i, b);
+    get(i, m);
+    e.windows.resize(m);
+    for (auto& w : e.windows) get(i, w);
   }
   closed.clear();
 }

@@ -11,6 +11,9 @@
 //    source balls cancel and are skipped. The event keeps the tensor of largest scalar moment.
 //  - Kinetic-energy estimates of the radiated energy (physics.md 13.4; thesis 5.1.4, 5.2.3):
 //    whole sample, E_K = max over the event's life of E_k(t) - E_k just before its first crack;
+//    and, for comparison, the thesis' per-breakage sum (physics.md 13.4a), over the event's cracks
+//    of max over [t_c, t_c + T_ev] of E_k(t) - E_k just before the crack (overlapping windows
+//    count the same motion more than once);
 //    measurement sphere, the same change summed over the balls within r_m = min(N_cracks V_P T_ev,
 //    r_cap) of the event's centroid, each ball against its kinetic energy when it was first
 //    gathered (balls within r_cap of a crack, found through the contact graph, at that crack).
@@ -40,6 +43,7 @@ struct AEEvent {
   double M0 = 0.0, Mw = 0.0;       ///< scalar moment sqrt(sum M_ij^2 / 2) [N m]; 2/3 log10 M0 - C
   std::int64_t cracks = 0, tension = 0, shear = 0;
   double kinetic_whole = 0.0;      ///< whole-sample kinetic-energy estimate [J]
+  double kinetic_per_crack = 0.0;  ///< the same, summed per breakage as the thesis did [J]
   double kinetic_sphere = 0.0;     ///< measurement-sphere estimate [J] (0 when the sphere is off)
   double kanamori = 0.0;           ///< Kanamori radiated energy from M_w [J]
 };
@@ -89,6 +93,10 @@ class AcousticEmission {
     Vec3 crack_sum = Vec3::Zero();   ///< sum of crack positions (centroid = sum / cracks)
     std::array<double, 6> tensor{};  ///< tensor of the largest M0 so far
     double ek_before = 0.0;          ///< whole-sample kinetic energy just before the first crack [J]
+    struct CrackWindow {
+      double t, ek_before, ek_max;
+    };
+    std::vector<CrackWindow> windows;  ///< per-breakage estimate: the cracks whose window is open
     std::vector<std::pair<Index, double>> gathered;  ///< sphere: balls and their baseline kinetic energy
     std::vector<Index> near;         ///< dynamic damping: source balls and neighbours (with repeats)
   };
@@ -103,6 +111,7 @@ class AcousticEmission {
   double sphere_change(const Active& e, const Simulation& sim) const;
   std::array<double, 6> tensor_now(const Active& e, const Simulation& sim) const;
   void close(Active& e);
+  void update_windows(Active& e, double t, double ek_now) const;
 };
 
 }  // namespace bpm

@@ -17,8 +17,8 @@ namespace bpm {
 
 namespace {
 
-constexpr char kMagic[8] = {'B', 'P', 'M', 'C', 'K', 'P', 'T', '3'};  // format version 3 (joint contacts)
-constexpr char kGenesisMagic[8] = {'B', 'P', 'M', 'G', 'E', 'N', 'C', '1'};  // genesis checkpoints, version 1
+constexpr char kMagic[8] = {'B', 'P', 'M', 'C', 'K', 'P', 'T', '4'};  // format version 4 (per-breakage kinetic energy)
+constexpr char kGenesisMagic[8] = {'B', 'P', 'M', 'G', 'E', 'N', 'C', '1'};  // genesis checkpoints, version 1 (no monitor events in a genesis)
 
 /// A testing hook's way out of a genesis, as if the process were killed after a stage.
 struct GenesisAbandoned {};

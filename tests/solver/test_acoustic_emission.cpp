@@ -3,6 +3,8 @@
 // moment tensor of a known force change, and an opening crack in a bonded lattice.
 #include <omp.h>
 
+#include <sstream>
+
 #include <catch2/catch.hpp>
 
 #include "helpers.hpp"
@@ -121,6 +123,7 @@ TEST_CASE("kinetic-energy estimates: the whole sample and a sphere that holds th
   REQUIRE(whole.s.ae.closed.size() == 1);
   const AEEvent& e = whole.s.ae.closed[0];
   CHECK(e.kinetic_whole == Approx(whole.released()).epsilon(5e-3));
+  CHECK(e.kinetic_per_crack == Approx(e.kinetic_whole).epsilon(1e-12));  // one crack: the same window
   CHECK(e.kinetic_sphere == Approx(whole.released()).epsilon(5e-3));
   // A sphere capped at half a radius around the crack point (x = 3R) leaves B (at 2R) out.
   SwingingBall small([](Simulation& s) { s.ae.p_wave_speed = 4 * R / s.ae.event_duration, s.ae.sphere_cap = 0.5 * R; }, 2000);
@@ -274,4 +277,53 @@ TEST_CASE("a burst over hundreds of balls: the event tensor is the contact-by-co
     CHECK(two.tensor[c] == one.tensor[c]);  // bit-identical
   }
   CHECK(two.tensor[2] > 0.0);  // an opening: the released tension pulls the outer layers apart
+}
+
+TEST_CASE("the per-breakage kinetic-energy sum counts overlapping windows twice; the per-event estimate does not", "[ae]") {
+  // Two cracks of one event, 0.5 apart, T_ev = 1; the kinetic energy is set by a free ball's speed:
+  // 0 at the first crack, 2 at the second, 3 at t = 0.8, 5 at t = 1.2 (after the first window).
+  // Per event: max E_k - E_k before the first crack = 5. Per breakage: (3 - 0) + (5 - 2) = 6.
+  Simulation s;
+  thesis_material(s);
+  for (int i = 0; i < 4; ++i) add_ball(s, Vec3(10 * R * i, 0, 0), R);
+  s.prepare();
+  s.ae.on = true, s.ae.event_duration = 1.0;
+  const double m = s.balls.mass[3];
+  auto feed = [&](std::vector<Crack> cs, double t, double ek) {
+    s.balls.v[3] = Vec3(std::sqrt(2 * ek / m), 0, 0);
+    const std::size_t first = s.cracks.size();
+    for (const Crack& c : cs) s.cracks.push_back(c);
+    s.time = t;
+    s.ae.after_cycle(s, first);
+  };
+  feed({crack(0, 1, 0.0)}, 0.0, 0.0);
+  feed({crack(1, 2, 0.5)}, 0.5, 2.0);
+  feed({}, 0.8, 3.0);
+  feed({}, 1.2, 5.0);
+  feed({}, 3.0, 0.0);
+  REQUIRE(s.ae.closed.size() == 1);
+  CHECK(s.ae.closed[0].cracks == 2);
+  CHECK(s.ae.closed[0].kinetic_whole == Approx(5.0).epsilon(1e-12));
+  CHECK(s.ae.closed[0].kinetic_per_crack == Approx(6.0).epsilon(1e-12));
+}
+
+TEST_CASE("an active event survives a checkpoint: the resumed monitor closes it bit-identically", "[ae][checkpoint]") {
+  // The swinging ball 200 steps after its crack (event open): the monitor's state goes through
+  // save_state / load_state into a copy whose own monitor was reset, and both run to the close.
+  SwingingBall b([](Simulation& s) { s.ae.p_wave_speed = 4 * R / s.ae.event_duration, s.ae.sphere_cap = 10 * R; }, 200);
+  REQUIRE(b.s.ae.active_count() == 1);
+  Simulation r = b.s;
+  r.ae = AcousticEmission{};
+  std::stringstream ss;
+  b.s.save_state(ss);
+  r.load_state(ss);
+  for (int k = 0; k < 1800; ++k) b.s.cycle(), r.cycle();
+  REQUIRE(b.s.ae.closed.size() == 1);
+  REQUIRE(r.ae.closed.size() == 1);
+  const AEEvent &x = b.s.ae.closed[0], &y = r.ae.closed[0];
+  CHECK(x.tensor == y.tensor);
+  CHECK(x.kinetic_whole == y.kinetic_whole);
+  CHECK(x.kinetic_per_crack == y.kinetic_per_crack);
+  CHECK(x.kinetic_sphere == y.kinetic_sphere);
+  CHECK(x.kinetic_per_crack > 0.0);
 }
