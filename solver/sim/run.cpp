@@ -58,37 +58,52 @@ bool stop_reached(StopRule& r, const Simulation& sim, std::string& reason) {
   return false;
 }
 
-void save_checkpoint(const std::string& path, std::uint64_t hash, const Simulation& sim, const OutputCounters& c,
-                     const std::vector<StopRule>& stops) {
+/// Write a checkpoint file (`kind` names it in messages) atomically: magic, scene hash, then what
+/// `body` writes; a kill leaves the old or the new file.
+template <class Body>
+void write_checkpoint_file(const std::string& path, const char (&magic)[8], std::uint64_t hash, const char* kind, Body body) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    o.write(kMagic, sizeof kMagic);
+    o.write(magic, sizeof magic);
     o.write(reinterpret_cast<const char*>(&hash), sizeof hash);
+    body(o);
+    o.flush();
+    if (!o) throw std::runtime_error(std::string("cannot write ") + kind + " " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+/// Open a checkpoint file after checking its magic and scene hash (InputError otherwise).
+std::ifstream read_checkpoint_file(const std::string& path, const char (&magic)[8], std::uint64_t hash, const std::string& kind) {
+  std::ifstream in(path, std::ios::binary);
+  char m[8];
+  std::uint64_t h = 0;
+  in.read(m, sizeof m);
+  in.read(reinterpret_cast<char*>(&h), sizeof h);
+  if (!in || std::string(m, 8) != std::string(magic, 8))
+    throw InputError("restart error: \"" + path + "\" is not a " + kind + " of this bpm version; delete it or run with --fresh");
+  if (h != hash)
+    throw InputError("restart error: " + kind + " \"" + path +
+                     "\" was written for a different scene text; delete it or run with --fresh");
+  return in;
+}
+
+void save_checkpoint(const std::string& path, std::uint64_t hash, const Simulation& sim, const OutputCounters& c,
+                     const std::vector<StopRule>& stops) {
+  write_checkpoint_file(path, kMagic, hash, "checkpoint", [&](std::ofstream& o) {
     o.write(reinterpret_cast<const char*>(&c), sizeof c);
     sim.save_state(o);
     for (const StopRule& r : stops) o.write(reinterpret_cast<const char*>(&r.peak), sizeof r.peak),
                                    o.write(reinterpret_cast<const char*>(&r.h0), sizeof r.h0);
-    o.flush();
-    if (!o) throw std::runtime_error("cannot write checkpoint " + tmp);
-  }
-  std::filesystem::rename(tmp, path);  // atomic: a kill leaves the old or the new checkpoint
+  });
 }
 
 OutputCounters load_checkpoint(const std::string& path, std::uint64_t hash, Simulation& sim,
                                std::vector<StopRule>& stops) {
-  std::ifstream in(path, std::ios::binary);
-  char magic[8];
-  std::uint64_t h = 0;
+  std::ifstream in = read_checkpoint_file(path, kMagic, hash, "checkpoint");
   OutputCounters c;
-  in.read(magic, sizeof magic);
-  in.read(reinterpret_cast<char*>(&h), sizeof h);
   in.read(reinterpret_cast<char*>(&c), sizeof c);
-  if (!in || std::string(magic, 8) != std::string(kMagic, 8))
-    throw InputError("restart error: \"" + path + "\" is not a checkpoint of this bpm version; delete it or run with --fresh");
-  if (h != hash)
-    throw InputError("restart error: checkpoint \"" + path +
-                     "\" was written for a different scene text; delete it or run with --fresh");
   sim.load_state(in);
   for (StopRule& r : stops) in.read(reinterpret_cast<char*>(&r.peak), sizeof r.peak), in.read(reinterpret_cast<char*>(&r.h0), sizeof r.h0);
   if (!in) throw InputError("restart error: checkpoint \"" + path + "\" is truncated");
@@ -100,11 +115,7 @@ OutputCounters load_checkpoint(const std::string& path, std::uint64_t hash, Simu
 GenesisCheckpoint genesis_checkpoint(const std::string& path, std::uint64_t hash, int abandon_at, int& saves) {
   GenesisCheckpoint ck;
   ck.save = [=, &saves](const GenesisStage& st, const Simulation& sim) {
-    const std::string tmp = path + ".tmp";
-    {
-      std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-      o.write(kGenesisMagic, sizeof kGenesisMagic);
-      o.write(reinterpret_cast<const char*>(&hash), sizeof hash);
+    write_checkpoint_file(path, kGenesisMagic, hash, "genesis checkpoint", [&](std::ofstream& o) {
       o.write(reinterpret_cast<const char*>(&st.stage), sizeof st.stage);
       o.write(reinterpret_cast<const char*>(&st.round), sizeof st.round);
       o.write(reinterpret_cast<const char*>(&st.rep), sizeof st.rep);
@@ -112,24 +123,13 @@ GenesisCheckpoint genesis_checkpoint(const std::string& path, std::uint64_t hash
       o.write(reinterpret_cast<const char*>(&n), sizeof n);
       o.write(reinterpret_cast<const char*>(st.floaters.data()), static_cast<std::streamsize>(n * sizeof(Index)));
       sim.save_state(o);
-      o.flush();
-      if (!o) throw std::runtime_error("cannot write genesis checkpoint " + tmp);
-    }
-    std::filesystem::rename(tmp, path);
+    });
     if (++saves == abandon_at) throw GenesisAbandoned{};
   };
   ck.load = [=](GenesisStage& st, Simulation& sim) {
     if (!std::filesystem::exists(path)) return false;
-    std::ifstream in(path, std::ios::binary);
-    char magic[8];
-    std::uint64_t h = 0, n = 0;
-    in.read(magic, sizeof magic);
-    in.read(reinterpret_cast<char*>(&h), sizeof h);
-    if (!in || std::string(magic, 8) != std::string(kGenesisMagic, 8))
-      throw InputError("restart error: \"" + path + "\" is not a genesis checkpoint of this bpm version; delete it or run with --fresh");
-    if (h != hash)
-      throw InputError("restart error: genesis checkpoint \"" + path +
-                       "\" was written for a different scene text; delete it or run with --fresh");
+    std::ifstream in = read_checkpoint_file(path, kGenesisMagic, hash, "genesis checkpoint");
+    std::uint64_t n = 0;
     in.read(reinterpret_cast<char*>(&st.stage), sizeof st.stage);
     in.read(reinterpret_cast<char*>(&st.round), sizeof st.round);
     in.read(reinterpret_cast<char*>(&st.rep), sizeof st.rep);
