@@ -17,6 +17,16 @@ BPM := $(BUILD)/solver/bpm
 APT_PACKAGES := build-essential cmake pkg-config git libeigen3-dev libhdf5-dev catch2 libtomlplusplus-dev
 PY_PACKAGES := numpy scipy matplotlib h5py obspy pytest
 
+# $(call run_scene,CHAPTER,RUNDIR,NAME): run RUNDIR/NAME.toml into NAME.h5 (log NAME.log). The stamp
+# NAME.done holds the scene text's sha256, so a run is not redone where Make's time stamps alone would
+# (a fresh clone of committed full-size runs: runs/README.md).
+define run_scene
+@cd $(2) && if sha256sum --status -c $(3).done 2>/dev/null; then touch $(3).done; else \
+  echo "$(1) $(SIZE): running $(3) (log: $(2)/$(3).log)"; \
+  $(LAUNCH) $(abspath $(BPM)) run $(3).toml > $(3).log 2>&1 || { tail -n 5 $(3).log; exit 1; }; \
+  sha256sum $(3).toml > $(3).done; fi
+endef
+
 # Chapters whose pipelines exist; `make figures` rebuilds them all (CI: SIZE=small).
 CHAPTERS := ch4 ch5
 include experiments/ch4/ch4.mk

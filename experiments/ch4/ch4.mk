@@ -6,16 +6,15 @@ CH4_FIGDIR := figures/ch4/$(SIZE)
 # Table 4.1 (as scenes.sweep_run): at full size the sweep's cylinder is the sample's, and its 2.8 row is genesis
 CH4_SWEEP := $(foreach r,$(if $(filter full,$(SIZE)),,2.8) 5 10 15,genesis_ratio_$(r))
 CH4_TESTS := uniaxial uniaxial_half_rate $(foreach s,10 20 30 50,triaxial_$(s))
-CH4_RUNS := genesis genesis_disc $(CH4_SWEEP) $(CH4_TESTS) brazilian
+# (in critical-path order, which `make -j` follows: genesis, calibration, its tests; then the rest)
+CH4_RUNS := genesis $(CH4_TESTS) genesis_disc brazilian $(CH4_SWEEP)
 
 # Scene files: rewritten only when their text changes, so finished runs are kept.
 $(CH4_RUNDIR)/%.toml: experiments/ch4/scenes.py | deps
 	@$(PY) experiments/ch4/scenes.py $(SIZE) $(CH4_RUNDIR)
 
 $(CH4_RUNDIR)/%.done: $(CH4_RUNDIR)/%.toml | build
-	@echo "ch4 $(SIZE): running $* (log: $(CH4_RUNDIR)/$*.log)"
-	@cd $(CH4_RUNDIR) && $(LAUNCH) $(abspath $(BPM)) run $*.toml > $*.log 2>&1 || { tail -n 5 $*.log; exit 1; }
-	@touch $@
+	$(call run_scene,ch4,$(CH4_RUNDIR),$*)
 
 $(foreach t,$(CH4_TESTS),$(CH4_RUNDIR)/$(t).done): $(CH4_RUNDIR)/genesis.done
 $(CH4_RUNDIR)/brazilian.done: $(CH4_RUNDIR)/genesis_disc.done
@@ -28,7 +27,7 @@ $(CH4_RUNDIR)/calibration.json: $(CH4_RUNDIR)/genesis.done experiments/ch4/calib
 	  > $(CH4_RUNDIR)/calibration.log 2>&1 || { tail -n 5 $(CH4_RUNDIR)/calibration.log; exit 1; }
 $(foreach t,$(CH4_TESTS) brazilian,$(CH4_RUNDIR)/$(t).toml): $(CH4_RUNDIR)/calibration.json
 
-$(CH4_FIGDIR)/README.md: $(foreach r,$(CH4_RUNS),$(CH4_RUNDIR)/$(r).done) $(CH4_RUNDIR)/calibration.json experiments/ch4/figures.py
+$(CH4_FIGDIR)/README.md: $(CH4_RUNDIR)/calibration.json $(foreach r,$(CH4_RUNS),$(CH4_RUNDIR)/$(r).done) experiments/ch4/figures.py
 	$(PY) experiments/ch4/figures.py $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)
 
 .PRECIOUS: $(CH4_RUNDIR)/%.toml $(CH4_RUNDIR)/%.done

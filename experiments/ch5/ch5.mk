@@ -26,9 +26,7 @@ $(CH5_RUNDIR)/cal51/start.json: experiments/ch5/scenes.py | deps
 	@$(PY) experiments/ch5/scenes.py $(SIZE) $(CH5_RUNDIR)
 
 $(CH5_RUNDIR)/%.done: $(CH5_RUNDIR)/%.toml | build
-	@echo "ch5 $(SIZE): running $* (log: $(CH5_RUNDIR)/$*.log)"
-	@cd $(CH5_RUNDIR) && $(LAUNCH) $(abspath $(BPM)) run $*.toml > $*.log 2>&1 || { tail -n 5 $*.log; exit 1; }
-	@touch $@
+	$(call run_scene,ch5,$(CH5_RUNDIR),$*)
 
 # Each test needs its sample's genesis.
 $(foreach t,$(CH5_51),$(CH5_RUNDIR)/$(t).done): $(CH5_RUNDIR)/s51_genesis.done
