@@ -46,10 +46,29 @@ $(CH5_RUNDIR)/cal52/calibration.json: CH5_SAMPLE = s52_genesis_10000
 $(CH5_CAL): experiments/ch4/calibrate.py experiments/ch5/scenes.py | build
 	@echo "ch5 $(SIZE): calibrating (log: $(@D)/calibration.log)"
 	@mkdir -p $(@D) && cp $(CH5_RUNDIR)/sample_$(CH5_SAMPLE).h5 $(@D)/sample.h5
+	$(if $(and $(filter full,$(SIZE)),$(findstring cal52,$@)),@$(CH5_COPY_CH4_CALIBRATION))
 	@$(PY) experiments/ch4/calibrate.py $(SIZE) $(@D) \
 	  $$($(PY) experiments/ch5/scenes.py $(SIZE) $(CH5_RUNDIR) --calibration $(if $(findstring cal51,$@),5.1,5.2)) \
 	  --allow-unconverged --bpm "$(LAUNCH) $(abspath $(BPM))" > $(@D)/calibration.log 2>&1 \
 	  || { tail -n 5 $(@D)/calibration.log; exit 1; }
+
+# At SIZE=full the seed-10000 sample and its calibration to the Piceance sandstone are chapter 4's
+# (the same scene but for its file names, which scenes.py --same-run checks, and the same calibration
+# command), so they are copied from runs/ch4/full instead of being run again: about 3 CPU-hours.
+# calibrate.py then reuses each copied test whose scene text is the one it would write.
+ifeq ($(SIZE),full)
+$(CH5_RUNDIR)/s52_genesis_10000.done: $(CH5_RUNDIR)/s52_genesis_10000.toml $(CH4_RUNDIR)/genesis.done
+	@$(PY) experiments/ch5/scenes.py --same-run $(CH4_RUNDIR)/genesis.toml $(CH5_RUNDIR)/s52_genesis_10000.toml
+	@echo "ch5 $(SIZE): s52_genesis_10000 is $(CH4_RUNDIR)/genesis (the same scene): copied"
+	@cp $(CH4_RUNDIR)/genesis.h5 $(CH5_RUNDIR)/s52_genesis_10000.h5
+	@cp $(CH4_RUNDIR)/sample.h5 $(CH5_RUNDIR)/sample_s52_genesis_10000.h5
+	@echo "copied from $(CH4_RUNDIR)/genesis.h5 (the same scene but for its file names), not run again" \
+	  > $(CH5_RUNDIR)/s52_genesis_10000.log
+	@cd $(CH5_RUNDIR) && sha256sum s52_genesis_10000.toml > s52_genesis_10000.done
+$(CH5_RUNDIR)/cal52/calibration.json: $(CH4_RUNDIR)/calibration.json
+CH5_COPY_CH4_CALIBRATION = for f in $(CH4_RUNDIR)/calibration_*.h5; do \
+	  cp $$f $(@D)/ && cp $${f%.h5}.toml $(@D)/; done
+endif
 $(foreach t,$(CH5_51),$(CH5_RUNDIR)/$(t).toml): $(CH5_RUNDIR)/cal51/calibration.json
 $(foreach t,$(CH5_52_UCS) $(CH5_52_TRIAX),$(CH5_RUNDIR)/$(t).toml): $(CH5_RUNDIR)/cal52/calibration.json
 

@@ -988,7 +988,7 @@ def readme(size, rundir, figdir, out, times):
          f"b: bpm_analysis.statistics.b_value_lsq over Mw {B_RANGE[0]} to {B_RANGE[1]}; D: correlation_dimension; "
          "Hudson coordinates: bpm_analysis.source.hudson_uv.", "",
          "Wall time of each run (s, 2 cores shared, OMP_NUM_THREADS as set by the caller): " +
-         ", ".join(f"{n} {t:.0f}" for n, t in times.items()) + f"; total {np.nansum(list(times.values())) / 60:.1f} min "
+         ", ".join(f"{n} {t:.0f}" if np.isfinite(t) else f"{n} (not run here)" for n, t in times.items()) + f"; total {np.nansum(list(times.values())) / 60:.1f} min "
          "of run time.", "",
          "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
     (figdir / "README.md").write_text("\n".join(L) + "\n")

@@ -21,6 +21,7 @@ import json
 import math
 import pathlib
 import sys
+import tomllib
 from dataclasses import dataclass, field
 
 import h5py
@@ -78,8 +79,10 @@ WEAK_THICKNESS = 0.9e-3
 SIZES = {
     "tiny": dict(radius=1.34e-3, height=5.36e-3, floater_iterations=10, calibration_tests=3),
     "small": dict(radius=1.81e-3, height=7.24e-3, floater_iterations=15, calibration_tests=5),
-    "full": dict(radius=5.0e-3, height=20.0e-3, floater_iterations=40, calibration_tests=8),
+    "full": dict(radius=5.0e-3, height=20.0e-3, floater_iterations=None, calibration_tests=8),
 }
+# floater_iterations None: the packing's default (40, chapter 4's), so that at full size the seed-10000
+# sample is chapter 4's genesis (same_run) and ch5.mk copies it instead of packing it again.
 
 MAX_STEPS = 4_000_000   # upper bound; the stop rules end each test
 CHECKPOINT = 50000
@@ -217,8 +220,9 @@ def genesis_scene(g, size):
     text = ch4.genesis(g.name, geo["radius"], geo["height"], g.material["rmin"], g.material["rmax"], g.seed,
                        f"sample_{g.name}.h5")
     text = _replace(text, ch4.MATERIAL.format(**TABLE_4_3), ch4.MATERIAL.format(**g.material))
-    iso = f"isotropic_stress = {g.material['sigma0']}\n"
-    text = _replace(text, iso, iso + f"max_iterations = {geo['floater_iterations']}\n")
+    if geo["floater_iterations"] is not None:
+        iso = f"isotropic_stress = {g.material['sigma0']}\n"
+        text = _replace(text, iso, iso + f"max_iterations = {geo['floater_iterations']}\n")
     head = (f"# Chapter 5 genesis, section {g.section} sample (seed {g.seed}): chapter 4's genesis (thesis 4.2, "
             "physics.md 8),\n# pack, install sigma_0, expand floaters.\n")
     return head + text.split("\n", 1)[1]
@@ -255,6 +259,16 @@ def test_scene(t, size, params, speeds):
             f"{', unbonded weak region (Fig 5.6)' if t.weak else ''}"
             f"{', smooth joint (Table 5.3)' if t.joint is not None else ''}.\n")
     return head + text.split("\n", 1)[1]
+
+
+def same_run(scene_a, scene_b):
+    """Whether two scene texts describe the same run but for the names of their output files."""
+    def run(text):
+        d = tomllib.loads(text)
+        for key in ("file", "sample"):
+            d.get("output", {}).pop(key, None)
+        return d
+    return run(scene_a) == run(scene_b)
 
 
 def _replace(text, old, new):
@@ -302,6 +316,11 @@ def main(size, outdir):
 
 
 if __name__ == "__main__":
+    if len(sys.argv) == 4 and sys.argv[1] == "--same-run":  # ch5.mk: may run B be copied from run A?
+        a, b = (pathlib.Path(x) for x in sys.argv[2:])
+        if not same_run(a.read_text(), b.read_text()):
+            sys.exit(f"{b} is not the run {a} (scene texts differ beyond their output file names)")
+        sys.exit(0)
     if len(sys.argv) not in (3, 5) or sys.argv[1] not in SIZES or (len(sys.argv) == 5 and sys.argv[3] != "--calibration"):
         sys.exit(f"usage: {sys.argv[0]} {{{'|'.join(SIZES)}}} OUTDIR [--calibration 5.1|5.2]")
     if len(sys.argv) == 5:

@@ -1,0 +1,33 @@
+# SPDX-License-Identifier: MIT
+"""Chapter pipelines: a run one chapter takes from another must be the same run (ch5.mk copies
+chapter 4's full-size genesis as chapter 5's seed-10000 sample)."""
+import importlib.util
+import pathlib
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def load(chapter):
+    spec = importlib.util.spec_from_file_location(f"{chapter}_scenes", ROOT / "experiments" / chapter / "scenes.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_full_size_seed_10000_sample_of_chapter_5_is_chapter_4s_genesis(tmp_path):
+    ch4, ch5 = load("ch4"), load("ch5")
+    genesis = ch4.scenes("full")["genesis"]
+    ch5_full = ch5.scenes("full", tmp_path)
+    assert ch5.same_run(genesis, ch5_full["s52_genesis_10000"])
+    # other seeds, another material, or the smaller sizes are other runs
+    assert not ch5.same_run(genesis, ch5_full["s52_genesis_7"])
+    assert not ch5.same_run(genesis, ch5_full["s51_genesis"])
+    assert not ch5.same_run(genesis, ch5.scenes("small", tmp_path)["s52_genesis_10000"])
+
+
+def test_same_run_ignores_only_the_output_file_names():
+    ch5 = load("ch5")
+    a = '# a\n[run]\nseed = 1\n\n[output]\nfile = "a.h5"\nsample = "sa.h5"\nprogress_seconds = 30\n'
+    assert ch5.same_run(a, a.replace("# a", "# b").replace('"a.h5"', '"b.h5"').replace('"sa.h5"', '"sb.h5"'))
+    assert not ch5.same_run(a, a.replace("seed = 1", "seed = 2"))
+    assert not ch5.same_run(a, a.replace("progress_seconds = 30", "progress_seconds = 31"))
