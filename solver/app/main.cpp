@@ -41,8 +41,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     const bpm::RunResult r = bpm::run_scene(scene, opt);
-    std::fprintf(stderr, "done: %lld steps, t = %.6e s, %.1f s wall, %d threads%s\n", static_cast<long long>(r.steps),
-                 r.time, r.wall_seconds, omp_get_max_threads(), r.resumed ? " (resumed)" : "");
+    std::fprintf(stderr, "done: %lld steps, t = %.6e s, %.1f s wall, %d threads", static_cast<long long>(r.steps), r.time,
+                 r.wall_seconds, omp_get_max_threads());
+    if (r.wall_seconds > r.process_seconds)
+      std::fprintf(stderr, " (resumed: %.1f s in this process, the rest before its checkpoint)", r.process_seconds);
+    std::fprintf(stderr, "\n");
     return 0;
   } catch (const bpm::InputError& e) {
     std::fprintf(stderr, "%s\n", e.what());

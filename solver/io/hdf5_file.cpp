@@ -361,6 +361,11 @@ void OutputFile::set_attribute(const std::string& name, const std::string& value
   attr_string(file_, name.c_str(), value);
 }
 
+void OutputFile::set_attribute(const std::string& name, double value) {
+  if (file_ < 0) return;
+  attr_number(file_, name.c_str(), value);
+}
+
 void OutputFile::close() {
   if (file_ < 0) return;
   flush();

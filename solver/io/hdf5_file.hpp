@@ -47,6 +47,7 @@ class OutputFile {
   void flush();
   void set_status(const std::string& status);
   void set_attribute(const std::string& name, const std::string& value);
+  void set_attribute(const std::string& name, double value);
   /// Genesis results as attributes of /genesis.
   void write_genesis(const PackingReport& r);
   void close();

@@ -27,6 +27,16 @@ struct OutputCounters {
   std::int64_t history_rows = 0, crack_rows = 0, event_rows = 0, snapshots = 0;
 };
 
+/// Wall time of a run over all its processes: the earlier ones up to their last checkpoint (carried
+/// in the checkpoint) plus this one's.
+struct RunClock {
+  using clock = std::chrono::steady_clock;
+  clock::time_point start = clock::now();
+  double earlier = 0.0;  ///< [s] of earlier processes, read from the checkpoint resumed
+  double process() const { return std::chrono::duration<double>(clock::now() - start).count(); }
+  double total() const { return earlier + process(); }
+};
+
 double platen_gap(const Simulation& sim, const StopRule& r) {
   const Wall& a = sim.walls[sim.wall_index(r.wall_a)];
   const Wall& b = sim.walls[sim.wall_index(r.wall_b)];
@@ -58,16 +68,19 @@ bool stop_reached(StopRule& r, const Simulation& sim, std::string& reason) {
   return false;
 }
 
-/// Write a checkpoint file (`kind` names it in messages) atomically: magic, scene hash, then what
-/// `body` writes; a kill leaves the old or the new file.
+/// Write a checkpoint file (`kind` names it in messages) atomically: magic, scene hash, what `body`
+/// writes, then the run's wall time so far [s]; a kill leaves the old or the new file.
 template <class Body>
-void write_checkpoint_file(const std::string& path, const char (&magic)[8], std::uint64_t hash, const char* kind, Body body) {
+void write_checkpoint_file(const std::string& path, const char (&magic)[8], std::uint64_t hash, const char* kind,
+                           const RunClock& wall, Body body) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
     o.write(magic, sizeof magic);
     o.write(reinterpret_cast<const char*>(&hash), sizeof hash);
     body(o);
+    const double seconds = wall.total();
+    o.write(reinterpret_cast<const char*>(&seconds), sizeof seconds);
     o.flush();
     if (!o) throw std::runtime_error(std::string("cannot write ") + kind + " " + tmp);
   }
@@ -89,9 +102,15 @@ std::ifstream read_checkpoint_file(const std::string& path, const char (&magic)[
   return in;
 }
 
+/// The wall time that ends a checkpoint read up to it; 0 where an older file has none.
+double read_wall_time(std::ifstream& in) {
+  double seconds = 0.0;
+  return in.read(reinterpret_cast<char*>(&seconds), sizeof seconds) ? seconds : 0.0;
+}
+
 void save_checkpoint(const std::string& path, std::uint64_t hash, const Simulation& sim, const OutputCounters& c,
-                     const std::vector<StopRule>& stops) {
-  write_checkpoint_file(path, kMagic, hash, "checkpoint", [&](std::ofstream& o) {
+                     const std::vector<StopRule>& stops, const RunClock& wall) {
+  write_checkpoint_file(path, kMagic, hash, "checkpoint", wall, [&](std::ofstream& o) {
     o.write(reinterpret_cast<const char*>(&c), sizeof c);
     sim.save_state(o);
     for (const StopRule& r : stops) o.write(reinterpret_cast<const char*>(&r.peak), sizeof r.peak),
@@ -100,22 +119,24 @@ void save_checkpoint(const std::string& path, std::uint64_t hash, const Simulati
 }
 
 OutputCounters load_checkpoint(const std::string& path, std::uint64_t hash, Simulation& sim,
-                               std::vector<StopRule>& stops) {
+                               std::vector<StopRule>& stops, RunClock& wall) {
   std::ifstream in = read_checkpoint_file(path, kMagic, hash, "checkpoint");
   OutputCounters c;
   in.read(reinterpret_cast<char*>(&c), sizeof c);
   sim.load_state(in);
   for (StopRule& r : stops) in.read(reinterpret_cast<char*>(&r.peak), sizeof r.peak), in.read(reinterpret_cast<char*>(&r.h0), sizeof r.h0);
   if (!in) throw InputError("restart error: checkpoint \"" + path + "\" is truncated");
+  wall.earlier = read_wall_time(in);
   return c;
 }
 
 /// Genesis checkpoints at `path`: written atomically at the end of each stage, read back when
 /// the file exists (and was written for the same scene text).
-GenesisCheckpoint genesis_checkpoint(const std::string& path, std::uint64_t hash, int abandon_at, int& saves) {
+GenesisCheckpoint genesis_checkpoint(const std::string& path, std::uint64_t hash, int abandon_at, int& saves,
+                                     RunClock& wall) {
   GenesisCheckpoint ck;
-  ck.save = [=, &saves](const GenesisStage& st, const Simulation& sim) {
-    write_checkpoint_file(path, kGenesisMagic, hash, "genesis checkpoint", [&](std::ofstream& o) {
+  ck.save = [=, &saves, &wall](const GenesisStage& st, const Simulation& sim) {
+    write_checkpoint_file(path, kGenesisMagic, hash, "genesis checkpoint", wall, [&](std::ofstream& o) {
       o.write(reinterpret_cast<const char*>(&st.stage), sizeof st.stage);
       o.write(reinterpret_cast<const char*>(&st.round), sizeof st.round);
       o.write(reinterpret_cast<const char*>(&st.rep), sizeof st.rep);
@@ -126,7 +147,7 @@ GenesisCheckpoint genesis_checkpoint(const std::string& path, std::uint64_t hash
     });
     if (++saves == abandon_at) throw GenesisAbandoned{};
   };
-  ck.load = [=](GenesisStage& st, Simulation& sim) {
+  ck.load = [=, &wall](GenesisStage& st, Simulation& sim) {
     if (!std::filesystem::exists(path)) return false;
     std::ifstream in = read_checkpoint_file(path, kGenesisMagic, hash, "genesis checkpoint");
     std::uint64_t n = 0;
@@ -139,6 +160,7 @@ GenesisCheckpoint genesis_checkpoint(const std::string& path, std::uint64_t hash
     in.read(reinterpret_cast<char*>(st.floaters.data()), static_cast<std::streamsize>(n * sizeof(Index)));
     sim.load_state(in);
     if (!in) throw InputError("restart error: genesis checkpoint \"" + path + "\" is truncated");
+    wall.earlier = read_wall_time(in);
     return true;
   };
   return ck;
@@ -180,7 +202,7 @@ std::string genesis_checkpoint_path(const Scene& scene) { return scene.output.fi
 RunResult run_scene(const Scene& scene, const RunOptions& options) {
   using clock = std::chrono::steady_clock;
   if (scene.threads > 0) omp_set_num_threads(scene.threads);
-  const auto t0 = clock::now();
+  RunClock wall;
   const std::string ckpt = checkpoint_path(scene);
   const std::uint64_t hash = text_hash(scene.text);
   RunResult result;
@@ -194,7 +216,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
     sim.joints = scene.joints;
     sim.contact = scene.contact, sim.bond = scene.bond, sim.damping = scene.damping;
     sim.gravity = scene.gravity, sim.timestep = scene.timestep;
-    const OutputCounters c = load_checkpoint(ckpt, hash, sim, stops);
+    const OutputCounters c = load_checkpoint(ckpt, hash, sim, stops, wall);
     out.reopen(scene.output.file, scene, sim, c.history_rows, c.crack_rows, c.event_rows, c.snapshots);
     result.resumed = true;
     if (scene.output.progress) std::fprintf(stderr, "resuming %s from step %lld\n", scene.path.c_str(), static_cast<long long>(sim.step));
@@ -205,8 +227,9 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
     int saves = 0;
     PackingReport genesis;
     try {
-      genesis = build_simulation(scene, sim, genesis_checkpoint(gckpt, hash, options.abandon_genesis_at, saves));
+      genesis = build_simulation(scene, sim, genesis_checkpoint(gckpt, hash, options.abandon_genesis_at, saves, wall));
     } catch (const GenesisAbandoned&) {
+      result.wall_seconds = wall.total();
       return result;  // as if killed after a genesis stage: its checkpoint kept
     }
     out.create(scene.output.file, scene, sim);
@@ -244,7 +267,8 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
       }
       if (scene.output.checkpoint_interval > 0 && s % scene.output.checkpoint_interval == 0) {
         out.flush();
-        save_checkpoint(ckpt, hash, sim, {out.history_rows(), out.crack_rows(), out.event_rows(), out.snapshots()}, stops);
+        save_checkpoint(ckpt, hash, sim, {out.history_rows(), out.crack_rows(), out.event_rows(), out.snapshots()}, stops,
+                        wall);
       }
       if (scene.output.progress && std::chrono::duration<double>(now - last_progress).count() > scene.output.progress_seconds) {
         last_progress = now;
@@ -260,6 +284,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
         out.flush();
         result.steps = s;
         result.time = sim.time;
+        result.wall_seconds = wall.total();
         return result;  // as if killed: no final rows, checkpoint kept
       }
     }
@@ -277,8 +302,11 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
     const std::int64_t k = out.snapshot(sim);  // the last state, unless the interval just wrote it
     if (scene.output.vtk) write_vtk(vtk_path(scene, k), sim);
   }
+  result.process_seconds = wall.process();
+  result.wall_seconds = wall.earlier + result.process_seconds;
   out.set_status("complete");
   out.set_attribute("stop_reason", stop_reason);
+  out.set_attribute("wall_seconds", result.wall_seconds);
   out.close();
   if (!scene.output.sample.empty()) write_sample(scene.output.sample, scene, sim);
   std::filesystem::remove(ckpt);
@@ -286,7 +314,6 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   result.steps = sim.step;
   result.time = sim.time;
   result.complete = true;
-  result.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
   return result;
 }
 

@@ -16,7 +16,8 @@ struct RunOptions {
 struct RunResult {
   std::int64_t steps = 0;
   double time = 0.0;
-  double wall_seconds = 0.0;
+  double wall_seconds = 0.0;     ///< over all processes of the run: earlier ones up to their last checkpoint
+  double process_seconds = 0.0;  ///< this process's part
   bool resumed = false;
   bool complete = false;
 };

@@ -156,6 +156,8 @@ TEST_CASE("a genesis interrupted after a stage or a floater round resumes to the
     REQUIRE(std::filesystem::exists(genesis_checkpoint_path(part)));
     const RunResult again = run_scene(part, RunOptions{});
     REQUIRE(again.complete);
+    CHECK(again.wall_seconds > again.process_seconds);  // the earlier process's stages are counted
+    CHECK(again.wall_seconds - again.process_seconds <= k.wall_seconds);
     CHECK(!std::filesystem::exists(genesis_checkpoint_path(part)));
     CHECK(bpm::test::read_dataset(bpm::test::scratch(name + "_sample.h5"), "/balls/position") == x);
     CHECK(bpm::test::read_dataset(bpm::test::scratch(name + "_sample.h5"), "/balls/radius") == r);
