@@ -107,6 +107,13 @@ TEST_CASE("a run resumed from its checkpoint ends bit-identical to one never int
   const std::string fa = bpm::test::scratch("ck_a.h5"), fb = bpm::test::scratch("ck_b.h5");
   const Scene a = parse_scene(block_scene(fa, 0.09e-3, 0.15e-3, 0.7, 2000, extra), "a");
   const Scene b = parse_scene(block_scene(fb, 0.09e-3, 0.15e-3, 0.7, 2000, extra), "b");
+  auto same_as_uninterrupted = [&] {
+    for (const char* name : {"/history/time", "/history/kinetic_energy", "/history/walls/top/stress", "/history/cracks",
+                             "/snapshots/000004/position", "/snapshots/000004/velocity", "/cracks/time"}) {
+      INFO(name);
+      CHECK(read_dataset(fa, name) == read_dataset(fb, name));
+    }
+  };
   RunOptions fresh;
   fresh.fresh = true;
   REQUIRE(run_scene(a, fresh).complete);
@@ -119,39 +126,22 @@ TEST_CASE("a run resumed from its checkpoint ends bit-identical to one never int
   CHECK(r.resumed);
   CHECK(r.complete);
   CHECK(!std::filesystem::exists(checkpoint_path(b)));
-  for (const char* name : {"/history/time", "/history/kinetic_energy", "/history/walls/top/stress", "/history/cracks",
-                           "/snapshots/000004/position", "/snapshots/000004/velocity", "/cracks/time"}) {
-    INFO(name);
-    CHECK(read_dataset(fa, name) == read_dataset(fb, name));
-  }
+  same_as_uninterrupted();
   CHECK(read_dataset(fa, "/history/time").size() == 2000 / 20 + 1);
   // The wall time spans both processes: the first's up to its checkpoint at step 1200, then the second's.
   const double earlier = r.wall_seconds - r.process_seconds;
   CHECK(earlier > 0.0);
   CHECK(earlier <= k.wall_seconds);
-}
 
-TEST_CASE("a checkpoint without the wall-time trailer (written before it existed) still resumes", "[checkpoint]") {
-  const std::string extra = "checkpoint_interval = 400\nsnapshot_interval = 500";
-  const std::string fa = bpm::test::scratch("ck_old_a.h5"), fb = bpm::test::scratch("ck_old_b.h5");
-  const Scene a = parse_scene(block_scene(fa, 0.09e-3, 0.15e-3, 0.7, 2000, extra), "a");
-  const Scene b = parse_scene(block_scene(fb, 0.09e-3, 0.15e-3, 0.7, 2000, extra), "b");
-  RunOptions fresh;
-  fresh.fresh = true;
-  REQUIRE(run_scene(a, fresh).complete);
-  RunOptions kill = fresh;
-  kill.abandon_at = 1300;
+  // A checkpoint written before the wall-time trailer existed still resumes, counting from zero.
   REQUIRE(!run_scene(b, kill).complete);
   const std::string ck = checkpoint_path(b);
-  std::filesystem::resize_file(ck, std::filesystem::file_size(ck) - sizeof(double));  // the older format
-  const RunResult r = run_scene(b, RunOptions{});
-  CHECK(r.resumed);
-  REQUIRE(r.complete);
-  CHECK(r.wall_seconds == r.process_seconds);  // nothing known of the earlier process
-  for (const char* name : {"/history/time", "/history/kinetic_energy", "/snapshots/000004/position", "/cracks/time"}) {
-    INFO(name);
-    CHECK(read_dataset(fa, name) == read_dataset(fb, name));
-  }
+  std::filesystem::resize_file(ck, std::filesystem::file_size(ck) - sizeof(double));
+  const RunResult old = run_scene(b, RunOptions{});
+  CHECK(old.resumed);
+  REQUIRE(old.complete);
+  CHECK(old.wall_seconds == old.process_seconds);
+  same_as_uninterrupted();
 }
 
 TEST_CASE("hard cases stay stable at the automatic time step", "[stability]") {
