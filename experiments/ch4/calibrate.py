@@ -27,7 +27,6 @@ import shlex
 import subprocess
 import sys
 
-import h5py
 
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
@@ -41,7 +40,7 @@ def run_uniaxial(bpm, rundir, g, base, params, k):
     text = scenes.compression(f"calibration_{k}", "sample.h5", g["radius"], g["height"], 0.0,
                               0.5 * scenes.STRAIN_RATE * g["height"], 2_000_000, 50000, {**base, **params})
     scene, out = rundir / f"calibration_{k}.toml", rundir / f"calibration_{k}.h5"
-    if scene.exists() and scene.read_text() == text and complete(out):
+    if scene.exists() and scene.read_text() == text and lab.run_complete(out):
         print(f"calibration {k}: reusing {out.name}", flush=True)
     else:  # a new test, or one that was interrupted: it continues from its checkpoint
         if not scene.exists() or scene.read_text() != text:
@@ -50,13 +49,6 @@ def run_uniaxial(bpm, rundir, g, base, params, k):
         with open(rundir / f"calibration_{k}.log", "a") as log:
             subprocess.run([*shlex.split(bpm), "run", scene.name], cwd=rundir, stderr=log, check=True)
     return lab.analyse(lab.read_curve(out, gauge="gauge", specimen_radius=g["radius"]))
-
-
-def complete(path):
-    if not path.exists():
-        return False
-    with h5py.File(path, "r") as f:
-        return f.attrs.get("status", b"") in (b"complete", "complete")
 
 
 def main():

@@ -43,12 +43,18 @@ def genesis_attrs(path):
 
 
 def table_4_1(size, rundir, figdir):
+    """Table 4.1; a row whose genesis has not finished (figures.py run by hand while a full-size sweep
+    goes on: Make runs it only when all have) is left empty and named in the README."""
     ref = {float(r["Rmax_over_Rmin"]): r for r in read_ref("table_4_1.csv")}
     rows = []
     for ratio in RATIOS:
-        g = genesis_attrs(rundir / f"{sweep_run(size, ratio)}.h5")
         t = ref[ratio]
         ti, tf = float(t["initial_porosity"]), float(t["final_porosity"])
+        path = rundir / f"{sweep_run(size, ratio)}.h5"
+        if not lab.run_complete(path):
+            rows.append([ratio, "", "", ti, "", "", tf, "", ""])
+            continue
+        g = genesis_attrs(path)
         rows.append([ratio, int(g["balls"]), g["porosity_packed"], ti, rel(g["porosity_packed"], ti), g["porosity"], tf,
                      rel(g["porosity"], tf), int(g["floaters_final"])])
     write_table(figdir, "table_4_1", ["Rmax/Rmin", "balls", "porosity after packing", "thesis initial", "rel. diff",
@@ -315,7 +321,8 @@ def main(size, rundir, figdir):
              f"{mc[1][1]:.0f} MPa, {mc[1][4]:.1f} deg; laboratory {mc[2][1]:.0f} MPa, {mc[2][4]:.1f} deg.",
              f"- Brazilian: 2P/(pi D t) = {T0:.1f} MPa; the thesis' eq 2.24 (3W/(pi R), three times larger) gives "
              f"{T224:.1f} MPa against its 49.9 MPa; laboratory 13.77 MPa.",
-             "- Table 4.1 porosities: " + ", ".join(f"{r[0]:g}: {r[2]:.3f} -> {r[5]:.3f} (thesis {r[3]:.3f} -> {r[6]:.3f})" for r in t41) + ".",
+             "- Table 4.1 porosities: " + ", ".join(f"{r[0]:g}: {r[2]:.3f} -> {r[5]:.3f} (thesis {r[3]:.3f} -> {r[6]:.3f})"
+                                                  if r[1] != "" else f"{r[0]:g}: genesis not finished yet" for r in t41) + ".",
              "", "Method: E and nu are least-squares slopes between 30 % and 60 % of the peak deviatoric stress; "
              "radial strain from gauge balls (uniaxial) or the servo cylinder (triaxial); crack initiation where the "
              "crack count reaches 5 % of its value at the peak; platen speed 0.5 x 5/s x h per platen.", "",
