@@ -462,31 +462,66 @@ TEST_CASE("malformed [[joints]] entries are refused with the key, the value and 
   CHECK(error_of(joint_scene(ok + "kn = 1e14\nks = 5e13\n", true)).empty());
 }
 
-TEST_CASE("a spinning pair on an oblique joint keeps its energy: the springs see the contact point's motion", "[smooth_joint][energy]") {
-  // Two balls touching across a joint whose normal is 45 deg off their centre line, undamped,
-  // spinning and pressed together until they part: the joint force acts at the contact point, so
-  // its moments work on the spins, and energy closes only if the springs follow that point.
-  // Measured: the residual changes by 6.7e-3 of the initial energy over the collision (7.0e-2
-  // with the translation-only increment of physics.md 9).
+namespace {
+/// Two balls touching across a joint whose normal is 45 deg off their centre line, undamped, spinning
+/// and pressed together until they part (time-step safety factor `safety`): the energy at the start,
+/// the residual's change at the end and its largest change on the way, relative to that energy.
+struct SpinningPair {
+  double e0, residual_end, residual_max;
+  Simulation s;
+};
+SpinningPair spinning_pair(double safety) {
   Scene sc = parse_scene(joint_scene("[[joints]]\ntype = \"plane\"\ncentre = [0.0, 0.0, 0.0]\n"
                                      "normal = [0.7071067811865476, 0.0, 0.7071067811865476]\nmu = 10.0\n"
                                      "[monitors]\nenergy = true\n"),
                          "spin");
-  Simulation s;
+  sc.timestep.safety = safety;
+  SpinningPair p{};
+  Simulation& s = p.s;
   build_simulation(sc, s);
   REQUIRE(s.joint_contacts.size() == 1);
   s.damping = 0.0;
   s.balls.v[0] = Vec3(0.0, 0.0, 0.02), s.balls.v[1] = Vec3(0.0, 0.0, -0.02);
   s.balls.w[0] = Vec3(0.0, 300.0, 0.0), s.balls.w[1] = Vec3(200.0, -100.0, 50.0);
   s.prepare();
-  const double e0 = s.kinetic_energy();
+  p.e0 = s.kinetic_energy();
   s.cycle();  // the first step's increment is not a motion that happened: measure from after it
   const double r1 = s.energy.residual();
-  for (int k = 0; k < 20000; ++k) s.cycle();
-  const EnergyLedger& e = s.energy;
+  for (int k = 0; k < 16000 / safety; ++k) {  // the same 1.2e-3 s at every safety factor
+    s.cycle();
+    p.residual_max = std::max(p.residual_max, std::abs(s.energy.residual() - r1) / p.e0);
+  }
+  p.residual_end = (s.energy.residual() - r1) / p.e0;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("a spinning pair on an oblique joint keeps its energy: the springs see the contact point's motion", "[smooth_joint][energy]") {
+  // The joint force acts at the contact point, so its moments work on the spins, and energy closes
+  // only if the springs follow that point. Measured: the residual changes by 6.7e-3 of the initial
+  // energy over the collision (7.0e-2 with the translation-only increment of physics.md 9).
+  SpinningPair p = spinning_pair(0.8);
+  const EnergyLedger& e = p.s.energy;
   std::printf("spinning pair on a 45 deg joint: initial %.4e J, kinetic %.4e, lost at parting %.3e, residual change %.2e of it\n",
-              e0, e.kinetic, e.lost_contact, (e.residual() - r1) / e0);
-  CHECK(s.joint_contacts[0].Fn() == 0.0);  // they have parted
-  CHECK(e.friction == 0.0);                // mu 10: no slip
-  CHECK(std::abs(e.residual() - r1) < 2e-2 * e0);
+              p.e0, e.kinetic, e.lost_contact, p.residual_end);
+  CHECK(p.s.joint_contacts[0].Fn() == 0.0);  // they have parted
+  CHECK(e.friction == 0.0);                  // mu 10: no slip
+  CHECK(std::abs(p.residual_end) < 2e-2);
+}
+
+TEST_CASE("the spinning pair's energy error converges at first order in the time step", "[smooth_joint][energy]") {
+  // The collision lasts about 1.8e-7 s, 2.4 critical steps: 1 to 3 steps at the default safety 0.8.
+  // While the balls touch, the residual (work and energies at staggered half steps) is O(dt); what
+  // is left after parting is that transient sampled at the parting step, so its size at a given dt
+  // depends on where that step falls (0.8: 6.7e-3, 0.4: 4.6e-2, 0.2: 1.1e-2, 0.1: 3e-5 of the
+  // energy), but its peak halves with dt. Measured peaks: 0.8: 0.163, then 1.7e-2 at 0.1 and
+  // 1.8e-3 at 0.01 (about 0.2 x safety).
+  double previous = 0.0;
+  for (double safety : {0.08, 0.04, 0.02, 0.01}) {
+    const SpinningPair p = spinning_pair(safety);
+    INFO("safety " << safety << ": peak residual " << p.residual_max << ", at the end " << p.residual_end);
+    CHECK(std::abs(p.residual_end) <= p.residual_max);
+    if (previous > 0.0) CHECK(previous / p.residual_max == Approx(2.0).epsilon(0.15));
+    previous = p.residual_max;
+  }
 }
