@@ -317,8 +317,8 @@ def main(size, rundir, figdir):
              f"(laboratory 175.6 MPa, 39.6 GPa, 0.26: {100 * rel(u.peak_stress / 1e6, 175.6):+.1f} %, "
              f"{100 * rel(u.E / 1e9, 39.6):+.1f} %, {100 * rel(u.nu, 0.26):+.1f} %; thesis 174.9 MPa, 39.0 GPa, 0.26); crack initiation "
              f"{u.crack_initiation / 1e6:.1f} MPa ({u.crack_initiation / u.peak_stress:.2f} of the peak).",
-             f"- Quasi-static check: at half the loading rate UCS differs by {100 * qs[0][3]:+.1f} %, E by "
-             f"{100 * qs[1][3]:+.1f} % and nu by {100 * qs[2][3]:+.1f} % (aim: 3 %); the production rate runs in "
+             f"- Quasi-static check: UCS, E and nu at the production loading rate differ from those at half of it by "
+             f"{100 * qs[0][3]:+.1f} %, {100 * qs[1][3]:+.1f} % and {100 * qs[2][3]:+.1f} % (aim: 3 %); the production rate runs in "
              f"{qs[3][1]:.0f} s against {qs[3][2]:.0f} s.",
              "- Triaxial peaks: " + ", ".join(f"{r[0]} MPa: {r[1]:.1f} MPa (thesis {r[2]:.1f}, {100 * r[3]:+.0f} %)" for r in t45[1:]) + ".",
              f"- Mohr-Coulomb fit: this work C0 = {mc[0][1]:.0f} MPa, friction angle {mc[0][4]:.1f} deg; thesis "
