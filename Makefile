@@ -19,9 +19,11 @@ PY_PACKAGES := numpy scipy matplotlib h5py obspy pytest
 
 # $(call run_scene,CHAPTER,RUNDIR,NAME): run RUNDIR/NAME.toml into NAME.h5 (log NAME.log). The stamp
 # NAME.done holds the scene text's sha256, so a run is not redone where Make's time stamps alone would
-# (a fresh clone of committed full-size runs: runs/README.md).
+# (a fresh clone of committed full-size runs: runs/README.md). NAME.lock keeps a second make (another
+# shell on the same tree) from running the same scene at the same time.
 define run_scene
 @cd $(2) && if sha256sum --status -c $(3).done 2>/dev/null; then touch $(3).done; else \
+  exec 9> $(3).lock; flock -n 9 || { echo "$(2)/$(3) is already running (another make holds $(3).lock)"; exit 1; }; \
   echo "$(1) $(SIZE): running $(3) (log: $(2)/$(3).log)"; \
   $(LAUNCH) $(abspath $(BPM)) run $(3).toml > $(3).log 2>&1 || { tail -n 5 $(3).log; exit 1; }; \
   sha256sum $(3).toml > $(3).done; fi
