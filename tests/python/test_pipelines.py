@@ -1,8 +1,11 @@
 # SPDX-License-Identifier: MIT
 """Chapter pipelines: a run one chapter takes from another must be the same run (ch5.mk copies
-chapter 4's full-size genesis as chapter 5's seed-10000 sample)."""
+chapter 4's full-size genesis as chapter 5's seed-10000 sample); the run recipe's stamps and lock."""
 import importlib.util
 import pathlib
+import shutil
+import subprocess
+import time
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -31,3 +34,35 @@ def test_same_run_ignores_only_the_output_file_names():
     assert ch5.same_run(a, a.replace("# a", "# b").replace('"a.h5"', '"b.h5"').replace('"sa.h5"', '"sb.h5"'))
     assert not ch5.same_run(a, a.replace("seed = 1", "seed = 2"))
     assert not ch5.same_run(a, a.replace("progress_seconds = 30", "progress_seconds = 31"))
+
+
+def test_run_stamps_survive_new_time_stamps_and_a_second_make_is_refused(tmp_path):
+    """The Makefile's run_scene recipe with a stand-in solver: a finished run is not redone when its
+    scene only gets a newer time stamp (a fresh clone), is redone when its text changes, and a second
+    make started while it runs stops with a message instead of running it too."""
+    size = f"stamptest{time.time_ns()}"
+    rundir = ROOT / "runs" / "ch4" / size
+    rundir.mkdir(parents=True)
+    calls = tmp_path / "calls"
+    fake = tmp_path / "bpm"
+    fake.write_text(f"#!/bin/bash\necho $2 >> {calls}\nsleep 2\n")
+    fake.chmod(0o755)
+    make = ["make", "-s", "-C", str(ROOT), "-o", "build", "-o", "deps", f"SIZE={size}", f"BPM={fake}",
+            f"runs/ch4/{size}/x.done"]
+    try:
+        (rundir / "x.toml").write_text("# one\n")
+        first = subprocess.Popen(make, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        time.sleep(0.5)
+        second = subprocess.run(make, capture_output=True, text=True)
+        assert first.wait() == 0
+        assert second.returncode != 0 and "already running" in second.stdout + second.stderr
+        assert calls.read_text().split() == ["x.toml"]
+        time.sleep(0.01)
+        (rundir / "x.toml").touch()  # newer than its stamp, same text
+        assert subprocess.run(make).returncode == 0
+        assert calls.read_text().split() == ["x.toml"]
+        (rundir / "x.toml").write_text("# two\n")
+        assert subprocess.run(make).returncode == 0
+        assert calls.read_text().split() == ["x.toml", "x.toml"]
+    finally:
+        shutil.rmtree(rundir)
