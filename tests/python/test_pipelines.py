@@ -2,6 +2,7 @@
 """Chapter pipelines: a run one chapter takes from another must be the same run (ch5.mk copies
 chapter 4's full-size genesis as chapter 5's seed-10000 sample); the run recipe's stamps and lock."""
 import importlib.util
+import os
 import pathlib
 import shutil
 import subprocess
@@ -47,22 +48,23 @@ def test_run_stamps_survive_new_time_stamps_and_a_second_make_is_refused(tmp_pat
     fake = tmp_path / "bpm"
     fake.write_text(f"#!/bin/bash\necho $2 >> {calls}\nsleep 2\n")
     fake.chmod(0o755)
+    env = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAGS", "MAKELEVEL")}  # under make test
     make = ["make", "-s", "-C", str(ROOT), "-o", "build", "-o", "deps", f"SIZE={size}", f"BPM={fake}",
             f"runs/ch4/{size}/x.done"]
     try:
         (rundir / "x.toml").write_text("# one\n")
-        first = subprocess.Popen(make, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        first = subprocess.Popen(make, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
         time.sleep(0.5)
-        second = subprocess.run(make, capture_output=True, text=True)
+        second = subprocess.run(make, capture_output=True, text=True, env=env)
         assert first.wait() == 0
         assert second.returncode != 0 and "already running" in second.stdout + second.stderr
         assert calls.read_text().split() == ["x.toml"]
         time.sleep(0.01)
         (rundir / "x.toml").touch()  # newer than its stamp, same text
-        assert subprocess.run(make).returncode == 0
+        assert subprocess.run(make, env=env).returncode == 0
         assert calls.read_text().split() == ["x.toml"]
         (rundir / "x.toml").write_text("# two\n")
-        assert subprocess.run(make).returncode == 0
+        assert subprocess.run(make, env=env).returncode == 0
         assert calls.read_text().split() == ["x.toml", "x.toml"]
     finally:
         shutil.rmtree(rundir)
