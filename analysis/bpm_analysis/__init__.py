@@ -9,6 +9,9 @@ mohr        continuum rock-mechanics helpers (stress on a plane, Mohr-Coulomb fi
             Brazilian test, sliding-crack compliance, wave speeds).
 plots       matplotlib figures (Hudson plot, frequency-magnitude, event locations,
             events and stress against time).
+lab         laboratory-test measurements (stress-strain curves, E, nu, peak, crack initiation).
+runs        run bookkeeping (a finished run, the same run, a finished copy to reuse).
+tables      tables written as CSV and Markdown, with relative differences.
 
 All quantities are SI (m, s, Pa, N, N*m, J) unless a docstring says otherwise; see
 shared/reference/physics.md sections 11, 14 and 15 for the formulas.

@@ -10,19 +10,10 @@ reaches 5 % of its value at the peak (thesis 5.1.2, physics.md 17 #33).
 """
 from __future__ import annotations
 
-import pathlib
 from dataclasses import dataclass
 
 import h5py
 import numpy as np
-
-
-def run_complete(path) -> bool:
-    """Whether a solver output file exists and holds a completed run (root attribute status)."""
-    if not pathlib.Path(path).exists():
-        return False
-    with h5py.File(path, "r") as f:
-        return f.attrs.get("status", b"") in (b"complete", "complete")
 
 
 @dataclass

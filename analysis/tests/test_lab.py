@@ -48,12 +48,3 @@ def test_too_sparse_history_is_refused(tmp_path):
     write_history(p, E=40e9, nu=0.25, sigma3=0.0, peak=150e6, n=6)
     with pytest.raises(ValueError, match="history"):
         lab.analyse(lab.read_curve(p, cylinder="cylinder"))
-
-
-def test_run_complete_only_for_a_finished_run(tmp_path):
-    assert not lab.run_complete(tmp_path / "missing.h5")
-    for status, done in (("running", False), ("failed: unstable", False), ("complete", True)):
-        p = tmp_path / f"{status[:6]}.h5"
-        with h5py.File(p, "w") as f:
-            f.attrs["status"] = np.bytes_(status)  # as the solver writes it: a fixed-length string
-        assert lab.run_complete(p) is done

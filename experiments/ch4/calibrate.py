@@ -33,14 +33,14 @@ ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "analysis"))
 sys.path.insert(0, str(HERE))
 import scenes  # noqa: E402
-from bpm_analysis import lab  # noqa: E402
+from bpm_analysis import lab, runs  # noqa: E402
 
 
 def run_uniaxial(bpm, rundir, g, base, params, k):
     text = scenes.compression(f"calibration_{k}", "sample.h5", g["radius"], g["height"], 0.0,
                               0.5 * scenes.STRAIN_RATE * g["height"], 2_000_000, 50000, {**base, **params})
     scene, out = rundir / f"calibration_{k}.toml", rundir / f"calibration_{k}.h5"
-    if scene.exists() and scene.read_text() == text and lab.run_complete(out):
+    if scene.exists() and scene.read_text() == text and runs.run_complete(out):
         print(f"calibration {k}: reusing {out.name}", flush=True)
     else:  # a new test, or one that was interrupted: it continues from its checkpoint
         if not scene.exists() or scene.read_text() != text:

@@ -40,12 +40,13 @@ ch4: $(CH4_FIGDIR)/README.md
 ch4-timestep: $(CH4_RUNDIR)/genesis.done | build
 	$(PY) experiments/ch4/timestep_study.py $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR) --bpm $(abspath $(BPM))
 
-# Speed against error (not part of ch4: about an hour on 2 cores): uniaxial E, nu and UCS at about
-# 1,000, 2,000 and 4,000 balls, three seeds each, with the SIZE=small calibration.
+# Speed against error (not part of ch4): uniaxial E, nu and UCS at about 1,000, 2,000, 4,000 and 10,500
+# balls, three seeds each, with the SIZE=small calibration; the 10,500-ball geneses are copied from the
+# full-size chapter runs when those have them (else they cost about 45 CPU-minutes more).
 .PHONY: ch4-resolution
 ch4-resolution: runs/ch4/small/calibration.json | build
 	$(PY) experiments/ch4/resolution.py runs/ch4/small/calibration.json runs/ch4/resolution figures/ch4/resolution \
-	  --bpm "$(LAUNCH) $(abspath $(BPM))"
+	  --bpm "$(LAUNCH) $(abspath $(BPM))" --reuse runs/ch4/full runs/ch5/full
 
 # Porosity reduction (thesis 4.4, Table 4.2 and Fig 4.2; not part of ch4: about 20 min at
 # SIZE=small): the genesis sample with balls inserted into its voids, and its 10 MPa triaxial test.

@@ -19,7 +19,7 @@ import numpy as np  # noqa: E402
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1] / "analysis"))
 sys.path.insert(0, str(HERE))
-from bpm_analysis import lab, mohr  # noqa: E402
+from bpm_analysis import lab, mohr, runs  # noqa: E402
 from bpm_analysis.tables import rel, write_table  # noqa: E402
 from scenes import CONFINE_STEPS, CONFINEMENTS_MPA, RATIOS, SIZES, STRAIN_RATE, TABLE_4_3, sweep_run  # noqa: E402
 
@@ -51,7 +51,7 @@ def table_4_1(size, rundir, figdir):
         t = ref[ratio]
         ti, tf = float(t["initial_porosity"]), float(t["final_porosity"])
         path = rundir / f"{sweep_run(size, ratio)}.h5"
-        if not lab.run_complete(path):
+        if not runs.run_complete(path):
             rows.append([ratio, "", "", ti, "", "", tf, "", ""])
             continue
         g = genesis_attrs(path)

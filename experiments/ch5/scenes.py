@@ -21,7 +21,6 @@ import json
 import math
 import pathlib
 import sys
-import tomllib
 from dataclasses import dataclass, field
 
 import h5py
@@ -30,6 +29,7 @@ HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "analysis"))
 from bpm_analysis import mohr  # noqa: E402
+from bpm_analysis.runs import same_run  # noqa: E402
 
 
 def _load_ch4_scenes():
@@ -259,16 +259,6 @@ def test_scene(t, size, params, speeds):
             f"{', unbonded weak region (Fig 5.6)' if t.weak else ''}"
             f"{', smooth joint (Table 5.3)' if t.joint is not None else ''}.\n")
     return head + text.split("\n", 1)[1]
-
-
-def same_run(scene_a, scene_b):
-    """Whether two scene texts describe the same run but for the names of their output files."""
-    def run(text):
-        d = tomllib.loads(text)
-        for key in ("file", "sample"):
-            d.get("output", {}).pop(key, None)
-        return d
-    return run(scene_a) == run(scene_b)
 
 
 def _replace(text, old, new):

@@ -6,9 +6,12 @@ import os
 import pathlib
 import shutil
 import subprocess
+import sys
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "analysis"))
+from bpm_analysis.runs import same_run  # noqa: E402
 
 
 def load(chapter):
@@ -22,19 +25,27 @@ def test_full_size_seed_10000_sample_of_chapter_5_is_chapter_4s_genesis(tmp_path
     ch4, ch5 = load("ch4"), load("ch5")
     genesis = ch4.scenes("full")["genesis"]
     ch5_full = ch5.scenes("full", tmp_path)
-    assert ch5.same_run(genesis, ch5_full["s52_genesis_10000"])
+    assert same_run(genesis, ch5_full["s52_genesis_10000"])
     # other seeds, another material, or the smaller sizes are other runs
-    assert not ch5.same_run(genesis, ch5_full["s52_genesis_7"])
-    assert not ch5.same_run(genesis, ch5_full["s51_genesis"])
-    assert not ch5.same_run(genesis, ch5.scenes("small", tmp_path)["s52_genesis_10000"])
+    assert not same_run(genesis, ch5_full["s52_genesis_7"])
+    assert not same_run(genesis, ch5_full["s51_genesis"])
+    assert not same_run(genesis, ch5.scenes("small", tmp_path)["s52_genesis_10000"])
 
 
-def test_same_run_ignores_only_the_output_file_names():
-    ch5 = load("ch5")
-    a = '# a\n[run]\nseed = 1\n\n[output]\nfile = "a.h5"\nsample = "sa.h5"\nprogress_seconds = 30\n'
-    assert ch5.same_run(a, a.replace("# a", "# b").replace('"a.h5"', '"b.h5"').replace('"sa.h5"', '"sb.h5"'))
-    assert not ch5.same_run(a, a.replace("seed = 1", "seed = 2"))
-    assert not ch5.same_run(a, a.replace("progress_seconds = 30", "progress_seconds = 31"))
+def test_resolution_check_at_full_size_copies_the_chapters_full_size_geneses(tmp_path):
+    """resolution.py --reuse copies its thesis-cylinder geneses: seed 10000 is chapter 4's full-size
+    genesis, seeds 7 and 8 are chapter 5's."""
+    ch4, ch5 = load("ch4"), load("ch5")
+    resolution = importlib.util.spec_from_file_location("resolution", ROOT / "experiments" / "ch4" / "resolution.py")
+    res = importlib.util.module_from_spec(resolution)
+    resolution.loader.exec_module(res)
+    mine = {s: res.genesis_scene(5.0, s)[1] for s in res.SEEDS}
+    assert 5.0 in res.RADII_MM
+    ch5_full = ch5.scenes("full", tmp_path)
+    assert same_run(mine[ch4.SEED], ch4.scenes("full")["genesis"])
+    for s in res.SEEDS[1:]:
+        assert same_run(mine[s], ch5_full[f"s52_genesis_{s}"])
+    assert not same_run(mine[7], ch5_full["s52_genesis_8"])
 
 
 def test_run_stamps_survive_new_time_stamps_and_a_second_make_is_refused(tmp_path):
