@@ -6,8 +6,10 @@ CH4_FIGDIR := figures/ch4/$(SIZE)
 # Table 4.1 (as scenes.sweep_run): at full size the sweep's cylinder is the sample's, and its 2.8 row is genesis
 CH4_SWEEP := $(foreach r,$(if $(filter full,$(SIZE)),,2.8) 5 10 15,genesis_ratio_$(r))
 CH4_TESTS := uniaxial uniaxial_half_rate $(foreach s,10 20 30 50,triaxial_$(s))
+# Porosity reduction (Table 4.2, Fig 4.2): part of ch4 at full size, `make ch4-porosity` below it (CI time)
+CH4_POROSITY := genesis_reduced triaxial_10_reduced
 # (in critical-path order, which `make -j` follows: genesis, calibration, its tests; then the rest)
-CH4_RUNS := genesis $(CH4_TESTS) genesis_disc brazilian $(CH4_SWEEP)
+CH4_RUNS := genesis $(CH4_TESTS) genesis_disc brazilian $(CH4_SWEEP) $(if $(filter full,$(SIZE)),$(CH4_POROSITY))
 
 # Scene files: rewritten only when their text changes, so finished runs are kept.
 $(CH4_RUNDIR)/%.toml: experiments/ch4/scenes.py | deps
@@ -48,8 +50,9 @@ ch4-resolution: runs/ch4/small/calibration.json | build
 	$(PY) experiments/ch4/resolution.py runs/ch4/small/calibration.json runs/ch4/resolution figures/ch4/resolution \
 	  --bpm "$(LAUNCH) $(abspath $(BPM))" --reuse runs/ch4/full runs/ch5/full
 
-# Porosity reduction (thesis 4.4, Table 4.2 and Fig 4.2; not part of ch4: about 20 min at
-# SIZE=small): the genesis sample with balls inserted into its voids, and its 10 MPa triaxial test.
+# Porosity reduction (thesis 4.4, Table 4.2 and Fig 4.2; part of ch4 only at SIZE=full, about an hour
+# there, 20 min at SIZE=small): the genesis sample with balls inserted into its voids, and its 10 MPa
+# triaxial test.
 $(CH4_RUNDIR)/triaxial_10_reduced.done: $(CH4_RUNDIR)/genesis_reduced.done
 $(CH4_RUNDIR)/triaxial_10_reduced.toml: $(CH4_RUNDIR)/calibration.json
 .PHONY: ch4-porosity

@@ -294,7 +294,8 @@ def main(size, rundir, figdir):
     u = res[0][1]
     names = ["genesis", "genesis_disc"] + [sweep_run(size, r) for r in RATIOS if sweep_run(size, r) != "genesis"] + \
             [f"calibration_{i['iteration']}" for i in cal["iterations"]] + ["uniaxial", "uniaxial_half_rate"] + \
-            [f"triaxial_{s}" for s in CONFINEMENTS_MPA] + ["brazilian"]
+            [f"triaxial_{s}" for s in CONFINEMENTS_MPA] + ["brazilian"] + \
+            (["genesis_reduced", "triaxial_10_reduced"] if t42 else [])
     times = {n: wall_seconds(rundir, n) for n in names}
     pending = [r[0] for r in t41 if r[1] == ""]
     lines = [f"# Chapter 4 reproduction, SIZE={size}", "",
@@ -331,7 +332,7 @@ def main(size, rundir, figdir):
              "", "Method: E and nu are least-squares slopes between 30 % and 60 % of the peak deviatoric stress; "
              "radial strain from gauge balls (uniaxial) or the servo cylinder (triaxial); crack initiation where the "
              "crack count reaches 5 % of its value at the peak; platen speed 0.5 x 5/s x h per platen.", "",
-             ("- Porosity reduction (Table 4.2, `make ch4-porosity`): " + "; ".join(
+             (f"- Porosity reduction (Table 4.2, {'part of `make ch4`' if size == 'full' else '`make ch4-porosity`'}): " + "; ".join(
                  f"{r[0]}: {r[1]} balls, porosity {r[2]:.3f}, 10 MPa peak {r[4]:.1f} MPa, E {r[7]:.1f} GPa, nu {r[9]:.3f}, "
                  f"{r[11]} floaters" for r in t42) + " (thesis: 0.3748 -> 0.2457, peak 175.2 -> 191.1 MPa, E 17.9 -> 17.1 GPa, "
                  "nu 0.257 -> 0.174, on another parameter set)." if t42 else
