@@ -152,6 +152,13 @@ def loading_start(curve, sigma3):
     return int(np.searchsorted(curve.step, CONFINE_STEPS)) if sigma3 else 0
 
 
+def confinement_error(curve, sigma3):
+    """Largest relative error [%] of the servo cylinder's stress from the start of axial loading to the end."""
+    if not sigma3:
+        return np.nan
+    return 100 * float(np.max(np.abs(curve.confinement[loading_start(curve, sigma3):] / (sigma3 * 1e6) - 1)))
+
+
 def table_4_5(res, figdir):
     thesis = {int(float(r["confinement_MPa"])): r for r in read_ref("table_4_5.csv")}
     labv = {int(float(r["confinement_MPa"])): r for r in read_ref("table_4_4.csv")}
@@ -162,11 +169,14 @@ def table_4_5(res, figdir):
         rows.append([s3, pk, float(t["peak_stress_MPa"]), rel(pk, float(t["peak_stress_MPa"])), float(L["peak_stress_MPa"]),
                      rel(pk, float(L["peak_stress_MPa"])), E, float(t["E_GPa"]), rel(E, float(t["E_GPa"])), r.nu,
                      float(t["nu"]), rel(r.nu, float(t["nu"])), r.crack_initiation / 1e6, r.cracks_at_peak,
-                     r.confinement / 1e6])
+                     r.confinement / 1e6, confinement_error(c, s3)])
     write_table(figdir, "table_4_5", ["sigma3 [MPa]", "peak [MPa]", "thesis peak", "rel. diff", "lab peak", "rel. diff (lab)",
                                       "E [GPa]", "thesis E", "rel. diff", "nu", "thesis nu", "rel. diff",
-                                      "crack initiation [MPa]", "cracks at peak", "measured sigma3 [MPa]"], rows,
-                "Tables 4.4 and 4.5: peak stress, E and nu against confinement (model, thesis PFC3D, laboratory)")
+                                      "crack initiation [MPa]", "cracks at peak", "measured sigma3 [MPa]",
+                                      "max sigma3 error [%]"], rows,
+                "Tables 4.4 and 4.5: peak stress, E and nu against confinement (model, thesis PFC3D, laboratory)",
+                ["max sigma3 error: the largest abs(sigma3 / target - 1) of the servo cylinder from the start of axial loading "
+                 "to the end of the test (aim: 1 %)."])
     return rows, thesis, labv
 
 
@@ -322,7 +332,9 @@ def main(size, rundir, figdir):
              f"- Quasi-static check: UCS, E and nu at the production loading rate differ from those at half of it by "
              f"{100 * qs[0][3]:+.1f} %, {100 * qs[1][3]:+.1f} % and {100 * qs[2][3]:+.1f} % (aim: 3 %); the production rate runs in "
              f"{qs[3][1]:.0f} s against {qs[3][2]:.0f} s.",
-             "- Triaxial peaks: " + ", ".join(f"{r[0]} MPa: {r[1]:.1f} MPa (thesis {r[2]:.1f}, {100 * r[3]:+.0f} %)" for r in t45[1:]) + ".",
+             "- Triaxial peaks: " + ", ".join(f"{r[0]} MPa: {r[1]:.1f} MPa (thesis {r[2]:.1f}, {100 * r[3]:+.0f} %)" for r in t45[1:]) +
+             "; the servo cylinder's largest sigma3 error from the start of loading to the end: " +
+             ", ".join(f"{r[-1]:.2f} %" for r in t45[1:]) + " (aim: 1 %).",
              f"- Mohr-Coulomb fit: this work C0 = {mc[0][1]:.0f} MPa, friction angle {mc[0][4]:.1f} deg; thesis "
              f"{mc[1][1]:.0f} MPa, {mc[1][4]:.1f} deg; laboratory {mc[2][1]:.0f} MPa, {mc[2][4]:.1f} deg.",
              f"- Brazilian: 2P/(pi D t) = {T0:.1f} MPa; the thesis' eq 2.24 (3W/(pi R), three times larger) gives "

@@ -19,6 +19,10 @@ CONFINEMENTS_MPA = [10, 20, 30, 50]
 RATIOS = [2.8, 5.0, 10.0, 15.0]  # Table 4.1, R_max fixed at 0.392 mm
 STRAIN_RATE = 5.0                # 1/s: 0.05 m/s per platen on the 20 mm cylinder (physics.md 7.2)
 CONFINE_STEPS = 20000            # triaxial: all walls servo-controlled at sigma_3 before loading
+# Servo gain factor of the confining cylinder (physics.md 7.1: stable for 0 < alpha < 1; PFC 5's default
+# 0.8): at the solver's 0.5 the full-size 10 MPa test's sigma_3 lagged 1.44 % behind the dilating sample
+# after its peak, at 0.8 0.80 % (peak -0.2 %, E and nu unchanged), within the 1 % the tests must hold.
+CYLINDER_SERVO_ALPHA = 0.8
 # Thesis 4.4, Table 4.2 / Fig 4.2: the genesis sample again, then balls of 0.5-1 R_min inserted
 # into its voids (genesis step 4) down to porosity 0.34 (the floaters' growth then takes it lower;
 # thesis: 0.3748 -> 0.2457), with 6 floater rounds, which keep the small genesis to minutes; and
@@ -148,7 +152,7 @@ z_hi = {0.1 * h}
     else:
         servo = f"servo = {{ stress = {sigma3}, vmax = 0.5, steps = {CONFINE_STEPS} }}"
         walls = CONTAINER.format(r=r, zt=0.5 * h, zb=-0.5 * h, area='area_from = "cylinder"',
-                                 cylinder_extra=f"servo = {{ stress = {sigma3}, vmax = 0.5 }}",
+                                 cylinder_extra=f"servo = {{ stress = {sigma3}, vmax = 0.5, alpha = {CYLINDER_SERVO_ALPHA} }}",
                                  top_extra=f"{servo}\nvelocity = [0.0, 0.0, {-v}]\nramp_steps = {ramp}",
                                  bottom_extra=f"{servo}\nvelocity = [0.0, 0.0, {v}]\nramp_steps = {ramp}")
     return f"""# Chapter 4 {'uniaxial' if sigma3 == 0 else f'triaxial ({sigma3 / 1e6:g} MPa)'} compression (thesis 4.3, 4.6).
