@@ -14,8 +14,8 @@ sys.path.insert(0, str(ROOT / "analysis"))
 from bpm_analysis.runs import same_run  # noqa: E402
 
 
-def load(chapter):
-    spec = importlib.util.spec_from_file_location(f"{chapter}_scenes", ROOT / "experiments" / chapter / "scenes.py")
+def load(chapter, name="scenes"):
+    spec = importlib.util.spec_from_file_location(f"{chapter}_{name}", ROOT / "experiments" / chapter / f"{name}.py")
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
@@ -35,10 +35,7 @@ def test_full_size_seed_10000_sample_of_chapter_5_is_chapter_4s_genesis(tmp_path
 def test_resolution_check_at_full_size_copies_the_chapters_full_size_geneses(tmp_path):
     """resolution.py --reuse copies its thesis-cylinder geneses: seed 10000 is chapter 4's full-size
     genesis, seeds 7 and 8 are chapter 5's."""
-    ch4, ch5 = load("ch4"), load("ch5")
-    resolution = importlib.util.spec_from_file_location("resolution", ROOT / "experiments" / "ch4" / "resolution.py")
-    res = importlib.util.module_from_spec(resolution)
-    resolution.loader.exec_module(res)
+    ch4, ch5, res = load("ch4"), load("ch5"), load("ch4", "resolution")
     mine = {s: res.genesis_scene(5.0, s)[1] for s in res.SEEDS}
     assert 5.0 in res.RADII_MM
     ch5_full = ch5.scenes("full", tmp_path)
