@@ -187,11 +187,28 @@ bool finished(const Scene& s, const Simulation& sim) {
   return (s.steps > 0 && sim.step >= s.steps) || (s.duration > 0.0 && sim.time >= s.duration);
 }
 
-double fraction_done(const Scene& s, const Simulation& sim) {
+/// Fraction of the run done: the furthest of its step bound, its time bound and its axial-strain stop
+/// rules (a post-peak rule cannot be foreseen and does not count).
+double fraction_done(const Scene& s, const Simulation& sim, const std::vector<StopRule>& stops) {
   double f = 0.0;
   if (s.steps > 0) f = std::max(f, static_cast<double>(sim.step) / static_cast<double>(s.steps));
   if (s.duration > 0.0) f = std::max(f, sim.time / s.duration);
+  for (const StopRule& r : stops)
+    if (r.kind == StopRule::Kind::AxialStrain && r.h0 > 0.0) f = std::max(f, (r.h0 - platen_gap(sim, r)) / r.h0 / r.strain);
   return std::min(f, 1.0);
+}
+
+/// The progress line's note on each post-peak rule once its wall has a peak: "top at 93 % of its peak".
+std::string post_peak_notes(const std::vector<StopRule>& stops, const Simulation& sim) {
+  std::string notes;
+  char buf[160];
+  for (const StopRule& r : stops)
+    if (r.kind == StopRule::Kind::PostPeak && r.peak > r.min_peak && r.peak > 0.0) {
+      std::snprintf(buf, sizeof buf, "  %s at %.0f %% of its peak", r.wall.c_str(),
+                    100.0 * sim.walls[sim.wall_index(r.wall)].stress / r.peak);
+      notes += buf;
+    }
+  return notes;
 }
 
 }  // namespace
@@ -243,6 +260,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   const bool tty = isatty(fileno(stderr));
   auto last_flush = clock::now(), last_progress = clock::now();
   const std::int64_t step_at_start = sim.step;
+  const double f_at_start = fraction_done(scene, sim, stops);
   const auto cycle_start = clock::now();
   try {
     bool stopped = false;
@@ -274,11 +292,11 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
         last_progress = now;
         const double el = std::chrono::duration<double>(now - cycle_start).count();
         const double rate = static_cast<double>(s - step_at_start) / std::max(el, 1e-9);
-        const double f = fraction_done(scene, sim);
-        const double f0 = scene.steps > 0 ? static_cast<double>(step_at_start) / scene.steps : 0.0;
-        const double eta = f > f0 ? el * (1.0 - f) / (f - f0) : NAN;
-        std::fprintf(stderr, "%sstep %lld  t = %.4e s  %5.1f %%  %.0f steps/s  ETA %s%s", tty ? "\r" : "",
-                     static_cast<long long>(s), sim.time, 100.0 * f, rate, duration_text(eta).c_str(), tty ? "   " : "\n");
+        const double f = fraction_done(scene, sim, stops);
+        const double eta = f > f_at_start ? el * (1.0 - f) / (f - f_at_start) : NAN;
+        std::fprintf(stderr, "%sstep %lld  t = %.4e s  %5.1f %%  %.0f steps/s  ETA %s%s%s", tty ? "\r" : "",
+                     static_cast<long long>(s), sim.time, 100.0 * f, rate, duration_text(eta).c_str(),
+                     post_peak_notes(stops, sim).c_str(), tty ? "   " : "\n");
       }
       if (options.abandon_at >= 0 && s >= options.abandon_at) {
         out.flush();

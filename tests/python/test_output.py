@@ -7,6 +7,7 @@ import time
 
 import h5py
 import numpy as np
+import pytest
 
 from bpm_run import PACKING, run, write_scene
 
@@ -94,6 +95,30 @@ def test_progress_line_and_vtk_snapshots(bpm, tmp_path):
         assert nb == f["snapshots/000002/bonds/balls"].shape[0]
     assert any(ln.startswith("SCALARS radius") for ln in text)
     assert any(ln.startswith("SCALARS bond_intact") for ln in text)
+
+
+def test_progress_line_counts_the_axial_strain_stop_rule(bpm, tmp_path):
+    # A run bounded by 10^7 steps that an axial-strain rule ends after about 1,800: the line's
+    # percentage is the platens' strain over the rule's strain (here the top platen's travel over
+    # 2 mm), not the step count, and the post-peak rule's note gives the stress against its peak.
+    out = tmp_path / "p.h5"
+    stops = ('[[stop]]\ntype = "axial_strain"\nwall_a = "bottom"\nwall_b = "top"\nstrain = 3e-4\n'
+             '[[stop]]\ntype = "post_peak"\nwall = "top"\nfraction = 0.01\n')
+    scene = write_scene(tmp_path / "p.toml", out, steps=10_000_000, output="progress_seconds = 0.05")
+    scene.write_text(scene.read_text().replace("[output]", stops + "[output]"))
+    r = run(bpm, scene)
+    assert r.returncode == 0, r.stderr
+    lines = [ln for ln in r.stderr.splitlines() if ln.startswith("step ")]
+    assert len(lines) >= 2, r.stderr
+    with h5py.File(out, "r") as f:
+        assert f.attrs["stop_reason"].decode().startswith("axial_strain")
+        steps, z = f["history/step"][:], f["history/walls/top/point"][:, 2]
+    for ln in lines:
+        step, percent = int(ln.split()[1]), float(ln.split("%")[0].split()[-1])
+        strain = (2e-3 - np.interp(step, steps, z)) / 2e-3
+        assert percent == pytest.approx(100 * strain / 3e-4, abs=0.15)  # %5.1f rounding + 20-step history
+    assert "ETA" in lines[-1] and " h " not in lines[-1]
+    assert "top at " in lines[-1] and "% of its peak" in lines[-1]
 
 
 def test_sample_written_then_loaded(bpm, tmp_path):
