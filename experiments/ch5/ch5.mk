@@ -78,3 +78,11 @@ $(CH5_FIGDIR)/README.md: $(foreach r,$(CH5_RUNS),$(CH5_RUNDIR)/$(r).done) $(CH5_
 .PRECIOUS: $(CH5_RUNDIR)/%.toml $(CH5_RUNDIR)/%.done $(CH5_RUNDIR)/cal51/start.json
 .PHONY: ch5
 ch5: $(CH5_FIGDIR)/README.md
+
+# Both sizes side by side (figures/ch5/sizes.md): the tables of figures/ch5/small and figures/ch5/full,
+# each written by its own `make ch5 SIZE=...`.
+.PHONY: ch5-sizes
+ch5-sizes: | deps
+	@for s in small full; do test -f figures/ch5/$$s/README.md || \
+	  { echo "ch5-sizes: figures/ch5/$$s is missing: run make ch5 SIZE=$$s first"; exit 2; }; done
+	$(PY) experiments/ch5/sizes.py figures/ch5/small figures/ch5/full figures/ch5

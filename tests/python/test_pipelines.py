@@ -1,6 +1,8 @@
 # SPDX-License-Identifier: MIT
 """Chapter pipelines: a run one chapter takes from another must be the same run (ch5.mk copies
-chapter 4's full-size genesis as chapter 5's seed-10000 sample); the run recipe's stamps and lock."""
+chapter 4's full-size genesis as chapter 5's seed-10000 sample); the run recipe's stamps and lock;
+the two sizes of chapter 5 side by side."""
+import csv
 import importlib.util
 import os
 import pathlib
@@ -8,6 +10,8 @@ import shutil
 import subprocess
 import sys
 import time
+
+import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "analysis"))
@@ -76,3 +80,16 @@ def test_run_stamps_survive_new_time_stamps_and_a_second_make_is_refused(tmp_pat
         assert calls.read_text().split() == ["x.toml", "x.toml"]
     finally:
         shutil.rmtree(rundir)
+
+
+def test_size_comparison_reads_each_number_with_its_thesis_value(tmp_path):
+    """sizes.py on the committed SIZE=small tables, given as both sizes: every row found, the thesis
+    value taken from the column after the number (after its standard error in the E-Mw fit), no change."""
+    sizes, small = load("ch5", "sizes"), ROOT / "figures" / "ch5" / "small"
+    assert sizes.cell(small, "table_energy_magnitude", "slope", "measurement sphere")[1] == 1.86  # eq. 5.6
+    assert sizes.cell(small, "table_5_6", "mean", "UCS [MPa]")[1] == pytest.approx(178.1, abs=0.05)  # Table 5.6
+    sizes.main(small, small, tmp_path)
+    with open(tmp_path / "sizes.csv", newline="") as f:
+        rows = list(csv.reader(f))[1:]
+    assert len(rows) == len(sizes.QUANTITIES) + 2 * len(sizes.B_ROWS)
+    assert all(float(r[1]) == float(r[2]) and float(r[4]) == 0.0 for r in rows)
