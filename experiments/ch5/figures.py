@@ -827,6 +827,20 @@ def fmt_ms(m, s, f="{:.1f}"):
     return f"{f.format(m)} +/- {f.format(s)}"
 
 
+def full_size_b_note(intact, b_lsq):
+    """At the thesis scale: how steep b is, by both estimators, and where the magnitudes lie."""
+    mw = np.concatenate([r.mw for r in intact])
+    mle = mean_sd([b.b if b else np.nan for b in (r.b_mle() for r in intact)])[0]
+    inside = np.mean((mw >= B_RANGE[0]) & (mw <= B_RANGE[1]))
+    return (f"SIZE=full is the thesis scale, and b stays steeper than the thesis' (intact {b_lsq:.2f} against about "
+            f"2.0): not only in the least-squares window, since the maximum-likelihood b above the completeness "
+            f"magnitude is {mle:.2f} (mean of the five). The median event has Mw {np.median(mw):.2f} and "
+            f"{pct(inside):.0f} % of the events lie in the fit range Mw {B_RANGE[0]} to {B_RANGE[1]}. Our catalogues "
+            "have relatively fewer large (multi-breakage) events than the thesis'; the clustering rule and the "
+            "breakage moment tensor (physics.md 13, 14) are our readings of the thesis and the likely cause, not "
+            "checked here.")
+
+
 def readme(size, rundir, figdir, out, times):
     intact = [out["r52"][f"s52_S{sd}"] for sd in S.SEEDS]
     ke_compare = ("Summed per breakage instead, over each crack's own window as the thesis did, the intact samples' "
@@ -961,7 +975,7 @@ def readme(size, rundir, figdir, out, times):
             "sample lies within a ball or two of the walls (higher porosity), strengths and moduli scatter more between "
             "seeds, and large events (which need many bonds) are rarer, which steepens the magnitude distribution and "
             "makes b and the energy fit noisy. Absolute energies scale with the volume; compare fractions of the "
-            "boundary work." if size != "full" else "SIZE=full is the thesis scale."),
+            "boundary work." if size != "full" else full_size_b_note(intact, mb["intact"][0])),
          f"- The kinetic-energy estimates sum each event's kinetic-energy rise over its window. " + ke_compare +
          f"{pct(overlap_fraction(out['r52'][f's52_S{S.SEEDS[0]}'])):.0f} % of the events of S{S.SEEDS[0]} begin while "
          f"another is active (Q2: {pct(overlap_fraction(out['r52']['s52_Q2'])):.0f} %), and in Q200 the "
@@ -974,7 +988,10 @@ def readme(size, rundir, figdir, out, times):
          "SIZE=full was not run for this report)." if size != "full" else
          f"- The kinetic-energy estimates sum each event's kinetic-energy rise over its window. " + ke_compare +
          f"{pct(overlap_fraction(out['r52'][f's52_S{S.SEEDS[0]}'])):.0f} % of the events of S{S.SEEDS[0]} begin while "
-         "another is active, so concurrent events share (and count again) the same kinetic energy.",
+         "another is active, so concurrent events share (and count again) the same kinetic energy. The measurement "
+         f"sphere's cap, 2 V_P T_ev = {1e3 * cap52:.2f} mm, is still {cap52 / g['radius']:.2f}x the specimen radius at "
+         "this size, so a sphere often takes in much of the sample, and E_K (with the E-Mw intercept) likely includes "
+         "kinetic energy from elsewhere in it.",
          "- Calibration is automatic here (calibrate.py: E, nu, UCS to 3 %) and by hand in the thesis; where it did not "
          "converge the macro-properties carry its last error.",
          "- Event clustering, the measurement sphere (its cap, 2 V_P T_ev, is not stated in the thesis) and which kinetic "
