@@ -560,11 +560,16 @@ def energy_magnitude(R, figdir, out):
     out["emw"] = (fit, fw, (ek <= 0).mean())
     fig, ax = plt.subplots(figsize=(6.5, 5), constrained_layout=True)
     keep = ek > 0
+    many = keep.sum() > 5000  # (full size) drawn seed by seed, the last seed's points would hide the others'
     for s in S.SEEDS:
         for w, mk in ((False, "o"), (True, "^")):
             sel = keep & (sd == s) & (wk == w)
-            ax.scatter(mw[sel], ek[sel], s=9, marker=mk, color=SEED_COLOURS[s], alpha=0.55, lw=0,
-                       label=f"S{s}{'w' if w else ''}")
+            ax.scatter([] if many else mw[sel], [] if many else ek[sel], s=9, marker=mk, color=SEED_COLOURS[s],
+                       alpha=0.55, lw=0, label=f"S{s}{'w' if w else ''}")
+    if many:  # all points of each marker at once, in a random order, small
+        for w, mk in ((False, "o"), (True, "^")):
+            i = np.random.default_rng(0).permutation(np.flatnonzero(keep & (wk == w)))
+            ax.scatter(mw[i], ek[i], s=2, marker=mk, c=[SEED_COLOURS[s] for s in sd[i]], alpha=0.4, lw=0)
     x = np.linspace(np.nanmin(mw[keep]), np.nanmax(mw[keep]), 20)
     ax.plot(x, 10 ** (fit.intercept + fit.slope * x), "--", color="0.4", lw=1.6,
             label=f"LSQ: log E = {fit.slope:.2f} Mw + {fit.intercept:.2f}")
