@@ -43,6 +43,9 @@ double platen_gap(const Simulation& sim, const StopRule& r) {
   return std::abs((a.point - b.point).dot(a.normal));
 }
 
+/// Axial strain (h0 - h)/h0 between an axial-strain rule's two planes.
+double axial_strain(const Simulation& sim, const StopRule& r) { return (r.h0 - platen_gap(sim, r)) / r.h0; }
+
 /// Whether a stop rule is met now; updates the rule's running peak.
 bool stop_reached(StopRule& r, const Simulation& sim, std::string& reason) {
   char buf[160];
@@ -58,7 +61,7 @@ bool stop_reached(StopRule& r, const Simulation& sim, std::string& reason) {
     }
     return false;
   }
-  const double strain = (r.h0 - platen_gap(sim, r)) / r.h0;
+  const double strain = axial_strain(sim, r);
   if (strain >= r.strain) {
     std::snprintf(buf, sizeof buf, "axial_strain: %.6g >= %.6g between %s and %s", strain, r.strain, r.wall_a.c_str(),
                   r.wall_b.c_str());
@@ -194,7 +197,7 @@ double fraction_done(const Scene& s, const Simulation& sim, const std::vector<St
   if (s.steps > 0) f = std::max(f, static_cast<double>(sim.step) / static_cast<double>(s.steps));
   if (s.duration > 0.0) f = std::max(f, sim.time / s.duration);
   for (const StopRule& r : stops)
-    if (r.kind == StopRule::Kind::AxialStrain && r.h0 > 0.0) f = std::max(f, (r.h0 - platen_gap(sim, r)) / r.h0 / r.strain);
+    if (r.kind == StopRule::Kind::AxialStrain && r.h0 > 0.0) f = std::max(f, axial_strain(sim, r) / r.strain);
   return std::min(f, 1.0);
 }
 
