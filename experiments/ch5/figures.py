@@ -491,12 +491,13 @@ def table_5_7(R, figdir, out):
 
 def table_5_8(R, figdir, out):
     ref = {r["simulation"]: r for r in read_ref("table_5_8.csv")}
-    rows, bs = [], {"intact": [], "weak": []}
+    rows, bs, mles = [], {"intact": [], "weak": []}, {"intact": [], "weak": []}
     for lab_ in [f"S{s}" for s in S.SEEDS] + [f"S{s}w" for s in S.SEEDS]:
         r = R[f"s52_{lab_}"]
         b, m = r.b_lsq(), r.b_mle()
         t = ref[lab_]
         bs["weak" if lab_.endswith("w") else "intact"].append(b.b if b else np.nan)
+        mles["weak" if lab_.endswith("w") else "intact"].append(m.b if m else np.nan)
         rows.append([lab_, r.n_events, pct(r.single_fraction), b.b if b else np.nan, b.b_err if b else np.nan,
                      float(t["b_value"]), float(t["b_err"]), rel(b.b if b else np.nan, float(t["b_value"])),
                      m.b if m else np.nan, m.b_err if m else np.nan, m.mc if m else np.nan])
@@ -509,7 +510,7 @@ def table_5_8(R, figdir, out):
                                       "thesis err", "rel. diff", "b (MLE)", "MLE err", "Mc"], rows,
                 f"Table 5.8: b-values, least squares on cumulative counts over Mw {B_RANGE[0]} to {B_RANGE[1]} "
                 "(thesis 5.2.4), and Aki-Utsu maximum likelihood above Mc (max curvature + 0.2) as a check")
-    out["t58"] = (bs, th)
+    out["t58"] = (bs, th, mles)
 
 
 def table_damping(R, figdir, out):
@@ -832,13 +833,13 @@ def fmt_ms(m, s, f="{:.1f}"):
     return f"{f.format(m)} +/- {f.format(s)}"
 
 
-def full_size_b_note(intact, b_lsq):
-    """At the thesis scale: how steep b is, by both estimators, and where the magnitudes lie."""
+def full_size_b_note(intact, b_lsq, b_thesis, mles):
+    """At the thesis scale: how steep b is, by both estimators (Table 5.8's), and where the magnitudes lie."""
     mw = np.concatenate([r.mw for r in intact])
-    mle = mean_sd([b.b if b else np.nan for b in (r.b_mle() for r in intact)])[0]
+    mle = mean_sd(mles)[0]
     inside = np.mean((mw >= B_RANGE[0]) & (mw <= B_RANGE[1]))
-    return (f"SIZE=full is the thesis scale, and b stays steeper than the thesis' (intact {b_lsq:.2f} against about "
-            f"2.0): not only in the least-squares window, since the maximum-likelihood b above the completeness "
+    return (f"SIZE=full is the thesis scale, and b stays steeper than the thesis' (intact {b_lsq:.2f} against "
+            f"{b_thesis:.2f}): not only in the least-squares window, since the maximum-likelihood b above the completeness "
             f"magnitude is {mle:.2f} (mean of the five). The median event has Mw {np.median(mw):.2f} and "
             f"{pct(inside):.0f} % of the events lie in the fit range Mw {B_RANGE[0]} to {B_RANGE[1]}. Our catalogues "
             "have relatively fewer large (multi-breakage) events than the thesis'; the clustering rule and the "
@@ -858,7 +859,7 @@ def readme(size, rundir, figdir, out, times):
     low = out["t56low"]
     f57 = {r[0]: r for r in out["t57f"]}
     t57 = {r[0]: r for r in out["t57"]}
-    bs, bth = out["t58"]
+    bs, bth, mles = out["t58"]
     fit, fw, zero = out["emw"]
     fig_ = {r["item"]: float(r["value"]) for r in read_ref("figures_numbers.csv")}
     emw_t = (fig_["eq5.6_slope"], fig_["eq5.6_intercept"])
@@ -980,7 +981,7 @@ def readme(size, rundir, figdir, out, times):
             "sample lies within a ball or two of the walls (higher porosity), strengths and moduli scatter more between "
             "seeds, and large events (which need many bonds) are rarer, which steepens the magnitude distribution and "
             "makes b and the energy fit noisy. Absolute energies scale with the volume; compare fractions of the "
-            "boundary work." if size != "full" else full_size_b_note(intact, mb["intact"][0])),
+            "boundary work." if size != "full" else full_size_b_note(intact, mb["intact"][0], bth["intact"][0], mles["intact"])),
          f"- The kinetic-energy estimates sum each event's kinetic-energy rise over its window. " + ke_compare +
          f"{pct(overlap_fraction(out['r52'][f's52_S{S.SEEDS[0]}'])):.0f} % of the events of S{S.SEEDS[0]} begin while "
          f"another is active (Q2: {pct(overlap_fraction(out['r52']['s52_Q2'])):.0f} %), and in Q200 the "
