@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "io/hdf5_file.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <ctime>
 #include <stdexcept>
@@ -15,18 +16,55 @@ void check(herr_t e, const std::string& what) {
   if (e < 0) throw std::runtime_error("HDF5 error: " + what);
 }
 
+// Creation properties of every object: no modification times, so two runs of one scene write
+// identical objects; datasets of at least kCompressBytes are chunked with shuffle + deflate.
+constexpr hsize_t kCompressBytes = 64 * 1024;
+constexpr hsize_t kChunkBytes = 256 * 1024;
+constexpr unsigned kDeflateLevel = 4;
+constexpr hsize_t kChannelChunkRows = 4096;  // rows per chunk of a history, crack or event channel
+
+hid_t group_plist() {
+  hid_t p = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_obj_track_times(p, 0);
+  return p;
+}
+
+/// Dataset creation properties: chunked (chunk rows x cols) and compressed when chunk_rows > 0.
+hid_t dataset_plist(int rank, hsize_t chunk_rows, hsize_t cols) {
+  hid_t p = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_obj_track_times(p, 0);
+  if (chunk_rows > 0) {
+    const hsize_t chunk[2] = {chunk_rows, cols};
+    H5Pset_chunk(p, rank, chunk);
+    H5Pset_shuffle(p);
+    H5Pset_deflate(p, kDeflateLevel);
+  }
+  return p;
+}
+
+hid_t create_group(hid_t loc, const std::string& name) {
+  hid_t gcpl = group_plist();
+  hid_t id = H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Pclose(gcpl);
+  check(id, "create group " + name);
+  return id;
+}
+
 hid_t ensure_groups(hid_t file, const std::string& path) {
   // Create intermediate groups of "a/b/c" (the last component is the dataset name).
   std::size_t pos = 0;
   while ((pos = path.find('/', pos + 1)) != std::string::npos) {
     const std::string g = path.substr(0, pos);
-    if (H5Lexists(file, g.c_str(), H5P_DEFAULT) <= 0) {
-      hid_t id = H5Gcreate2(file, g.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-      check(id, "create group " + g);
-      H5Gclose(id);
-    }
+    if (H5Lexists(file, g.c_str(), H5P_DEFAULT) <= 0) H5Gclose(create_group(file, g));
   }
   return file;
+}
+
+template <class T>
+hid_t native_type() {
+  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
+  if constexpr (std::is_same_v<T, std::int64_t>) return H5T_NATIVE_INT64;
+  if constexpr (std::is_same_v<T, std::int8_t>) return H5T_NATIVE_INT8;
 }
 
 void attr_string(hid_t loc, const char* name, const std::string& value) {
@@ -56,17 +94,45 @@ void attr_number(hid_t loc, const char* name, T value) {
   H5Aclose(a), H5Sclose(space);
 }
 
-/// Fixed-size dataset of rows x cols (cols 0: a vector).
+/// Fixed-size dataset of rows x cols (cols 0: a vector); compressed from kCompressBytes on.
 template <class T>
 void write_array(hid_t loc, const std::string& name, const T* data, hsize_t rows, hsize_t cols) {
   ensure_groups(loc, name);
-  hsize_t dims[2] = {rows, cols};
-  hid_t space = H5Screate_simple(cols ? 2 : 1, dims, nullptr);
-  hid_t type = std::is_integral<T>::value ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
-  hid_t d = H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hsize_t dims[2] = {rows, cols};
+  const int rank = cols ? 2 : 1;
+  const hsize_t row_bytes = sizeof(T) * std::max<hsize_t>(cols, 1);
+  const hsize_t chunk_rows = rows * row_bytes >= kCompressBytes ? std::min(rows, std::max<hsize_t>(1, kChunkBytes / row_bytes)) : 0;
+  hid_t space = H5Screate_simple(rank, dims, nullptr);
+  hid_t dcpl = dataset_plist(rank, chunk_rows, cols);
+  hid_t d = H5Dcreate2(loc, name.c_str(), native_type<T>(), space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+  H5Pclose(dcpl);
   check(d, "create " + name);
-  if (rows > 0) check(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
+  if (rows > 0) check(H5Dwrite(d, native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
   H5Dclose(d), H5Sclose(space);
+}
+
+/// True when dataset `path` of `file` holds exactly the values v.
+template <class T>
+bool holds(hid_t file, const std::string& path, const std::vector<T>& v) {
+  if (H5Lexists(file, path.c_str(), H5P_DEFAULT) <= 0) return false;
+  hid_t d = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+  hid_t s = H5Dget_space(d);
+  const bool same_size = H5Sget_simple_extent_npoints(s) == static_cast<hssize_t>(v.size());
+  std::vector<T> old(same_size ? v.size() : 0);
+  const bool read = same_size && (v.empty() || H5Dread(d, native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, old.data()) >= 0);
+  H5Sclose(s), H5Dclose(d);
+  return read && old == v;
+}
+
+/// Write v as g/name, or, where the previous snapshot `prev` holds the same values, a hard link to its
+/// dataset, so per-ball constants and bond ends are stored once and again only when they change.
+template <class T>
+void write_or_link(hid_t file, hid_t g, const std::string& prev, const std::string& name, const std::vector<T>& v,
+                   hsize_t cols) {
+  const hsize_t rows = cols ? v.size() / cols : v.size();
+  if (prev.empty() || !holds(file, prev + "/" + name, v)) return write_array(g, name, v.data(), rows, cols);
+  ensure_groups(g, name);
+  check(H5Lcreate_hard(file, (prev + "/" + name).c_str(), g, name.c_str(), H5P_DEFAULT, H5P_DEFAULT), "link " + name);
 }
 
 void write_vec3s(hid_t loc, const std::string& name, const std::vector<Vec3>& v) {
@@ -77,7 +143,7 @@ void write_vec3s(hid_t loc, const std::string& name, const std::vector<Vec3>& v)
 }
 
 void write_provenance(hid_t file, const Scene& scene) {
-  hid_t g = H5Gcreate2(file, "/provenance", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t g = create_group(file, "/provenance");
   attr_string(g, "scene_text", scene.text);
   attr_string(g, "scene_path", scene.path);
   attr_number(g, "seed", static_cast<std::int64_t>(scene.seed));
@@ -142,16 +208,15 @@ void OutputFile::open_channels() {
     for (Channel& ch : *list) {
       ensure_groups(file_, ch.path);
       hid_t type = ch.integer ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
+      // Extendable channels are always compressed: their final size is not known here.
       if (H5Lexists(file_, ch.path.c_str(), H5P_DEFAULT) > 0) {
         ch.id = H5Dopen2(file_, ch.path.c_str(), H5P_DEFAULT);
       } else {
         hsize_t dims[2] = {0, static_cast<hsize_t>(ch.cols)};
         hsize_t maxd[2] = {H5S_UNLIMITED, static_cast<hsize_t>(ch.cols)};
-        hsize_t chunk[2] = {1024, static_cast<hsize_t>(ch.cols)};
         const int rank = ch.cols > 1 ? 2 : 1;
         hid_t space = H5Screate_simple(rank, dims, maxd);
-        hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
-        H5Pset_chunk(plist, rank, chunk);
+        hid_t plist = dataset_plist(rank, kChannelChunkRows, static_cast<hsize_t>(ch.cols));
         ch.id = H5Dcreate2(file_, ch.path.c_str(), type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
         H5Pclose(plist), H5Sclose(space);
       }
@@ -169,7 +234,7 @@ void OutputFile::create(const std::string& path, const Scene& scene, Simulation&
   write_provenance(file_, scene);
   attr_string(file_, "status", "running");
   std::vector<std::int64_t> grp(sim.group_names.size());
-  hid_t g = H5Gcreate2(file_, "/groups", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t g = create_group(file_, "/groups");
   for (std::size_t k = 0; k < sim.group_names.size(); ++k) attr_number(g, sim.group_names[k].c_str(), static_cast<std::int64_t>(1) << k);
   H5Gclose(g);
   define_channels(scene, sim);
@@ -309,18 +374,20 @@ std::int64_t OutputFile::snapshot(const Simulation& sim) {
   write_vec3s(g, "velocity", b.v);
   write_vec3s(g, "spin", b.w);
   write_vec3s(g, "force", b.f);
-  write_array(g, "radius", b.R.data(), b.size(), 0);
-  std::vector<std::int64_t> grp(b.groups.begin(), b.groups.end()), fixed(b.fixed.begin(), b.fixed.end());
-  write_array(g, "group", grp.data(), b.size(), 0);
-  write_array(g, "fixed", fixed.data(), b.size(), 0);
-  std::vector<std::int64_t> ends(2 * sim.bonds.size()), intact(sim.bonds.size());
+  char prev[64] = "";
+  if (snapshots_ > 0) std::snprintf(prev, sizeof prev, "/snapshots/%06lld", static_cast<long long>(snapshots_ - 1));
+  write_or_link(file_, g, prev, "radius", b.R, 0);
+  write_or_link(file_, g, prev, "group", std::vector<std::int64_t>(b.groups.begin(), b.groups.end()), 0);
+  write_or_link(file_, g, prev, "fixed", std::vector<std::int8_t>(b.fixed.begin(), b.fixed.end()), 0);
+  std::vector<std::int64_t> ends(2 * sim.bonds.size());
+  std::vector<std::int8_t> intact(sim.bonds.size());
   std::vector<double> fn(sim.bonds.size());
   for (std::size_t k = 0; k < sim.bonds.size(); ++k) {
     ends[2 * k] = sim.bonds[k].a, ends[2 * k + 1] = sim.bonds[k].b;
-    intact[k] = sim.bonds[k].intact;
+    intact[k] = static_cast<std::int8_t>(sim.bonds[k].intact);
     fn[k] = sim.bonds[k].Fn;
   }
-  write_array(g, "bonds/balls", ends.data(), sim.bonds.size(), 2);
+  write_or_link(file_, g, prev, "bonds/balls", ends, 2);
   write_array(g, "bonds/intact", intact.data(), sim.bonds.size(), 0);
   write_array(g, "bonds/normal_force", fn.data(), sim.bonds.size(), 0);
   H5Gclose(g);
@@ -335,7 +402,7 @@ void OutputFile::set_status(const std::string& status) {
 }
 
 void OutputFile::write_genesis(const PackingReport& r) {
-  hid_t g = H5Gcreate2(file_, "/genesis", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t g = create_group(file_, "/genesis");
   attr_number(g, "balls", r.balls);
   attr_number(g, "porosity_packed", r.porosity_packed);
   attr_number(g, "porosity", r.porosity);
@@ -361,9 +428,12 @@ void OutputFile::set_attribute(const std::string& name, const std::string& value
   attr_string(file_, name.c_str(), value);
 }
 
-void OutputFile::set_attribute(const std::string& name, double value) {
+void OutputFile::set_provenance(const std::string& name, double value) {
   if (file_ < 0) return;
-  attr_number(file_, name.c_str(), value);
+  hid_t g = H5Gopen2(file_, "/provenance", H5P_DEFAULT);
+  check(g, "open /provenance");
+  attr_number(g, name.c_str(), value);
+  H5Gclose(g);
 }
 
 void OutputFile::close() {

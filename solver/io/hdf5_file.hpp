@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // HDF5 output (layout in README.md, "HDF5 layout"): provenance, time histories, the crack
-// catalogue and ball snapshots. Rows are buffered and appended to chunked, extendable datasets;
+// catalogue and ball snapshots. Rows are buffered and appended to chunked, compressed, extendable datasets;
 // flush() writes them and calls H5Fflush, so a killed run leaves a file h5py opens, holding
 // everything up to its last flush.
 #pragma once
@@ -47,7 +47,8 @@ class OutputFile {
   void flush();
   void set_status(const std::string& status);
   void set_attribute(const std::string& name, const std::string& value);
-  void set_attribute(const std::string& name, double value);
+  /// A number of /provenance that differs between two runs of one scene (the run's wall time).
+  void set_provenance(const std::string& name, double value);
   /// Genesis results as attributes of /genesis.
   void write_genesis(const PackingReport& r);
   void close();

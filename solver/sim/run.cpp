@@ -327,7 +327,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   result.wall_seconds = wall.earlier + result.process_seconds;
   out.set_status("complete");
   out.set_attribute("stop_reason", stop_reason);
-  out.set_attribute("wall_seconds", result.wall_seconds);
+  out.set_provenance("wall_seconds", result.wall_seconds);
   out.close();
   if (!scene.output.sample.empty()) write_sample(scene.output.sample, scene, sim);
   std::filesystem::remove(ckpt);

@@ -19,7 +19,7 @@ def test_completed_run_has_the_documented_layout(bpm, tmp_path):
     assert r.returncode == 0, r.stderr
     with h5py.File(out, "r") as f:
         assert f.attrs["status"].decode() == "complete"
-        assert 0.0 < f.attrs["wall_seconds"] < 600.0
+        assert 0.0 < f["provenance"].attrs["wall_seconds"] < 600.0
         prov = f["provenance"].attrs
         assert prov["scene_text"].decode() == scene.read_text()
         assert prov["seed"] == 5
