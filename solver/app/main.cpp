@@ -9,6 +9,8 @@
 #include <cstring>
 #include <string>
 
+#include "io/hdf5_file.hpp"
+#include "io/scene.hpp"
 #include "sim/run.hpp"
 
 namespace {
@@ -37,6 +39,11 @@ int main(int argc, char** argv) {
   try {
     const bpm::Scene scene = bpm::load_scene(argv[2]);
     if (cmd == "check") {
+      if (scene.balls.kind == bpm::BallSource::Kind::File) {  // the sample file, checked as a run would
+        std::vector<bpm::Vec3> x;
+        std::vector<double> R;
+        bpm::read_sample(scene.balls.file, x, R);
+      }
       std::printf("%s: valid scene\n", argv[2]);
       return 0;
     }

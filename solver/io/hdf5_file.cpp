@@ -2,6 +2,7 @@
 #include "io/hdf5_file.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <stdexcept>
@@ -464,36 +465,78 @@ void write_sample(const std::string& path, const Scene& scene, const Simulation&
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp);
 }
 
-void read_sample(const std::string& path, std::vector<Vec3>& x, std::vector<double>& R) {
-  H5E_auto2_t old;
-  void* data;
-  H5Eget_auto2(H5E_DEFAULT, &old, &data);
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  H5Eset_auto2(H5E_DEFAULT, old, data);
-  if (f < 0) throw InputError("scene error: balls.file = \"" + path + "\" cannot be opened as an HDF5 file");
-  auto read = [&](const char* name, std::vector<double>& out, int cols) {
-    if (H5Lexists(f, "/balls", H5P_DEFAULT) <= 0 || H5Lexists(f, name, H5P_DEFAULT) <= 0) {
-      H5Fclose(f);
-      throw InputError("scene error: balls.file = \"" + path + "\" has no dataset " + name);
-    }
-    hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
-    hid_t s = H5Dget_space(d);
-    hsize_t dims[2] = {0, 0};
-    H5Sget_simple_extent_dims(s, dims, nullptr);
-    out.resize(dims[0] * cols);
-    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
-    H5Sclose(s), H5Dclose(d);
+namespace {
+
+/// Keeps HDF5 from printing its error stack while a sample file is probed; errors are ours to word.
+struct QuietHdf5 {
+  H5E_auto2_t func = nullptr;
+  void* data = nullptr;
+  QuietHdf5() { H5Eget_auto2(H5E_DEFAULT, &func, &data), H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func, data); }
+};
+
+/// Sample files above this many balls are refused before anything is allocated (the cap of a packing's count).
+constexpr hsize_t kMaxSampleBalls = 50'000'000;
+
+/// Read numeric dataset `name` of shape (n) (cols 0) or (n, cols), checked before allocating.
+std::vector<double> read_checked(hid_t f, const std::string& where, const char* name, hsize_t cols) {
+  const std::string what = where + ": dataset " + name;
+  if (H5Lexists(f, "/balls", H5P_DEFAULT) <= 0 || H5Lexists(f, name, H5P_DEFAULT) <= 0)
+    throw InputError(where + " has no dataset " + name);
+  hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+  if (d < 0) throw InputError(what + " is not a dataset");
+  hid_t type = H5Dget_type(d), space = H5Dget_space(d);
+  const H5T_class_t kind = H5Tget_class(type);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  hsize_t dims[H5S_MAX_RANK] = {};
+  if (rank > 0) H5Sget_simple_extent_dims(space, dims, nullptr);
+  const hsize_t storage = H5Dget_storage_size(d);
+  H5Tclose(type), H5Sclose(space);
+  auto refuse = [&](const std::string& why) {
+    H5Dclose(d);
+    throw InputError(what + " " + why);
   };
+  if (kind != H5T_FLOAT && kind != H5T_INTEGER) refuse("does not hold numbers");
+  std::string shape = "(";
+  for (int k = 0; k < rank; ++k) shape += (k ? ", " : "") + std::to_string(dims[k]);
+  shape += rank == 1 ? ",)" : ")";
+  if (rank != (cols ? 2 : 1) || (cols && dims[1] != cols))
+    refuse("has shape " + shape + "; " + (cols ? "(n, " + std::to_string(cols) + ")" : std::string("(n,)")) + " expected");
+  if (dims[0] > kMaxSampleBalls) refuse("declares " + std::to_string(dims[0]) + " balls; at most " + std::to_string(kMaxSampleBalls));
+  if (dims[0] > 0 && storage == 0) refuse("declares " + std::to_string(dims[0]) + " rows but holds no data");
+  std::vector<double> out(dims[0] * std::max<hsize_t>(cols, 1));
+  if (!out.empty() && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) refuse("cannot be read");
+  H5Dclose(d);
+  return out;
+}
+
+}  // namespace
+
+void read_sample(const std::string& path, std::vector<Vec3>& x, std::vector<double>& R) {
+  const std::string where = "scene error: balls.file = \"" + path + "\"";
+  QuietHdf5 quiet;
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) throw InputError(where + " cannot be opened as an HDF5 file");
   std::vector<double> pos;
-  read("/balls/position", pos, 3);
-  read("/balls/radius", R, 1);
+  try {
+    pos = read_checked(f, where, "/balls/position", 3);
+    R = read_checked(f, where, "/balls/radius", 0);
+  } catch (...) {
+    H5Fclose(f);
+    throw;
+  }
   H5Fclose(f);
-  if (pos.size() != 3 * R.size()) throw InputError("scene error: balls.file = \"" + path + "\": position and radius sizes differ");
+  if (pos.size() != 3 * R.size())
+    throw InputError(where + ": /balls/position has " + std::to_string(pos.size() / 3) + " rows and /balls/radius " +
+                     std::to_string(R.size()) + "; one row per ball expected in both");
+  if (R.empty()) throw InputError(where + " holds no balls");
   x.resize(R.size());
-  for (std::size_t i = 0; i < R.size(); ++i) x[i] = Vec3(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
-  for (double r : R)
-    if (!(r > 0.0)) throw InputError("scene error: balls.file = \"" + path + "\" holds a radius <= 0");
+  for (std::size_t i = 0; i < R.size(); ++i) {
+    x[i] = Vec3(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+    if (!x[i].allFinite()) throw InputError(where + ": ball " + std::to_string(i) + " has a position that is not finite");
+    if (!(R[i] > 0.0) || !std::isfinite(R[i]))
+      throw InputError(where + ": ball " + std::to_string(i) + " has radius " + std::to_string(R[i]) + "; a finite radius > 0 is required");
+  }
 }
 
 }  // namespace bpm

@@ -70,7 +70,8 @@ class OutputFile {
 
 /// Write a sample file: balls (position, radius, group) and bonds, with provenance.
 void write_sample(const std::string& path, const Scene& scene, const Simulation& sim);
-/// Read ball positions and radii from a sample or output file (/balls/position, /balls/radius).
+/// Read ball positions and radii from a sample or output file (/balls/position, /balls/radius), checking
+/// shapes, types, the declared size (before allocating) and that every value is finite; InputError otherwise.
 void read_sample(const std::string& path, std::vector<Vec3>& x, std::vector<double>& R);
 
 }  // namespace bpm
