@@ -5,6 +5,7 @@
 //   bpm version
 #include <omp.h>
 
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -48,6 +49,18 @@ int main(int argc, char** argv) {
       return 0;
     }
     const bpm::RunResult r = bpm::run_scene(scene, opt);
+    if (r.signal != 0) {
+      std::fprintf(stderr, "\ninterrupted by %s after step %lld; %s\n", r.signal == SIGINT ? "SIGINT" : "SIGTERM",
+                   static_cast<long long>(r.steps),
+                   scene.output.checkpoint_interval > 0 ? "checkpoint written: the same command resumes"
+                                                        : "no checkpoint configured: the same command starts over");
+      return 128 + r.signal;
+    }
+    if (r.already_complete) {
+      std::fprintf(stderr, "already complete: %s holds this scene's finished run (--fresh runs it again)\n",
+                   scene.output.file.c_str());
+      return 0;
+    }
     std::fprintf(stderr, "done: %lld steps, t = %.6e s, %.1f s wall, %d threads", static_cast<long long>(r.steps), r.time,
                  r.wall_seconds, omp_get_max_threads());
     if (r.wall_seconds > r.process_seconds)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <stdexcept>
 
 #include "io/scene.hpp"
@@ -511,6 +512,43 @@ std::vector<double> read_checked(hid_t f, const std::string& where, const char* 
 }
 
 }  // namespace
+
+namespace {
+
+std::string read_string_attr(hid_t loc, const char* name) {
+  if (H5Aexists(loc, name) <= 0) return "";
+  hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+  hid_t type = H5Aget_type(a);
+  std::string value;
+  if (H5Tget_class(type) == H5T_STRING && !H5Tis_variable_str(type)) {
+    value.resize(H5Tget_size(type));
+    if (H5Aread(a, type, value.data()) < 0) value.clear();
+    value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));
+  }
+  H5Tclose(type), H5Aclose(a);
+  return value;
+}
+
+}  // namespace
+
+ExistingOutput probe_output(const std::string& path) {
+  ExistingOutput e;
+  std::error_code ec;
+  e.exists = std::filesystem::exists(path, ec);
+  if (!e.exists) return e;
+  QuietHdf5 quiet;
+  hid_t f = std::filesystem::is_regular_file(path, ec) ? H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT) : -1;
+  if (f < 0) return e;
+  if (H5Lexists(f, "/provenance", H5P_DEFAULT) > 0) {
+    hid_t g = H5Gopen2(f, "/provenance", H5P_DEFAULT);
+    e.ours = g >= 0 && H5Aexists(g, "scene_text") > 0;
+    if (e.ours) e.scene_text = read_string_attr(g, "scene_text");
+    if (g >= 0) H5Gclose(g);
+  }
+  e.status = read_string_attr(f, "status");
+  H5Fclose(f);
+  return e;
+}
 
 void read_sample(const std::string& path, std::vector<Vec3>& x, std::vector<double>& R) {
   const std::string where = "scene error: balls.file = \"" + path + "\"";

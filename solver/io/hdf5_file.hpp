@@ -68,6 +68,15 @@ class OutputFile {
   void open_channels();
 };
 
+/// What an existing file at an output path is: absent, not a bpm file, or a bpm run or sample file
+/// (HDF5 with /provenance) of the scene text `scene_text`, with its root `status` ("" for a sample).
+struct ExistingOutput {
+  bool exists = false;
+  bool ours = false;
+  std::string scene_text, status;
+};
+ExistingOutput probe_output(const std::string& path);
+
 /// Write a sample file: balls (position, radius, group) and bonds, with provenance.
 void write_sample(const std::string& path, const Scene& scene, const Simulation& sim);
 /// Read ball positions and radii from a sample or output file (/balls/position, /balls/radius), checking

@@ -8,6 +8,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include "io/hdf5_file.hpp"
@@ -214,6 +219,79 @@ std::string post_peak_notes(const std::vector<StopRule>& stops, const Simulation
   return notes;
 }
 
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return std::filesystem::weakly_canonical(a, ec) == std::filesystem::weakly_canonical(b, ec);
+}
+
+/// An output may not be an input, and an existing file there is replaced only when it is a bpm file
+/// of this scene (or with --fresh). Throws InputError naming the key and the file, before anything is written.
+void check_output_paths(const Scene& scene, const RunOptions& options) {
+  std::vector<std::pair<std::string, std::string>> inputs = {{"the scene file", scene.path}};
+  if (scene.balls.kind == BallSource::Kind::File) inputs.push_back({"balls.file", scene.balls.file});
+  std::vector<std::pair<std::string, std::string>> outputs = {{"output.file", scene.output.file}};
+  if (!scene.output.sample.empty()) outputs.push_back({"output.sample", scene.output.sample});
+  for (const auto& [key, path] : outputs) {
+    for (const auto& [what, input] : inputs)
+      if (same_file(path, input))
+        throw InputError("scene error: " + key + " = \"" + path + "\" is " + what + "; an output may not overwrite an input");
+    const ExistingOutput e = probe_output(path);
+    if (!e.exists || options.fresh) continue;
+    if (!e.ours)
+      throw InputError("output error: " + key + " = \"" + path + "\" exists and is not a bpm output; it is left as it is "
+                       "(choose another " + key + ", or run with --fresh to replace it)");
+    if (e.scene_text != scene.text)
+      throw InputError("output error: " + key + " = \"" + path + "\" holds a run of another scene text; it is left as it is "
+                       "(run with --fresh to replace it)");
+  }
+  if (outputs.size() > 1 && same_file(outputs[0].second, outputs[1].second))
+    throw InputError("scene error: output.sample = \"" + scene.output.sample + "\" is output.file");
+}
+
+volatile std::sig_atomic_t g_signal = 0;  ///< SIGINT or SIGTERM received while cycling
+extern "C" void note_signal(int sig) { g_signal = sig; }
+
+/// While it lives, SIGINT and SIGTERM only set g_signal: the cycle loop then finishes its step,
+/// flushes, checkpoints and stops (README.md, "The solver"). The former handlers come back after.
+class StopOnSignal {
+ public:
+  StopOnSignal() {
+    g_signal = 0;
+    struct sigaction sa = {};
+    sa.sa_handler = note_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_), sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopOnSignal() { sigaction(SIGINT, &old_int_, nullptr), sigaction(SIGTERM, &old_term_, nullptr); }
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+
+ private:
+  struct sigaction old_int_ = {}, old_term_ = {};
+};
+
+/// An advisory lock on OUTPUT.lock, held while this process writes the output: a second run of
+/// the same output is refused at once, before it touches anything.
+class OutputLock {
+ public:
+  explicit OutputLock(const std::string& output) : path_(output + ".lock") {
+    fd_ = ::open(path_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (fd_ < 0)
+      throw InputError("output error: cannot create \"" + path_ + "\": " + std::strerror(errno) + " (output.file's folder must exist)");
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw InputError("output error: \"" + output + "\" is being written by another bpm process (it holds \"" + path_ + "\")");
+    }
+  }
+  ~OutputLock() { ::close(fd_); }
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
 }  // namespace
 
 std::string checkpoint_path(const Scene& scene) { return scene.output.file + ".ckpt"; }
@@ -226,6 +304,13 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   const std::string ckpt = checkpoint_path(scene);
   const std::uint64_t hash = text_hash(scene.text);
   RunResult result;
+  const OutputLock lock(scene.output.file);
+  check_output_paths(scene, options);
+  if (!options.fresh && !std::filesystem::exists(ckpt) && !std::filesystem::exists(genesis_checkpoint_path(scene)) &&
+      probe_output(scene.output.file).status == "complete") {
+    result.complete = result.already_complete = true;  // a finished run is kept, not run again (nor a rerun's genesis left)
+    return result;
+  }
   Simulation sim;
   OutputFile out;
   std::vector<StopRule> stops = scene.stops;
@@ -265,6 +350,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   const std::int64_t step_at_start = sim.step;
   const double f_at_start = fraction_done(scene, sim, stops);
   const auto cycle_start = clock::now();
+  const StopOnSignal on_signal;
   try {
     bool stopped = false;
     while (!stopped && !finished(scene, sim)) {
@@ -300,6 +386,18 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
         std::fprintf(stderr, "%sstep %lld  t = %.4e s  %5.1f %%  %.0f steps/s  ETA %s%s%s", tty ? "\r" : "",
                      static_cast<long long>(s), sim.time, 100.0 * f, rate, duration_text(eta).c_str(),
                      post_peak_notes(stops, sim).c_str(), tty ? "   " : "\n");
+      }
+      if (g_signal != 0) {  // interrupted: this step is finished; keep everything up to it
+        out.flush();
+        if (scene.output.checkpoint_interval > 0)
+          save_checkpoint(ckpt, hash, sim, {out.history_rows(), out.crack_rows(), out.event_rows(), out.snapshots()},
+                          stops, wall);
+        out.set_status("interrupted");
+        result.steps = s;
+        result.time = sim.time;
+        result.wall_seconds = wall.total();
+        result.signal = g_signal;
+        return result;
       }
       if (options.abandon_at >= 0 && s >= options.abandon_at) {
         out.flush();

@@ -20,6 +20,8 @@ struct RunResult {
   double process_seconds = 0.0;  ///< this process's part
   bool resumed = false;
   bool complete = false;
+  int signal = 0;                ///< SIGINT or SIGTERM that stopped the run after a finished step (0: none)
+  bool already_complete = false;  ///< the output held this scene's completed run: nothing was run
 };
 
 /// Checkpoint file of a scene's run: the output file name with ".ckpt" appended.
@@ -28,7 +30,9 @@ std::string checkpoint_path(const Scene& scene);
 /// the run completes): the output file name with ".genesis.ckpt" appended.
 std::string genesis_checkpoint_path(const Scene& scene);
 
-/// Run a scene to its end. If the scene's checkpoint exists (and options.fresh is false), the
+/// Run a scene to its end. An output that is an input, or an existing file that is not a bpm output
+/// of this scene, is refused unless options.fresh; a completed output of this scene is kept as it is
+/// (already_complete). If the scene's checkpoint exists (and options.fresh is false), the
 /// run continues from it; otherwise a genesis continues from its own checkpoint, if there is one. Throws InputError (bad scene or checkpoint) or InstabilityError.
 RunResult run_scene(const Scene& scene, const RunOptions& options);
 

@@ -9,31 +9,7 @@ import numpy as np
 import pytest
 
 from bpm_analysis import compact
-from bpm_run import write_scene
-
-# The only values that may differ between two runs of one scene.
-RUN_DEPENDENT = {"/provenance": {"created_utc", "wall_seconds"}}
-
-
-def links(f):
-    out = []
-    f.visit_links(out.append)
-    return sorted(out)
-
-
-def differences(a, b):
-    """Every path whose value, shape, type or attributes differ between open files a and b."""
-    out = [] if links(a) == links(b) else ["object list"]
-    for path in ["/"] + [p for p in links(a) if p in b]:
-        x, y = a[path], b[path]
-        if isinstance(x, h5py.Dataset):
-            if x.dtype != y.dtype or x.shape != y.shape or not np.array_equal(x[()], y[()], equal_nan=x.dtype.kind == "f"):
-                out.append(path)
-        skip = RUN_DEPENDENT.get(x.name, set())
-        names = set(x.attrs) - skip
-        if names != set(y.attrs) - skip or any(not np.array_equal(x.attrs[n], y.attrs[n]) for n in names):
-            out.append(path + " (attributes)")
-    return out
+from bpm_run import differences, write_scene
 
 
 def monitored_run(bpm, folder, threads):

@@ -1,0 +1,141 @@
+# SPDX-License-Identifier: MIT
+"""The solver never destroys a file that is not its own: an output may not be an input, an existing
+file is replaced only when it is a bpm output of the same scene (or with --fresh), a finished run is
+kept, and a second writer of one output is refused at once."""
+import signal
+import subprocess
+
+import h5py
+import pytest
+
+from bpm_run import differences, run, write_scene
+
+
+def bpm_run(bpm, scene, *flags):
+    return subprocess.run([str(bpm), "run", str(scene), *flags], capture_output=True, text=True, timeout=300)
+
+
+@pytest.fixture(scope="module")
+def sample(bpm, tmp_path_factory):
+    """A packed block's sample file, so that no test packs again."""
+    folder = tmp_path_factory.mktemp("sample")
+    path = folder / "sample.h5"
+    assert run(bpm, write_scene(folder / "g.toml", folder / "g.h5", steps=1, output=f'sample = "{path}"')).returncode == 0
+    return path
+
+
+@pytest.fixture
+def balls(sample):
+    """The [balls] section that reads `sample`."""
+    return f'source = "file"\nfile = "{sample}"'
+
+
+def test_an_output_may_not_be_an_input(bpm, tmp_path, sample, balls):
+    scene = write_scene(tmp_path / "s.toml", tmp_path / "s.toml", steps=10, balls=balls)
+    text = scene.read_text()
+    r = bpm_run(bpm, scene, "--fresh")
+    assert r.returncode == 2 and 'output.file = "' in r.stderr and "is the scene file" in r.stderr
+    assert scene.read_text() == text
+    before = sample.read_bytes()
+    scene = write_scene(tmp_path / "b.toml", sample, steps=10, balls=balls)
+    r = bpm_run(bpm, scene, "--fresh")
+    assert r.returncode == 2 and "is balls.file" in r.stderr and sample.read_bytes() == before
+
+
+def test_a_file_that_is_not_a_bpm_output_is_left_alone(bpm, tmp_path, balls):
+    out = tmp_path / "notes.h5"
+    out.write_text("my notes\n")
+    scene = write_scene(tmp_path / "s.toml", out, steps=10, balls=balls)
+    r = bpm_run(bpm, scene)
+    assert r.returncode == 2 and f'output.file = "{out}" exists and is not a bpm output' in r.stderr
+    assert out.read_text() == "my notes\n"
+    h5 = tmp_path / "data.h5"
+    with h5py.File(h5, "w") as f:
+        f["x"] = [1, 2, 3]
+    r = bpm_run(bpm, write_scene(tmp_path / "t.toml", h5, steps=10, balls=balls))
+    assert r.returncode == 2 and "is not a bpm output" in r.stderr
+    with h5py.File(h5, "r") as f:
+        assert list(f) == ["x"]
+    assert bpm_run(bpm, scene, "--fresh").returncode == 0  # asked for: replaced
+    with h5py.File(out, "r") as f:
+        assert f.attrs["status"].decode() == "complete"
+
+
+def test_a_finished_run_is_kept_and_another_scenes_run_is_not_replaced(bpm, tmp_path, balls):
+    out = tmp_path / "run.h5"
+    scene = write_scene(tmp_path / "s.toml", out, steps=40, balls=balls)
+    assert bpm_run(bpm, scene).returncode == 0
+    before = out.read_bytes()
+    r = bpm_run(bpm, scene)
+    assert r.returncode == 0 and "already complete" in r.stderr and out.read_bytes() == before
+    other = write_scene(tmp_path / "s.toml", out, steps=60, balls=balls)
+    r = bpm_run(bpm, other)
+    assert r.returncode == 2 and "holds a run of another scene text" in r.stderr and out.read_bytes() == before
+    assert bpm_run(bpm, other, "--fresh").returncode == 0
+    with h5py.File(out, "r") as f:
+        assert f["history/step"][-1] == 60
+
+
+def test_an_output_in_a_missing_folder_is_refused_before_anything_runs(bpm, tmp_path):
+    scene = write_scene(tmp_path / "s.toml", tmp_path / "nowhere" / "run.h5", steps=10)
+    r = bpm_run(bpm, scene)
+    assert r.returncode == 2 and "nowhere/run.h5.lock" in r.stderr and "folder must exist" in r.stderr
+    assert list(tmp_path.iterdir()) == [scene]
+
+
+def test_a_second_writer_of_one_output_is_refused_at_once(bpm, tmp_path, balls):
+    out = tmp_path / "run.h5"
+    scene = write_scene(tmp_path / "s.toml", out, steps=10_000_000, balls=balls, output="progress_seconds = 0.2\nflush_seconds = 0.1")
+    first = subprocess.Popen([str(bpm), "run", str(scene)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        progress = 0
+        for line in first.stderr:  # wait until the first has cycled and flushed
+            progress += line.startswith("step ")
+            if progress == 2:
+                break
+        r = bpm_run(bpm, scene)
+        assert r.returncode == 2 and "is being written by another bpm process" in r.stderr
+        r = bpm_run(bpm, scene, "--fresh")  # not even --fresh takes it over
+        assert r.returncode == 2 and "another bpm process" in r.stderr
+        assert first.poll() is None
+    finally:
+        first.kill()
+        first.wait()
+    with h5py.File(out, "r") as f:  # the first run's file is intact
+        assert f.attrs["status"].decode() == "running" and f["history/step"].shape[0] > 0
+
+
+def test_output_and_sample_may_not_be_one_file(bpm, tmp_path):
+    out = tmp_path / "run.h5"
+    scene = write_scene(tmp_path / "s.toml", out, steps=10, output=f'sample = "{out}"')
+    r = bpm_run(bpm, scene)
+    assert r.returncode == 2 and "output.sample" in r.stderr and not out.exists()
+
+
+@pytest.mark.parametrize("sig, code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_a_signal_stops_after_a_step_and_the_same_command_resumes_bit_identically(bpm, tmp_path, balls, sig, code):
+    def scene(folder):
+        folder.mkdir()
+        return write_scene(folder / "s.toml", "run.h5", steps=3000, balls=balls,
+                           output="checkpoint_interval = 1000\nprogress_seconds = 0.05\nflush_seconds = 0.05")
+    whole = scene(tmp_path / "whole")
+    assert subprocess.run([str(bpm), "run", "s.toml"], cwd=whole.parent, capture_output=True).returncode == 0
+    part = scene(tmp_path / "part")
+    p = subprocess.Popen([str(bpm), "run", "s.toml"], cwd=part.parent, stdout=subprocess.DEVNULL,
+                         stderr=subprocess.PIPE, text=True)
+    for line in p.stderr:  # stop it part-way, between two checkpoints
+        if line.startswith("step ") and 1100 < int(line.split()[1]) < 2500:
+            break
+    p.send_signal(sig)
+    err = p.stderr.read()
+    assert p.wait() == code, err
+    assert "interrupted by" in err and "checkpoint written" in err
+    out = part.parent / "run.h5"
+    with h5py.File(out, "r") as f:
+        assert f.attrs["status"].decode() == "interrupted"
+        stopped_at = int(f["history/step"][-1])
+    assert stopped_at < 3000 and (part.parent / "run.h5.ckpt").exists()
+    r = subprocess.run([str(bpm), "run", "s.toml"], cwd=part.parent, capture_output=True, text=True)
+    assert r.returncode == 0 and "resuming" in r.stderr, r.stderr
+    with h5py.File(whole.parent / "run.h5", "r") as a, h5py.File(out, "r") as b:
+        assert differences(a, b) == []
