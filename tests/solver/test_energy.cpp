@@ -13,9 +13,9 @@ using bpm::test::thesis_material;
 namespace {
 constexpr double R = 2.5e-4;
 
-/// The test block, built and ready to cycle, ledger on.
-void block(Simulation& s, double damping, double platen_speed) {
-  const std::string text = bpm::test::block_scene(bpm::test::scratch("energy.h5"), 0.09e-3, 0.15e-3, damping, 10,
+/// The test block (radii rmin..rmax), built and ready to cycle, ledger on.
+void block(Simulation& s, double damping, double platen_speed, double rmin = 0.09e-3, double rmax = 0.15e-3) {
+  const std::string text = bpm::test::block_scene(bpm::test::scratch("energy.h5"), rmin, rmax, damping, 10,
                                                   "[monitors]\nenergy = true", platen_speed);
   build_simulation(parse_scene(text, "block"), s);
   REQUIRE(s.energy.on);
@@ -37,7 +37,7 @@ TEST_CASE("energy ledger closes in an elastic compression of a bonded block", "[
   CHECK(std::abs(e.residual()) < 1e-4 * e.boundary);
 }
 
-TEST_CASE("energy ledger closes within 1 % when the block is crushed and bonds break", "[energy]") {
+TEST_CASE("energy ledger closes within 1 % when the block is crushed and bonds break", "[energy][slow]") {
   Simulation s;
   block(s, 0.7, 0.5);
   for (int k = 0; k < 20000; ++k) s.cycle();
@@ -45,6 +45,21 @@ TEST_CASE("energy ledger closes within 1 % when the block is crushed and bonds b
   std::printf("crushed block: %zu cracks, E_w %.4e J, bond break %.3e, friction %.3e, damping %.3e, residual %.2e of E_w\n",
               s.cracks.size(), e.boundary, e.bond_break, e.friction, e.damping, e.residual() / e.boundary);
   REQUIRE(s.cracks.size() > 100);
+  CHECK(e.bond_break > 0.0);
+  CHECK(e.friction > 0.0);
+  CHECK(std::abs(e.residual()) < 0.01 * e.boundary);
+}
+
+TEST_CASE("energy ledger closes within 1 % when a coarse block is crushed and bonds break", "[energy]") {
+  // The case above on a block of about 140 balls (radii 0.15-0.25 mm, so a 1.7 times longer time
+  // step) for 8,000 steps, about 2 % axial strain: past the peak, with friction and breakage.
+  Simulation s;
+  block(s, 0.7, 0.5, 0.15e-3, 0.25e-3);
+  for (int k = 0; k < 8000; ++k) s.cycle();
+  const EnergyLedger& e = s.energy;
+  std::printf("crushed coarse block: %zu balls, %zu cracks, E_w %.4e J, bond break %.3e, friction %.3e, residual %.2e of E_w\n",
+              s.balls.size(), s.cracks.size(), e.boundary, e.bond_break, e.friction, e.residual() / e.boundary);
+  REQUIRE(s.cracks.size() > 50);
   CHECK(e.bond_break > 0.0);
   CHECK(e.friction > 0.0);
   CHECK(std::abs(e.residual()) < 0.01 * e.boundary);

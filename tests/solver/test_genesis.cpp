@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Material genesis (physics.md 8): ball count of corrected eq 4.1, isotropic stress installed
 // within its tolerance, floaters removed, and lab-test stop rules.
+#include <cstdio>
 #include <filesystem>
 
 #include <catch2/catch.hpp>
@@ -22,21 +23,29 @@ TEST_CASE("ball count follows the corrected eq 4.1 with E[R^3]", "[genesis]") {
   CHECK(n * 4.0 / 3.0 * M_PI * er3 == Approx(V * 0.65).epsilon(1e-3));
 }
 
-TEST_CASE("genesis installs the isotropic stress and leaves few floaters", "[genesis]") {
-  Simulation s;
+namespace {
+/// Genesis of a cylinder of radius rc and height 2 rc in its three walls at sigma_0 = 1 MPa (radii
+/// 0.1-0.28 mm, porosity 0.35, seed 3), with `rounds` stress iterations and floater rounds.
+PackingReport cylinder_genesis(Simulation& s, PackingSpec& ps, double rc, int rounds) {
   thesis_material(s, 0.7);
-  const double rc = 1.2e-3, h = 2.4e-3;
+  const double h = 2 * rc;
   Wall cyl;
   cyl.name = "cylinder", cyl.shape = WallShape::Cylinder, cyl.radius = rc, cyl.normal = Vec3::UnitZ(), cyl.height = h;
   Wall top, bottom;
   top.name = "top", top.point = Vec3(0, 0, 0.5 * h), top.normal = -Vec3::UnitZ();
   bottom.name = "bottom", bottom.point = Vec3(0, 0, -0.5 * h), bottom.normal = Vec3::UnitZ();
   s.walls = {cyl, top, bottom};
-  PackingSpec ps;
   ps.region.kind = Region::Kind::Cylinder, ps.region.radius = rc, ps.region.height = h;
   ps.rmin = 0.1e-3, ps.rmax = 0.28e-3, ps.porosity = 0.35, ps.seed = 3;
-  ps.stages = 5, ps.steps_per_stage = 300, ps.sigma0 = 1e6, ps.max_iterations = 15, ps.cycle_steps = 300;
-  const PackingReport r = pack_balls(s, ps, false);
+  ps.stages = 5, ps.steps_per_stage = 300, ps.sigma0 = 1e6, ps.max_iterations = rounds, ps.cycle_steps = 300;
+  return pack_balls(s, ps, false);
+}
+}  // namespace
+
+TEST_CASE("genesis installs the isotropic stress and leaves few floaters", "[genesis][slow]") {
+  Simulation s;
+  PackingSpec ps;
+  const PackingReport r = cylinder_genesis(s, ps, 1.2e-3, 15);
   CHECK(r.balls == static_cast<std::int64_t>(s.balls.size()));
   CHECK(mean_contact_stress(s, ps.region.volume()) == Approx(1e6).epsilon(0.01));
   CHECK(r.mean_stress == Approx(1e6).epsilon(0.01));
@@ -45,6 +54,23 @@ TEST_CASE("genesis installs the isotropic stress and leaves few floaters", "[gen
   CHECK(r.floaters_final <= static_cast<std::int64_t>(0.05 * s.balls.size()));
   CHECK(r.porosity > r.porosity_packed);  // the packing was over-compressed and relaxed to 1 MPa
   for (double mu : s.balls.mu) REQUIRE(mu == 0.6);  // friction back on after genesis
+}
+
+TEST_CASE("genesis of a small cylinder installs the isotropic stress and treats its floaters", "[genesis]") {
+  // The case above in a cylinder of 0.8 mm radius (about a third of its balls) with 5 rounds.
+  Simulation s;
+  PackingSpec ps;
+  const PackingReport r = cylinder_genesis(s, ps, 0.8e-3, 5);
+  std::printf("small cylinder genesis: %lld balls, mean stress %.4g Pa, floaters %lld -> %lld, porosity %.4f -> %.4f\n",
+              static_cast<long long>(r.balls), r.mean_stress, static_cast<long long>(r.floaters_initial),
+              static_cast<long long>(r.floaters_final), r.porosity_packed, r.porosity);
+  CHECK(r.balls == static_cast<std::int64_t>(s.balls.size()));
+  CHECK(mean_contact_stress(s, ps.region.volume()) == Approx(1e6).epsilon(0.01));
+  CHECK(r.mean_stress == Approx(1e6).epsilon(0.01));
+  CHECK(r.floaters_final == static_cast<std::int64_t>(floaters(s, ps.floater_contacts).size()));
+  CHECK(r.floaters_final < r.floaters_initial);
+  CHECK(r.porosity > r.porosity_packed);
+  for (double mu : s.balls.mu) REQUIRE(mu == 0.6);
 }
 
 TEST_CASE("stop rules end a run after the peak or at an axial strain", "[stop]") {
@@ -128,7 +154,7 @@ TEST_CASE("post-peak stop: ends past the peak once enough bonds have broken", "[
   if (later.steps < 60000) CHECK(c2.size() >= static_cast<std::size_t>(needed));
 }
 
-TEST_CASE("a genesis interrupted after a stage or a floater round resumes to the same sample, bit for bit", "[genesis][checkpoint]") {
+TEST_CASE("a genesis interrupted after a stage or a floater round resumes to the same sample, bit for bit", "[genesis][checkpoint][slow]") {
   // The test block packed at 1 MPa with floater rounds; killed (the testing hook) after stage 2
   // (stress installed) and after the first floater round, each resumed by running it again.
   auto scene = [](const std::string& name) {
