@@ -131,7 +131,7 @@ TEST_CASE("insertion fills voids toward the target porosity without overlaps", "
   CHECK(counted.balls.size() == n0 + 25);
 }
 
-TEST_CASE("genesis step 4 ends at sigma_0 and counts its floaters", "[porosity_reduction]") {
+TEST_CASE("genesis step 4 ends at sigma_0 and counts its floaters", "[porosity_reduction][slow]") {
   Simulation s = packed();
   const PackingSpec ps = spec(true, 8);
   PackingReport r;
@@ -165,7 +165,7 @@ TEST_CASE("genesis step 4 ends at sigma_0 and counts its floaters", "[porosity_r
 }
 
 TEST_CASE("genesis with porosity_reduction is steps 1-3 then step 4, the same balls for the same seed",
-          "[porosity_reduction]") {
+          "[porosity_reduction][slow]") {
   // pack_balls with the table (3 rounds) against step 4 on a copy of steps 1-3 packed without it.
   Simulation s = box();
   const PackingSpec ps = spec(true, 3);

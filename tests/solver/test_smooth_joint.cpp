@@ -380,7 +380,7 @@ TEST_CASE("energy ledger closes while a block slides on a joint; friction = mu N
   CHECK(std::abs(e.residual()) < 1e-4 * e.body);
 }
 
-TEST_CASE("a jointed run resumes from its checkpoint bit-identically and threads do not matter", "[smooth_joint][checkpoint]") {
+TEST_CASE("a jointed run resumes from its checkpoint bit-identically and threads do not matter", "[smooth_joint][checkpoint][slow]") {
   const std::string joint =
       "\n[[joints]]\ntype = \"disc\"\ncentre = [1.0e-3, 1.0e-3, 1.0e-3]\nradius = 0.8e-3\ndip = 60.0\n"
       "dip_direction = 90.0\nmu = 0.2\ndilation = 5.0\n";
@@ -509,7 +509,7 @@ TEST_CASE("a spinning pair on an oblique joint keeps its energy: the springs see
   CHECK(std::abs(p.residual_end) < 2e-2);
 }
 
-TEST_CASE("the spinning pair's energy error converges at first order in the time step", "[smooth_joint][energy]") {
+TEST_CASE("the spinning pair's energy error converges at first order in the time step", "[smooth_joint][energy][slow]") {
   // The collision lasts about 1.8e-7 s, 2.4 critical steps: 1 to 3 steps at the default safety 0.8.
   // While the balls touch, the residual (work and energies at staggered half steps) is O(dt); what
   // is left after parting is that transient sampled at the parting step, so its size at a given dt

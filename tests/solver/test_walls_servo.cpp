@@ -64,7 +64,7 @@ TEST_CASE("servo on a one-ball column reaches the target stress within 1 % witho
   CHECK(s.walls[0].normal_force == Approx(1.0).epsilon(0.01));
 }
 
-TEST_CASE("cylinder servo holds 10 MPa within 1 % while platens compress a bonded sample", "[servo]") {
+TEST_CASE("cylinder servo holds 10 MPa within 1 % while platens compress a bonded sample", "[servo][slow]") {
   Simulation s;
   thesis_material(s, 0.7);
   s.bond.sigma_c_sd = s.bond.tau_c_sd = 35e6;
