@@ -1,6 +1,7 @@
 # bpm: bonded-particle model solver and the reproduction of Chorney (2014), chapters 4-7.
 #   make deps    install what is missing (Debian packages, Python venv); quick when nothing is
-#   make test    build everything and run the whole suite (Catch2 + pytest)
+#   make test      build everything and run the fast tier: Catch2 cases not tagged [slow], pytest -m "not slow"
+#   make test-all  build everything and run the whole suite, slow cases included (tests/README.md)
 #   make bench   throughput and memory benchmark (JSON under bench/out/)
 #   make chN     regenerate chapter N's tables and figures under figures/chN (SIZE=small|full)
 
@@ -55,7 +56,16 @@ build: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
 
+# OpenMP threads that wait sleep instead of spinning: on cores that other work shares, spinning
+# threads hold up the ones they wait for (a genesis of the 645-ball test block, 2 threads on 2 cores
+# that other runs shared: 11 s spinning, 0.5 s sleeping).
+test test-all: export OMP_WAIT_POLICY := passive
 test: build
+	$(BUILD)/tests/bpm_tests "~[slow]"
+	$(PY) -m pytest -q -m "not slow" analysis tests/python
+
+.PHONY: test-all
+test-all: build
 	$(BUILD)/tests/bpm_tests
 	$(PY) -m pytest -q analysis tests/python
 
