@@ -15,7 +15,7 @@ LAUNCH ?=
 BPM := $(BUILD)/solver/bpm
 
 APT_PACKAGES := build-essential cmake pkg-config git libeigen3-dev libhdf5-dev catch2 libtomlplusplus-dev
-PY_PACKAGES := numpy scipy matplotlib h5py obspy pytest
+PY_PACKAGES := numpy scipy matplotlib h5py obspy pytest tomli-w
 
 # $(call run_scene,CHAPTER,RUNDIR,NAME): run RUNDIR/NAME.toml into NAME.h5 (log NAME.log). The stamp
 # NAME.done holds the scene text's sha256, so a run is not redone where Make's time stamps alone would
@@ -46,9 +46,11 @@ deps: $(VENV)/.stamp
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
 	fi
 
-$(VENV)/.stamp: Makefile
+# bpm_analysis is installed editable, so every script imports it (and `experiments`, run from the
+# repository root as `python -m experiments.chN.NAME`) without path edits.
+$(VENV)/.stamp: Makefile analysis/pyproject.toml
 	@test -x $(PY) || python3 -m venv $(VENV)
-	$(PY) -m pip install -q --disable-pip-version-check $(PY_PACKAGES)
+	$(PY) -m pip install -q --disable-pip-version-check $(PY_PACKAGES) -e analysis
 	@touch $@
 
 build: deps

@@ -1,0 +1,1 @@
+"""What every chapter pipeline shares: scenes as data written as TOML, the run recipe, calibration."""
