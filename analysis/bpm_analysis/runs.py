@@ -1,5 +1,6 @@
 """Run bookkeeping shared by the chapter pipelines: whether a run finished, whether two scenes are
-the same run, and where a finished copy of a run already lies.
+the same run, where a finished copy of a run already lies, and what an output file records about
+its run (provenance, wall time, genesis attributes, when loading starts).
 
 A run is a scene file NAME.toml with its output [output].file; the Makefile's run recipe marks it
 finished with NAME.done, which holds the sha256 of NAME.toml (`sha256sum` format).
@@ -9,8 +10,10 @@ from __future__ import annotations
 import hashlib
 import pathlib
 import tomllib
+from dataclasses import dataclass
 
 import h5py
+import numpy as np
 
 
 def run_complete(path) -> bool:
@@ -53,3 +56,53 @@ def finished_same_run(text, dirs):
                     run_complete(scene.parent / tomllib.loads(other)["output"]["file"]):
                 return scene
     return None
+
+
+def _value(v):
+    """An HDF5 attribute as a Python value: strings decoded, numpy scalars unwrapped."""
+    if isinstance(v, bytes):
+        return v.decode()
+    return v.item() if isinstance(v, np.generic) else v
+
+
+@dataclass(frozen=True)
+class RunInfo:
+    """What a solver output file says about its run: /provenance, the root attributes, the wall time."""
+    status: str
+    stop_reason: str
+    wall_seconds: float        # NaN where the file does not record it
+    scene_text: str
+    scene_path: str
+    seed: int | None
+    solver_version: str
+    git_commit: str
+    created_utc: str
+
+    @property
+    def scene(self) -> dict:
+        return tomllib.loads(self.scene_text)
+
+
+def run_info(path) -> RunInfo:
+    """The run metadata of a solver output file. `wall_seconds` is read from /provenance and, in
+    files written before it moved there, from the root attributes."""
+    with h5py.File(path, "r") as f:
+        prov = {k: _value(v) for k, v in f["provenance"].attrs.items()} if "provenance" in f else {}
+        root = {k: _value(v) for k, v in f.attrs.items()}
+    return RunInfo(status=root.get("status", ""), stop_reason=root.get("stop_reason", ""),
+                   wall_seconds=float(prov.get("wall_seconds", root.get("wall_seconds", float("nan")))),
+                   scene_text=prov.get("scene_text", ""), scene_path=prov.get("scene_path", ""),
+                   seed=prov.get("seed"), solver_version=prov.get("solver_version", ""),
+                   git_commit=prov.get("git_commit", ""), created_utc=prov.get("created_utc", ""))
+
+
+def genesis_attributes(path) -> dict:
+    """The /genesis attributes of a genesis run (balls, porosity_packed, porosity, floaters_final, ...)."""
+    with h5py.File(path, "r") as f:
+        return {k: _value(v) for k, v in f["genesis"].attrs.items()}
+
+
+def loading_start_step(scene: dict) -> int:
+    """The step at which a compression test's axial loading starts: walls with a servo phase of
+    `steps` steps are stress-controlled that long before their prescribed motion (0: no such phase)."""
+    return max((int(w.get("servo", {}).get("steps", 0)) for w in scene.get("walls", [])), default=0)
