@@ -1,12 +1,10 @@
 """Chapter 4 tables and figures (thesis 4.1-4.6) from the runs of one size.
 
-Usage: python figures.py SIZE RUNDIR FIGDIR. Every table is written as CSV and Markdown beside
-the thesis' numbers with relative differences; figures are PNG; FIGDIR/README.md summarises.
+Usage: python -m experiments.ch4.figures SIZE RUNDIR FIGDIR. Every table is written as CSV and
+Markdown beside the thesis' numbers (experiments/ch4/reference/) with relative differences; figures
+are PNG; FIGDIR/README.md summarises. Each table and figure is one function of the runs it uses.
 """
-import csv
-import json
 import pathlib
-import re
 import sys
 
 import h5py
@@ -15,156 +13,125 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-
-HERE = pathlib.Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parents[1] / "analysis"))
-sys.path.insert(0, str(HERE))
 from bpm_analysis import lab, mohr, runs  # noqa: E402
 from bpm_analysis.tables import rel, write_table  # noqa: E402
-from scenes import CONFINE_STEPS, CONFINEMENTS_MPA, RATIOS, SIZES, STRAIN_RATE, TABLE_4_3, sweep_run  # noqa: E402
 
-REF = HERE / "reference"
+from experiments.ch4.scenes import CONFINEMENTS_MPA, RATIOS, SIZES, STRAIN_RATE, TABLE_4_3, sweep_run  # noqa: E402
+from experiments.common import report  # noqa: E402
+from experiments.common.compression import Compression  # noqa: E402
+
+THESIS = report.micro_parameters("ch4", "table_4_3.csv")
 
 
 def read_ref(name):
-    with open(REF / name, newline="") as f:
-        return list(csv.DictReader(f))
+    return report.read_ref("ch4", name)
 
 
-def wall_seconds(rundir, name):
-    log = rundir / f"{name}.log"
-    m = re.search(r"([0-9.]+) s wall", log.read_text()) if log.exists() else None
-    return float(m.group(1)) if m else float("nan")
-
-
-def genesis_attrs(path):
-    with h5py.File(path, "r") as f:
-        return {k: float(v) for k, v in f["genesis"].attrs.items()}
-
-
-def table_4_1(size, rundir, figdir):
-    """Table 4.1; a row whose genesis has not finished (figures.py run by hand while a full-size sweep
-    goes on: Make runs it only when all have) is left empty and named in the README."""
+def table_4_1(sweep, figdir):
+    """Table 4.1 from the genesis runs of the radius-ratio sweep ({ratio: run file}); a row whose genesis
+    has not finished (figures.py run by hand while a full-size sweep goes on: Make runs it only when all
+    have) is left empty and named in the README."""
     ref = {float(r["Rmax_over_Rmin"]): r for r in read_ref("table_4_1.csv")}
     rows = []
-    for ratio in RATIOS:
+    for ratio, path in sweep.items():
         t = ref[ratio]
         ti, tf = float(t["initial_porosity"]), float(t["final_porosity"])
-        path = rundir / f"{sweep_run(size, ratio)}.h5"
         if not runs.run_complete(path):
             rows.append([ratio, "", "", ti, "", "", tf, "", ""])
             continue
-        g = genesis_attrs(path)
+        g = runs.genesis_attributes(path)
         rows.append([ratio, int(g["balls"]), g["porosity_packed"], ti, rel(g["porosity_packed"], ti), g["porosity"], tf,
                      rel(g["porosity"], tf), int(g["floaters_final"])])
     write_table(figdir, "table_4_1", ["Rmax/Rmin", "balls", "porosity after packing", "thesis initial", "rel. diff",
                                       "final porosity", "thesis final", "rel. diff", "floaters left"], rows,
-                "Table 4.1: radius ratio against packing porosity (R_max = 0.392 mm fixed)")
+                f"Table 4.1: radius ratio against packing porosity (R_max = {THESIS['rmax'] * 1e3:g} mm fixed)")
     return rows
 
 
-def table_4_3(rundir, figdir):
+def table_4_3(cal, figdir):
     """Thesis Table 4.3 beside the micro-parameters our calibration found, and its iterations."""
-    cal = json.loads((rundir / "calibration.json").read_text())
-    m, c = TABLE_4_3, {**TABLE_4_3, **cal["params"]}
-    rows = [["rho_p [kg/m3]", m["density"], c["density"]], ["E_c [GPa]", m["Ec"] / 1e9, c["Ec"] / 1e9],
-            ["k_n/k_s", m["kn_ks"], c["kn_ks"]], ["mu", m["mu"], c["mu"]], ["lambda_bar", m["lam"], c["lam"]],
-            ["E_c_bar [GPa]", m["Ec_bar"] / 1e9, c["Ec_bar"] / 1e9], ["k_n_bar/k_s_bar", m["kn_ks_bar"], c["kn_ks_bar"]],
-            ["sigma_c_bar mean [MPa]", m["sigma_c"] / 1e6, c["sigma_c"] / 1e6],
-            ["sigma_c_bar sd [MPa]", m["sigma_sd"] / 1e6, c["sigma_sd"] / 1e6],
-            ["tau_c_bar mean [MPa]", m["tau_c"] / 1e6, c["tau_c"] / 1e6], ["tau_c_bar sd [MPa]", m["tau_sd"] / 1e6, c["tau_sd"] / 1e6],
-            ["R_min [mm]", m["rmin"] * 1e3, c["rmin"] * 1e3], ["R_max [mm]", m["rmax"] * 1e3, c["rmax"] * 1e3],
-            ["sigma_0 [MPa]", m["sigma0"] / 1e6, c["sigma0"] / 1e6], ["damping alpha", m["damping"], c["damping"]]]
-    rows = [[k, a, b, rel(b, a)] for k, a, b in rows]
-    state = "converged" if cal["converged"] else "NOT converged"
-    write_table(figdir, "table_4_3", ["micro-parameter", "thesis Table 4.3", "calibrated here", "rel. diff"], rows,
-                f"Table 4.3: micro-parameters, thesis (PFC3D) and this work's calibration ({state}, "
-                f"{len(cal['iterations'])} uniaxial tests, tolerance {100 * cal['tolerance']:g} %)")
+    m, c = THESIS, {**TABLE_4_3, **cal["params"]}
+    keys = ["density", "Ec", "kn_ks", "mu", "lam", "Ec_bar", "kn_ks_bar", "sigma_c", "sigma_sd", "tau_c", "tau_sd",
+            "rmin", "rmax", "sigma0", "damping"]
+    # values in the table's units, the relative difference of those (as the committed tables have it)
+    scale = {"Ec": 1e9, "Ec_bar": 1e9, "sigma_c": 1e6, "sigma_sd": 1e6, "tau_c": 1e6, "tau_sd": 1e6, "sigma0": 1e6}
+    rows = []
+    for k in keys:
+        a, b = (m[k] * 1e3, c[k] * 1e3) if k in ("rmin", "rmax") else (m[k] / scale.get(k, 1), c[k] / scale.get(k, 1))
+        rows.append([report.PARAMETERS[k][0], a, b, rel(b, a)])
+    report.micro_parameter_table(figdir, "table_4_3", rows, "thesis Table 4.3",
+                                 "Table 4.3: micro-parameters, thesis (PFC3D) and this work's calibration", cal)
     t = cal["targets"]
-    it = [[i["iteration"], i["E"] / 1e9, 100 * i["error"]["E"], i["nu"], 100 * i["error"]["nu"], i["ucs"] / 1e6,
-           100 * i["error"]["ucs"]] for i in cal["iterations"]]
-    write_table(figdir, "table_4_3_calibration", ["test", "E [GPa]", "E error [%]", "nu", "nu error [%]", "UCS [MPa]",
-                                                  "UCS error [%]"], it,
-                f"Calibration to the Piceance sandstone (Senseny 1983): E {t['E'] / 1e9:g} GPa, nu {t['nu']:g}, "
-                f"UCS {t['ucs'] / 1e6:g} MPa; test 1 uses thesis Table 4.3")
-    return cal
+    report.calibration_iterations_table(figdir, "table_4_3_calibration", cal,
+                                        f"Calibration to the Piceance sandstone (Senseny 1983): E {t['E'] / 1e9:g} GPa, "
+                                        f"nu {t['nu']:g}, UCS {t['ucs'] / 1e6:g} MPa; test 1 uses thesis Table 4.3")
 
 
-def table_4_2(rundir, figdir, res):
-    """Porosity reduction (thesis 4.4): the 10 MPa triaxial test before and after inserting balls.
-    Written only when `make ch4-porosity` has run (None otherwise)."""
-    out = rundir / "triaxial_10_reduced.h5"
-    if not (rundir / "triaxial_10_reduced.done").exists():
-        return None
-    c = lab.read_curve(out, cylinder="cylinder")
-    after = lab.analyse(c, start=loading_start(c, 10))
-    (c0, before) = res[10]
-    g0, g1 = genesis_attrs(rundir / "genesis.h5"), genesis_attrs(rundir / "genesis_reduced.h5")
+def table_4_2(before, after, genesis_before, genesis_after, figdir):
+    """Porosity reduction (thesis 4.4): the 10 MPa triaxial test (Compression) before and after inserting
+    balls, with the geneses' run files; Table 4.2 and Fig 4.2."""
+    g0, g1 = runs.genesis_attributes(genesis_before), runs.genesis_attributes(genesis_after)
     ref = {r["sample"]: r for r in read_ref("table_4_2.csv")}
     rows = []
-    for label, g, r, t in (("before insertion", g0, before, ref["before_insertion"]), ("after insertion", g1, after, ref["after_insertion"])):
+    for label, g, r, t in (("before insertion", g0, before.res, ref["before_insertion"]),
+                           ("after insertion", g1, after.res, ref["after_insertion"])):
         rows.append([label, int(g["balls"]), g["porosity"], float(t["porosity"]), r.peak_stress / 1e6, float(t["peak_stress_MPa"]),
                      rel(r.peak_stress / 1e6, float(t["peak_stress_MPa"])), r.E / 1e9, float(t["E_GPa"]), r.nu, float(t["nu"]),
                      int(g.get("floaters_final", 0))])
+    thesis_E = [float(t["E_GPa"]) for t in ref.values()]
     write_table(figdir, "table_4_2", ["sample", "balls", "porosity", "thesis porosity", "peak [MPa]", "thesis peak", "rel. diff",
                                       "E [GPa]", "thesis E", "nu", "thesis nu", "floaters left"], rows,
                 "Table 4.2: 10 MPa triaxial test before and after the porosity-reduction insertion (thesis 4.4; the "
-                "thesis used an older parameter set, E about 17-18 GPa, so compare the changes, not the values)")
+                f"thesis used an older parameter set, E about {min(thesis_E):.0f}-{max(thesis_E):.0f} GPa, so compare "
+                "the changes, not the values)")
+    fig_4_2(before, after, g0, g1, figdir)
+    return rows
+
+
+def fig_4_2(before, after, genesis_before, genesis_after, figdir):
+    """Stress-strain curves of the 10 MPa tests before and after the insertion (genesis attributes beside)."""
     fig, axs = plt.subplots(1, 2, figsize=(10, 4.2), constrained_layout=True, sharey=True)
-    for ax, (curve, label, g) in zip(axs, ((c0, "before", g0), (c, "after", g1))):
-        i0 = loading_start(curve, 10)
-        e = curve.axial_strain[i0:] - curve.axial_strain[i0]
-        ax.plot(e * 100, curve.axial_stress[i0:] / 1e6)
+    for ax, (t, label, g) in zip(axs, ((before, "before", genesis_before), (after, "after", genesis_after))):
+        ax.plot(t.strain * 100, t.stress / 1e6)
         ax.set_title(f"{label} insertion: {int(g['balls'])} balls, porosity {g['porosity']:.3f}", fontsize=10)
         ax.set_xlabel("axial strain [%] (from the start of axial loading)")
     axs[0].set_ylabel("axial stress sigma_1 [MPa]")
     fig.suptitle("10 MPa triaxial test before and after porosity reduction (thesis Fig 4.2)")
     fig.savefig(figdir / "fig_4_2_porosity_reduction.png", dpi=150)
     plt.close(fig)
-    return rows
 
 
-def quasi_static(rundir, figdir, res, r0):
-    """Speed against error: the uniaxial test at the production loading rate and at half of it."""
-    half = lab.analyse(lab.read_curve(rundir / "uniaxial_half_rate.h5", gauge="gauge", specimen_radius=r0))
-    full = res[0][1]
+def quasi_static(production, half_rate, specimen_radius, figdir):
+    """Speed against error: the uniaxial test (Compression) at the production loading rate and the run
+    file of the one at half of it."""
+    half = lab.analyse(lab.read_curve(half_rate, gauge="gauge", specimen_radius=specimen_radius))
+    full = production.res
     rows = []
     for name, a, b, unit, scale in (("UCS", full.peak_stress, half.peak_stress, "MPa", 1e-6), ("E", full.E, half.E, "GPa", 1e-9),
                                     ("nu", full.nu, half.nu, "-", 1.0)):
         rows.append([f"{name} [{unit}]", a * scale, b * scale, rel(a, b)])
-    rows.append(["run time [s]", wall_seconds(rundir, "uniaxial"), wall_seconds(rundir, "uniaxial_half_rate"),
-                 rel(wall_seconds(rundir, "uniaxial"), wall_seconds(rundir, "uniaxial_half_rate"))])
+    wa, wb = runs.run_info(production.path).wall_seconds, runs.run_info(half_rate).wall_seconds
+    rows.append(["run time [s]", wa, wb, rel(wa, wb)])
     write_table(figdir, "quasi_static", ["quantity", "production rate", "half rate", "rel. diff"], rows,
                 "Quasi-static check: uniaxial test at the production platen speed (strain rate "
                 f"{STRAIN_RATE:g}/s) and at half of it (aim: UCS and E within 3 %)")
     return rows
 
 
-def compression_results(rundir, r0):
-    out = {0: lab.read_curve(rundir / "uniaxial.h5", gauge="gauge", specimen_radius=r0)}
-    for s3 in CONFINEMENTS_MPA:
-        out[s3] = lab.read_curve(rundir / f"triaxial_{s3}.h5", cylinder="cylinder")
-    return {k: (c, lab.analyse(c, start=loading_start(c, k))) for k, c in out.items()}
-
-
-def loading_start(curve, sigma3):
-    """History row where axial loading starts: after the servo confinement of triaxial tests."""
-    return int(np.searchsorted(curve.step, CONFINE_STEPS)) if sigma3 else 0
-
-
-def confinement_error(curve, sigma3):
+def confinement_error(test, sigma3):
     """Largest relative error [%] of the servo cylinder's stress from the start of axial loading to the end."""
     if not sigma3:
         return np.nan
-    return 100 * float(np.max(np.abs(curve.confinement[loading_start(curve, sigma3):] / (sigma3 * 1e6) - 1)))
+    return 100 * float(np.max(np.abs(test.curve.confinement[test.i0:] / (sigma3 * 1e6) - 1)))
 
 
-def table_4_5(res, figdir):
+def table_4_5(tests, figdir):
+    """Tables 4.4 and 4.5 from the compression tests {sigma3 [MPa]: Compression}."""
     thesis = {int(float(r["confinement_MPa"])): r for r in read_ref("table_4_5.csv")}
     labv = {int(float(r["confinement_MPa"])): r for r in read_ref("table_4_4.csv")}
     rows = []
-    for s3, (c, r) in res.items():
-        t, L = thesis[s3], labv[s3]
+    for s3, c in tests.items():
+        r, t, L = c.res, thesis[s3], labv[s3]
         pk, E = r.peak_stress / 1e6, r.E / 1e9
         rows.append([s3, pk, float(t["peak_stress_MPa"]), rel(pk, float(t["peak_stress_MPa"])), float(L["peak_stress_MPa"]),
                      rel(pk, float(L["peak_stress_MPa"])), E, float(t["E_GPa"]), rel(E, float(t["E_GPa"])), r.nu,
@@ -177,12 +144,16 @@ def table_4_5(res, figdir):
                 "Tables 4.4 and 4.5: peak stress, E and nu against confinement (model, thesis PFC3D, laboratory)",
                 ["max sigma3 error: the largest abs(sigma3 / target - 1) of the servo cylinder from the start of axial loading "
                  "to the end of the test (aim: 1 %)."])
-    return rows, thesis, labv
+    return rows
 
 
-def envelope(res, thesis, labv, figdir):
-    s3 = np.array(sorted(res)) * 1.0
-    fits = {"this work": (s3, np.array([res[k][1].peak_stress / 1e6 for k in sorted(res)])),
+def envelope(tests, figdir):
+    """Mohr-Coulomb fits of the peaks of the compression tests {sigma3: Compression}, the thesis' and the
+    laboratory's; the table and the envelope figure."""
+    thesis = {int(float(r["confinement_MPa"])): r for r in read_ref("table_4_5.csv")}
+    labv = {int(float(r["confinement_MPa"])): r for r in read_ref("table_4_4.csv")}
+    s3 = np.array(sorted(tests)) * 1.0
+    fits = {"this work": (s3, np.array([tests[k].res.peak_stress / 1e6 for k in sorted(tests)])),
             "thesis (PFC3D)": (s3, np.array([float(thesis[int(k)]["peak_stress_MPa"]) for k in s3])),
             "laboratory (Senseny 1983)": (s3, np.array([float(labv[int(k)]["peak_stress_MPa"]) for k in s3]))}
     rows = []
@@ -204,7 +175,21 @@ def envelope(res, thesis, labv, figdir):
     return rows
 
 
-def fig_4_3(curve, r, figdir):
+def thesis_uniaxial():
+    """Thesis Table 4.5's 0 MPa row as printed: UCS [MPa], E [GPa], nu."""
+    t = next(r for r in read_ref("table_4_5.csv") if float(r["confinement_MPa"]) == 0)
+    return t["peak_stress_MPa"], t["E_GPa"], t["nu"]
+
+
+def lab_uniaxial():
+    """Senseny's (1983) laboratory UCS [MPa], E [GPa] and nu (Table 4.4's 0 MPa row) as printed."""
+    t = next(r for r in read_ref("table_4_4.csv") if float(r["confinement_MPa"]) == 0)
+    return t["peak_stress_MPa"], t["E_GPa"], t["nu"]
+
+
+def fig_4_3(uniaxial, figdir):
+    """Stress against the axial, radial and volumetric strain of the uniaxial test (Compression)."""
+    curve, r = uniaxial.curve, uniaxial.res
     fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
     s = curve.axial_stress / 1e6
     ax.plot(curve.axial_strain * 100, s, label="axial strain")
@@ -214,18 +199,19 @@ def fig_4_3(curve, r, figdir):
     ax.text(ax.get_xlim()[0], r.crack_initiation / 1e6, " crack initiation", va="bottom", fontsize=8, color="grey")
     ax.set_xlabel("strain [%]")
     ax.set_ylabel("axial stress [MPa]")
+    ucs, E, nu = thesis_uniaxial()
     ax.set_title(f"Uniaxial test: UCS {r.peak_stress / 1e6:.1f} MPa, E {r.E / 1e9:.1f} GPa, nu {r.nu:.3f}\n"
-                 "(thesis Fig 4.3: 174.9 MPa, 39.0 GPa, 0.26)", fontsize=10)
+                 f"(thesis Fig 4.3: {ucs} MPa, {E} GPa, {nu})", fontsize=10)
     ax.legend(fontsize=8)
     fig.savefig(figdir / "fig_4_3_uniaxial.png", dpi=150)
     plt.close(fig)
 
 
-def fig_4_4(res, figdir):
+def fig_4_4(tests, figdir):
+    """Stress-strain curves of the compression tests {sigma3: Compression} from the start of loading."""
     fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
-    for s3, (c, r) in sorted(res.items()):
-        i0 = loading_start(c, s3)
-        ax.plot((c.axial_strain[i0:] - c.axial_strain[i0]) * 100, c.axial_stress[i0:] / 1e6, label=f"{s3} MPa")
+    for s3, t in sorted(tests.items()):
+        ax.plot(t.strain * 100, t.stress / 1e6, label=f"{s3} MPa")
     ax.set_xlabel("axial strain [%] (from the start of axial loading)")
     ax.set_ylabel("axial stress sigma_1 [MPa]")
     ax.set_title("Stress against strain at different confinements (thesis Fig 4.4)")
@@ -235,8 +221,9 @@ def fig_4_4(res, figdir):
     plt.close(fig)
 
 
-def fig_sample(rundir, figdir):
-    with h5py.File(rundir / "genesis.h5", "r") as f:
+def fig_sample(genesis, figdir):
+    """The genesis run's sample (Fig 4.1b), its front half."""
+    with h5py.File(genesis, "r") as f:
         s = f["snapshots/000000"]
         x, r = s["position"][:], s["radius"][:]
     fig = plt.figure(figsize=(5, 6.5), constrained_layout=True)
@@ -252,8 +239,9 @@ def fig_sample(rundir, figdir):
     plt.close(fig)
 
 
-def fig_cracks(rundir, figdir):
-    with h5py.File(rundir / "uniaxial.h5", "r") as f:
+def fig_cracks(uniaxial, figdir):
+    """Side views of the cracks of the uniaxial test's run file."""
+    with h5py.File(uniaxial, "r") as f:
         p, mode = f["cracks/position"][:], f["cracks/mode"][:]
         x0 = f["snapshots/000000/position"][:]
     fig, axs = plt.subplots(1, 2, figsize=(8, 6), constrained_layout=True, sharey=True)
@@ -271,93 +259,167 @@ def fig_cracks(rundir, figdir):
     plt.close(fig)
 
 
-def brazilian(rundir, figdir, size):
-    g = SIZES[size]
-    D, t = 2 * g["disc_radius"], g["disc_thickness"]
-    P, _, _ = lab.read_brazilian(rundir / "brazilian.h5")
-    T0 = mohr.brazilian_tensile_strength(P, D, t) / 1e6
-    T224 = mohr.brazilian_thesis_eq224(P, D, t) / 1e6
-    rows = [["peak load [N]", P, "", ""], ["2P/(pi D t) [MPa]", T0, 49.9 / 3, rel(T0, 49.9 / 3)],
-            ["thesis eq 2.24, 3W/(pi R) [MPa]", T224, 49.9, rel(T224, 49.9)], ["laboratory [MPa]", 13.77, "", ""]]
+def thesis_brazilian():
+    """The thesis' Brazilian strength by its eq 2.24, that over the formula's factor 3, and the laboratory's [MPa]."""
+    n = report.numbers("ch4")
+    t224 = n["model_brazilian_tensile_strength"]
+    return t224, t224 / n["brazilian_formula_eq2.24_factor"], n["lab_tensile_strength_Senseny1983"]
+
+
+def brazilian(path, diameter, thickness, figdir):
+    """The Brazilian test's run file on a disc of the given diameter and thickness [m]."""
+    P, _, _ = lab.read_brazilian(path)
+    T0 = mohr.brazilian_tensile_strength(P, diameter, thickness) / 1e6
+    T224 = mohr.brazilian_thesis_eq224(P, diameter, thickness) / 1e6
+    th224, th0, lab_t = thesis_brazilian()
+    rows = [["peak load [N]", P, "", ""], ["2P/(pi D t) [MPa]", T0, th0, rel(T0, th0)],
+            ["thesis eq 2.24, 3W/(pi R) [MPa]", T224, th224, rel(T224, th224)], ["laboratory [MPa]", lab_t, "", ""]]
     write_table(figdir, "brazilian", ["quantity", "this work", "thesis", "rel. diff"], rows,
-                f"Brazilian test: disc D = {D * 1e3:g} mm, t = {t * 1e3:g} mm (thesis geometry not stated)")
+                f"Brazilian test: disc D = {diameter * 1e3:g} mm, t = {thickness * 1e3:g} mm (thesis geometry not stated)")
     return T0, T224
+
+
+# ----------------------------------------------------------------------------------------------
+# README: one function per part
+def partial_note(size, t41):
+    pending = [r[0] for r in t41 if r[1] == ""]
+    if not pending:
+        return []
+    return [f"**Partial**: Table 4.1's R_max/R_min = {', '.join(f'{r:g}' for r in pending)}: "
+            f"{'these geneses were' if len(pending) > 1 else 'this genesis was'} still running "
+            "when this file was written (by `experiments/ch4/figures.py`); `make ch4 SIZE=" + size + "` continues it "
+            "and writes it again.", ""]
+
+
+def calibration_line(cal):
+    ucs, E, nu = lab_uniaxial()
+    first = cal["iterations"][0]
+    return (f"- Calibration to the Piceance sandstone (E {E} GPa, nu {nu}, UCS {ucs} MPa): "
+            f"{'converged' if cal['converged'] else 'not converged'} in {len(cal['iterations'])} uniaxial tests; thesis "
+            f"Table 4.3 gave E {first['E'] / 1e9:.1f} GPa, nu {first['nu']:.3f}, UCS "
+            f"{first['ucs'] / 1e6:.1f} MPa here; the calibrated set scales E_c by "
+            f"{cal['params']['Ec'] / THESIS['Ec']:.3f}, k_n/k_s by {cal['params']['kn_ks'] / THESIS['kn_ks']:.3f} and "
+            f"the bond strengths by {cal['params']['sigma_c'] / THESIS['sigma_c']:.3f} (table_4_3).")
+
+
+def sample_line(gen, g):
+    final = next(r["final_porosity"] for r in read_ref("table_4_1.csv") if float(r["Rmax_over_Rmin"]) == RATIOS[0])
+    return (f"- Sample: {int(gen['balls'])} balls in a cylinder r = {g['radius'] * 1e3:g} mm, h = {g['height'] * 1e3:g} mm; "
+            f"porosity {gen['porosity_packed']:.4f} after packing and {gen['porosity']:.4f} after installing "
+            f"{gen['mean_stress'] / 1e6:.3f} MPa of isotropic stress (target {THESIS['sigma0'] / 1e6:g} MPa) with "
+            f"{int(gen['floaters_final'])} floaters left (thesis: about {report.numbers('ch4')['min_particle_count']:,.0f} "
+            f"balls, final porosity {final}).")
+
+
+def uniaxial_line(u):
+    (ucs, E, nu), (tu, tE, tnu) = lab_uniaxial(), thesis_uniaxial()
+    return (f"- Uniaxial: UCS {u.peak_stress / 1e6:.1f} MPa, E {u.E / 1e9:.1f} GPa, nu {u.nu:.3f} "
+            f"(laboratory {ucs} MPa, {E} GPa, {nu}: {100 * rel(u.peak_stress / 1e6, float(ucs)):+.1f} %, "
+            f"{100 * rel(u.E / 1e9, float(E)):+.1f} %, {100 * rel(u.nu, float(nu)):+.1f} %; thesis {tu} MPa, {tE} GPa, "
+            f"{tnu}); crack initiation {u.crack_initiation / 1e6:.1f} MPa ({u.crack_initiation / u.peak_stress:.2f} of the peak).")
+
+
+def quasi_static_line(qs):
+    return (f"- Quasi-static check: UCS, E and nu at the production loading rate differ from those at half of it by "
+            f"{100 * qs[0][3]:+.1f} %, {100 * qs[1][3]:+.1f} % and {100 * qs[2][3]:+.1f} % (aim: 3 %); the production rate "
+            f"runs in {qs[3][1]:.0f} s against {qs[3][2]:.0f} s.")
+
+
+def triaxial_line(t45):
+    return ("- Triaxial peaks: " + ", ".join(f"{r[0]} MPa: {r[1]:.1f} MPa (thesis {r[2]:.1f}, {100 * r[3]:+.0f} %)"
+                                             for r in t45[1:]) +
+            "; the servo cylinder's largest sigma3 error from the start of loading to the end: " +
+            ", ".join(f"{r[-1]:.2f} %" for r in t45[1:]) + " (aim: 1 %).")
+
+
+def mohr_line(mc):
+    return (f"- Mohr-Coulomb fit: this work C0 = {mc[0][1]:.0f} MPa, friction angle {mc[0][4]:.1f} deg; thesis "
+            f"{mc[1][1]:.0f} MPa, {mc[1][4]:.1f} deg; laboratory {mc[2][1]:.0f} MPa, {mc[2][4]:.1f} deg.")
+
+
+def brazilian_line(T0, T224):
+    th224, _, lab_t = thesis_brazilian()
+    return (f"- Brazilian: 2P/(pi D t) = {T0:.1f} MPa; the thesis' eq 2.24 (3W/(pi R), three times larger) gives "
+            f"{T224:.1f} MPa against its {th224:g} MPa; laboratory {lab_t:g} MPa.")
+
+
+def table_4_1_line(t41):
+    return "- Table 4.1 porosities: " + ", ".join(f"{r[0]:g}: {r[2]:.3f} -> {r[5]:.3f} (thesis {r[3]:.3f} -> {r[6]:.3f})"
+                                                if r[1] != "" else f"{r[0]:g}: genesis not finished yet" for r in t41) + "."
+
+
+def porosity_line(size, t42):
+    if not t42:
+        return "- Table 4.2 / Fig 4.2 (porosity reduction) are made by `make ch4-porosity`, not run at this size."
+    ref = {r["sample"]: r for r in read_ref("table_4_2.csv")}
+    a, b = ref["before_insertion"], ref["after_insertion"]
+    return (f"- Porosity reduction (Table 4.2, {'part of `make ch4`' if size == 'full' else '`make ch4-porosity`'}): " +
+            "; ".join(f"{r[0]}: {r[1]} balls, porosity {r[2]:.3f}, 10 MPa peak {r[4]:.1f} MPa, E {r[7]:.1f} GPa, "
+                      f"nu {r[9]:.3f}, {r[11]} floaters" for r in t42) +
+            f" (thesis: {float(a['porosity']):.4f} -> {float(b['porosity']):.4f}, peak {float(a['peak_stress_MPa']):.1f} -> "
+            f"{float(b['peak_stress_MPa']):.1f} MPa, E {float(a['E_GPa']):.1f} -> {float(b['E_GPa']):.1f} GPa, "
+            f"nu {float(a['nu']):.3f} -> {float(b['nu']):.3f}, on another parameter set).")
+
+
+def readme(size, rundir, figdir, lines, inputs, files):
+    head = [f"# Chapter 4 reproduction, SIZE={size}", "",
+            f"Generated by `make ch4 SIZE={size}` from the runs in `{rundir}`; thesis values from "
+            "`experiments/ch4/reference/`. The laboratory tests use the micro-parameters the calibration found.", ""]
+    method = ["", "Method: E and nu are least-squares slopes between 30 % and 60 % of the peak deviatoric stress; "
+              "radial strain from gauge balls (uniaxial) or the servo cylinder (triaxial); crack initiation where the "
+              f"crack count reaches 5 % of its value at the peak; platen speed 0.5 x {STRAIN_RATE:g}/s x h per platen.", ""]
+    wall = report.wall_time_line("Wall time of each run (s, from its run file; on 2 cores shared by the runs Make "
+                                 "starts together)", files)
+    out = head + lines[0] + lines[1] + method + lines[2] + [""] + report.commits_note(inputs) + [wall, "", "Files: " +
+          ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
+    (figdir / "README.md").write_text("\n".join(out) + "\n")
 
 
 def main(size, rundir, figdir):
     rundir, figdir = pathlib.Path(rundir), pathlib.Path(figdir)
     figdir.mkdir(parents=True, exist_ok=True)
     g = SIZES[size]
-    t41 = table_4_1(size, rundir, figdir)
-    cal = table_4_3(rundir, figdir)
-    res = compression_results(rundir, g["radius"])
-    qs = quasi_static(rundir, figdir, res, g["radius"])
-    t42 = table_4_2(rundir, figdir, res)
-    t45, thesis, labv = table_4_5(res, figdir)
-    mc = envelope(res, thesis, labv, figdir)
-    fig_4_3(*res[0], figdir)
-    fig_4_4(res, figdir)
-    fig_sample(rundir, figdir)
-    fig_cracks(rundir, figdir)
-    T0, T224 = brazilian(rundir, figdir, size)
-    gen = genesis_attrs(rundir / "genesis.h5")
-    u = res[0][1]
-    names = ["genesis", "genesis_disc"] + [sweep_run(size, r) for r in RATIOS if sweep_run(size, r) != "genesis"] + \
-            [f"calibration_{i['iteration']}" for i in cal["iterations"]] + ["uniaxial", "uniaxial_half_rate"] + \
-            [f"triaxial_{s}" for s in CONFINEMENTS_MPA] + ["brazilian"] + \
-            (["genesis_reduced", "triaxial_10_reduced"] if t42 else [])
-    times = {n: wall_seconds(rundir, n) for n in names}
-    pending = [r[0] for r in t41 if r[1] == ""]
-    lines = [f"# Chapter 4 reproduction, SIZE={size}", "",
-             f"Generated by `make ch4 SIZE={size}` from the runs in `{rundir}`; thesis values from "
-             "`experiments/ch4/reference/`. The laboratory tests use the micro-parameters the calibration found.", "",
-             *([f"**Partial**: Table 4.1's R_max/R_min = {', '.join(f'{r:g}' for r in pending)}: "
-                f"{'these geneses were' if len(pending) > 1 else 'this genesis was'} still running "
-                "when this file was written (by `experiments/ch4/figures.py`); `make ch4 SIZE=" + size + "` continues it "
-                "and writes it again.", ""] if pending else []),
-             f"- Calibration to the Piceance sandstone (E 39.6 GPa, nu 0.26, UCS 175.6 MPa): "
-             f"{'converged' if cal['converged'] else 'not converged'} in {len(cal['iterations'])} uniaxial tests; thesis "
-             f"Table 4.3 gave E {cal['iterations'][0]['E'] / 1e9:.1f} GPa, nu {cal['iterations'][0]['nu']:.3f}, UCS "
-             f"{cal['iterations'][0]['ucs'] / 1e6:.1f} MPa here; the calibrated set scales E_c by "
-             f"{cal['params']['Ec'] / TABLE_4_3['Ec']:.3f}, k_n/k_s by {cal['params']['kn_ks'] / TABLE_4_3['kn_ks']:.3f} and "
-             f"the bond strengths by {cal['params']['sigma_c'] / TABLE_4_3['sigma_c']:.3f} (table_4_3).",
-             f"- Sample: {int(gen['balls'])} balls in a cylinder r = {g['radius'] * 1e3:g} mm, h = {g['height'] * 1e3:g} mm; "
-             f"porosity {gen['porosity_packed']:.4f} after packing and {gen['porosity']:.4f} after installing "
-             f"{gen['mean_stress'] / 1e6:.3f} MPa of isotropic stress (target 1 MPa) with {int(gen['floaters_final'])} floaters left "
-             f"(thesis: about 10,000 balls, final porosity 0.359).",
-             f"- Uniaxial: UCS {u.peak_stress / 1e6:.1f} MPa, E {u.E / 1e9:.1f} GPa, nu {u.nu:.3f} "
-             f"(laboratory 175.6 MPa, 39.6 GPa, 0.26: {100 * rel(u.peak_stress / 1e6, 175.6):+.1f} %, "
-             f"{100 * rel(u.E / 1e9, 39.6):+.1f} %, {100 * rel(u.nu, 0.26):+.1f} %; thesis 174.9 MPa, 39.0 GPa, 0.26); crack initiation "
-             f"{u.crack_initiation / 1e6:.1f} MPa ({u.crack_initiation / u.peak_stress:.2f} of the peak).",
-             f"- Quasi-static check: UCS, E and nu at the production loading rate differ from those at half of it by "
-             f"{100 * qs[0][3]:+.1f} %, {100 * qs[1][3]:+.1f} % and {100 * qs[2][3]:+.1f} % (aim: 3 %); the production rate runs in "
-             f"{qs[3][1]:.0f} s against {qs[3][2]:.0f} s.",
-             "- Triaxial peaks: " + ", ".join(f"{r[0]} MPa: {r[1]:.1f} MPa (thesis {r[2]:.1f}, {100 * r[3]:+.0f} %)" for r in t45[1:]) +
-             "; the servo cylinder's largest sigma3 error from the start of loading to the end: " +
-             ", ".join(f"{r[-1]:.2f} %" for r in t45[1:]) + " (aim: 1 %).",
-             f"- Mohr-Coulomb fit: this work C0 = {mc[0][1]:.0f} MPa, friction angle {mc[0][4]:.1f} deg; thesis "
-             f"{mc[1][1]:.0f} MPa, {mc[1][4]:.1f} deg; laboratory {mc[2][1]:.0f} MPa, {mc[2][4]:.1f} deg.",
-             f"- Brazilian: 2P/(pi D t) = {T0:.1f} MPa; the thesis' eq 2.24 (3W/(pi R), three times larger) gives "
-             f"{T224:.1f} MPa against its 49.9 MPa; laboratory 13.77 MPa.",
-             "- Table 4.1 porosities: " + ", ".join(f"{r[0]:g}: {r[2]:.3f} -> {r[5]:.3f} (thesis {r[3]:.3f} -> {r[6]:.3f})"
-                                                  if r[1] != "" else f"{r[0]:g}: genesis not finished yet" for r in t41) + ".",
-             "", "Method: E and nu are least-squares slopes between 30 % and 60 % of the peak deviatoric stress; "
-             "radial strain from gauge balls (uniaxial) or the servo cylinder (triaxial); crack initiation where the "
-             "crack count reaches 5 % of its value at the peak; platen speed 0.5 x 5/s x h per platen.", "",
-             (f"- Porosity reduction (Table 4.2, {'part of `make ch4`' if size == 'full' else '`make ch4-porosity`'}): " + "; ".join(
-                 f"{r[0]}: {r[1]} balls, porosity {r[2]:.3f}, 10 MPa peak {r[4]:.1f} MPa, E {r[7]:.1f} GPa, nu {r[9]:.3f}, "
-                 f"{r[11]} floaters" for r in t42) + " (thesis: 0.3748 -> 0.2457, peak 175.2 -> 191.1 MPa, E 17.9 -> 17.1 GPa, "
-                 "nu 0.257 -> 0.174, on another parameter set)." if t42 else
-              "- Table 4.2 / Fig 4.2 (porosity reduction) are made by `make ch4-porosity`, not run at this size."),
-             "- Also: `make ch4-timestep` (time-step safety against error) and `make ch4-resolution` (sample size against "
-             "error) write their tables beside these; the time-step study predates the calibration (Table 4.3 as printed).", "",
-             "Wall time of each run (s, on 2 cores shared by the runs Make starts together): " + ", ".join(f"{n} {t:.0f}" if np.isfinite(t) else f"{n} (running)" for n, t in times.items()) +
-             f"; total {np.nansum(list(times.values())) / 60:.1f} min.", "",
-             "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
-    (figdir / "README.md").write_text("\n".join(lines) + "\n")
+    h5 = lambda name: rundir / f"{name}.h5"  # noqa: E731
+    cal = report.read_calibration(rundir)
+    sweep = {ratio: h5(sweep_run(size, ratio)) for ratio in RATIOS}
+    names = ["uniaxial"] + [f"triaxial_{s}" for s in CONFINEMENTS_MPA]
+    tests = {0: Compression(h5("uniaxial"), g["radius"])}
+    tests.update({s3: Compression(h5(f"triaxial_{s3}"), g["radius"]) for s3 in CONFINEMENTS_MPA})
+    reduced = (rundir / "triaxial_10_reduced.done").exists()
+    t41 = table_4_1(sweep, figdir)
+    table_4_3(cal, figdir)
+    qs = quasi_static(tests[0], h5("uniaxial_half_rate"), g["radius"], figdir)
+    t42 = table_4_2(tests[10], Compression(h5("triaxial_10_reduced"), g["radius"]), h5("genesis"),
+                    h5("genesis_reduced"), figdir) if reduced else None
+    t45 = table_4_5(tests, figdir)
+    mc = envelope(tests, figdir)
+    fig_4_3(tests[0], figdir)
+    fig_4_4(tests, figdir)
+    fig_sample(h5("genesis"), figdir)
+    fig_cracks(h5("uniaxial"), figdir)
+    T0, T224 = brazilian(h5("brazilian"), 2 * g["disc_radius"], g["disc_thickness"], figdir)
+    cal_runs = report.calibration_runs(rundir, cal)
+    inputs = {"table_4_1": list(sweep.values()), "table_4_3, table_4_3_calibration": list(cal_runs.values()),
+              "quasi_static": [h5("uniaxial"), h5("uniaxial_half_rate")],
+              "table_4_5, mohr_coulomb, fig_envelope, fig_4_4": [h5(n) for n in names]}
+    if t42:
+        inputs["table_4_2, fig_4_2"] = [h5(n) for n in ("genesis", "genesis_reduced", "triaxial_10", "triaxial_10_reduced")]
+    files = {n: h5(n) for n in ["genesis", "genesis_disc"] + [sweep_run(size, r) for r in RATIOS if sweep_run(size, r) != "genesis"]}
+    files.update(cal_runs)
+    files.update({n: h5(n) for n in ["uniaxial", "uniaxial_half_rate"] + names[1:] + ["brazilian"] +
+                  (["genesis_reduced", "triaxial_10_reduced"] if t42 else [])})
+    gen = runs.genesis_attributes(h5("genesis"))
+    lines = [partial_note(size, t41),
+             [calibration_line(cal), sample_line(gen, g), uniaxial_line(tests[0].res), quasi_static_line(qs),
+              triaxial_line(t45), mohr_line(mc), brazilian_line(T0, T224), table_4_1_line(t41)],
+             [porosity_line(size, t42),
+              "- Also: `make ch4-timestep` (time-step safety against error) and `make ch4-resolution` (sample size "
+              "against error) write their tables beside these; the time-step study predates the calibration (Table 4.3 "
+              "as printed).", ""]]
+    readme(size, rundir, figdir, lines, inputs, files)
 
 
 if __name__ == "__main__":
     if len(sys.argv) != 4:
-        sys.exit(f"usage: {sys.argv[0]} SIZE RUNDIR FIGDIR")
+        sys.exit("usage: python -m experiments.ch4.figures SIZE RUNDIR FIGDIR")
     main(*sys.argv[1:])
