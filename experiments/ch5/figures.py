@@ -1,14 +1,11 @@
 """Chapter 5 tables and figures (thesis 5.1 intact and jointed, 5.2) from the runs of one size.
 
-Usage: python figures.py SIZE RUNDIR FIGDIR. Every table is written as CSV and Markdown beside
+Usage: python -m experiments.ch5.figures SIZE RUNDIR FIGDIR. Every table is written as CSV and Markdown beside
 the thesis' numbers (experiments/ch5/reference/) with relative differences; figures are PNG;
 FIGDIR/README.md states how the reproduction compares. Event statistics, source types, energies
-and plots come from analysis/bpm_analysis.
+and plots come from analysis/bpm_analysis. Each table and figure is one function of the runs it uses.
 """
-import csv
-import json
 import pathlib
-import re
 import sys
 
 import h5py
@@ -18,31 +15,27 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 import numpy as np  # noqa: E402
-
-HERE = pathlib.Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parents[1] / "analysis"))
-sys.path.insert(0, str(HERE))
-from bpm_analysis import lab, plots, source, statistics  # noqa: E402
+from bpm_analysis import lab, plots, runs, source, statistics  # noqa: E402
 from bpm_analysis.tables import rel, write_table  # noqa: E402
-import scenes as S  # noqa: E402  (experiments/ch5/scenes.py)
 
-REF = HERE / "reference"
+from experiments.ch5 import scenes as S  # noqa: E402
+from experiments.common import report  # noqa: E402
+from experiments.common.compression import Compression  # noqa: E402
+
+NUMBERS = report.numbers("ch5")
+THESIS_43 = report.micro_parameters("ch4", "table_4_3.csv")
+# Table 5.1 leaves out the radii and the calibration damping: chapter 4's (scenes.TABLE_5_1)
+THESIS_51 = {**{k: THESIS_43[k] for k in ("rmin", "rmax", "damping")}, **report.micro_parameters("ch5", "table_5_1.csv")}
 SEED_COLOURS = {7: "black", 8: "tab:red", 9: "tab:blue", 11: "tab:green", 12: "gold"}  # thesis Figs 5.7-5.13
 Q_COLOURS = {"Q2": "black", "Q30": "tab:red", "Q200": "tab:blue"}                       # thesis Fig 5.7 right
-B_RANGE = (-7.4, -6.3)  # thesis 5.2.4: b by least squares between these magnitudes
+B_RANGE = (NUMBERS["s52_GR_linear_range_Mw_min"], NUMBERS["s52_GR_linear_range_Mw_max"])  # 5.2.4: b by least squares
 N_WINDOWS = 4           # Figs 5.9, 5.12: windows of equal event counts (thesis: "the same number of events")
 
 
 # ----------------------------------------------------------------------------------------------
 # helpers
 def read_ref(name):
-    with open(REF / name, newline="") as f:
-        return list(csv.DictReader(f))
-
-
-def wall_seconds(path):
-    m = re.search(r"([0-9.]+) s wall", path.read_text()) if path.exists() else None
-    return float(m.group(1)) if m else float("nan")
+    return report.read_ref("ch5", name)
 
 
 def mean_sd(x):
@@ -63,26 +56,12 @@ def safe(f, *a, **k):
 
 # ----------------------------------------------------------------------------------------------
 # one run
-class Run:
-    """A finished test: stress-strain curve and its analysis, event catalogue, energy ledger."""
+class Run(Compression):
+    """A finished test of spec `t` (scenes.Test): the compression test, event catalogue, energy ledger."""
 
     def __init__(self, rundir, t, r0):
-        self.t, self.path = t, rundir / f"{t.name}.h5"
-        if t.sigma3 == 0:
-            self.curve = lab.read_curve(self.path, gauge="gauge", specimen_radius=r0)
-        else:
-            self.curve = lab.read_curve(self.path, cylinder="cylinder")
-        self.i0 = int(np.searchsorted(self.curve.step, S.CONFINE_STEPS)) if t.sigma3 else 0
-        self.loaded = self.i0 < len(self.curve.step) - 1  # False: the stop rule ended it while confining
-        if not self.loaded:
-            self.i0 = 0
-        if self.loaded:
-            self.res = lab.analyse(self.curve, start=self.i0)
-        else:  # no loading branch: the peak axial stress of the run, no moduli
-            c, ipk = self.curve, int(np.argmax(self.curve.axial_stress))
-            self.res = lab.LabResult(float(c.axial_stress[ipk]), float(c.axial_strain[ipk]), np.nan, np.nan, np.nan,
-                                     int(c.cracks[ipk]), float(np.mean(c.confinement[:ipk + 1])))
-        self.wall = wall_seconds(rundir / f"{t.name}.log")
+        super().__init__(rundir / f"{t.name}.h5", r0)
+        self.t = t
         self.ev, self.en = {}, {}
         with h5py.File(self.path, "r") as f:
             if "events" in f:
@@ -118,15 +97,6 @@ class Run:
     def total(self, key):
         return float(np.sum(self.ev[key])) if self.n_events else 0.0
 
-    @property
-    def strain(self):  # axial strain from the start of axial loading
-        c = self.curve
-        return c.axial_strain[self.i0:] - c.axial_strain[self.i0]
-
-    @property
-    def stress(self):
-        return self.curve.axial_stress[self.i0:]
-
 
 def stage_of(run):
     """5.1 stages (Figs 5.4, 5.5; times not given in the thesis): I before the axial stress first
@@ -148,59 +118,55 @@ def windows(n, k=N_WINDOWS):
 
 # ----------------------------------------------------------------------------------------------
 # section 5.1
-def calibration_tables(figdir, caldir, start, thesis_rows, stem, title, r0):
-    cal = json.loads((caldir / "calibration.json").read_text())
+def calibration_tables(figdir, caldir, cal, thesis, start, thesis_column, stem, title, r0):
+    """The thesis' micro-parameters beside the calibrated ones (`start`: the set the calibration began
+    from), the calibration's iterations, and the analysis of its last uniaxial test."""
     c = {**start, **cal["params"]}
-    keys = [("Ec", "E_c [GPa]", 1e-9), ("kn_ks", "k_n/k_s", 1), ("Ec_bar", "E_c_bar [GPa]", 1e-9),
-            ("kn_ks_bar", "k_n_bar/k_s_bar", 1), ("sigma_c", "sigma_c_bar mean [MPa]", 1e-6),
-            ("sigma_sd", "sigma_c_bar sd [MPa]", 1e-6), ("tau_c", "tau_c_bar mean [MPa]", 1e-6),
-            ("tau_sd", "tau_c_bar sd [MPa]", 1e-6), ("density", "rho_p [kg/m3]", 1), ("mu", "mu", 1),
-            ("lam", "lambda_bar", 1), ("rmin", "R_min [mm]", 1e3), ("rmax", "R_max [mm]", 1e3),
-            ("damping", "damping (calibration)", 1)]
-    rows = [[name, start[k] * f, c[k] * f, rel(c[k], start[k])] for k, name, f in keys]
-    state = "converged" if cal["converged"] else "NOT converged"
-    write_table(figdir, stem, ["micro-parameter", thesis_rows, "calibrated here", "rel. diff"], rows,
-                f"{title} ({state}, {len(cal['iterations'])} uniaxial tests, tolerance {100 * cal['tolerance']:g} %)")
+    keys = ["Ec", "kn_ks", "Ec_bar", "kn_ks_bar", "sigma_c", "sigma_sd", "tau_c", "tau_sd", "density", "mu", "lam",
+            "rmin", "rmax", "damping"]
+    label = {**{k: v[0] for k, v in report.PARAMETERS.items()}, "damping": "damping (calibration)"}
+    rows = [[label[k], thesis[k] * report.PARAMETERS[k][1], c[k] * report.PARAMETERS[k][1], rel(c[k], thesis[k])]
+            for k in keys]
+    report.micro_parameter_table(figdir, stem, rows, thesis_column, title, cal)
     t = cal["targets"]
-    it = [[i["iteration"], i["E"] / 1e9, pct(i["error"]["E"]), i["nu"], pct(i["error"]["nu"]), i["ucs"] / 1e6,
-           pct(i["error"]["ucs"])] for i in cal["iterations"]]
-    write_table(figdir, f"{stem}_calibration", ["test", "E [GPa]", "E error [%]", "nu", "nu error [%]", "UCS [MPa]",
-                                                "UCS error [%]"], it,
-                f"Calibration iterations (experiments/ch4/calibrate.py) to E {t['E'] / 1e9:g} GPa, nu {t['nu']:g}, "
-                f"UCS {t['ucs'] / 1e6:g} MPa; test 1 uses the thesis' micro-parameters")
+    report.calibration_iterations_table(figdir, f"{stem}_calibration", cal,
+                                        f"Calibration iterations (experiments/ch4/calibrate.py) to E {t['E'] / 1e9:g} GPa, "
+                                        f"nu {t['nu']:g}, UCS {t['ucs'] / 1e6:g} MPa; test 1 uses the thesis' "
+                                        "micro-parameters")
     last = caldir / f"calibration_{cal['iterations'][-1]['iteration']}.h5"
-    res = lab.analyse(lab.read_curve(last, gauge="gauge", specimen_radius=r0))
-    return cal, res
+    return lab.analyse(lab.read_curve(last, gauge="gauge", specimen_radius=r0))
 
 
-def section_51(rundir, figdir, size, out):
-    g = S.geometry(size)
-    cal, res = calibration_tables(figdir, rundir / "cal51", S.TABLE_5_1, "thesis Table 5.1", "table_5_1",
-                                  "Table 5.1: micro-parameters of the section-5.1 sandstone, thesis (PFC3D) and "
-                                  "this work's calibration", g["radius"])
-    gen = genesis_attrs(rundir / "s51_genesis.h5")
-    rho_b = S.TABLE_5_1["density"] * (1 - gen["porosity"])
+def table_5_2(res, genesis, density, figdir):
+    """Table 5.2 from the analysis of the last calibration test and the genesis run of its sample (bulk
+    density from the grain `density`)."""
+    rho_b = density * (1 - runs.genesis_attributes(genesis)["porosity"])
     ref = {r["property"]: float(r["value"]) for r in read_ref("table_5_2.csv")}
     rows = [["E [GPa]", res.E / 1e9, ref["E"]], ["nu", res.nu, ref["nu"]], ["sigma_f [MPa]", res.peak_stress / 1e6,
                                                                              ref["sigma_f"]],
             ["sigma_ci [MPa]", res.crack_initiation / 1e6, ref["sigma_ci"]], ["rho (bulk) [kg/m3]", rho_b, ref["rho"]]]
     rows = [[a, b, c, rel(b, c)] for a, b, c in rows]
     write_table(figdir, "table_5_2", ["property", "this work (last calibration test)", "thesis Table 5.2", "rel. diff"],
-                rows, "Table 5.2: macro-properties of the section-5.1 sample from its uniaxial test (damping 0.7)",
-                ["sigma_ci: axial stress where the crack count reaches 5 % of its value at the peak (thesis 5.1.2). "
-                 "rho: bulk density rho_p (1 - n) after genesis."])
-    out["t52"] = rows
-    out["cal51"] = cal
-    tests = [t for t in S.runs() if t.section == "5.1"]
-    R = {t.sigma3 / 1e6: Run(rundir, t, g["radius"]) for t in tests}
-    out["r51"] = R
-    # jointed runs (scenes.jointed: Table 5.3's thesis radius, scaled by r_specimen / 5 mm in the scene)
-    J = {(round(t.joint["radius"] * 1e3), t.sigma3 / 1e6): Run(rundir, t, g["radius"]) for t in S.jointed(size)}
-    out["r51j"] = J
-    scale = g["radius"] / S.THESIS_RADIUS_51
-    # Table 5.3
+                rows, f"Table 5.2: macro-properties of the section-5.1 sample from its uniaxial test (damping "
+                f"{S.ALPHA_CAL:g})",
+                [f"sigma_ci: axial stress where the crack count reaches {100 * NUMBERS['s51_crack_initiation_fraction']:g} "
+                 "% of its value at the peak (thesis 5.1.2). rho: bulk density rho_p (1 - n) after genesis."])
+    return rows
+
+
+def joint_plane():
+    """The thesis' smooth joint (5.1.4): its angle to the axis [deg] as read here (the plane), the dip, mu_j."""
+    a = NUMBERS["s51_joint_angle_from_vertical_axis"]
+    return a, 90 - a, NUMBERS["s51_joint_friction"]
+
+
+def table_5_3(R, J, r_specimen, figdir):
+    """Table 5.3 from the intact 5.1 tests {sigma3 [MPa]: Run} and the jointed ones {(joint radius [mm],
+    sigma3): Run} of a specimen of radius r_specimen [m]."""
+    scale = r_specimen / S.THESIS_RADIUS_51
     t53 = {(float(r["confinement_MPa"]), r["joint"], r["joint_radius_mm"]): float(r["absolute_peak_stress_MPa"])
            for r in read_ref("table_5_3.csv")}
+    radii = sorted({int(k[2]) for k in t53 if k[2]}, reverse=True)
 
     def joint_cell(s3, j):
         th = t53.get((s3, "smooth_joint", str(j)))
@@ -213,60 +179,103 @@ def section_51(rundir, figdir, size, out):
     for s3, r in sorted(R.items()):
         th = t53.get((s3, "none", ""), np.nan)
         rows.append([f"{s3:g}", r.res.peak_stress / 1e6, th, rel(r.res.peak_stress / 1e6, th),
-                     (r.res.peak_stress - r.res.confinement) / 1e6] + [joint_cell(s3, j) for j in (6, 4, 3, 2)])
-    write_table(figdir, "table_5_3", ["sigma3 [MPa]", "no joint: peak [MPa]", "thesis", "rel. diff", "differential [MPa]",
-                                      "joint 6 mm", "joint 4 mm", "joint 3 mm", "joint 2 mm"], rows,
+                     (r.res.peak_stress - r.res.confinement) / 1e6] + [joint_cell(s3, j) for j in radii])
+    angle, dip, mu = joint_plane()
+    write_table(figdir, "table_5_3", ["sigma3 [MPa]", "no joint: peak [MPa]", "thesis", "rel. diff", "differential [MPa]"] +
+                [f"joint {j} mm" for j in radii], rows,
                 "Table 5.3: absolute peak axial stress, intact and with a circular smooth joint",
-                [f"Joint columns: the thesis' radius (5 mm specimen); the joint run here has radius x r_specimen / 5 mm "
-                 f"= x {scale:.3f} (r_specimen {g['radius'] * 1e3:g} mm), plane at 27 deg to the axis (dip 63), "
-                 "through the centre, mu_j 0.2 (physics.md 17 #28). Jointed cells: measured peak (thesis, rel. diff)."])
-    out["t53"] = rows
-    # Table 5.4 and 5.5: intact rows, then the jointed runs with the monitors (6 mm joint)
+                [f"Joint columns: the thesis' radius ({S.THESIS_RADIUS_51 * 1e3:g} mm specimen); the joint run here has "
+                 f"radius x r_specimen / {S.THESIS_RADIUS_51 * 1e3:g} mm = x {scale:.3f} (r_specimen {r_specimen * 1e3:g} "
+                 f"mm), plane at {angle:g} deg to the axis (dip {dip:g}), through the centre, mu_j {mu:g} (physics.md 17 "
+                 "#28). Jointed cells: measured peak (thesis, rel. diff)."])
+    return rows
+
+
+def monitored(R, J):
+    """(sigma3, jointed "no"/"yes", Run) of the intact 5.1 tests and the jointed ones with the monitors."""
+    return [(s3, "no", r) for s3, r in sorted(R.items())] + [(s3, "yes", r) for (j, s3), r in sorted(J.items())
+                                                             if r.t.monitors]
+
+
+def open_ledgers(tests):
+    """Notes on the jointed runs whose energy ledger does not close (residual above 5 % of the boundary work)."""
+    return [f"{r.t.label}: closure residual {r.en['residual']:.3g} J against boundary work {r.en['boundary_work']:.3g} J "
+            "(the ledger does not close: its energy columns are not usable)" for _, jn, r in tests
+            if jn == "yes" and abs(r.en["residual"]) > 0.05 * abs(r.en["boundary_work"])]
+
+
+def monitor_joint():
+    """The thesis' joint radius [mm] of the monitored jointed runs (Tables 5.4, 5.5)."""
+    return NUMBERS["s51_joint_radius"] * 1e3
+
+
+def table_5_4(tests, figdir):
+    """Table 5.4 from monitored(R, J)."""
     t54 = {(float(r["confinement_MPa"]), r["jointed"]): r for r in read_ref("table_5_4.csv")}
-    t55 = {(float(r["confinement_MPa"]), r["jointed"]): r for r in read_ref("table_5_5.csv")}
-    rows4, rows5 = [], []
-    both = [(s3, "no", r) for s3, r in sorted(R.items())] + \
-        [(s3, "yes", r) for (j, s3), r in sorted(J.items()) if r.t.monitors]
-    for s3, jn, r in both:
+    rows = []
+    for s3, jn, r in tests:
         bw, ke = r.en["boundary_work"], r.total("kinetic_energy")
         a = t54[(s3, jn)]
-        rows4.append([r.t.label, ke, float(a["kinetic_energy_bond_breakages_J"]), bw, float(a["boundary_work_J"]),
-                      pct(ke / bw), float(a["brittle_failure_pct"]), rel(pct(ke / bw), float(a["brittle_failure_pct"])),
-                      r.total("kinetic_energy_sphere"), r.en["friction"], r.en["damping"], r.en["residual"],
-                      r.total("kinetic_energy_per_crack")])
+        rows.append([r.t.label, ke, float(a["kinetic_energy_bond_breakages_J"]), bw, float(a["boundary_work_J"]),
+                     pct(ke / bw), float(a["brittle_failure_pct"]), rel(pct(ke / bw), float(a["brittle_failure_pct"])),
+                     r.total("kinetic_energy_sphere"), r.en["friction"], r.en["damping"], r.en["residual"],
+                     r.total("kinetic_energy_per_crack")])
+    write_table(figdir, "table_5_4", ["experiment", "KE from bond breakages [J]", "thesis", "boundary work [J]", "thesis",
+                                      "brittle [%]", "thesis", "rel. diff", "measurement-sphere KE [J]", "friction [J]",
+                                      "damping [J]", "closure residual [J]", "KE per breakage [J]"], rows,
+                f"Table 5.4: energy content at the end of the simulations (stop at "
+                f"{100 * NUMBERS['s51_stop_post_peak_fraction']:g} % of the peak after it; jointed: {monitor_joint():g} mm "
+                "joint, scaled to the specimen)",
+                ["KE from bond breakages: sum over events of the whole-sample kinetic-energy rise (physics.md 13.4a); "
+                 "brittle % = that / boundary work. Absolute energies scale with the sample volume: compare the "
+                 "percentages at SIZE=small."] + open_ledgers(tests))
+    return rows
+
+
+def table_5_5(tests, figdir):
+    """Table 5.5 from monitored(R, J)."""
+    t55 = {(float(r["confinement_MPa"]), r["jointed"]): r for r in read_ref("table_5_5.csv")}
+    rows = []
+    for s3, jn, r in tests:
+        bw = r.en["boundary_work"]
         b, D = r.b_lsq(), r.D()
         er = r.total("kanamori_energy")
         c = t55[(s3, jn)]
-        rows5.append([r.t.label, r.n_events, int(c["n_events"]), pct(r.single_fraction), float(c["single_bond_event_pct"]),
-                      er, float(c["radiated_energy_J"]), pct(er / bw), float(c["radiated_over_boundary_work_pct"]),
-                      b.b if b else np.nan, b.b_err if b else np.nan, float(c["b_value"]),
-                      D.D if D else np.nan, D.D_err if D else np.nan, float(c["D_value"])])
-    write_table(figdir, "table_5_4", ["experiment", "KE from bond breakages [J]", "thesis", "boundary work [J]", "thesis",
-                                      "brittle [%]", "thesis", "rel. diff", "measurement-sphere KE [J]", "friction [J]",
-                                      "damping [J]", "closure residual [J]", "KE per breakage [J]"], rows4,
-                "Table 5.4: energy content at the end of the simulations (stop at 80 % of the peak after it; jointed: "
-                "6 mm joint, scaled to the specimen)",
-                ["KE from bond breakages: sum over events of the whole-sample kinetic-energy rise (physics.md 13.4a); "
-                 "brittle % = that / boundary work. Absolute energies scale with the sample volume: compare the "
-                 "percentages at SIZE=small."] +
-                [f"{r.t.label}: closure residual {r.en['residual']:.3g} J against boundary work {r.en['boundary_work']:.3g} J "
-                 "(the ledger does not close: its energy columns are not usable)" for _, jn, r in both
-                 if jn == "yes" and abs(r.en["residual"]) > 0.05 * abs(r.en["boundary_work"])])
+        rows.append([r.t.label, r.n_events, int(c["n_events"]), pct(r.single_fraction), float(c["single_bond_event_pct"]),
+                     er, float(c["radiated_energy_J"]), pct(er / bw), float(c["radiated_over_boundary_work_pct"]),
+                     b.b if b else np.nan, b.b_err if b else np.nan, float(c["b_value"]),
+                     D.D if D else np.nan, D.D_err if D else np.nan, float(c["D_value"])])
     write_table(figdir, "table_5_5", ["sample", "events", "thesis", "single-bond [%]", "thesis", "radiated E_s [J]", "thesis",
                                       "E_s / boundary work [%]", "thesis", "b", "b err", "thesis b", "D", "D err",
-                                      "thesis D"], rows5,
-                "Table 5.5: microseismicity (jointed: 6 mm joint, scaled to the specimen)",
+                                      "thesis D"], rows,
+                f"Table 5.5: microseismicity (jointed: {monitor_joint():g} mm joint, scaled to the specimen)",
                 [f"E_s: Kanamori, log10 E[J] = 1.5 Mw + 4.8 (thesis eq 5.1 prints the erg constant, physics.md 17 #5). "
                  f"b: least squares on cumulative counts over Mw {B_RANGE[0]} to {B_RANGE[1]}; D: correlation "
                  "dimension of the event locations (bpm_analysis.statistics, automatic fit range)."])
-    out["t54"], out["t55"] = rows4, rows5
-    fig_5_2(R, figdir)
-    fig_5_2b(R, J, figdir, scale)
-    fig_5_4_5_5(R, figdir, g, J.get((6, 40.0)))
-    fig_5_1(rundir, figdir, g)
-    if (6, 40.0) in J:
-        fig_5_3(rundir, figdir, g)
+    return rows
 
+
+def section_51(rundir, figdir, size, out):
+    g = S.geometry(size)
+    cal = report.read_calibration(rundir / "cal51")
+    res = calibration_tables(figdir, rundir / "cal51", cal, THESIS_51, S.TABLE_5_1, "thesis Table 5.1", "table_5_1",
+                             "Table 5.1: micro-parameters of the section-5.1 sandstone, thesis (PFC3D) and this work's "
+                             "calibration", g["radius"])
+    out["cal51"] = cal
+    out["t52"] = table_5_2(res, rundir / "s51_genesis.h5", S.TABLE_5_1["density"], figdir)
+    R = {t.sigma3 / 1e6: Run(rundir, t, g["radius"]) for t in S.runs() if t.section == "5.1"}
+    # jointed runs (scenes.jointed: Table 5.3's thesis radius, scaled by r_specimen / 5 mm in the scene)
+    J = {(round(t.joint["radius"] * 1e3), t.sigma3 / 1e6): Run(rundir, t, g["radius"]) for t in S.jointed(size)}
+    out["r51"], out["r51j"] = R, J
+    out["t53"] = table_5_3(R, J, g["radius"], figdir)
+    out["t54"], out["t55"] = table_5_4(monitored(R, J), figdir), table_5_5(monitored(R, J), figdir)
+    fig_5_2(R, figdir)
+    fig_5_2b(R, J, figdir, g["radius"] / S.THESIS_RADIUS_51)
+    jm = J.get((round(monitor_joint()), 40.0))
+    fig_5_4_5_5(R, figdir, g, jm)
+    fig_5_1(rundir / "s51_triax_40.h5", figdir, g)
+    if jm is not None:
+        fig_5_3(jm.path, figdir, g)
 
 def mean_radius(sample):
     with h5py.File(sample, "r") as f:
@@ -278,11 +287,6 @@ def overlap_fraction(run):
     o = np.argsort(run.ev["t_start"], kind="stable")
     ts, te = run.ev["t_start"][o], run.ev["t_end"][o]
     return float(np.mean(ts[1:] <= np.maximum.accumulate(te)[:-1])) if len(ts) > 1 else np.nan
-
-
-def genesis_attrs(path):
-    with h5py.File(path, "r") as f:
-        return {k: float(v) for k, v in f["genesis"].attrs.items()}
 
 
 def fig_5_2(R, figdir):
@@ -357,27 +361,29 @@ def fig_5_4_5_5(R, figdir, g, jointed=None):
 # section 5.2
 def section_52(rundir, figdir, size, out):
     g = S.geometry(size)
-    cal, res_cal = calibration_tables(figdir, rundir / "cal52", S.TABLE_4_3, "thesis Table 4.3", "table_4_3_s52",
-                                      "Section 5.2 micro-parameters (thesis: Table 4.3, calibrated to the Piceance "
-                                      "sandstone on the seed-10000 sample)", g["radius"])
+    cal = report.read_calibration(rundir / "cal52")
+    calibration_tables(figdir, rundir / "cal52", cal, THESIS_43, S.TABLE_4_3, "thesis Table 4.3", "table_4_3_s52",
+                       f"Section 5.2 micro-parameters (thesis: Table 4.3, calibrated to the Piceance sandstone on the "
+                       f"seed-{S.DEFAULT_SEED} sample)", g["radius"])
     out["cal52"] = cal
-    tests = {t.name: t for t in S.runs() if t.section == "5.2"}
-    R = {n: Run(rundir, t, g["radius"]) for n, t in tests.items()}
+    R = {t.name: Run(rundir, t, g["radius"]) for t in S.runs() if t.section == "5.2"}
     out["r52"] = R
-    table_5_6(R, figdir, out)
-    table_5_7(R, figdir, out)
-    table_5_8(R, figdir, out)
-    table_damping(R, figdir, out)
-    energy_magnitude(R, figdir, out)
-    fig_5_6(rundir, figdir, g)
+    out["t56"] = table_5_6(R, figdir)
+    out["t56low"] = table_5_6_low_damping(R, *out["t56"], figdir)
+    out["t57"], out["t57f"] = table_5_7(R, figdir)
+    out["t58"] = table_5_8(R, figdir)
+    out["tq"] = table_damping(R, figdir)
+    out["emw"] = energy_magnitude(R, figdir)
+    fig_5_6(R[f"s52_S{S.SEEDS[0]}w"].path, figdir, g)
     fig_5_7(R, figdir)
     fig_5_8(R, figdir)
     fig_5_9_5_12(R, figdir, g)
     fig_5_10(R, figdir)
-    fig_5_11(R, figdir, out)
+    fig_5_11(R, figdir)
 
 
-def table_5_6(R, figdir, out):
+def table_5_6(R, figdir):
+    """Table 5.6 from the uniaxial tests at the calibration damping; returns our and the thesis' means and sds."""
     ref = {int(r["seed"]): r for r in read_ref("table_5_6.csv")}
     rows, cols = [], {"E": [], "nu": [], "UCS": []}
     for s in S.SEEDS:
@@ -395,12 +401,15 @@ def table_5_6(R, figdir, out):
                  rel(me["nu"][1], th["nu"][1]), me["UCS"][1], th["UCS"][1], rel(me["UCS"][1], th["UCS"][1])])
     write_table(figdir, "table_5_6", ["sample", "E [GPa]", "thesis", "rel. diff", "nu", "thesis", "rel. diff", "UCS [MPa]",
                                       "thesis", "rel. diff"], rows,
-                "Table 5.6: uniaxial tests on the five packings, damping 0.7 (identical micro-parameters)",
+                f"Table 5.6: uniaxial tests on the five packings, damping {S.ALPHA_CAL:g} (identical micro-parameters)",
                 ["Our packings are not PFC's even with the same seeds: compare the mean and the spread (sd, n - 1), "
                  "not the rows."])
-    out["t56"] = (me, th)
-    # the same five samples at damping 0.05236 (5.2.3 prints only the means)
-    fig_ = {r["item"]: float(r["value"]) for r in read_ref("figures_numbers.csv")}
+    return me, th
+
+
+def table_5_6_low_damping(R, me, th, figdir):
+    """The five samples at the AE runs' damping (5.2.3 prints only the means) beside table_5_6's means `me`
+    and the thesis' `th`."""
     low = {"E": [], "nu": [], "UCS": []}
     for s in S.SEEDS:
         r = R[f"s52_ucs_{s}_a{S.ALPHA_RUN:g}"].res
@@ -408,17 +417,19 @@ def table_5_6(R, figdir, out):
     ml = {k: mean_sd(v) for k, v in low.items()}
     rows = []
     for k, unit, key in (("UCS", "MPa", "UCS"), ("E", "GPa", "E"), ("nu", "-", "nu")):
-        tm, ts = fig_[f"s52_{key}_mean_alpha0.05236"], fig_[f"s52_{key}_sd_alpha0.05236"]
+        tm, ts = NUMBERS[f"s52_{key}_mean_alpha{S.ALPHA_RUN:g}"], NUMBERS[f"s52_{key}_sd_alpha{S.ALPHA_RUN:g}"]
         rows.append([f"{k} [{unit}]", ml[k][0], tm, rel(ml[k][0], tm), ml[k][1], ts, me[k][0], rel(ml[k][0], me[k][0]),
                      rel(tm, th[k][0])])
-    write_table(figdir, "table_5_6_low_damping", ["quantity", "mean, alpha 0.05236", "thesis mean", "rel. diff", "sd",
-                                                  "thesis sd", "mean, alpha 0.7", "change 0.7 -> 0.05236",
+    a, b = f"{S.ALPHA_CAL:g}", f"{S.ALPHA_RUN:g}"
+    write_table(figdir, "table_5_6_low_damping", ["quantity", f"mean, alpha {b}", "thesis mean", "rel. diff", "sd",
+                                                  "thesis sd", f"mean, alpha {a}", f"change {a} -> {b}",
                                                   "thesis change"], rows,
-                "Section 5.2.3: the five samples at damping 0.05236 (the thesis prints only the means and spreads)")
-    out["t56low"] = rows
+                f"Section 5.2.3: the five samples at damping {b} (the thesis prints only the means and spreads)")
+    return rows
 
 
-def table_5_7(R, figdir, out):
+def table_5_7(R, figdir):
+    """Table 5.7 and its fractions of the boundary work from the 20 MPa triaxial runs."""
     ref = {r["sample"]: r for r in read_ref("table_5_7.csv")}
     cols = [("peak [MPa]", "peak_stress_MPa"), ("boundary work [J]", "boundary_work_J"),
             ("friction [J]", "frictional_work_J"), ("total KE [J]", "total_kinetic_energy_J"), ("E_K [J]", "E_K_J"),
@@ -486,10 +497,11 @@ def table_5_7(R, figdir, out):
     write_table(figdir, "table_5_7_fractions", head + ["damping / BW", "strain energy / BW", "residual / BW",
                                                        "total KE per breakage / BW"], frac_rows,
                 "Table 5.7 as fractions of the boundary work (BW), the comparison that holds at any sample size")
-    out["t57"], out["t57f"] = rows, frac_rows
+    return rows, frac_rows
 
 
-def table_5_8(R, figdir, out):
+def table_5_8(R, figdir):
+    """Table 5.8 from the 20 MPa triaxial runs; returns the b-values (LSQ), the thesis' means and the MLE b."""
     ref = {r["simulation"]: r for r in read_ref("table_5_8.csv")}
     rows, bs, mles = [], {"intact": [], "weak": []}, {"intact": [], "weak": []}
     for lab_ in [f"S{s}" for s in S.SEEDS] + [f"S{s}w" for s in S.SEEDS]:
@@ -510,12 +522,12 @@ def table_5_8(R, figdir, out):
                                       "thesis err", "rel. diff", "b (MLE)", "MLE err", "Mc"], rows,
                 f"Table 5.8: b-values, least squares on cumulative counts over Mw {B_RANGE[0]} to {B_RANGE[1]} "
                 "(thesis 5.2.4), and Aki-Utsu maximum likelihood above Mc (max curvature + 0.2) as a check")
-    out["t58"] = (bs, th, mles)
+    return bs, th, mles
 
 
-def table_damping(R, figdir, out):
-    fig_ = {r["item"]: float(r["value"]) for r in read_ref("figures_numbers.csv")}
-    thesis = {"Q2": fig_["s52_Q2.2_KE_over_boundary_work"], "Q200": fig_["s52_Q200_KE_over_boundary_work"]}
+def table_damping(R, figdir):
+    """The damping runs Q2, Q30, Q200."""
+    thesis = {"Q2": NUMBERS["s52_Q2.2_KE_over_boundary_work"], "Q200": NUMBERS["s52_Q200_KE_over_boundary_work"]}
     rows = []
     for q, a in (("Q2", S.ALPHA_Q2), ("Q30", S.ALPHA_RUN), ("Q200", S.ALPHA_Q200)):
         r = R[f"s52_{q}"]
@@ -531,12 +543,14 @@ def table_damping(R, figdir, out):
                 "Damping runs on the seed-10000 sample (thesis 5.2.3-5.2.4), 20 MPa to 1 % strain",
                 [f"Thesis: 'Q200 and Q2.2 ... {thesis['Q200']:g} % and {thesis['Q2']:g} %, respectively'; almost certainly "
                  "swapped (low damping must release more kinetic energy, physics.md 17 #21); Q2 has "
-                 f"{fig_['s52_Q2_single_bond_fraction']:g} % single-bond events. 'Q = 10' of "
+                 f"{NUMBERS['s52_Q2_single_bond_fraction']:g} % single-bond events. 'Q = 10' of "
                  "the thesis figures is read as the alpha = 0.05236 run, Q30."])
-    out["tq"] = rows
+    return rows
 
 
-def energy_magnitude(R, figdir, out):
+def energy_magnitude(R, figdir):
+    """The energy-magnitude fit over the events of the 20 MPa triaxial runs (table and Fig 5.13); returns the
+    measurement-sphere fit, the whole-sample one and the fraction of events with E_K = 0."""
     mw, ek, sd, wk = [], [], [], []
     for s in S.SEEDS:
         for w in ("", "w"):
@@ -547,8 +561,7 @@ def energy_magnitude(R, figdir, out):
     fit = statistics.energy_magnitude_fit(mw, ek)
     fw = statistics.energy_magnitude_fit(mw, np.concatenate([R[f"s52_S{s}{w}"].ev["kinetic_energy"]
                                                              for s in S.SEEDS for w in ("", "w")]))
-    fig_ = {r["item"]: float(r["value"]) for r in read_ref("figures_numbers.csv")}
-    ts, ti = fig_["eq5.6_slope"], fig_["eq5.6_intercept"]
+    ts, ti = NUMBERS["eq5.6_slope"], NUMBERS["eq5.6_intercept"]
     rows = [["slope", fit.slope, fit.slope_err, ts, rel(fit.slope, ts), fw.slope, 1.5],
             ["intercept", fit.intercept, fit.intercept_err, ti, rel(fit.intercept, ti), fw.intercept, 4.8],
             ["events with E_K > 0", fit.n, "", "", "", fw.n, ""], ["all events", len(mw), "", "", "", len(mw), ""],
@@ -558,7 +571,13 @@ def energy_magnitude(R, figdir, out):
                                                    "Kanamori"], rows,
                 "Energy-magnitude relation (thesis eq 5.6, Fig 5.13): least squares over all events of the ten "
                 "20 MPa runs with E_K > 0")
-    out["emw"] = (fit, fw, (ek <= 0).mean())
+    fig_5_13(mw, ek, sd, wk, fit, figdir)
+    return fit, fw, (ek <= 0).mean()
+
+
+def fig_5_13(mw, ek, sd, wk, fit, figdir):
+    """Event energy E_K against Mw (per event: seed sd, weak or not wk) with the fit, eq 5.6 and Kanamori's line."""
+    ts, ti = NUMBERS["eq5.6_slope"], NUMBERS["eq5.6_intercept"]
     fig, ax = plt.subplots(figsize=(6.5, 5), constrained_layout=True)
     keep = ek > 0
     many = keep.sum() > 5000  # (full size) drawn seed by seed, the last seed's points would hide the others'
@@ -623,13 +642,13 @@ def draw_cracks(ax, c, i):
                    label=f"{name} ({sel.sum()})")
 
 
-def fig_5_1(rundir, figdir, g):
+def fig_5_1(path, figdir, g):
     """The 5.1 sample: (a) balls and the confining walls, (b) contact-force chains before loading (linear
     contacts, F_n = k_n U_n with k_n the series stiffness of 4 E_c R per ball, thesis eq 3.12; bonds carry no
-    force yet), (c) the cracks after the 40 MPa test."""
+    force yet), (c) the cracks after the 40 MPa test (its run file)."""
     from scipy.spatial import cKDTree
-    a = snapshot(rundir / "s51_triax_40.h5", 0)
-    c = snapshot(rundir / "s51_triax_40.h5", -1)
+    a = snapshot(path, 0)
+    c = snapshot(path, -1)
     x, rad = a["x"], a["rad"]
     fig, axs = plt.subplots(1, 3, figsize=(11, 6.5), constrained_layout=True, sharey=True)
     slice_balls(axs[0], x, rad, g, 0, [(np.ones(len(rad), bool), "0.75")])
@@ -659,15 +678,13 @@ def fig_5_1(rundir, figdir, g):
     plt.close(fig)
 
 
-def fig_5_3(rundir, figdir, g):
-    """The 40 MPa sample with the 6 mm smooth joint: (a) before the test, balls on either side of the joint
-    plane in two shades, the joint disc's trace; (b) after it, with all cracks (thesis Fig 5.3)."""
-    import tomllib
-    name = "s51_joint6_40"
-    jt = tomllib.loads((rundir / f"{name}.toml").read_text())["joints"][0]
+def fig_5_3(path, figdir, g):
+    """The 40 MPa sample with the 6 mm smooth joint (its run file): (a) before the test, balls on either side
+    of the joint plane in two shades, the joint disc's trace; (b) after it, with all cracks (thesis Fig 5.3)."""
+    jt = runs.run_info(path).scene["joints"][0]
     dip, ddir = np.radians(jt["dip"]), np.radians(jt["dip_direction"])
     n = np.array([np.sin(dip) * np.sin(ddir), np.sin(dip) * np.cos(ddir), np.cos(dip)])  # physics.md 9
-    a, c = snapshot(rundir / f"{name}.h5", 0), snapshot(rundir / f"{name}.h5", -1)
+    a, c = snapshot(path, 0), snapshot(path, -1)
     t = np.array([-n[2], 0.0, n[0]]) / np.hypot(n[0], n[2])  # the disc's trace in the x-z plane
     fig, axs = plt.subplots(1, 2, figsize=(8.5, 7.5), constrained_layout=True, sharey=True)
     for ax, s_, title in ((axs[0], a, "a) before the test"), (axs[1], c, "b) after the 40 MPa test")):
@@ -686,9 +703,9 @@ def fig_5_3(rundir, figdir, g):
     plt.close(fig)
 
 
-def fig_5_6(rundir, figdir, g):
-    t = next(t for t in S.runs() if t.name == f"s52_S{S.SEEDS[0]}w")
-    with h5py.File(rundir / f"{t.name}.h5", "r") as f:
+def fig_5_6(path, figdir, g):
+    """The weakened sample S7w (its run file) before the test, the balls of the unbonded region in red."""
+    with h5py.File(path, "r") as f:
         s = f["snapshots/000000"]
         x, rad = s["position"][:], s["radius"][:]
         bb, intact = s["bonds/balls"][:], s["bonds/intact"][:].astype(bool)
@@ -800,19 +817,14 @@ def temporal_window(n):
     return max(50, n // 5)
 
 
-def fig_5_11(R, figdir, out):
+def fig_5_11(R, figdir):
     fig, ax = plt.subplots(figsize=(7.5, 4.8), constrained_layout=True)
-    mins = []
     for s in S.SEEDS:
         for w, mk in (("", "o"), ("w", "^")):
             r = R[f"s52_S{s}{w}"]
             tb = statistics.b_value_temporal(r.ev["t_start"], r.mw, window=temporal_window(r.n_events), method="lsq",
                                              m_lo=B_RANGE[0], m_hi=B_RANGE[1])
             ax.plot(tb.t_mid * 1e3, tb.b, mk + "-", color=SEED_COLOURS[s], ms=4, lw=0.8, label=f"S{s}{w}")
-            ok = np.isfinite(tb.b)
-            if ok.any():
-                tpk = r.curve.time[r.i0 + int(np.argmax(r.stress))]
-                mins.append((tb.t_mid[ok][np.argmin(tb.b[ok])], tpk))
     r = R[f"s52_S{S.SEEDS[0]}"]
     ax2 = ax.twinx()
     ax2.plot(r.curve.time * 1e3, r.curve.axial_stress / 1e6, color="0.6", lw=1, label=f"S{S.SEEDS[0]} stress")
@@ -825,7 +837,6 @@ def fig_5_11(R, figdir, out):
     ax.legend(fontsize=7, ncol=2, loc="upper left")
     fig.savefig(figdir / "fig_5_11_temporal_b.png", dpi=150)
     plt.close(fig)
-    out["bmin_vs_peak"] = mins
 
 
 # ----------------------------------------------------------------------------------------------
@@ -847,22 +858,21 @@ def full_size_b_note(intact, b_lsq, b_thesis, mles):
             "checked here.")
 
 
-def readme(size, rundir, figdir, out, times):
+def readme(size, rundir, figdir, out, files):
     intact = [out["r52"][f"s52_S{sd}"] for sd in S.SEEDS]
     ke_compare = ("Summed per breakage instead, over each crack's own window as the thesis did, the intact samples' "
                   f"total is {pct(np.mean([r.total('kinetic_energy_per_crack') / r.en['boundary_work'] for r in intact])):.1f} % "
                   f"of the boundary work against {pct(np.mean([r.total('kinetic_energy') / r.en['boundary_work'] for r in intact])):.1f} % "
                   "per event (mean of S7..S12, Table 5.7's last column). ")
     g = S.geometry(size)
-    gens = {n: genesis_attrs(rundir / f"{n}.h5") for n in ["s51_genesis"] + [f"s52_genesis_{s}" for s in S.SEEDS + [S.DEFAULT_SEED]]}
+    gens = {n: runs.genesis_attributes(rundir / f"{n}.h5") for n in ["s51_genesis"] + [f"s52_genesis_{s}" for s in S.SEEDS + [S.DEFAULT_SEED]]}
     me, th = out["t56"]
     low = out["t56low"]
     f57 = {r[0]: r for r in out["t57f"]}
     t57 = {r[0]: r for r in out["t57"]}
     bs, bth, mles = out["t58"]
     fit, fw, zero = out["emw"]
-    fig_ = {r["item"]: float(r["value"]) for r in read_ref("figures_numbers.csv")}
-    emw_t = (fig_["eq5.6_slope"], fig_["eq5.6_intercept"])
+    emw_t = (NUMBERS["eq5.6_slope"], NUMBERS["eq5.6_intercept"])
     cal51, cal52 = out["cal51"], out["cal52"]
     _, vs51, w51 = S.wave_speeds(rundir / "cal51", rundir / "s51_genesis.h5", S.TABLE_5_1["density"], S.TARGETS_5_1)
     vp52, vs52, w52 = S.wave_speeds(rundir / "cal52", rundir / f"s52_genesis_{S.DEFAULT_SEED}.h5", S.TABLE_4_3["density"],
@@ -963,7 +973,7 @@ def readme(size, rundir, figdir, out, times):
          f"estimate gives {fw.slope:.2f} Mw + {fw.intercept:.2f}.",
          f"- Damping runs (E_K / boundary work): Q2 {q['Q2'][5]:.2f} %, Q30 {q['Q30'][5]:.2f} %, Q200 {q['Q200'][5]:.2f} % "
          f"(thesis as printed: Q200 {q['Q200'][6]:g} %, Q2.2 {q['Q2'][6]:g} %, probably swapped); single-bond events Q2 "
-         f"{q['Q2'][11]:.0f} % (thesis {fig_['s52_Q2_single_bond_fraction']:g} %), Q30 {q['Q30'][11]:.0f} %, Q200 "
+         f"{q['Q2'][11]:.0f} % (thesis {NUMBERS['s52_Q2_single_bond_fraction']:g} %), Q30 {q['Q30'][11]:.0f} %, Q200 "
          f"{q['Q200'][11]:.0f} %.",
          "- Section 5.1: Table 5.2 from the last calibration test: " +
          ", ".join(f"{r[0]} {r[1]:.3g} (thesis {r[2]:g}, {pct(r[3]):+.0f} %)" for r in out["t52"]) + "; Table 5.3 peaks: " +
@@ -1010,9 +1020,8 @@ def readme(size, rundir, figdir, out, times):
          "ledger ([monitors] energy = true) at the end of each run; event energies summed over the /events catalogue. "
          f"b: bpm_analysis.statistics.b_value_lsq over Mw {B_RANGE[0]} to {B_RANGE[1]}; D: correlation_dimension; "
          "Hudson coordinates: bpm_analysis.source.hudson_uv.", "",
-         "Wall time of each run (s, 2 cores shared, OMP_NUM_THREADS as set by the caller): " +
-         ", ".join(f"{n} {t:.0f}" if np.isfinite(t) else f"{n} (not run here)" for n, t in times.items()) + f"; total {np.nansum(list(times.values())) / 60:.1f} min "
-         "of run time.", "",
+         report.wall_time_line("Wall time of each run (s, from its run file; 2 cores shared, OMP_NUM_THREADS as set by "
+                               "the caller)", files), "",
          "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
     (figdir / "README.md").write_text("\n".join(L) + "\n")
 
@@ -1023,15 +1032,13 @@ def main(size, rundir, figdir):
     out = {}
     section_52(rundir, figdir, size, out)
     section_51(rundir, figdir, size, out)
-    names = [g.name for g in S.geneses()] + [t.name for t in S.runs() + S.jointed(size)]
-    times = {n: wall_seconds(rundir / f"{n}.log") for n in names}
+    files = {n: rundir / f"{n}.h5" for n in [g.name for g in S.geneses()] + [t.name for t in S.runs() + S.jointed(size)]}
     for c in ("cal51", "cal52"):
-        for log in sorted((rundir / c).glob("calibration_*.log")):
-            times[f"{c}/{log.stem}"] = wall_seconds(log)
-    readme(size, rundir, figdir, out, times)
+        files.update({f"{c}/{n}": p for n, p in report.calibration_runs(rundir / c, out[c]).items()})
+    readme(size, rundir, figdir, out, files)
 
 
 if __name__ == "__main__":
     if len(sys.argv) != 4:
-        sys.exit(f"usage: {sys.argv[0]} SIZE RUNDIR FIGDIR")
+        sys.exit("usage: python -m experiments.ch5.figures SIZE RUNDIR FIGDIR")
     main(*sys.argv[1:])
