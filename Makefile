@@ -17,22 +17,23 @@ BPM := $(BUILD)/solver/bpm
 APT_PACKAGES := build-essential cmake pkg-config git libeigen3-dev libhdf5-dev catch2 libtomlplusplus-dev
 PY_PACKAGES := numpy scipy matplotlib h5py obspy pytest tomli-w
 
-# $(call run_scene,CHAPTER,RUNDIR,NAME): run RUNDIR/NAME.toml into NAME.h5 (log NAME.log). The stamp
-# NAME.done holds the scene text's sha256, so a run is not redone where Make's time stamps alone would
-# (a fresh clone of committed full-size runs: runs/README.md). NAME.lock keeps a second make (another
-# shell on the same tree) from running the same scene at the same time.
-define run_scene
-@cd $(2) && if sha256sum --status -c $(3).done 2>/dev/null; then touch $(3).done; else \
-  exec 9> $(3).lock; flock -n 9 || { echo "$(2)/$(3) is already running (another make holds $(3).lock)"; exit 1; }; \
-  echo "$(1) $(SIZE): running $(3) (log: $(2)/$(3).log)"; \
-  $(LAUNCH) $(abspath $(BPM)) run $(3).toml > $(3).log 2>&1 || { tail -n 5 $(3).log; exit 1; }; \
-  sha256sum $(3).toml > $(3).done; fi
+# $(call run_scene,CHAPTER,RUNDIR,NAME): run RUNDIR/NAME.toml into its output file (log NAME.log) with
+# experiments/common/run.py, the one run recipe: a run whose stamp NAME.done holds its scene data's sha256
+# is skipped (so a fresh clone of committed full-size runs is not redone: runs/README.md), an interrupted
+# one resumes, and NAME.lock refuses a second make on the same scene.
+run_scene = @$(PY) -m experiments.common.run --bpm "$(LAUNCH) $(abspath $(BPM))" --label "$(1) $(SIZE)" $(2) $(3)
+# $(call calibrate,CHAPTER,RUNDIR,NAME,FOLDER): calibration NAME of experiments/CHAPTER/scenes.py
+# (experiments/common/calibration.py; log FOLDER/calibration.log), its tests run by the same recipe.
+define calibrate
+@echo "$(1) $(SIZE): calibrating $(3) (log: $(4)/calibration.log)"
+@$(PY) -m experiments.common.calibration experiments.$(1).scenes $(SIZE) $(2) $(3) --allow-unconverged \
+  --bpm "$(LAUNCH) $(abspath $(BPM))" > $(4)/calibration.log 2>&1 || { tail -n 5 $(4)/calibration.log; exit 1; }
 endef
 
-# Chapters whose pipelines exist; `make figures` rebuilds them all (CI: SIZE=small).
-CHAPTERS := ch4 ch5
-include experiments/ch4/ch4.mk
-include experiments/ch5/ch5.mk
+# Chapter pipelines: every experiments/chN/chN.mk; `make figures` rebuilds them all (CI: SIZE=small).
+CHAPTER_MAKEFILES := $(sort $(wildcard experiments/*/*.mk))
+CHAPTERS := $(basename $(notdir $(CHAPTER_MAKEFILES)))
+include $(CHAPTER_MAKEFILES)
 
 .PHONY: deps build test bench run clean figures
 

@@ -11,9 +11,10 @@ CH4_POROSITY := genesis_reduced triaxial_10_reduced
 # (in critical-path order, which `make -j` follows: genesis, calibration, its tests; then the rest)
 CH4_RUNS := genesis $(CH4_TESTS) genesis_disc brazilian $(CH4_SWEEP) $(if $(filter full,$(SIZE)),$(CH4_POROSITY))
 
-# Scene files: rewritten only when their text changes, so finished runs are kept.
-$(CH4_RUNDIR)/%.toml: experiments/ch4/scenes.py | deps
-	@$(PY) experiments/ch4/scenes.py $(SIZE) $(CH4_RUNDIR)
+# Scene files, written from the chapter's scene data; a run is redone only where its data change.
+CH4_CODE := experiments/ch4/scenes.py experiments/common/scene.py
+$(CH4_RUNDIR)/%.toml: $(CH4_CODE) | deps
+	@$(PY) -m experiments.ch4.scenes $(SIZE) $(CH4_RUNDIR) $*
 
 $(CH4_RUNDIR)/%.done: $(CH4_RUNDIR)/%.toml | build
 	$(call run_scene,ch4,$(CH4_RUNDIR),$*)
@@ -23,14 +24,13 @@ $(CH4_RUNDIR)/brazilian.done: $(CH4_RUNDIR)/genesis_disc.done
 
 # Calibration to the Piceance sandstone (thesis 4.5) on the genesis sample; the laboratory tests
 # use the micro-parameters it finds (their scene files are written from calibration.json).
-$(CH4_RUNDIR)/calibration.json: $(CH4_RUNDIR)/genesis.done experiments/ch4/calibrate.py | build
-	@echo "ch4 $(SIZE): calibrating (log: $(CH4_RUNDIR)/calibration.log)"
-	@$(PY) experiments/ch4/calibrate.py $(SIZE) $(CH4_RUNDIR) --allow-unconverged --bpm "$(LAUNCH) $(abspath $(BPM))" \
-	  > $(CH4_RUNDIR)/calibration.log 2>&1 || { tail -n 5 $(CH4_RUNDIR)/calibration.log; exit 1; }
+$(CH4_RUNDIR)/calibration.json: $(CH4_RUNDIR)/genesis.done $(CH4_CODE) experiments/common/calibration.py \
+  experiments/common/run.py | build
+	$(call calibrate,ch4,$(CH4_RUNDIR),,$(CH4_RUNDIR))
 $(foreach t,$(CH4_TESTS) brazilian,$(CH4_RUNDIR)/$(t).toml): $(CH4_RUNDIR)/calibration.json
 
 $(CH4_FIGDIR)/README.md: $(CH4_RUNDIR)/calibration.json $(foreach r,$(CH4_RUNS),$(CH4_RUNDIR)/$(r).done) experiments/ch4/figures.py
-	$(PY) experiments/ch4/figures.py $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)
+	$(PY) -m experiments.ch4.figures $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)
 
 .PRECIOUS: $(CH4_RUNDIR)/%.toml $(CH4_RUNDIR)/%.done
 .PHONY: ch4
@@ -40,14 +40,14 @@ ch4: $(CH4_FIGDIR)/README.md
 # time-step safety factors 0.1 to 1.0 with the energy ledger on.
 .PHONY: ch4-timestep
 ch4-timestep: $(CH4_RUNDIR)/genesis.done | build
-	$(PY) experiments/ch4/timestep_study.py $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR) --bpm $(abspath $(BPM))
+	$(PY) -m experiments.ch4.timestep_study $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR) --bpm "$(LAUNCH) $(abspath $(BPM))"
 
 # Speed against error (not part of ch4): uniaxial E, nu and UCS at about 1,000, 2,000, 4,000 and 10,500
 # balls, three seeds each, with the SIZE=small calibration; the 10,500-ball geneses are copied from the
 # full-size chapter runs when those have them (else they cost about 45 CPU-minutes more).
 .PHONY: ch4-resolution
 ch4-resolution: runs/ch4/small/calibration.json | build
-	$(PY) experiments/ch4/resolution.py runs/ch4/small/calibration.json runs/ch4/resolution figures/ch4/resolution \
+	$(PY) -m experiments.ch4.resolution runs/ch4/small/calibration.json runs/ch4/resolution figures/ch4/resolution \
 	  --bpm "$(LAUNCH) $(abspath $(BPM))" --reuse runs/ch4/full runs/ch5/full
 
 # Porosity reduction (thesis 4.4, Table 4.2 and Fig 4.2; part of ch4 only at SIZE=full, about an hour
@@ -57,4 +57,4 @@ $(CH4_RUNDIR)/triaxial_10_reduced.done: $(CH4_RUNDIR)/genesis_reduced.done
 $(CH4_RUNDIR)/triaxial_10_reduced.toml: $(CH4_RUNDIR)/calibration.json
 .PHONY: ch4-porosity
 ch4-porosity: $(CH4_RUNDIR)/triaxial_10_reduced.done $(CH4_FIGDIR)/README.md
-	$(PY) experiments/ch4/figures.py $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)
+	$(PY) -m experiments.ch4.figures $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)

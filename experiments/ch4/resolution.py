@@ -1,12 +1,12 @@
 """Speed against error: what a smaller sample costs in accuracy (issue 3, resolution check).
 
-Usage: python resolution.py CALIBRATION RUNDIR FIGDIR [--bpm CMD] [--jobs N] [--reuse DIR ...]. For
-four cylinder sizes of the thesis' shape (h = 4 r, radii as Table 4.3, so about 1,000, 2,000 (= SIZE=small),
+Usage: python -m experiments.ch4.resolution CALIBRATION RUNDIR FIGDIR [--bpm CMD] [--jobs N] [--reuse DIR ...].
+For four cylinder sizes of the thesis' shape (h = 4 r, radii as Table 4.3, so about 1,000, 2,000 (= SIZE=small),
 4,000 and 10,500 (= SIZE=full, the thesis cylinder) balls) and three packing seeds each, runs (or reuses)
 a genesis and a uniaxial test with the same micro-parameters (the chapter's calibration, CALIBRATION =
 runs/ch4/small/calibration.json) and writes FIGDIR/resolution.{csv,md}: E, nu and UCS per run, their
-mean and standard deviation per size, and the run times. A run is done when its .done stamp exists;
-an interrupted uniaxial test resumes from its checkpoint. A genesis that is a finished run in one of
+mean and standard deviation per size, and the run times. Each run goes through experiments/common/run.py
+(stamp, lock; an interrupted one resumes from its checkpoint). A genesis that is a finished run in one of
 the --reuse directories (the same scene but for its file names: the full-size chapter runs) is copied
 from there, its run time with it.
 """
@@ -15,51 +15,34 @@ import concurrent.futures
 import os
 import pathlib
 import re
-import shlex
-import shutil
-import subprocess
-import sys
-import tomllib
 
 import h5py
 import numpy as np
+from bpm_analysis import lab
+from bpm_analysis.tables import write_table
 
-HERE = pathlib.Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
-sys.path.insert(0, str(ROOT / "analysis"))
-sys.path.insert(0, str(HERE))
-import scenes  # noqa: E402
-from bpm_analysis import lab, runs  # noqa: E402
-from bpm_analysis.tables import write_table  # noqa: E402
+from experiments.ch4 import scenes
+from experiments.common import run as recipe
 
 RADII_MM = [2.28, 2.87, 3.62, 5.0]
 SEEDS = [scenes.SEED, 7, 8]
 
 
-def run(bpm, rundir, name, text, threads, reuse=()):
-    scene, done = rundir / f"{name}.toml", rundir / f"{name}.done"
-    if not scene.exists() or scene.read_text() != text:
-        pathlib.Path(rundir / f"{name}.h5.ckpt").unlink(missing_ok=True)
-        done.unlink(missing_ok=True)
-        scene.write_text(text)
-    same = None if done.exists() else runs.finished_same_run(text, reuse)
+def run(bpm, rundir, name, data, threads, reuse=()):
+    """Run scene `data` as RUNDIR/NAME (experiments/common/run.py), or copy it from a finished run of
+    the same scene in `reuse`; returns its run time [s]."""
+    recipe.prepare(rundir, name, data, "Resolution check (experiments/ch4/resolution.py)")
+    text = (rundir / f"{name}.toml").read_text()
+    same = None if recipe.stamped(rundir / f"{name}.toml") else recipe.finished_same_run(text, reuse)
     if same is not None:
-        mine, theirs = tomllib.loads(text)["output"], tomllib.loads(same.read_text())["output"]
-        for key in ("file", "sample"):
-            shutil.copyfile(same.parent / theirs[key], rundir / mine[key])
-        shutil.copyfile(same.with_suffix(".log"), rundir / f"{name}.log")
+        recipe.copy_finished(same, rundir, name)
         print(f"{name}: copied from {same.with_suffix('')} (the same run)", flush=True)
-        done.touch()
-    if not done.exists():
-        env = dict(os.environ, OMP_NUM_THREADS=str(threads))
-        with open(rundir / f"{name}.log", "a") as log:
-            subprocess.run([*shlex.split(bpm), "run", scene.name], cwd=rundir, stderr=log, env=env, check=True)
-        done.touch()
+    recipe.run(rundir, name, bpm, env=dict(os.environ, OMP_NUM_THREADS=str(threads)))
     return float(re.findall(r"([0-9.]+) s wall", (rundir / f"{name}.log").read_text())[-1])
 
 
 def genesis_scene(r_mm, seed):
-    """Name and scene text of the genesis of radius r_mm [mm] (h = 4 r) from packing seed `seed`."""
+    """Name and scene data of the genesis of radius r_mm [mm] (h = 4 r) from packing seed `seed`."""
     tag, m = f"r{r_mm:g}_s{seed}", scenes.TABLE_4_3
     return f"genesis_{tag}", scenes.genesis(f"genesis_{tag}", r_mm * 1e-3, 4 * r_mm * 1e-3, m["rmin"], m["rmax"], seed,
                                             f"sample_{tag}.h5")
@@ -69,9 +52,8 @@ def sample(bpm, rundir, params, r_mm, seed, threads, reuse):
     r, h = r_mm * 1e-3, 4 * r_mm * 1e-3
     tag = f"r{r_mm:g}_s{seed}"
     t_gen = run(bpm, rundir, *genesis_scene(r_mm, seed), threads, reuse)
-    text = scenes.compression(f"uniaxial_{tag}", f"sample_{tag}.h5", r, h, 0.0, 0.5 * scenes.STRAIN_RATE * h,
-                              2_000_000, 50000, params)
-    t_uni = run(bpm, rundir, f"uniaxial_{tag}", text, threads)
+    t_uni = run(bpm, rundir, f"uniaxial_{tag}", scenes.uniaxial_on(f"sample_{tag}.h5", r, h, f"uniaxial_{tag}", params),
+                threads)
     res = lab.analyse(lab.read_curve(rundir / f"uniaxial_{tag}.h5", gauge="gauge", specimen_radius=r))
     with h5py.File(rundir / f"genesis_{tag}.h5", "r") as f:
         balls = int(f["genesis"].attrs["balls"])
@@ -83,7 +65,7 @@ def main():
     ap.add_argument("calibration")
     ap.add_argument("rundir")
     ap.add_argument("figdir")
-    ap.add_argument("--bpm", default=str(ROOT / "build" / "solver" / "bpm"))
+    ap.add_argument("--bpm", default=recipe.BPM, help="solver command, with its launcher if any")
     ap.add_argument("--jobs", type=int, default=2, help="runs at a time (each with cores/jobs threads)")
     ap.add_argument("--radii", type=float, nargs="+", default=RADII_MM, help="cylinder radii [mm]")
     ap.add_argument("--reuse", nargs="*", default=[], help="directories of finished runs whose geneses may be copied")

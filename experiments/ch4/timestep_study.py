@@ -1,7 +1,7 @@
 """Speed against error: the uniaxial test of chapter 4 at time-step safety factors 0.1 to 1.0,
 with the energy ledger on (issue 4, "speed against error").
 
-Usage: python timestep_study.py SIZE RUNDIR FIGDIR [--bpm PATH]. Runs (or reuses) RUNDIR/
+Usage: python -m experiments.ch4.timestep_study SIZE RUNDIR FIGDIR [--bpm CMD]. Runs (or reuses) RUNDIR/
 timestep_<f>.h5 on the chapter's genesis sample and writes FIGDIR/timestep_study.{csv,md}:
 safety factor, time step, steps, run time, closure residual / boundary work, UCS, E and their
 differences from the finest step.
@@ -9,18 +9,14 @@ differences from the finest step.
 import argparse
 import pathlib
 import re
-import subprocess
-import sys
 
 import h5py
+from bpm_analysis import lab
+from bpm_analysis.tables import write_table
 
-HERE = pathlib.Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
-sys.path.insert(0, str(ROOT / "analysis"))
-sys.path.insert(0, str(HERE))
-import scenes  # noqa: E402
-from bpm_analysis import lab  # noqa: E402
-from bpm_analysis.tables import write_table  # noqa: E402
+from experiments.ch4 import scenes
+from experiments.common import run
+from experiments.common.scene import override
 
 SAFETY = [0.1, 0.2, 0.4, 0.6, 0.8, 1.0]
 
@@ -30,7 +26,7 @@ def main():
     ap.add_argument("size", choices=list(scenes.SIZES))
     ap.add_argument("rundir")
     ap.add_argument("figdir")
-    ap.add_argument("--bpm", default=str(ROOT / "build" / "solver" / "bpm"))
+    ap.add_argument("--bpm", default=run.BPM, help="solver command, with its launcher if any")
     a = ap.parse_args()
     rundir, figdir = pathlib.Path(a.rundir).resolve(), pathlib.Path(a.figdir)
     figdir.mkdir(parents=True, exist_ok=True)
@@ -38,17 +34,11 @@ def main():
     rows = []
     for f in SAFETY:
         name = f"timestep_{f:g}"
-        text = scenes.compression(name, "sample.h5", g["radius"], g["height"], 0.0,
-                                  0.5 * scenes.STRAIN_RATE * g["height"], 20_000_000, 50000)
-        text = text.replace("[balls]", f"[timestep]\nsafety = {f}\n\n[monitors]\nenergy = true\n\n[balls]", 1)
-        scene = rundir / f"{name}.toml"
-        if not scene.exists() or scene.read_text() != text:
-            scene.write_text(text)
-        done = rundir / f"{name}.done"
-        if not done.exists() or done.stat().st_mtime < scene.stat().st_mtime:
-            with open(rundir / f"{name}.log", "w") as log:
-                subprocess.run([a.bpm, "run", scene.name], cwd=rundir, stderr=log, check=True)
-            done.touch()
+        data = scenes.compression(name, "sample.h5", g["radius"], g["height"], 0.0,
+                                  0.5 * scenes.STRAIN_RATE * g["height"], 20_000_000, scenes.CHECKPOINT)
+        run.prepare(rundir, name, override(data, {"timestep": {"safety": f}, "monitors": {"energy": True}}),
+                    "Time-step study (experiments/ch4/timestep_study.py)")
+        run.run(rundir, name, a.bpm)
         with h5py.File(rundir / f"{name}.h5", "r") as h:
             e = h["history/energy"]
             closure = float(e["residual"][-1] / e["boundary_work"][-1])

@@ -1,7 +1,7 @@
 # Chapter 5 (included by the top Makefile): section 5.2 (five packings, seeds 7, 8, 9, 11, 12:
 # uniaxial at two dampings, 20 MPa triaxial to 1 % strain intact and with an unbonded weak region,
-# damping runs Q2/Q30/Q200 on the seed-10000 sample) and 5.1 (the Table 5.1 sandstone, calibrated with
-# experiments/ch4/calibrate.py, triaxial at 0, 20, 40 MPa, and with a smooth joint at 20 and 40 MPa). Tables and
+# damping runs Q2/Q30/Q200 on the seed-10000 sample) and 5.1 (the Table 5.1 sandstone, calibrated like
+# chapter 4's, triaxial at 0, 20, 40 MPa, and with a smooth joint at 20 and 40 MPa). Tables and
 # figures in figures/ch5/$(SIZE); runs in runs/ch5/$(SIZE), each done when its .done stamp exists,
 # an interrupted run resumes from its checkpoint. The run list is experiments/ch5/scenes.py's.
 CH5_RUNDIR := runs/ch5/$(SIZE)
@@ -19,11 +19,11 @@ CH5_52_TRIAX := $(foreach s,$(CH5_SEEDS),s52_S$(s) s52_S$(s)w) s52_Q2 s52_Q30 s5
 CH5_RUNS := $(CH5_GENESIS) $(CH5_52_TRIAX) $(CH5_51) $(CH5_52_UCS)
 CH5_CAL := $(CH5_RUNDIR)/cal51/calibration.json $(CH5_RUNDIR)/cal52/calibration.json
 
-# Scene files: rewritten only when their text changes, so finished runs are kept.
-$(CH5_RUNDIR)/%.toml: experiments/ch5/scenes.py experiments/ch4/scenes.py | deps
-	@$(PY) experiments/ch5/scenes.py $(SIZE) $(CH5_RUNDIR)
-$(CH5_RUNDIR)/cal51/start.json: experiments/ch5/scenes.py | deps
-	@$(PY) experiments/ch5/scenes.py $(SIZE) $(CH5_RUNDIR)
+# Scene files, written from the chapter's scene data (built on chapter 4's); a run is redone only where
+# its data change.
+CH5_CODE := experiments/ch5/scenes.py experiments/ch4/scenes.py experiments/common/scene.py
+$(CH5_RUNDIR)/%.toml: $(CH5_CODE) | deps
+	@$(PY) -m experiments.ch5.scenes $(SIZE) $(CH5_RUNDIR) $*
 
 $(CH5_RUNDIR)/%.done: $(CH5_RUNDIR)/%.toml | build
 	$(call run_scene,ch5,$(CH5_RUNDIR),$*)
@@ -36,46 +36,32 @@ endef
 $(foreach s,$(CH5_SEEDS),$(eval $(call CH5_SEED_DEPS,$(s))))
 $(foreach t,s52_Q2 s52_Q30 s52_Q200,$(CH5_RUNDIR)/$(t).done): $(CH5_RUNDIR)/s52_genesis_10000.done
 
-# Calibrations with the chapter-4 command on a copy of the section's calibration sample: 5.1 to
-# Table 5.2 from Table 5.1, 5.2 to the Piceance sandstone from Table 4.3 on the seed-10000 sample
-# (thesis 5.2.3). The tests' micro-parameters and V_P, V_S come from calibration.json.
-$(CH5_RUNDIR)/cal51/calibration.json: $(CH5_RUNDIR)/s51_genesis.done $(CH5_RUNDIR)/cal51/start.json
+# Calibrations (scenes.calibrations) on a copy of the section's calibration sample: 5.1 to Table 5.2
+# from Table 5.1, 5.2 to the Piceance sandstone from Table 4.3 on the seed-10000 sample (thesis 5.2.3).
+# The tests' micro-parameters and V_P, V_S come from calibration.json.
+$(CH5_RUNDIR)/cal51/calibration.json: $(CH5_RUNDIR)/s51_genesis.done
 $(CH5_RUNDIR)/cal52/calibration.json: $(CH5_RUNDIR)/s52_genesis_10000.done
 $(CH5_RUNDIR)/cal51/calibration.json: CH5_SAMPLE = s51_genesis
 $(CH5_RUNDIR)/cal52/calibration.json: CH5_SAMPLE = s52_genesis_10000
-$(CH5_CAL): experiments/ch4/calibrate.py experiments/ch5/scenes.py | build
-	@echo "ch5 $(SIZE): calibrating (log: $(@D)/calibration.log)"
+$(CH5_CAL): $(CH5_CODE) experiments/common/calibration.py experiments/common/run.py | build
 	@mkdir -p $(@D) && cp $(CH5_RUNDIR)/sample_$(CH5_SAMPLE).h5 $(@D)/sample.h5
-	$(if $(and $(filter full,$(SIZE)),$(findstring cal52,$@)),@$(CH5_COPY_CH4_CALIBRATION))
-	@$(PY) experiments/ch4/calibrate.py $(SIZE) $(@D) \
-	  $$($(PY) experiments/ch5/scenes.py $(SIZE) $(CH5_RUNDIR) --calibration $(if $(findstring cal51,$@),5.1,5.2)) \
-	  --allow-unconverged --bpm "$(LAUNCH) $(abspath $(BPM))" > $(@D)/calibration.log 2>&1 \
-	  || { tail -n 5 $(@D)/calibration.log; exit 1; }
+	$(call calibrate,ch5,$(CH5_RUNDIR),$(if $(findstring cal51,$@),5.1,5.2),$(@D))
 
-# At SIZE=full the seed-10000 sample and its calibration to the Piceance sandstone are chapter 4's
-# (the same scene but for its file names, which scenes.py --same-run checks, and the same calibration
-# command), so they are copied from runs/ch4/full instead of being run again: about 3 CPU-hours.
-# calibrate.py then reuses each copied test whose scene text is the one it would write.
+# At SIZE=full the seed-10000 sample and its calibration to the Piceance sandstone are chapter 4's (the
+# same scenes but for their file names, which run.py --copy checks), so they are copied from runs/ch4/full
+# instead of being run again: about 3 CPU-hours (the calibration copies each such finished test itself).
 ifeq ($(SIZE),full)
-$(CH5_RUNDIR)/s52_genesis_10000.done: $(CH5_RUNDIR)/s52_genesis_10000.toml $(CH4_RUNDIR)/genesis.done
-	@$(PY) experiments/ch5/scenes.py --same-run $(CH4_RUNDIR)/genesis.toml $(CH5_RUNDIR)/s52_genesis_10000.toml
-	@echo "ch5 $(SIZE): s52_genesis_10000 is $(CH4_RUNDIR)/genesis (the same scene): copied"
-	@cp $(CH4_RUNDIR)/genesis.h5 $(CH5_RUNDIR)/s52_genesis_10000.h5
-	@cp $(CH4_RUNDIR)/sample.h5 $(CH5_RUNDIR)/sample_s52_genesis_10000.h5
-	@echo "copied from $(CH4_RUNDIR)/genesis.h5 (the same scene but for its file names), not run again" \
-	  > $(CH5_RUNDIR)/s52_genesis_10000.log
-	@cd $(CH5_RUNDIR) && sha256sum s52_genesis_10000.toml > s52_genesis_10000.done
-$(CH5_RUNDIR)/cal52/calibration.json: $(CH4_RUNDIR)/calibration.json
-CH5_COPY_CH4_CALIBRATION = for f in $(CH4_RUNDIR)/calibration_*.h5; do \
-	  cp $$f $(@D)/ && cp $${f%.h5}.toml $(@D)/; done
+$(CH5_RUNDIR)/s52_genesis_10000.done: $(CH5_RUNDIR)/s52_genesis_10000.toml runs/ch4/full/genesis.done
+	@$(PY) -m experiments.common.run --copy runs/ch4/full/genesis.toml --label "ch5 $(SIZE)" $(CH5_RUNDIR) s52_genesis_10000
+$(CH5_RUNDIR)/cal52/calibration.json: runs/ch4/full/calibration.json
 endif
 $(foreach t,$(CH5_51),$(CH5_RUNDIR)/$(t).toml): $(CH5_RUNDIR)/cal51/calibration.json
 $(foreach t,$(CH5_52_UCS) $(CH5_52_TRIAX),$(CH5_RUNDIR)/$(t).toml): $(CH5_RUNDIR)/cal52/calibration.json
 
 $(CH5_FIGDIR)/README.md: $(foreach r,$(CH5_RUNS),$(CH5_RUNDIR)/$(r).done) $(CH5_CAL) experiments/ch5/figures.py
-	$(PY) experiments/ch5/figures.py $(SIZE) $(CH5_RUNDIR) $(CH5_FIGDIR)
+	$(PY) -m experiments.ch5.figures $(SIZE) $(CH5_RUNDIR) $(CH5_FIGDIR)
 
-.PRECIOUS: $(CH5_RUNDIR)/%.toml $(CH5_RUNDIR)/%.done $(CH5_RUNDIR)/cal51/start.json
+.PRECIOUS: $(CH5_RUNDIR)/%.toml $(CH5_RUNDIR)/%.done
 .PHONY: ch5
 ch5: $(CH5_FIGDIR)/README.md
 
@@ -85,4 +71,4 @@ ch5: $(CH5_FIGDIR)/README.md
 ch5-sizes: | deps
 	@for s in small full; do test -f figures/ch5/$$s/README.md || \
 	  { echo "ch5-sizes: figures/ch5/$$s is missing: run make ch5 SIZE=$$s first"; exit 2; }; done
-	$(PY) experiments/ch5/sizes.py figures/ch5/small figures/ch5/full figures/ch5
+	$(PY) -m experiments.ch5.sizes figures/ch5/small figures/ch5/full figures/ch5

@@ -1,45 +1,33 @@
-"""Write the scene files of chapter 5 (thesis 5.1 and 5.2) for one size into a run folder.
+"""The scenes of chapter 5 (thesis 5.1 and 5.2) as data, and the chapter's two calibrations.
 
-Usage: python scenes.py SIZE OUTDIR writes them; with --calibration 5.1|5.2 it prints the
-arguments of experiments/ch4/calibrate.py for that section instead. A file is rewritten only when
-its text changes, so Make does not redo finished runs. Sizes: `small` (CI: about 500 balls in a
-cylinder of the thesis' shape, radii as the thesis), `full` (thesis scale: r 5 mm, h 20 mm, about
-10,500 balls) and `tiny` (about 200 balls, for development only).
+Usage: python -m experiments.ch5.scenes SIZE RUNDIR [NAME ...] writes the named scene files (all by
+default; experiments/common/scene.py). Sizes: `small` (CI: about 500 balls in a cylinder of the thesis'
+shape, radii as the thesis), `full` (thesis scale: r 5 mm, h 20 mm, about 10,500 balls) and `tiny`
+(about 200 balls, for development only).
 
 The loading protocol is chapter 4's (experiments/ch4/scenes.py: platens at 5/s, servo cylinder,
 servo-confined for 20,000 steps before loading, gauge balls for the radial strain of uniaxial
-tests); its text builders are reused here and only the parts chapter 5 changes are replaced
-(material, stop rule, monitors, unbonded weak region).
+tests): its scene data are built by chapter 4's functions and only the keys chapter 5 changes are
+overridden (material, seed, stop rule, monitors, unbonded weak region, joint).
 
 Runs are listed as specs (`geneses()`, `runs()`): section 5.2 (five packings, seeds 7, 8, 9, 11, 12, and the
 default seed 10000 for the damping runs) and the un-jointed part of 5.1 (the Table 5.1 sandstone).
 The jointed runs of 5.1 (smooth joint, Table 5.3) are JOINTED_51, of which `jointed(size)` runs: all
 eight at SIZE=full, only the 6 mm joint (scaled to the specimen) at 20 and 40 MPa below (CI time).
 """
-import importlib.util
+import functools
 import json
 import math
 import pathlib
-import sys
 from dataclasses import dataclass, field
 
 import h5py
+from bpm_analysis import mohr
 
-HERE = pathlib.Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
-sys.path.insert(0, str(ROOT / "analysis"))
-from bpm_analysis import mohr  # noqa: E402
-from bpm_analysis.runs import same_run  # noqa: E402
+from experiments.ch4 import scenes as ch4
+from experiments.common import calibration, scene
+from experiments.common.scene import override, rounded
 
-
-def _load_ch4_scenes():
-    spec = importlib.util.spec_from_file_location("ch4_scenes", ROOT / "experiments" / "ch4" / "scenes.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-ch4 = _load_ch4_scenes()
 TABLE_4_3 = ch4.TABLE_4_3
 STRAIN_RATE = ch4.STRAIN_RATE
 CONFINE_STEPS = ch4.CONFINE_STEPS
@@ -51,7 +39,7 @@ TABLE_5_1 = dict(density=3000.0, Ec=16e9, kn_ks=8.423, mu=0.5, lam=1.0, Ec_bar=1
                  sigma_c=112e6, sigma_sd=33e6, tau_c=112e6, tau_sd=33e6, rmin=TABLE_4_3["rmin"],
                  rmax=TABLE_4_3["rmax"], sigma0=TABLE_4_3["sigma0"], porosity=TABLE_4_3["porosity"], damping=0.7)
 TARGETS_5_1 = dict(E=14.5e9, nu=0.30, ucs=105e6)    # Table 5.2 (sigma_ci 47 MPa is compared, not a target)
-TARGETS_5_2 = dict(E=39.6e9, nu=0.26, ucs=175.6e6)  # Piceance sandstone (Senseny 1983), thesis 5.2.3
+TARGETS_5_2 = ch4.TARGETS  # Piceance sandstone (Senseny 1983), thesis 5.2.3
 
 SEEDS = [7, 8, 9, 11, 12]   # thesis 5.2.3: samples S7, S8, S9, S11, S12
 DEFAULT_SEED = 10000        # thesis 5.2.3: "the default seed"; the Q2/Q200 runs and the 5.1 sample
@@ -165,12 +153,12 @@ def joint_table(joint, r_specimen):
     """The [[joints]] table of a 5.1 jointed test: a smooth-joint disc through the specimen centre, its plane at
     angle_from_axis_deg to the axis, i.e. dip = 90 - that = 63 deg (physics.md 17 #28), dip direction
     JOINT_DIP_DIRECTION; unbonded, stiffness the parallel bonds' (solver default), no dilation. The radius is the
-    thesis' (5 mm specimen) scaled by r_specimen / 5 mm, so a 6 mm joint is clipped by the specimen at every size."""
+    thesis' (5 mm specimen) scaled by r_specimen / 5 mm, so a 6 mm joint is clipped by the specimen at every size;
+    it is stated to 7 digits, the angles and friction to their shortest form."""
     radius = joint["radius"] * r_specimen / THESIS_RADIUS_51
-    return (f'\n[[joints]]   # thesis 5.1: circular smooth joint, {joint["angle_from_axis_deg"]:g} deg from the axis, '
-            f'radius {joint["radius"] * 1e3:g} mm x r_specimen / 5 mm\ntype = "disc"\ncentre = [0.0, 0.0, 0.0]\n'
-            f'dip = {90.0 - joint["angle_from_axis_deg"]:g}\ndip_direction = {JOINT_DIP_DIRECTION:g}\n'
-            f'radius = {radius:.6e}\nmu = {joint["friction"]:g}\n')
+    return {"type": "disc", "centre": [0.0, 0.0, 0.0], "dip": rounded(90.0 - joint["angle_from_axis_deg"], "g"),
+            "dip_direction": rounded(JOINT_DIP_DIRECTION, "g"), "radius": rounded(radius, ".6e"),
+            "mu": rounded(joint["friction"], "g")}
 
 
 def weak_spheres(r_specimen):
@@ -187,12 +175,6 @@ def weak_spheres(r_specimen):
             if u * u + v * v <= R * R:
                 pts.append(tuple(u * e1[k] + v * e2[k] for k in range(3)))
     return pts, rs
-
-
-def calibrated(caldir, start):
-    """Starting micro-parameters with those the section's calibration found (calibrate.py), if it ran."""
-    p = pathlib.Path(caldir) / "calibration.json"
-    return {**start, **(json.loads(p.read_text())["params"] if p.exists() else {})}
 
 
 def wave_speeds(caldir, genesis_h5, density, targets):
@@ -217,54 +199,35 @@ def wave_speeds(caldir, genesis_h5, density, targets):
 def genesis_scene(g, size):
     """Chapter 4's genesis (P&C 2004 steps 1-3) with the section's material and floater rounds."""
     geo = geometry(size)
-    text = ch4.genesis(g.name, geo["radius"], geo["height"], g.material["rmin"], g.material["rmax"], g.seed,
-                       f"sample_{g.name}.h5")
-    text = _replace(text, ch4.MATERIAL.format(**TABLE_4_3), ch4.MATERIAL.format(**g.material))
+    data = ch4.genesis(g.name, geo["radius"], geo["height"], g.material["rmin"], g.material["rmax"], g.seed,
+                       f"sample_{g.name}.h5", m=g.material)
     if geo["floater_iterations"] is not None:
-        iso = f"isotropic_stress = {g.material['sigma0']}\n"
-        text = _replace(text, iso, iso + f"max_iterations = {geo['floater_iterations']}\n")
-    head = (f"# Chapter 5 genesis, section {g.section} sample (seed {g.seed}): chapter 4's genesis (thesis 4.2, "
-            "physics.md 8),\n# pack, install sigma_0, expand floaters.\n")
-    return head + text.split("\n", 1)[1]
+        data = override(data, {"balls": {"packing": {"max_iterations": geo["floater_iterations"]}}})
+    return data
 
 
 def test_scene(t, size, params, speeds):
-    """Chapter 4's compression test with chapter 5's damping, stop rule, monitors and weak region."""
+    """Chapter 4's compression test with chapter 5's damping, seed, stop rule, monitors, weak region, joint."""
     geo = geometry(size)
     r, h = geo["radius"], geo["height"]
-    p = {**params, "damping": t.damping}
-    text = ch4.compression(t.name, f"sample_{t.sample}.h5", r, h, t.sigma3, 0.5 * STRAIN_RATE * h, MAX_STEPS,
-                           CHECKPOINT, p)
-    text = _replace(text, f"[run]\nseed = {ch4.SEED}\n", f"[run]\nseed = {t.seed}\n")  # bond strengths: the sample's seed
+    data = ch4.compression(t.name, f"sample_{t.sample}.h5", r, h, t.sigma3, 0.5 * STRAIN_RATE * h, MAX_STEPS,
+                           CHECKPOINT, {**params, "damping": t.damping})
+    changes = {"run": {"seed": t.seed}}  # bond strengths: the sample's seed
     if t.stop == "strain":  # 5.2.3: to 1 % axial strain, past the peak
-        i, j = text.index("[[stop]]"), text.index("[output]")
-        text = text[:i] + (f'[[stop]]\ntype = "axial_strain"\nwall_a = "top"\nwall_b = "bottom"\n'
-                           f"strain = {STRAIN_STOP_52}\n\n") + text[j:]
-    if t.weak:
+        changes["stop"] = [{"type": "axial_strain", "wall_a": "top", "wall_b": "bottom", "strain": STRAIN_STOP_52}]
+    if t.weak:  # sphere centres stated to 7 digits
         pts, rs = weak_spheres(r)
-        ex = "".join(f'\n[[bonds.exclude]]\nshape = "sphere"\ncentre = [{x:.6e}, {y:.6e}, {z:.6e}]\nradius = {rs}\n'
-                     for x, y, z in pts)
-        text = _replace(text, 'install = "touching"\n', 'install = "touching"\n' + ex)
+        changes["bonds"] = {"exclude": [{"shape": "sphere", "centre": [rounded(x, ".6e") for x in c], "radius": rs}
+                                        for c in pts]}
     if t.joint is not None:
-        text += joint_table(t.joint, r)
+        changes["joints"] = [joint_table(t.joint, r)]
     if t.monitors:
         vp, vs, _ = speeds
-        text += (f"\n[monitors]\nenergy = true\n\n[monitors.acoustic_emission]\n"
-                 f"shear_wave_speed = {vs:.1f}   # V_S from the calibrated E, nu and bulk density (physics.md 11.5)\n"
-                 f"p_wave_speed = {vp:.1f}       # V_P: measurement-sphere kinetic energy (physics.md 13.4)\n"
-                 f"mw_constant = {MW_CONSTANT}\n")
-    kind = "uniaxial" if t.sigma3 == 0 else f"triaxial ({t.sigma3 / 1e6:g} MPa)"
-    stop = "to 80 % of the peak after the peak" if t.stop == "post_peak" else f"to {100 * STRAIN_STOP_52:g} % axial strain"
-    head = (f"# Chapter 5 section {t.section}, {t.label or t.name}: {kind} compression {stop}, damping {t.damping:g}"
-            f"{', unbonded weak region (Fig 5.6)' if t.weak else ''}"
-            f"{', smooth joint (Table 5.3)' if t.joint is not None else ''}.\n")
-    return head + text.split("\n", 1)[1]
-
-
-def _replace(text, old, new):
-    if text.count(old) != 1:
-        raise RuntimeError(f"chapter 4 scene text changed: {old[:40]!r} not found once")
-    return text.replace(old, new)
+        # V_S from the calibrated E, nu and bulk density (physics.md 11.5); V_P: measurement-sphere kinetic
+        # energy (physics.md 13.4); both to 0.1 m/s
+        changes["monitors"] = {"energy": True, "acoustic_emission": {
+            "shear_wave_speed": rounded(vs, ".1f"), "p_wave_speed": rounded(vp, ".1f"), "mw_constant": MW_CONSTANT}}
+    return override(data, changes)
 
 
 def caldirs(outdir):
@@ -272,11 +235,11 @@ def caldirs(outdir):
 
 
 def scenes(size, outdir):
-    """All scene texts, keyed by run name, and the 5.1 calibration's starting parameters."""
+    """Every scene of the chapter, keyed by run name."""
     outdir = pathlib.Path(outdir)
     cd = caldirs(outdir)
     start = {"5.1": TABLE_5_1, "5.2": TABLE_4_3}
-    params = {s: calibrated(cd[s], start[s]) for s in cd}
+    params = {s: calibration.calibrated(cd[s], start[s]) for s in cd}
     speeds = {"5.1": wave_speeds(cd["5.1"], outdir / "s51_genesis.h5", TABLE_5_1["density"], TARGETS_5_1),
               "5.2": wave_speeds(cd["5.2"], outdir / f"s52_genesis_{DEFAULT_SEED}.h5", TABLE_4_3["density"], TARGETS_5_2)}
     out = {g.name: genesis_scene(g, size) for g in geneses()}
@@ -285,35 +248,20 @@ def scenes(size, outdir):
     return out
 
 
-def calibration_args(size, outdir, section):
-    """Arguments of experiments/ch4/calibrate.py for a section's calibration (printed for ch5.mk)."""
+def calibrations(size, outdir):
+    """5.1 to Table 5.2 from Table 5.1 (folder cal51), 5.2 to the Piceance sandstone from Table 4.3 on the
+    seed-10000 sample (cal52, thesis 5.2.3), each with chapter 4's uniaxial test on a copy of the section's
+    sample. At SIZE=full the 5.2 calibration is chapter 4's (the same sample and tests), whose finished tests
+    it copies instead of running them again."""
     geo = geometry(size)
-    tg = TARGETS_5_1 if section == "5.1" else TARGETS_5_2
-    args = ["--radius", repr(geo["radius"]), "--height", repr(geo["height"]), "--max-iter",
-            str(geo["calibration_tests"]), "--E", repr(tg["E"]), "--nu", repr(tg["nu"]), "--ucs", repr(tg["ucs"])]
-    if section == "5.1":
-        args += ["--start", str(caldirs(outdir)["5.1"].resolve() / "start.json")]
-    return args
-
-
-def main(size, outdir):
-    outdir = pathlib.Path(outdir)
-    outdir.mkdir(parents=True, exist_ok=True)
-    for name, text in scenes(size, outdir).items():
-        ch4.write_if_changed(outdir / f"{name}.toml", text)
-    # starting micro-parameters of the 5.1 calibration (calibrate.py --start)
-    ch4.write_if_changed(caldirs(outdir)["5.1"] / "start.json", json.dumps(TABLE_5_1, indent=1) + "\n")
+    test = functools.partial(ch4.uniaxial_on, "sample.h5", geo["radius"], geo["height"])
+    cd = caldirs(outdir)
+    reuse = [pathlib.Path(outdir).resolve().parents[1] / "ch4" / "full"] if size == "full" else []
+    return {"5.1": calibration.Calibration(cd["5.1"], TABLE_5_1, TARGETS_5_1, test, geo["radius"],
+                                           geo["calibration_tests"]),
+            "5.2": calibration.Calibration(cd["5.2"], TABLE_4_3, TARGETS_5_2, test, geo["radius"],
+                                           geo["calibration_tests"], reuse=reuse)}
 
 
 if __name__ == "__main__":
-    if len(sys.argv) == 4 and sys.argv[1] == "--same-run":  # ch5.mk: may run B be copied from run A?
-        a, b = (pathlib.Path(x) for x in sys.argv[2:])
-        if not same_run(a.read_text(), b.read_text()):
-            sys.exit(f"{b} is not the run {a} (scene texts differ beyond their output file names)")
-        sys.exit(0)
-    if len(sys.argv) not in (3, 5) or sys.argv[1] not in SIZES or (len(sys.argv) == 5 and sys.argv[3] != "--calibration"):
-        sys.exit(f"usage: {sys.argv[0]} {{{'|'.join(SIZES)}}} OUTDIR [--calibration 5.1|5.2]")
-    if len(sys.argv) == 5:
-        print(" ".join(calibration_args(sys.argv[1], sys.argv[2], sys.argv[4])))
-    else:
-        main(sys.argv[1], sys.argv[2])
+    scene.main("Chapter 5", SIZES, scenes)

@@ -1,91 +1,151 @@
 # SPDX-License-Identifier: MIT
 """Chapter pipelines: a run one chapter takes from another must be the same run (ch5.mk copies
-chapter 4's full-size genesis as chapter 5's seed-10000 sample); the run recipe's stamps and lock;
-the two sizes of chapter 5 side by side."""
+chapter 4's full-size genesis as chapter 5's seed-10000 sample); the run recipe's stamps of scene data
+and its lock; chapters found by wildcard; the two sizes of chapter 5 side by side."""
 import csv
-import importlib.util
 import os
 import pathlib
 import shutil
 import subprocess
-import sys
 import time
 
+import h5py
+import numpy as np
 import pytest
+from bpm_analysis.runs import same_run
+
+from experiments.ch4 import resolution
+from experiments.ch4 import scenes as ch4
+from experiments.ch5 import scenes as ch5
+from experiments.ch5 import sizes
+from experiments.common import run
+from experiments.common.scene import override, text
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "analysis"))
-from bpm_analysis.runs import same_run  # noqa: E402
-
-
-def load(chapter, name="scenes"):
-    spec = importlib.util.spec_from_file_location(f"{chapter}_{name}", ROOT / "experiments" / chapter / f"{name}.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+MAKE_ENV = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAGS", "MAKELEVEL")}  # under make test
 
 
 def test_full_size_seed_10000_sample_of_chapter_5_is_chapter_4s_genesis(tmp_path):
-    ch4, ch5 = load("ch4"), load("ch5")
-    genesis = ch4.scenes("full")["genesis"]
-    ch5_full = ch5.scenes("full", tmp_path)
+    genesis = text(ch4.scenes("full", tmp_path)["genesis"])
+    ch5_full = {k: text(v) for k, v in ch5.scenes("full", tmp_path).items()}
     assert same_run(genesis, ch5_full["s52_genesis_10000"])
     # other seeds, another material, or the smaller sizes are other runs
     assert not same_run(genesis, ch5_full["s52_genesis_7"])
     assert not same_run(genesis, ch5_full["s51_genesis"])
-    assert not same_run(genesis, ch5.scenes("small", tmp_path)["s52_genesis_10000"])
+    assert not same_run(genesis, text(ch5.scenes("small", tmp_path)["s52_genesis_10000"]))
+
+
+def test_chapter_5_overrides_chapter_4s_scene_data():
+    """A chapter-5 test is chapter 4's compression test with keys overridden: a change to chapter 4's
+    builder reaches it as data (no text to fail to match)."""
+    t = next(t for t in ch5.runs() if t.name == "s52_S7w")
+    data = ch5.test_scene(t, "small", ch5.TABLE_4_3, (3000.0, 1800.0, {}))
+    geo = ch5.geometry("small")
+    base = ch4.compression(t.name, "sample_s52_genesis_7.h5", geo["radius"], geo["height"], t.sigma3,
+                           0.5 * ch4.STRAIN_RATE * geo["height"], ch5.MAX_STEPS, ch5.CHECKPOINT,
+                           {**ch5.TABLE_4_3, "damping": t.damping})
+    assert data["walls"] == base["walls"] and data["output"] == base["output"]
+    assert data["run"]["seed"] == 7 and data["stop"][0]["type"] == "axial_strain"
+    assert len(data["bonds"]["exclude"]) == len(ch5.weak_spheres(geo["radius"])[0])
+    assert override({"a": {"b": 1, "c": 2}}, {"a": {"c": None, "d": 3}}) == {"a": {"b": 1, "d": 3}}
 
 
 def test_resolution_check_at_full_size_copies_the_chapters_full_size_geneses(tmp_path):
     """resolution.py --reuse copies its thesis-cylinder geneses: seed 10000 is chapter 4's full-size
     genesis, seeds 7 and 8 are chapter 5's."""
-    ch4, ch5, res = load("ch4"), load("ch5"), load("ch4", "resolution")
-    mine = {s: res.genesis_scene(5.0, s)[1] for s in res.SEEDS}
-    assert 5.0 in res.RADII_MM
-    ch5_full = ch5.scenes("full", tmp_path)
-    assert same_run(mine[ch4.SEED], ch4.scenes("full")["genesis"])
-    for s in res.SEEDS[1:]:
+    mine = {s: text(resolution.genesis_scene(5.0, s)[1]) for s in resolution.SEEDS}
+    assert 5.0 in resolution.RADII_MM
+    ch5_full = {k: text(v) for k, v in ch5.scenes("full", tmp_path).items()}
+    assert same_run(mine[ch4.SEED], text(ch4.scenes("full", tmp_path)["genesis"]))
+    for s in resolution.SEEDS[1:]:
         assert same_run(mine[s], ch5_full[f"s52_genesis_{s}"])
     assert not same_run(mine[7], ch5_full["s52_genesis_8"])
 
 
+def test_stamp_is_of_the_scene_data_not_its_text():
+    a = '# a\n[run]\nseed = 1\nsteps = 2\n\n[output]\nfile = "a.h5"\n'
+    same = '[output]\nfile = "a.h5"\n[run]\nsteps = 2\nseed = 1 # the seed\n'
+    assert run.digest(a) == run.digest(same)
+    assert run.digest(a) != run.digest(a.replace("seed = 1", "seed = 1.0"))  # another type
+    assert run.digest(a) != run.digest(a.replace("steps = 2", "steps = 3"))
+
+
+def write_output(path, status):
+    with h5py.File(path, "w") as f:
+        f.attrs["status"] = np.bytes_(status)
+
+
+def test_a_finished_run_of_the_same_scene_is_copied_with_a_stamp(tmp_path):
+    src, dst = tmp_path / "src", tmp_path / "dst"
+    src.mkdir(), dst.mkdir()
+    scene = '[run]\nseed = 1\n\n[output]\nfile = "{0}.h5"\nsample = "s_{0}.h5"\n'
+    (src / "a.toml").write_text(scene.format("a"))
+    (dst / "b.toml").write_text(scene.format("b"))
+    write_output(src / "a.h5", "complete")
+    (src / "s_a.h5").write_text("sample")
+    with pytest.raises(run.RunError, match="not a finished run"):
+        run.copy_finished(src / "a.toml", dst, "b")  # no stamp
+    run.stamp(src / "a.toml")
+    assert run.finished_same_run(scene.format("b"), [dst, src]) == src / "a.toml"
+    assert run.copy_finished(src / "a.toml", dst, "b")
+    assert run.finished(dst / "b.toml") and (dst / "s_b.h5").read_text() == "sample"
+    assert not run.copy_finished(src / "a.toml", dst, "b")  # finished already
+    (dst / "c.toml").write_text(scene.format("c").replace("seed = 1", "seed = 2"))
+    with pytest.raises(run.RunError, match="is not the run"):
+        run.copy_finished(src / "a.toml", dst, "c")
+
+
 def test_run_stamps_survive_new_time_stamps_and_a_second_make_is_refused(tmp_path):
     """The Makefile's run_scene recipe with a stand-in solver: a finished run is not redone when its
-    scene only gets a newer time stamp (a fresh clone), is redone when its text changes, and a second
-    make started while it runs stops with a message instead of running it too."""
+    scene gets a newer time stamp (a fresh clone) or a new text of the same data, is redone when its
+    data change, a second make started while it runs stops with a message instead of running it too,
+    and a failed run shows its log's end and gets no stamp."""
     size = f"stamptest{time.time_ns()}"
     rundir = ROOT / "runs" / "ch4" / size
     rundir.mkdir(parents=True)
     calls = tmp_path / "calls"
     fake = tmp_path / "bpm"
-    fake.write_text(f"#!/bin/bash\necho $2 >> {calls}\nsleep 2\n")
+    fake.write_text(f"#!/bin/bash\necho $2 >> {calls}\nsleep 2\n"
+                    f"if grep -q 'seed = 3' $2; then echo 'it broke'; exit 1; fi\n")
     fake.chmod(0o755)
-    env = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAGS", "MAKELEVEL")}  # under make test
     make = ["make", "-s", "-C", str(ROOT), "-o", "build", "-o", "deps", f"SIZE={size}", f"BPM={fake}",
             f"runs/ch4/{size}/x.done"]
+    scene = rundir / "x.toml"
     try:
-        (rundir / "x.toml").write_text("# one\n")
-        first = subprocess.Popen(make, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+        scene.write_text("[run]\nseed = 1\n")
+        first = subprocess.Popen(make, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=MAKE_ENV)
         time.sleep(0.5)
-        second = subprocess.run(make, capture_output=True, text=True, env=env)
+        second = subprocess.run(make, capture_output=True, text=True, env=MAKE_ENV)
         assert first.wait() == 0
         assert second.returncode != 0 and "already running" in second.stdout + second.stderr
         assert calls.read_text().split() == ["x.toml"]
         time.sleep(0.01)
-        (rundir / "x.toml").touch()  # newer than its stamp, same text
-        assert subprocess.run(make, env=env).returncode == 0
+        scene.touch()  # newer than its stamp, same text
+        assert subprocess.run(make, env=MAKE_ENV).returncode == 0
+        scene.write_text("# the same data\n[run]\nseed   = 1\n")
+        assert subprocess.run(make, env=MAKE_ENV).returncode == 0
         assert calls.read_text().split() == ["x.toml"]
-        (rundir / "x.toml").write_text("# two\n")
-        assert subprocess.run(make, env=env).returncode == 0
-        assert calls.read_text().split() == ["x.toml", "x.toml"]
+        scene.write_text("[run]\nseed = 2\n")
+        assert subprocess.run(make, env=MAKE_ENV).returncode == 0
+        assert calls.read_text().split() == ["x.toml"] * 2
+        scene.write_text("[run]\nseed = 3\n")
+        failed = subprocess.run(make, capture_output=True, text=True, env=MAKE_ENV)
+        assert failed.returncode != 0 and "it broke" in failed.stdout + failed.stderr
+        assert not run.stamped(scene)
     finally:
         shutil.rmtree(rundir)
+
+
+def test_chapters_are_found_by_wildcard():
+    out = subprocess.run(["make", "-s", "-C", str(ROOT), "--eval", "chapters: ; @echo $(CHAPTERS)", "chapters"],
+                         capture_output=True, text=True, env=MAKE_ENV, check=True).stdout.split()
+    assert out == sorted(p.stem for p in ROOT.glob("experiments/*/*.mk")) and {"ch4", "ch5"} <= set(out)
 
 
 def test_size_comparison_reads_each_number_with_its_thesis_value(tmp_path):
     """sizes.py on the committed SIZE=small tables, given as both sizes: every row found, the thesis
     value taken from the column after the number (after its standard error in the E-Mw fit), no change."""
-    sizes, small = load("ch5", "sizes"), ROOT / "figures" / "ch5" / "small"
+    small = ROOT / "figures" / "ch5" / "small"
     assert sizes.cell(small, "table_energy_magnitude", "slope", "measurement sphere")[1] == 1.86  # eq. 5.6
     assert sizes.cell(small, "table_5_6", "mean", "UCS [MPa]")[1] == pytest.approx(178.1, abs=0.05)  # Table 5.6
     sizes.main(small, small, tmp_path)

@@ -1,0 +1,163 @@
+"""The run recipe of every chapter pipeline: scene RUNDIR/NAME.toml run by the solver into its output
+file, log NAME.log, from Make (each chapter's NAME.done rule) and from Python (calibration, studies).
+
+A run is finished when its stamp NAME.done holds `digest` of its scene: the sha256 of the scene's data
+(the parsed TOML in one canonical JSON form, floats as repr), so a fresh clone's new time stamps or a
+rewritten text of the same data (comments, layout, key order) keep a finished run, and any changed value
+reruns it. NAME.lock keeps a second process from running the same scene at the same time; an
+interrupted run resumes from its checkpoint (the solver does that when given the same scene text).
+
+Usage: python -m experiments.common.run [--bpm CMD] [--label TEXT] RUNDIR NAME
+       python -m experiments.common.run --copy SCENE RUNDIR NAME   (take a finished run of the same
+       scene but for its output file names as RUNDIR/NAME instead of running it again)
+"""
+import argparse
+import fcntl
+import hashlib
+import json
+import pathlib
+import shlex
+import shutil
+import subprocess
+import sys
+import tomllib
+
+from bpm_analysis.runs import run_complete, same_run
+
+from experiments.common import scene
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+BPM = str(ROOT / "build" / "solver" / "bpm")
+
+
+class RunError(RuntimeError):
+    pass
+
+
+def prefix(label):
+    return f"{label}: " if label else ""
+
+
+def canonical(text):
+    """Scene text as canonical JSON: the same string for the same data, whatever the text's layout."""
+    return json.dumps(tomllib.loads(text), sort_keys=True, separators=(",", ":"))
+
+
+def digest(text):
+    return hashlib.sha256(canonical(text).encode()).hexdigest()
+
+
+def stamp(path):
+    path = pathlib.Path(path)
+    path.with_suffix(".done").write_text(f"{digest(path.read_text())}  {path.name} (sha256 of its data)\n")
+
+
+def stamped(path):
+    """Whether scene file NAME.toml has a NAME.done stamp of its data."""
+    path, done = pathlib.Path(path), pathlib.Path(path).with_suffix(".done")
+    if not (path.exists() and done.exists()):
+        return False
+    words = done.read_text().split()
+    return bool(words) and words[0] == digest(path.read_text())
+
+
+def prepare(rundir, name, data, title=""):
+    """Write scene `data` as RUNDIR/NAME.toml for `run`; where its data change, the checkpoint of the
+    former scene goes with it (the solver resumes only the scene it was written for)."""
+    path = pathlib.Path(rundir) / f"{name}.toml"
+    new = scene.text(data, title)
+    if path.exists() and canonical(path.read_text()) != canonical(new):
+        (path.parent / f"{outputs(path.read_text())[0]}.ckpt").unlink(missing_ok=True)
+    scene.replace_text(path, new)
+
+
+def run(rundir, name, bpm=BPM, label="", env=None):
+    """Run RUNDIR/NAME.toml unless it is finished (then its stamp is touched, for Make); `bpm` is the
+    solver command with its launcher, if any. Returns whether the solver ran."""
+    rundir = pathlib.Path(rundir)
+    path = rundir / f"{name}.toml"
+    if stamped(path):
+        path.with_suffix(".done").touch()
+        return False
+    with open(rundir / f"{name}.lock", "w") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise RunError(f"{rundir}/{name} is already running (another process holds {name}.lock)") from None
+        if stamped(path):  # finished while this one waited for the lock
+            return False
+        log = rundir / f"{name}.log"
+        print(f"{prefix(label)}running {name} (log: {log})", flush=True)
+        with open(log, "w") as out:
+            rc = subprocess.run([*shlex.split(bpm), "run", path.name], cwd=rundir, stdout=out,
+                                stderr=subprocess.STDOUT, env=env).returncode
+        if rc != 0:
+            tail = "".join(log.read_text(errors="replace").splitlines(keepends=True)[-5:])
+            raise RunError(f"{rundir}/{name} failed (exit status {rc}); the end of {log}:\n{tail}")
+        stamp(path)
+    return True
+
+
+def outputs(text):
+    """The files a scene's run writes: [output].file and, for a genesis, [output].sample."""
+    out = tomllib.loads(text)["output"]
+    return [out[k] for k in ("file", "sample") if k in out]
+
+
+def finished(path):
+    """Whether scene file `path` is a finished run: stamped, and its output complete."""
+    path = pathlib.Path(path)
+    return stamped(path) and run_complete(path.parent / outputs(path.read_text())[0])
+
+
+def finished_same_run(text, dirs):
+    """The scene file of a finished run, in one of dirs, that is the run of scene text `text` but for its
+    output file names; None if there is none."""
+    for d in dirs:
+        for path in sorted(pathlib.Path(d).glob("*.toml")):
+            if same_run(text, path.read_text()) and finished(path):
+                return path
+    return None
+
+
+def copy_finished(source, rundir, name):
+    """Take finished run `source` (a scene file: the same run as RUNDIR/NAME.toml but for its output file
+    names) as RUNDIR/NAME: its output files and log, and a stamp. Returns whether it copied (not when
+    RUNDIR/NAME is finished already)."""
+    source, path = pathlib.Path(source), pathlib.Path(rundir) / f"{name}.toml"
+    if stamped(path):
+        path.with_suffix(".done").touch()
+        return False
+    mine, theirs = path.read_text(), source.read_text()
+    if not same_run(theirs, mine):
+        raise RunError(f"{path} is not the run {source} (scenes differ beyond their output file names)")
+    if not finished(source):
+        raise RunError(f"{source} is not a finished run")
+    for a, b in zip(outputs(theirs), outputs(mine)):
+        shutil.copyfile(source.parent / a, path.parent / b)
+    log = source.with_suffix(".log")
+    note = f"copied from {source.with_suffix('')} (the same scene but for its file names), not run again\n"
+    path.with_suffix(".log").write_text(note + (log.read_text() if log.exists() else ""))
+    stamp(path)
+    return True
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("rundir")
+    ap.add_argument("name")
+    ap.add_argument("--bpm", default=BPM, help="solver command, with its launcher if any ('srun -c 8 build/solver/bpm')")
+    ap.add_argument("--label", default="", help="printed before 'running NAME'")
+    ap.add_argument("--copy", metavar="SCENE", help="finished run to copy instead of running")
+    a = ap.parse_args()
+    try:
+        if a.copy is None:
+            run(a.rundir, a.name, a.bpm, a.label)
+        elif copy_finished(a.copy, a.rundir, a.name):
+            print(f"{prefix(a.label)}{a.name} is {a.copy} (the same scene): copied")
+    except RunError as e:
+        sys.exit(str(e))
+
+
+if __name__ == "__main__":
+    main()
