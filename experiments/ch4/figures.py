@@ -316,7 +316,8 @@ def uniaxial_line(u):
     return (f"- Uniaxial: UCS {u.peak_stress / 1e6:.1f} MPa, E {u.E / 1e9:.1f} GPa, nu {u.nu:.3f} "
             f"(laboratory {ucs} MPa, {E} GPa, {nu}: {100 * rel(u.peak_stress / 1e6, float(ucs)):+.1f} %, "
             f"{100 * rel(u.E / 1e9, float(E)):+.1f} %, {100 * rel(u.nu, float(nu)):+.1f} %; thesis {tu} MPa, {tE} GPa, "
-            f"{tnu}); crack initiation {u.crack_initiation / 1e6:.1f} MPa ({u.crack_initiation / u.peak_stress:.2f} of the peak).")
+            f"{tnu}); crack initiation {u.crack_initiation / 1e6:.1f} MPa ({u.crack_initiation / u.peak_stress:.2f} of the "
+            "peak).")
 
 
 def quasi_static_line(qs):
@@ -404,7 +405,8 @@ def main(size, rundir, figdir):
               "table_4_5, mohr_coulomb, fig_envelope, fig_4_4": [h5(n) for n in names]}
     if t42:
         inputs["table_4_2, fig_4_2"] = [h5(n) for n in ("genesis", "genesis_reduced", "triaxial_10", "triaxial_10_reduced")]
-    files = {n: h5(n) for n in ["genesis", "genesis_disc"] + [sweep_run(size, r) for r in RATIOS if sweep_run(size, r) != "genesis"]}
+    files = {n: h5(n) for n in ["genesis", "genesis_disc"] + [sweep_run(size, r) for r in RATIOS
+                                                             if sweep_run(size, r) != "genesis"]}
     files.update(cal_runs)
     files.update({n: h5(n) for n in ["uniaxial", "uniaxial_half_rate"] + names[1:] + ["brazilian"] +
                   (["genesis_reduced", "triaxial_10_reduced"] if t42 else [])})

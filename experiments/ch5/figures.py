@@ -118,9 +118,9 @@ def windows(n, k=N_WINDOWS):
 
 # ----------------------------------------------------------------------------------------------
 # section 5.1
-def calibration_tables(figdir, caldir, cal, thesis, start, thesis_column, stem, title, r0):
+def calibration_tables(figdir, cal, thesis, start, thesis_column, stem, title):
     """The thesis' micro-parameters beside the calibrated ones (`start`: the set the calibration began
-    from), the calibration's iterations, and the analysis of its last uniaxial test."""
+    from) and the calibration's iterations."""
     c = {**start, **cal["params"]}
     keys = ["Ec", "kn_ks", "Ec_bar", "kn_ks_bar", "sigma_c", "sigma_sd", "tau_c", "tau_sd", "density", "mu", "lam",
             "rmin", "rmax", "damping"]
@@ -133,8 +133,6 @@ def calibration_tables(figdir, caldir, cal, thesis, start, thesis_column, stem, 
                                         f"Calibration iterations (experiments/ch4/calibrate.py) to E {t['E'] / 1e9:g} GPa, "
                                         f"nu {t['nu']:g}, UCS {t['ucs'] / 1e6:g} MPa; test 1 uses the thesis' "
                                         "micro-parameters")
-    last = caldir / f"calibration_{cal['iterations'][-1]['iteration']}.h5"
-    return lab.analyse(lab.read_curve(last, gauge="gauge", specimen_radius=r0))
 
 
 def table_5_2(res, genesis, density, figdir):
@@ -258,20 +256,22 @@ def table_5_5(tests, figdir):
 def section_51(rundir, figdir, size, out):
     g = S.geometry(size)
     cal = report.read_calibration(rundir / "cal51")
-    res = calibration_tables(figdir, rundir / "cal51", cal, THESIS_51, S.TABLE_5_1, "thesis Table 5.1", "table_5_1",
-                             "Table 5.1: micro-parameters of the section-5.1 sandstone, thesis (PFC3D) and this work's "
-                             "calibration", g["radius"])
+    calibration_tables(figdir, cal, THESIS_51, S.TABLE_5_1, "thesis Table 5.1", "table_5_1",
+                       "Table 5.1: micro-parameters of the section-5.1 sandstone, thesis (PFC3D) and this work's "
+                       "calibration")
     out["cal51"] = cal
+    last = list(report.calibration_runs(rundir / "cal51", cal).values())[-1]
+    res = lab.analyse(lab.read_curve(last, gauge="gauge", specimen_radius=g["radius"]))
     out["t52"] = table_5_2(res, rundir / "s51_genesis.h5", S.TABLE_5_1["density"], figdir)
     R = {t.sigma3 / 1e6: Run(rundir, t, g["radius"]) for t in S.runs() if t.section == "5.1"}
-    # jointed runs (scenes.jointed: Table 5.3's thesis radius, scaled by r_specimen / 5 mm in the scene)
+    # jointed runs (scenes.jointed: Table 5.3's thesis radius, scaled by r_specimen / THESIS_RADIUS_51 in the scene)
     J = {(round(t.joint["radius"] * 1e3), t.sigma3 / 1e6): Run(rundir, t, g["radius"]) for t in S.jointed(size)}
     out["r51"], out["r51j"] = R, J
     out["t53"] = table_5_3(R, J, g["radius"], figdir)
     out["t54"], out["t55"] = table_5_4(monitored(R, J), figdir), table_5_5(monitored(R, J), figdir)
     fig_5_2(R, figdir)
     fig_5_2b(R, J, figdir, g["radius"] / S.THESIS_RADIUS_51)
-    jm = J.get((round(monitor_joint()), 40.0))
+    jm = J.get((round(monitor_joint()), float(S.CONFINEMENTS_51[-1])))
     fig_5_4_5_5(R, figdir, g, jm)
     fig_5_1(rundir / "s51_triax_40.h5", figdir, g)
     if jm is not None:
@@ -315,8 +315,9 @@ def fig_5_2b(R, J, figdir, scale):
                 label=f"{s3:g} MPa, joint {j} mm" + ("" if r.loaded else " (ended while confining: from step 0)"))
     ax.set_xlabel("axial strain [%] (from the start of axial loading)")
     ax.set_ylabel("differential stress sigma_1 - sigma_3 [MPa]")
-    ax.set_title(f"Fig 5.2b: circular smooth joint, 27 deg to the axis, mu_j 0.2\n(thesis radius; run with radius "
-                 f"x {scale:.3f} = r_specimen / 5 mm)", fontsize=10)
+    angle, _, mu = joint_plane()
+    ax.set_title(f"Fig 5.2b: circular smooth joint, {angle:g} deg to the axis, mu_j {mu:g}\n(thesis radius; run with "
+                 f"radius x {scale:.3f} = r_specimen / {S.THESIS_RADIUS_51 * 1e3:g} mm)", fontsize=10)
     ax.legend(fontsize=8)
     ax.set_xlim(left=0)
     fig.savefig(figdir / "fig_5_2b_stress_strain_jointed.png", dpi=150)
@@ -324,12 +325,16 @@ def fig_5_2b(R, J, figdir, scale):
 
 
 def fig_5_4_5_5(R, figdir, g, jointed=None):
-    """Intact 0 and 40 MPa and, when it ran with the monitors, the 40 MPa sample with the 6 mm joint."""
+    """The intact 5.1 tests {sigma3: Run} at the lowest and highest confinement and, when it ran with the
+    monitors, the jointed Run at the highest (the 6 mm joint)."""
     names = ("stage I (< 80 % of peak)", "stage II (80 % to peak)", "stage III (post-peak)")
     cols = ("tab:blue", "tab:orange", "tab:red")
-    show = [(R[s], f"{s:g} MPa, no joint", f"{s:g}MPa", f"{s:g} MPa intact") for s in (0.0, 40.0) if s in R]
+    ends = map(float, (S.CONFINEMENTS_51[0], S.CONFINEMENTS_51[-1]))
+    show = [(R[s], f"{s:g} MPa, no joint", f"{s:g}MPa", f"{s:g} MPa intact") for s in ends if s in R]
     if jointed is not None and jointed.n_events:
-        show.append((jointed, "40 MPa, smooth joint 6 mm", "40MPa_joint6mm", "40 MPa, 6 mm smooth joint"))
+        s, j = jointed.t.sigma3 / 1e6, monitor_joint()
+        show.append((jointed, f"{s:g} MPa, smooth joint {j:g} mm", f"{s:g}MPa_joint{j:g}mm",
+                     f"{s:g} MPa, {j:g} mm smooth joint"))
     hfig, haxs = plt.subplots(1, len(show), figsize=(6 * len(show), 5), constrained_layout=True, squeeze=False)
     for k, (r, title, tag, what) in enumerate(show):
         st, (t80, tpk) = stage_of(r)
@@ -362,9 +367,9 @@ def fig_5_4_5_5(R, figdir, g, jointed=None):
 def section_52(rundir, figdir, size, out):
     g = S.geometry(size)
     cal = report.read_calibration(rundir / "cal52")
-    calibration_tables(figdir, rundir / "cal52", cal, THESIS_43, S.TABLE_4_3, "thesis Table 4.3", "table_4_3_s52",
+    calibration_tables(figdir, cal, THESIS_43, S.TABLE_4_3, "thesis Table 4.3", "table_4_3_s52",
                        f"Section 5.2 micro-parameters (thesis: Table 4.3, calibrated to the Piceance sandstone on the "
-                       f"seed-{S.DEFAULT_SEED} sample)", g["radius"])
+                       f"seed-{S.DEFAULT_SEED} sample)")
     out["cal52"] = cal
     R = {t.name: Run(rundir, t, g["radius"]) for t in S.runs() if t.section == "5.2"}
     out["r52"] = R
@@ -483,7 +488,8 @@ def table_5_7(R, figdir):
         head += [name, "thesis", "rel. diff"]
     write_table(figdir, "table_5_7", head + ["damping [J]", "strain energy at end [J]", "closure residual [J]",
                                              "residual / boundary work", "total KE per breakage [J]"], rows,
-                "Table 5.7: peak stress and energies, 20 MPa triaxial to 1 % axial strain, damping 0.05236, "
+                f"Table 5.7: peak stress and energies, {S.SIGMA3_52 / 1e6:g} MPa triaxial to "
+                f"{100 * S.STRAIN_STOP_52:g} % axial strain, damping {S.ALPHA_RUN:g}, "
                 "extended with the damping work and the energy ledger's closure residual",
                 ["total KE: sum over events of the whole-sample kinetic-energy rise; total KE per breakage: the same "
                  "rise summed over each crack's own window [t_c, t_c + T_ev], as the thesis summed it (overlapping "
@@ -540,11 +546,13 @@ def table_damping(R, figdir):
                                             "E_K / BW [%]", "thesis as printed [%]", "total KE / BW [%]",
                                             "damping / BW [%]", "friction / BW [%]", "events", "single-bond [%]",
                                             "b (LSQ)"], rows,
-                "Damping runs on the seed-10000 sample (thesis 5.2.3-5.2.4), 20 MPa to 1 % strain",
+                f"Damping runs on the seed-{S.DEFAULT_SEED} sample (thesis 5.2.3-5.2.4), {S.SIGMA3_52 / 1e6:g} MPa to "
+                f"{100 * S.STRAIN_STOP_52:g} % strain",
                 [f"Thesis: 'Q200 and Q2.2 ... {thesis['Q200']:g} % and {thesis['Q2']:g} %, respectively'; almost certainly "
                  "swapped (low damping must release more kinetic energy, physics.md 17 #21); Q2 has "
-                 f"{NUMBERS['s52_Q2_single_bond_fraction']:g} % single-bond events. 'Q = 10' of "
-                 "the thesis figures is read as the alpha = 0.05236 run, Q30."])
+                 f"{NUMBERS['s52_Q2_single_bond_fraction']:g} % single-bond events. 'Q = "
+                 f"{NUMBERS['Q_label_fig5.7_5.8_5.10_red']:g}' of the thesis figures is read as the alpha = "
+                 f"{S.ALPHA_RUN:g} run, Q30."])
     return rows
 
 
@@ -570,7 +578,7 @@ def energy_magnitude(R, figdir):
                                                    "thesis eq 5.6", "rel. diff", "whole sample (per event)",
                                                    "Kanamori"], rows,
                 "Energy-magnitude relation (thesis eq 5.6, Fig 5.13): least squares over all events of the ten "
-                "20 MPa runs with E_K > 0")
+                f"{S.SIGMA3_52 / 1e6:g} MPa runs with E_K > 0")
     fig_5_13(mw, ek, sd, wk, fit, figdir)
     return fit, fw, (ek <= 0).mean()
 
@@ -698,7 +706,8 @@ def fig_5_3(path, figdir, g):
     axs[1].legend(fontsize=8, loc="lower left")
     axs[0].set_ylabel("z [mm]")
     fig.suptitle(f"Fig 5.3: circular smooth joint at {90 - jt['dip']:g} deg to the axis, mu_j {jt['mu']:g} "
-                 f"\n(thesis: radius 6 mm in a 5 mm-radius sample; here 6 mm x r_specimen / 5 mm)", fontsize=10)
+                 f"\n(thesis: radius {monitor_joint():g} mm in a {S.THESIS_RADIUS_51 * 1e3:g} mm-radius sample; here "
+                 f"{monitor_joint():g} mm x r_specimen / {S.THESIS_RADIUS_51 * 1e3:g} mm)", fontsize=10)
     fig.savefig(figdir / "fig_5_3_joint_sample.png", dpi=150)
     plt.close(fig)
 
@@ -733,12 +742,13 @@ def fig_5_7(R, figdir):
     for q, c in Q_COLOURS.items():
         r = R[f"s52_{q}"]
         axs[1].plot(100 * r.strain, r.stress / 1e6, color=c, lw=1.2, label=f"{q} (alpha {r.t.damping:g})")
-    for ax, title in zip(axs, ("5 intact (solid) and 5 weakened (dashed) samples", "seed 10000, three dampings")):
+    for ax, title in zip(axs, (f"{len(S.SEEDS)} intact (solid) and {len(S.SEEDS)} weakened (dashed) samples",
+                               f"seed {S.DEFAULT_SEED}, three dampings")):
         ax.set_xlabel("axial strain [%] (from the start of axial loading)")
         ax.set_title(title, fontsize=10)
         ax.legend(fontsize=7, ncol=2)
         ax.set_xlim(left=0)
-    axs[0].set_ylabel("axial stress sigma_1 [MPa] (sigma_3 = 20 MPa)")
+    axs[0].set_ylabel(f"axial stress sigma_1 [MPa] (sigma_3 = {S.SIGMA3_52 / 1e6:g} MPa)")
     fig.suptitle("Fig 5.7: stress-strain curves")
     fig.savefig(figdir / "fig_5_7_stress_strain.png", dpi=150)
     plt.close(fig)
@@ -754,7 +764,7 @@ def fig_5_8(R, figdir):
         axs[1].step(np.r_[0, t], np.r_[0, np.arange(1, t.size + 1)], where="post", color=c, label=q)
     axs[1].set_xlabel("Time [ms]")
     axs[1].set_ylabel("Cumulative number of events")
-    axs[1].set_title("seed 10000 at three dampings", fontsize=10)
+    axs[1].set_title(f"seed {S.DEFAULT_SEED} at three dampings", fontsize=10)
     axs[1].legend()
     fig.suptitle("Fig 5.8: events against time")
     fig.savefig(figdir / "fig_5_8_events_time.png", dpi=150)
@@ -805,7 +815,7 @@ def fig_5_10(R, figdir):
         ax.axvspan(*B_RANGE, fc="0.93", ec="0.8", zorder=0, lw=0.8)
         ax.legend(fontsize=7, ncol=2, frameon=False)
     axs[0].set_title("10 runs (circles intact, triangles weak); shaded: b-value range", fontsize=10)
-    axs[1].set_title("seed 10000 at three dampings", fontsize=10)
+    axs[1].set_title(f"seed {S.DEFAULT_SEED} at three dampings", fontsize=10)
     fig.suptitle("Fig 5.10: frequency-magnitude distributions (cumulative)")
     fig.savefig(figdir / "fig_5_10_frequency_magnitude.png", dpi=150)
     plt.close(fig)
@@ -828,7 +838,7 @@ def fig_5_11(R, figdir):
     r = R[f"s52_S{S.SEEDS[0]}"]
     ax2 = ax.twinx()
     ax2.plot(r.curve.time * 1e3, r.curve.axial_stress / 1e6, color="0.6", lw=1, label=f"S{S.SEEDS[0]} stress")
-    ax2.set_ylabel("axial stress of S7 [MPa] (grey)")
+    ax2.set_ylabel(f"axial stress of S{S.SEEDS[0]} [MPa] (grey)")
     ax.set_zorder(ax2.get_zorder() + 1)  # b-values over the stress curve
     ax.patch.set_visible(False)
     ax.set_xlabel("time [ms] (window mean)")
@@ -858,168 +868,269 @@ def full_size_b_note(intact, b_lsq, b_thesis, mles):
             "checked here.")
 
 
-def readme(size, rundir, figdir, out, files):
-    intact = [out["r52"][f"s52_S{sd}"] for sd in S.SEEDS]
-    ke_compare = ("Summed per breakage instead, over each crack's own window as the thesis did, the intact samples' "
-                  f"total is {pct(np.mean([r.total('kinetic_energy_per_crack') / r.en['boundary_work'] for r in intact])):.1f} % "
-                  f"of the boundary work against {pct(np.mean([r.total('kinetic_energy') / r.en['boundary_work'] for r in intact])):.1f} % "
-                  "per event (mean of S7..S12, Table 5.7's last column). ")
-    g = S.geometry(size)
-    gens = {n: runs.genesis_attributes(rundir / f"{n}.h5") for n in ["s51_genesis"] + [f"s52_genesis_{s}" for s in S.SEEDS + [S.DEFAULT_SEED]]}
-    me, th = out["t56"]
-    low = out["t56low"]
-    f57 = {r[0]: r for r in out["t57f"]}
-    t57 = {r[0]: r for r in out["t57"]}
-    bs, bth, mles = out["t58"]
-    fit, fw, zero = out["emw"]
-    emw_t = (NUMBERS["eq5.6_slope"], NUMBERS["eq5.6_intercept"])
-    cal51, cal52 = out["cal51"], out["cal52"]
+def ch4_lab_targets():
+    """Senseny's (1983) E [GPa], nu and UCS [MPa], as chapter 4's Table 4.4 prints them."""
+    t = next(r for r in report.read_ref("ch4", "table_4_4.csv") if float(r["confinement_MPa"]) == 0)
+    return t["E_GPa"], t["nu"], t["peak_stress_MPa"]
+
+
+def thesis_sample():
+    """The thesis' sample: radius and height [mm], about how many balls, final porosity (Table 4.1's R_max/R_min
+    = 2.8 row)."""
+    ratio = next(float(r["value"]) for r in report.read_ref("ch4", "table_4_3.csv") if r["symbol"] == "Rmax/Rmin")
+    final = next(r["final_porosity"] for r in report.read_ref("ch4", "table_4_1.csv") if float(r["Rmax_over_Rmin"]) == ratio)
+    return (NUMBERS["s52_specimen_radius"] * 1e3, NUMBERS["s52_specimen_height"] * 1e3,
+            report.numbers("ch4")["min_particle_count"], final)
+
+
+def wave_speeds(rundir):
+    """V_P, V_S and their inputs of both sections, and the default measurement-sphere cap of section 5.2 [m]."""
     _, vs51, w51 = S.wave_speeds(rundir / "cal51", rundir / "s51_genesis.h5", S.TABLE_5_1["density"], S.TARGETS_5_1)
     vp52, vs52, w52 = S.wave_speeds(rundir / "cal52", rundir / f"s52_genesis_{S.DEFAULT_SEED}.h5", S.TABLE_4_3["density"],
                                     S.TARGETS_5_2)
     rbar = mean_radius(rundir / f"sample_s52_genesis_{S.DEFAULT_SEED}.h5")
     cap52 = 2.0 * vp52 * 4.0 * rbar / vs52  # default sphere cap 2 V_P T_ev, T_ev = 4 r_mean / V_S (physics.md 13)
-    t53 = out["t53"]
-    t54, t55 = out["t54"], out["t55"]
-    q = {r[0]: r for r in out["tq"]}
-    mb = {k: mean_sd(v) for k, v in bs.items()}
+    return dict(vs51=vs51, w51=w51, vp52=vp52, vs52=vs52, w52=w52, cap52=cap52)
+
+
+def samples_line(g, gens):
     nb = [int(a["balls"]) for k, a in gens.items() if k != "s51_genesis"]
+    por = [a["porosity"] for k, a in gens.items() if k != "s51_genesis"]
+    r, h, n, final = thesis_sample()
+    return (f"- Samples: cylinders r = {g['radius'] * 1e3:g} mm, h = {g['height'] * 1e3:g} mm (thesis {r:g} x {h:g} mm), "
+            f"radii {THESIS_43['rmin'] * 1e3:g}-{THESIS_43['rmax'] * 1e3:g} mm as the thesis; section 5.2: seeds "
+            f"{', '.join(map(str, S.SEEDS))} and {S.DEFAULT_SEED} with "
+            f"{f'{min(nb)} balls each' if min(nb) == max(nb) else f'{min(nb)}-{max(nb)} balls'}, "
+            f"porosity {min(por):.3f}-{max(por):.3f} after genesis (thesis about {n:,.0f} balls, {final}); section 5.1: "
+            f"{int(gens['s51_genesis']['balls'])} balls of the Table 5.1 sandstone (seed {S.DEFAULT_SEED}).")
+
+
+def calibration_lines(cal51, cal52):
+    E, nu, ucs = ch4_lab_targets()
+    t52 = {r["property"]: r["value"] for r in read_ref("table_5_2.csv")}
+    last = cal52["iterations"][-1]
+    return [f"- Section 5.2 micro-parameters: thesis Table 4.3 calibrated here to the Piceance sandstone (E {E} GPa, "
+            f"nu {nu}, UCS {ucs} MPa) on the seed-{S.DEFAULT_SEED} sample with `experiments/ch4/calibrate.py` "
+            f"({'converged' if cal52['converged'] else 'NOT converged'} in {len(cal52['iterations'])} tests; last: E "
+            f"{last['E'] / 1e9:.1f} GPa, nu {last['nu']:.3f}, UCS {last['ucs'] / 1e6:.1f} MPa); the same set for all "
+            "five packings (table_4_3_s52).",
+            f"- Section 5.1 micro-parameters: thesis Table 5.1 calibrated to Table 5.2 (E {t52['E']} GPa, nu {t52['nu']}, "
+            f"UCS {t52['sigma_f']} MPa) with the same command ({'converged' if cal51['converged'] else 'NOT converged'} "
+            f"in {len(cal51['iterations'])} tests; table_5_1, table_5_2)."]
+
+
+def acoustic_emission_line(w):
+    return (f"- Acoustic emission (physics.md 13): V_S = sqrt(E / (2 (1 + nu) rho_b)) and V_P = sqrt((1 - nu) E / ((1 + nu)"
+            f"(1 - 2 nu) rho_b)) (physics.md 11.5) from the E and nu of each section's last calibration test and the bulk "
+            f"density rho_b = rho_p (1 - n) of its calibration sample: section 5.2 V_S = {w['vs52']:.0f} m/s, V_P = "
+            f"{w['vp52']:.0f} m/s (E {w['w52']['E'] / 1e9:.1f} GPa, nu {w['w52']['nu']:.3f}, rho_b {w['w52']['rho_b']:.0f} "
+            f"kg/m3); section 5.1 V_S = {w['vs51']:.0f} m/s (E {w['w51']['E'] / 1e9:.1f} GPa, nu {w['w51']['nu']:.3f}, "
+            f"rho_b {w['w51']['rho_b']:.0f} kg/m3). Event duration 4 r_mean / V_S; Mw = 2/3 log10 M0 - "
+            f"{S.MW_CONSTANT:g}; constant local damping (the monitor's optional dynamic damping, `event_damping`, is "
+            "off: physics.md 17 #18).")
+
+
+def tests_line():
+    stop = f"to {100 * NUMBERS['s51_stop_post_peak_fraction']:g} % of the peak after it"
+    s0, s1 = S.SEEDS[0], S.SEEDS[-1]
+    return (f"- Tests: chapter 4's protocol (platens at {S.STRAIN_RATE:g}/s, servo cylinder, {S.CONFINE_STEPS:,} servo "
+            f"steps before loading). Section 5.2: uniaxial tests of the five packings at damping {S.ALPHA_CAL:g} and "
+            f"{S.ALPHA_RUN:g} ({stop}); {S.SIGMA3_52 / 1e6:g} MPa triaxial tests to {100 * S.STRAIN_STOP_52:g} % axial "
+            f"strain at damping {S.ALPHA_RUN:g} on S{s0}..S{s1} and on S{s0}w..S{s1}w; Q2 ({S.ALPHA_Q2:g}), Q30 "
+            f"({S.ALPHA_RUN:g}, the figures' 'Q = {NUMBERS['Q_label_fig5.7_5.8_5.10_red']:g}', physics.md 17 #21) and "
+            f"Q200 ({S.ALPHA_Q200:g}) on the seed-{S.DEFAULT_SEED} sample. Section 5.1: triaxial at "
+            f"{', '.join(map(str, S.CONFINEMENTS_51))} MPa {stop}, damping {S.ALPHA_RUN:g} (not stated in the thesis).")
+
+
+def weak_region_line():
+    return (f"- Weak region of S{S.SEEDS[0]}w..S{S.SEEDS[-1]}w (Fig 5.6 gives no geometry; our choice): an unbonded "
+            f"disc-shaped band through the centre, plane at {S.WEAK_DIP_DEG:g} deg to the axis, radius "
+            f"{S.WEAK_RADIUS_FRACTION:g} x the specimen radius, {S.WEAK_THICKNESS * 1e3:g} mm thick (overlapping "
+            "`[[bonds.exclude]]` spheres).")
+
+
+def jointed_lines(size, g, J):
+    """The jointed runs of 5.1 {(joint radius [mm], sigma3): Run}: what was run, and one line per monitored run."""
+    angle, dip, mu = joint_plane()
+    r5, jm = S.THESIS_RADIUS_51 * 1e3, monitor_joint()
+    scale = g["radius"] / S.THESIS_RADIUS_51
+    others = sorted({int(r["joint_radius_mm"]) for r in read_ref("table_5_3.csv") if r["joint_radius_mm"]} - {jm},
+                    reverse=True)
+    confinements = [f"{NUMBERS[f's51_confinement_jointed_{i}']:g}" for i in (1, 2)]
+    lines = [f"- Jointed runs of 5.1 (Table 5.3, Fig 5.2b): a circular smooth joint (`[[joints]]` type disc, unbonded, "
+             f"stiffness the parallel bonds', no dilation) through the specimen centre, its plane at {angle:g} deg to the "
+             f"axis (\"{angle:g} degrees from the vertical axis\" read as the plane: dip {dip:g} deg, dip direction "
+             f"{S.JOINT_DIP_DIRECTION:g}, physics.md 17 #28), friction {mu:g}, at {' and '.join(confinements)} MPa like "
+             f"the intact triaxial runs. The thesis' radii are for its {r5:g} mm specimen; here each is scaled by "
+             f"r_specimen / {r5:g} mm = {scale:.3f}"
+             + (f" (the {jm:g} mm joint is clipped by the specimen, as in the thesis). Run at this size: "
+                + ", ".join(f"{j} mm ({j * scale:.2f} mm here) at {s3:g} MPa" for j, s3 in sorted(J))
+                + (f"; Table 5.3's {', '.join(map(str, others[:-1]))} and {others[-1]} mm joints only at SIZE=full "
+                   "(CI time)" if size != "full" else "")) +
+             f". Energy and AE monitors on the {jm:g} mm runs (Tables 5.4, 5.5, Fig 5.5 right). Sample pictures: Fig 5.1 "
+             f"(the 5.1 sample, its contact-force chains before loading, its cracks after the "
+             f"{S.CONFINEMENTS_51[-1]} MPa test) and Fig 5.3 (the {jm:g} mm joint's sample before and after the "
+             f"{S.CONFINEMENTS_51[-1]} MPa test), as slices through the axis."]
+    for _, r in sorted(J.items()):
+        if not r.en:
+            continue
+        start = runs.loading_start_step(runs.run_info(r.path).scene)
+        lines.append(f"- **{r.t.label}**: " + ("" if r.loaded else "the post-peak stop rule ended it at step "
+                                               f"{int(r.curve.step[-1])}, while confining (before axial loading, step "
+                                               f"{start}), after a dynamic failure under the servo confinement; its "
+                                               "'peak' is that transient, not a strength. ")
+                     + f"Energy ledger: closure residual {r.en['residual']:.3g} J, boundary work {r.en['boundary_work']:.3g} J"
+                     + (" (does not close: energy appears in the jointed sample, so its Table 5.4 row is not usable; a "
+                        "smooth-joint solver issue to investigate, not a result)"
+                        if abs(r.en["residual"]) > 0.05 * abs(r.en["boundary_work"]) else "") + ".")
+    return lines
+
+
+def table_5_6_lines(me, th, low):
+    return [f"- Table 5.6 (damping {S.ALPHA_CAL:g}, five packings): UCS {fmt_ms(*me['UCS'])} MPa (thesis "
+            f"{fmt_ms(*th['UCS'])}), E {fmt_ms(*me['E'], '{:.2f}')} GPa (thesis {fmt_ms(*th['E'], '{:.2f}')}), nu "
+            f"{fmt_ms(*me['nu'], '{:.3f}')} (thesis {fmt_ms(*th['nu'], '{:.3f}')}). The mean UCS differs by "
+            f"{pct(rel(me['UCS'][0], th['UCS'][0])):+.1f} % and our spread is {me['UCS'][1] / th['UCS'][1]:.1f}x the thesis'.",
+            f"- Damping {S.ALPHA_RUN:g}: UCS {low[0][1]:.1f} +/- {low[0][4]:.1f} MPa (thesis {low[0][2]:g} +/- "
+            f"{low[0][5]:g}), change from {S.ALPHA_CAL:g} {pct(low[0][7]):+.1f} % (thesis {pct(low[0][8]):+.1f} %); E "
+            f"{low[1][1]:.1f} +/- {low[1][4]:.1f} GPa (thesis {low[1][2]:g} +/- {low[1][5]:g}), nu {low[2][1]:.3f} +/- "
+            f"{low[2][4]:.3f} (thesis {low[2][2]:g} +/- {low[2][5]:g})."]
+
+
+def table_5_7_lines(t57, f57, g):
+    """t57, f57: Table 5.7's rows and its fractions' rows by their first cell."""
+    i, w, fi = t57["intact mean"], t57["weak mean"], f57["intact mean"]
+    volume = (g["radius"] / NUMBERS["s52_specimen_radius"]) ** 2 * g["height"] / NUMBERS["s52_specimen_height"]
+    return [f"- Table 5.7 peaks ({S.SIGMA3_52 / 1e6:g} MPa): intact {i[1]:.1f} +/- {t57['intact sd'][1]:.1f} MPa (thesis "
+            f"{i[2]:.1f} +/- {t57['intact sd'][2]:.1f}, {pct(i[3]):+.1f} %), weakened {w[1]:.1f} +/- "
+            f"{t57['weak sd'][1]:.1f} MPa (thesis {w[2]:.1f} +/- {t57['weak sd'][2]:.1f}); the weak region lowers the "
+            f"peak by {pct(1 - w[1] / i[1]):.1f} % (thesis {pct(1 - w[2] / i[2]):.1f} %).",
+            f"- Energy budget, intact mean (fractions of the boundary work; thesis in brackets): friction "
+            f"{pct(fi[1]):.1f} % ({pct(fi[2]):.1f} %), whole-sample KE {pct(fi[4]):.2f} % ({pct(fi[5]):.2f} %), E_K "
+            f"(measurement sphere) {pct(fi[7]):.2f} % ({pct(fi[8]):.2f} %), E_R (Kanamori) {pct(fi[10]):.3f} % "
+            f"({pct(fi[11]):.3f} %); damping {pct(fi[13]):.1f} %, strain energy left {pct(fi[14]):.1f} %, closure "
+            f"residual {fi[15]:.1e} of the boundary work (the thesis did not track damping). E_K / E_R = "
+            f"{fi[7] / fi[10]:.1f} (thesis {fi[8] / fi[11]:.1f}). Boundary work {i[4]:.3g} J against the thesis' "
+            f"{i[5]:.3g} J (sample volume ratio {volume:.3f})."]
+
+
+def table_5_8_line(mb, bth):
+    return (f"- Table 5.8 b (LSQ, Mw {B_RANGE[0]:g} to {B_RANGE[1]:g}): intact {mb['intact'][0]:.2f} +/- "
+            f"{mb['intact'][1]:.2f} (thesis {bth['intact'][0]:.2f} +/- {bth['intact'][1]:.2f}), weakened "
+            f"{mb['weak'][0]:.2f} +/- {mb['weak'][1]:.2f} (thesis {bth['weak'][0]:.2f} +/- {bth['weak'][1]:.2f}).")
+
+
+def energy_magnitude_line(fit, fw, zero):
+    return (f"- Energy-magnitude fit (Fig 5.13, measurement-sphere E_K of {fit.n} events with E_K > 0, "
+            f"{pct(zero):.0f} % of events have E_K = 0): log10 E_K = {fit.slope:.2f} (+/- {fit.slope_err:.2f}) Mw + "
+            f"{fit.intercept:.2f} (+/- {fit.intercept_err:.2f}), thesis {NUMBERS['eq5.6_slope']:g} Mw + "
+            f"{NUMBERS['eq5.6_intercept']:g}; the whole-sample per-event estimate gives {fw.slope:.2f} Mw + "
+            f"{fw.intercept:.2f}.")
+
+
+def damping_line(q):
+    """q: the damping table's rows by sample."""
+    return (f"- Damping runs (E_K / boundary work): Q2 {q['Q2'][5]:.2f} %, Q30 {q['Q30'][5]:.2f} %, Q200 {q['Q200'][5]:.2f} % "
+            f"(thesis as printed: Q200 {q['Q200'][6]:g} %, Q2.2 {q['Q2'][6]:g} %, probably swapped); single-bond events "
+            f"Q2 {q['Q2'][11]:.0f} % (thesis {NUMBERS['s52_Q2_single_bond_fraction']:g} %), Q30 {q['Q30'][11]:.0f} %, "
+            f"Q200 {q['Q200'][11]:.0f} %.")
+
+
+def section_51_line(t52, t53, J, t54, t55):
+    return ("- Section 5.1: Table 5.2 from the last calibration test: " +
+            ", ".join(f"{r[0]} {r[1]:.3g} (thesis {r[2]:g}, {pct(r[3]):+.0f} %)" for r in t52) + "; Table 5.3 peaks: " +
+            ", ".join(f"{r[0]} MPa {r[1]:.1f} MPa" + (f" (thesis {r[2]:.1f}, {pct(r[3]):+.0f} %)" if np.isfinite(r[2]) else "")
+                      for r in t53) + "; jointed peaks (Table 5.3): " +
+            ", ".join(f"{s3:g} MPa joint {j} mm {r.res.peak_stress / 1e6:.1f} MPa" for (j, s3), r in sorted(J.items()))
+            + "; Table 5.4 brittle %: " + ", ".join(f"{r[0]} {r[5]:.2f} % (thesis {r[6]:.2f} %)" for r in t54) +
+            "; Table 5.5: " +
+            ", ".join(f"{r[0]}: {r[1]} events (thesis {r[2]}), {r[3]:.0f} % single (thesis {r[4]:g}), b {r[9]:.2f} "
+                      f"(thesis {r[11]:g}), D {r[12]:.2f} (thesis {r[14]:g})" for r in t55) + ".")
+
+
+def size_line(size, R52, gens, mb, bth, mles):
+    """How the sample size shows in the numbers: at SIZE=small the scatter; at full the steep b."""
+    intact = [R52[f"s52_S{sd}"] for sd in S.SEEDS]
+    nb = [int(a["balls"]) for k, a in gens.items() if k != "s51_genesis"]
+    head = ("- Our packings cannot be PFC's even with the same seeds, so rows are not compared one to one; the means and "
+            "spreads over the five seeds are. ")
+    if size == "full":
+        return head + full_size_b_note(intact, mb["intact"][0], bth["intact"][0], mles["intact"])
+    return head + (f"At SIZE={size} the samples hold about {int(np.mean(nb))} balls instead of about "
+                   f"{thesis_sample()[2]:,.0f}: more of each sample lies within a ball or two of the walls (higher "
+                   "porosity), strengths and moduli scatter more between seeds, and large events (which need many bonds) "
+                   "are rarer, which steepens the magnitude distribution and makes b and the energy fit noisy. Absolute "
+                   "energies scale with the volume; compare fractions of the boundary work.")
+
+
+def kinetic_energy_line(size, R52, q, cap52, g):
+    """Why the kinetic-energy sums overcount, and how large the measurement sphere is against the sample."""
+    intact = [R52[f"s52_S{sd}"] for sd in S.SEEDS]
+    first = R52[f"s52_S{S.SEEDS[0]}"]
+    head = ("- The kinetic-energy estimates sum each event's kinetic-energy rise over its window. Summed per breakage "
+            "instead, over each crack's own window as the thesis did, the intact samples' total is "
+            f"{pct(np.mean([r.total('kinetic_energy_per_crack') / r.en['boundary_work'] for r in intact])):.1f} % of the "
+            f"boundary work against {pct(np.mean([r.total('kinetic_energy') / r.en['boundary_work'] for r in intact])):.1f} "
+            f"% per event (mean of S{S.SEEDS[0]}..S{S.SEEDS[-1]}, Table 5.7's last column). "
+            f"{pct(overlap_fraction(first)):.0f} % of the events of S{S.SEEDS[0]} begin while another is active")
+    if size == "full":
+        return head + (", so concurrent events share (and count again) the same kinetic energy. The measurement "
+                       f"sphere's cap, 2 V_P T_ev = {1e3 * cap52:.2f} mm, is still {cap52 / g['radius']:.2f}x the "
+                       "specimen radius at this size, so a sphere often takes in much of the sample, and E_K (with the "
+                       "E-Mw intercept) likely includes kinetic energy from elsewhere in it.")
+    return head + (f" (Q2: {pct(overlap_fraction(R52['s52_Q2'])):.0f} %), and in Q200 the measurement-sphere sum "
+                   f"({q['Q200'][5]:.1f} % of the boundary work) exceeds all the damping and friction work of the run "
+                   f"({q['Q200'][8] + q['Q200'][9]:.1f} %): the sums count kinetic energy more than once (concurrent "
+                   "events share it; kinetic energy that returns to strain energy is counted again). The measurement "
+                   f"sphere's cap, 2 V_P T_ev = {1e3 * cap52:.2f} mm here, is {cap52 / g['radius']:.1f}x the specimen "
+                   f"radius, so at this size most events see the whole sample, while in the thesis' "
+                   f"{NUMBERS['s52_specimen_radius'] * 1e3:g} mm specimen the sphere is local; E_K, the whole-sample sum "
+                   "and the E-Mw intercept are therefore likely to depend on the sample size (not checked: SIZE=full "
+                   "was not run for this report).")
+
+
+def readings_lines(cal51, cal52):
+    tol = ", ".join(sorted({f"{100 * c['tolerance']:g}" for c in (cal51, cal52)}))
+    return [f"- Calibration is automatic here (calibrate.py: E, nu, UCS to {tol} %) and by hand in the thesis; where it "
+            "did not converge the macro-properties carry its last error.",
+            "- Event clustering, the measurement sphere (its cap, 2 V_P T_ev, is not stated in the thesis) and which "
+            "kinetic energy fills which column of Table 5.7 are our readings of the thesis (physics.md 13, 17 #19, #21); "
+            "E_R uses Kanamori's formula in joules (the thesis prints the erg constant, physics.md 17 #5)."]
+
+
+def method_line():
+    return ("E and nu: least-squares slopes between 30 % and 60 % of the peak deviatoric stress on the loading branch; "
+            "radial strain from gauge balls (uniaxial) or the servo cylinder (triaxial); crack initiation where the crack "
+            f"count reaches {100 * NUMBERS['s51_crack_initiation_fraction']:g} % of its value at the peak. Peaks are "
+            "absolute axial stress. Energies from the solver's ledger ([monitors] energy = true) at the end of each run; "
+            f"event energies summed over the /events catalogue. b: bpm_analysis.statistics.b_value_lsq over Mw "
+            f"{B_RANGE[0]} to {B_RANGE[1]}; D: correlation_dimension; Hudson coordinates: bpm_analysis.source.hudson_uv.")
+
+
+def readme(size, rundir, figdir, out, files, inputs):
+    g = S.geometry(size)
+    gens = {n: runs.genesis_attributes(rundir / f"{n}.h5")
+            for n in ["s51_genesis"] + [f"s52_genesis_{s}" for s in S.SEEDS + [S.DEFAULT_SEED]]}
+    w = wave_speeds(rundir)
+    bs, bth, mles = out["t58"]
+    mb = {k: mean_sd(v) for k, v in bs.items()}
+    q = {r[0]: r for r in out["tq"]}
     L = [f"# Chapter 5 reproduction, SIZE={size}", "",
          f"Generated by `make ch5 SIZE={size}` from the runs in `{rundir}`; thesis values from "
          "`experiments/ch5/reference/`. Tables are CSV + Markdown beside the thesis' numbers; figures PNG.", "",
          "## What was run", "",
-         f"- Samples: cylinders r = {g['radius'] * 1e3:g} mm, h = {g['height'] * 1e3:g} mm (thesis 5 x 20 mm), radii "
-         f"0.14-0.392 mm as the thesis; section 5.2: seeds 7, 8, 9, 11, 12 and 10000 with "
-         f"{f'{min(nb)} balls each' if min(nb) == max(nb) else f'{min(nb)}-{max(nb)} balls'}, "
-         f"porosity {min(a['porosity'] for k, a in gens.items() if k != 's51_genesis'):.3f}-"
-         f"{max(a['porosity'] for k, a in gens.items() if k != 's51_genesis'):.3f} after genesis (thesis about 10,000 "
-         f"balls, 0.359); section 5.1: {int(gens['s51_genesis']['balls'])} balls of the Table 5.1 sandstone (seed 10000).",
-         f"- Section 5.2 micro-parameters: thesis Table 4.3 calibrated here to the Piceance sandstone (E 39.6 GPa, nu 0.26, "
-         f"UCS 175.6 MPa) on the seed-10000 sample with `experiments/ch4/calibrate.py` "
-         f"({'converged' if cal52['converged'] else 'NOT converged'} in {len(cal52['iterations'])} tests; last: E "
-         f"{cal52['iterations'][-1]['E'] / 1e9:.1f} GPa, nu {cal52['iterations'][-1]['nu']:.3f}, UCS "
-         f"{cal52['iterations'][-1]['ucs'] / 1e6:.1f} MPa); the same set for all five packings (table_4_3_s52).",
-         f"- Section 5.1 micro-parameters: thesis Table 5.1 calibrated to Table 5.2 (E 14.5 GPa, nu 0.30, UCS 105 MPa) "
-         f"with the same command ({'converged' if cal51['converged'] else 'NOT converged'} in "
-         f"{len(cal51['iterations'])} tests; table_5_1, table_5_2).",
-         f"- Acoustic emission (physics.md 13): V_S = sqrt(E / (2 (1 + nu) rho_b)) and V_P = sqrt((1 - nu) E / ((1 + nu)"
-         f"(1 - 2 nu) rho_b)) (physics.md 11.5) from the E and nu of each section's last calibration test and the bulk "
-         f"density rho_b = rho_p (1 - n) of its calibration sample: section 5.2 V_S = {vs52:.0f} m/s, V_P = {vp52:.0f} "
-         f"m/s (E {w52['E'] / 1e9:.1f} GPa, nu {w52['nu']:.3f}, rho_b {w52['rho_b']:.0f} kg/m3); section 5.1 V_S = "
-         f"{vs51:.0f} m/s (E {w51['E'] / 1e9:.1f} GPa, nu {w51['nu']:.3f}, rho_b {w51['rho_b']:.0f} kg/m3). Event "
-         "duration 4 r_mean / V_S; Mw = 2/3 log10 M0 - 6; constant local damping (the monitor's optional dynamic "
-         "damping, `event_damping`, is off: physics.md 17 #18).",
-         "- Tests: chapter 4's protocol (platens at 5/s, servo cylinder, 20,000 servo steps before loading). Section 5.2: "
-         "uniaxial tests of the five packings at damping 0.7 and 0.05236 (to 80 % of the peak after it); 20 MPa triaxial "
-         "tests to 1 % axial strain at damping 0.05236 on S7..S12 and on S7w..S12w; Q2 (0.7854), Q30 (0.05236, the "
-         "figures' 'Q = 10', physics.md 17 #21) and Q200 (0.00785) on the seed-10000 sample. Section 5.1: triaxial at "
-         "0, 20, 40 MPa to 80 % of the peak after it, damping 0.05236 (not stated in the thesis).",
-         f"- Weak region of S7w..S12w (Fig 5.6 gives no geometry; our choice): an unbonded disc-shaped band through "
-         f"the centre, plane at {S.WEAK_DIP_DEG:g} deg to the axis, radius {S.WEAK_RADIUS_FRACTION:g} x the specimen "
-         f"radius, {S.WEAK_THICKNESS * 1e3:g} mm thick (overlapping `[[bonds.exclude]]` spheres).",
-         f"- Jointed runs of 5.1 (Table 5.3, Fig 5.2b): a circular smooth joint (`[[joints]]` type disc, unbonded, "
-         f"stiffness the parallel bonds', no dilation) through the specimen centre, its plane at 27 deg to the axis "
-         f"(\"27 degrees from the vertical axis\" read as the plane: dip 63 deg, dip direction "
-         f"{S.JOINT_DIP_DIRECTION:g}, physics.md 17 #28), friction 0.2, at 20 and 40 MPa like the intact triaxial "
-         f"runs. The thesis' radii are for its 5 mm specimen; here each is scaled by r_specimen / 5 mm = "
-         f"{g['radius'] / S.THESIS_RADIUS_51:.3f}"
-         + (" (the 6 mm joint is clipped by the specimen, as in the thesis). Run at this size: "
-            + ", ".join(f"{j} mm ({j * g['radius'] / S.THESIS_RADIUS_51:.2f} mm here) at {s3:g} MPa"
-                        for j, s3 in sorted(out["r51j"]))
-            + ("; Table 5.3's 4, 3 and 2 mm joints only at SIZE=full (CI time)" if size != "full" else "")) +
-         ". Energy and AE monitors on the 6 mm runs (Tables 5.4, 5.5, Fig 5.5 right). Sample pictures: Fig 5.1 "
-         "(the 5.1 sample, its contact-force chains before loading, its cracks after the 40 MPa test) and Fig 5.3 "
-         "(the 6 mm joint's sample before and after the 40 MPa test), as slices through the axis.",
-         *[f"- **{r.t.label}**: " + ("" if r.loaded else "the post-peak stop rule ended it at step "
-                                     f"{int(r.curve.step[-1])}, while confining (before axial loading, step "
-                                     f"{S.CONFINE_STEPS}), after a dynamic failure under the servo confinement; its "
-                                     "'peak' is that transient, not a strength. ")
-           + f"Energy ledger: closure residual {r.en['residual']:.3g} J, boundary work {r.en['boundary_work']:.3g} J"
-           + (" (does not close: energy appears in the jointed sample, so its Table 5.4 row is not usable; a smooth-joint "
-              "solver issue to investigate, not a result)" if abs(r.en["residual"]) > 0.05 * abs(r.en["boundary_work"])
-              else "") + "."
-           for _, r in sorted(out["r51j"].items()) if r.en], "",
+         samples_line(g, gens), *calibration_lines(out["cal51"], out["cal52"]), acoustic_emission_line(w), tests_line(),
+         weak_region_line(), *jointed_lines(size, g, out["r51j"]), "",
          "## How it compares (numbers)", "",
-         f"- Table 5.6 (damping 0.7, five packings): UCS {fmt_ms(*me['UCS'])} MPa (thesis {fmt_ms(*th['UCS'])}), E "
-         f"{fmt_ms(*me['E'], '{:.2f}')} GPa (thesis {fmt_ms(*th['E'], '{:.2f}')}), nu {fmt_ms(*me['nu'], '{:.3f}')} "
-         f"(thesis {fmt_ms(*th['nu'], '{:.3f}')}). The mean UCS differs by {pct(rel(me['UCS'][0], th['UCS'][0])):+.1f} % "
-         f"and our spread is {me['UCS'][1] / th['UCS'][1]:.1f}x the thesis'.",
-         f"- Damping 0.05236: UCS {low[0][1]:.1f} +/- {low[0][4]:.1f} MPa (thesis {low[0][2]:g} +/- {low[0][5]:g}), "
-         f"change from 0.7 {pct(low[0][7]):+.1f} % (thesis {pct(low[0][8]):+.1f} %); E {low[1][1]:.1f} +/- "
-         f"{low[1][4]:.1f} GPa (thesis {low[1][2]:g} +/- {low[1][5]:g}), nu {low[2][1]:.3f} +/- {low[2][4]:.3f} "
-         f"(thesis {low[2][2]:g} +/- {low[2][5]:g}).",
-         f"- Table 5.7 peaks (20 MPa): intact {t57['intact mean'][1]:.1f} +/- {t57['intact sd'][1]:.1f} MPa (thesis "
-         f"{t57['intact mean'][2]:.1f} +/- {t57['intact sd'][2]:.1f}, {pct(t57['intact mean'][3]):+.1f} %), weakened "
-         f"{t57['weak mean'][1]:.1f} +/- {t57['weak sd'][1]:.1f} MPa (thesis {t57['weak mean'][2]:.1f} +/- "
-         f"{t57['weak sd'][2]:.1f}); the weak region lowers the peak by "
-         f"{pct(1 - t57['weak mean'][1] / t57['intact mean'][1]):.1f} % (thesis "
-         f"{pct(1 - t57['weak mean'][2] / t57['intact mean'][2]):.1f} %).",
-         f"- Energy budget, intact mean (fractions of the boundary work; thesis in brackets): friction "
-         f"{pct(f57['intact mean'][1]):.1f} % ({pct(f57['intact mean'][2]):.1f} %), whole-sample KE "
-         f"{pct(f57['intact mean'][4]):.2f} % ({pct(f57['intact mean'][5]):.2f} %), E_K (measurement sphere) "
-         f"{pct(f57['intact mean'][7]):.2f} % ({pct(f57['intact mean'][8]):.2f} %), E_R (Kanamori) "
-         f"{pct(f57['intact mean'][10]):.3f} % ({pct(f57['intact mean'][11]):.3f} %); damping {pct(f57['intact mean'][13]):.1f} %, "
-         f"strain energy left {pct(f57['intact mean'][14]):.1f} %, closure residual {f57['intact mean'][15]:.1e} of the "
-         f"boundary work (the thesis did not track damping). E_K / E_R = "
-         f"{f57['intact mean'][7] / f57['intact mean'][10]:.1f} (thesis {f57['intact mean'][8] / f57['intact mean'][11]:.1f}). "
-         f"Boundary work {t57['intact mean'][4]:.3g} J against the thesis' {t57['intact mean'][5]:.3g} J "
-         f"(sample volume ratio {(g['radius'] / 5e-3) ** 2 * g['height'] / 20e-3:.3f}).",
-         f"- Table 5.8 b (LSQ, Mw -7.4 to -6.3): intact {mb['intact'][0]:.2f} +/- {mb['intact'][1]:.2f} (thesis "
-         f"{bth['intact'][0]:.2f} +/- {bth['intact'][1]:.2f}), weakened {mb['weak'][0]:.2f} +/- {mb['weak'][1]:.2f} "
-         f"(thesis {bth['weak'][0]:.2f} +/- {bth['weak'][1]:.2f}).",
-         f"- Energy-magnitude fit (Fig 5.13, measurement-sphere E_K of {fit.n} events with E_K > 0, "
-         f"{pct(zero):.0f} % of events have E_K = 0): log10 E_K = {fit.slope:.2f} (+/- {fit.slope_err:.2f}) Mw + "
-         f"{fit.intercept:.2f} (+/- {fit.intercept_err:.2f}), thesis {emw_t[0]:g} Mw + {emw_t[1]:g}; the whole-sample per-event "
-         f"estimate gives {fw.slope:.2f} Mw + {fw.intercept:.2f}.",
-         f"- Damping runs (E_K / boundary work): Q2 {q['Q2'][5]:.2f} %, Q30 {q['Q30'][5]:.2f} %, Q200 {q['Q200'][5]:.2f} % "
-         f"(thesis as printed: Q200 {q['Q200'][6]:g} %, Q2.2 {q['Q2'][6]:g} %, probably swapped); single-bond events Q2 "
-         f"{q['Q2'][11]:.0f} % (thesis {NUMBERS['s52_Q2_single_bond_fraction']:g} %), Q30 {q['Q30'][11]:.0f} %, Q200 "
-         f"{q['Q200'][11]:.0f} %.",
-         "- Section 5.1: Table 5.2 from the last calibration test: " +
-         ", ".join(f"{r[0]} {r[1]:.3g} (thesis {r[2]:g}, {pct(r[3]):+.0f} %)" for r in out["t52"]) + "; Table 5.3 peaks: " +
-         ", ".join(f"{r[0]} MPa {r[1]:.1f} MPa" + (f" (thesis {r[2]:.1f}, {pct(r[3]):+.0f} %)" if np.isfinite(r[2]) else "")
-                   for r in t53) + "; jointed peaks (Table 5.3): " +
-         ", ".join(f"{s3:g} MPa joint {j} mm {r.res.peak_stress / 1e6:.1f} MPa" for (j, s3), r in sorted(out["r51j"].items()))
-         + "; Table 5.4 brittle %: " +
-         ", ".join(f"{r[0]} {r[5]:.2f} % (thesis {r[6]:.2f} %)" for r in t54) + "; Table 5.5: " +
-         ", ".join(f"{r[0]}: {r[1]} events (thesis {r[2]}), {r[3]:.0f} % single (thesis {r[4]:g}), b {r[9]:.2f} "
-                   f"(thesis {r[11]:g}), D {r[12]:.2f} (thesis {r[14]:g})" for r in t55) + ".", "",
+         *table_5_6_lines(*out["t56"], out["t56low"]),
+         *table_5_7_lines({r[0]: r for r in out["t57"]}, {r[0]: r for r in out["t57f"]}, g),
+         table_5_8_line(mb, bth), energy_magnitude_line(*out["emw"]), damping_line(q),
+         section_51_line(out["t52"], out["t53"], out["r51j"], out["t54"], out["t55"]), "",
          "## Where it differs and why (likely)", "",
-         "- Our packings cannot be PFC's even with the same seeds, so rows are not compared one to one; the means and "
-         "spreads over the five seeds are. "
-         + (f"At SIZE={size} the samples hold about {int(np.mean(nb))} balls instead of about 10,000: more of each "
-            "sample lies within a ball or two of the walls (higher porosity), strengths and moduli scatter more between "
-            "seeds, and large events (which need many bonds) are rarer, which steepens the magnitude distribution and "
-            "makes b and the energy fit noisy. Absolute energies scale with the volume; compare fractions of the "
-            "boundary work." if size != "full" else full_size_b_note(intact, mb["intact"][0], bth["intact"][0], mles["intact"])),
-         f"- The kinetic-energy estimates sum each event's kinetic-energy rise over its window. " + ke_compare +
-         f"{pct(overlap_fraction(out['r52'][f's52_S{S.SEEDS[0]}'])):.0f} % of the events of S{S.SEEDS[0]} begin while "
-         f"another is active (Q2: {pct(overlap_fraction(out['r52']['s52_Q2'])):.0f} %), and in Q200 the "
-         f"measurement-sphere sum ({q['Q200'][5]:.1f} % of the boundary work) exceeds all the damping and friction work of "
-         f"the run ({q['Q200'][8] + q['Q200'][9]:.1f} %): the sums count kinetic energy more than once (concurrent events "
-         "share it; kinetic energy that returns to strain energy is counted again). The measurement sphere's cap, "
-         f"2 V_P T_ev = {1e3 * cap52:.2f} mm here, is {cap52 / g['radius']:.1f}x the specimen radius, so at this size "
-         "most events see the whole sample, while in the thesis' 5 mm specimen the sphere is local; E_K, the "
-         "whole-sample sum and the E-Mw intercept are therefore likely to depend on the sample size (not checked: "
-         "SIZE=full was not run for this report)." if size != "full" else
-         f"- The kinetic-energy estimates sum each event's kinetic-energy rise over its window. " + ke_compare +
-         f"{pct(overlap_fraction(out['r52'][f's52_S{S.SEEDS[0]}'])):.0f} % of the events of S{S.SEEDS[0]} begin while "
-         "another is active, so concurrent events share (and count again) the same kinetic energy. The measurement "
-         f"sphere's cap, 2 V_P T_ev = {1e3 * cap52:.2f} mm, is still {cap52 / g['radius']:.2f}x the specimen radius at "
-         "this size, so a sphere often takes in much of the sample, and E_K (with the E-Mw intercept) likely includes "
-         "kinetic energy from elsewhere in it.",
-         "- Calibration is automatic here (calibrate.py: E, nu, UCS to 3 %) and by hand in the thesis; where it did not "
-         "converge the macro-properties carry its last error.",
-         "- Event clustering, the measurement sphere (its cap, 2 V_P T_ev, is not stated in the thesis) and which kinetic "
-         "energy fills which column of Table 5.7 are our readings of the thesis (physics.md 13, 17 #19, #21); E_R uses "
-         "Kanamori's formula in joules (the thesis prints the erg constant, physics.md 17 #5).", "",
-         "## Method", "",
-         "E and nu: least-squares slopes between 30 % and 60 % of the peak deviatoric stress on the loading branch; "
-         "radial strain from gauge balls (uniaxial) or the servo cylinder (triaxial); crack initiation where the crack "
-         "count reaches 5 % of its value at the peak. Peaks are absolute axial stress. Energies from the solver's "
-         "ledger ([monitors] energy = true) at the end of each run; event energies summed over the /events catalogue. "
-         f"b: bpm_analysis.statistics.b_value_lsq over Mw {B_RANGE[0]} to {B_RANGE[1]}; D: correlation_dimension; "
-         "Hudson coordinates: bpm_analysis.source.hudson_uv.", "",
+         size_line(size, out["r52"], gens, mb, bth, mles), kinetic_energy_line(size, out["r52"], q, w["cap52"], g),
+         *readings_lines(out["cal51"], out["cal52"]), "",
+         "## Method", "", method_line(), "",
+         *report.commits_note(inputs),
          report.wall_time_line("Wall time of each run (s, from its run file; 2 cores shared, OMP_NUM_THREADS as set by "
                                "the caller)", files), "",
          "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
@@ -1033,9 +1144,30 @@ def main(size, rundir, figdir):
     section_52(rundir, figdir, size, out)
     section_51(rundir, figdir, size, out)
     files = {n: rundir / f"{n}.h5" for n in [g.name for g in S.geneses()] + [t.name for t in S.runs() + S.jointed(size)]}
-    for c in ("cal51", "cal52"):
-        files.update({f"{c}/{n}": p for n, p in report.calibration_runs(rundir / c, out[c]).items()})
-    readme(size, rundir, figdir, out, files)
+    cal = {c: list(report.calibration_runs(rundir / c, out[c]).values()) for c in ("cal51", "cal52")}
+    for c in cal:
+        files.update({f"{c}/{p.stem}": p for p in cal[c]})
+    readme(size, rundir, figdir, out, files, inputs(out, cal))
+
+
+def inputs(out, cal):
+    """The run files of each table and figure, for the README's note on solver commits."""
+    R, R51, J = out["r52"], out["r51"], out["r51j"]
+    paths = lambda names: [R[n].path for n in names]  # noqa: E731
+    seeds = [f"s52_S{s}{w}" for s in S.SEEDS for w in ("", "w")]
+    q = [f"s52_{k}" for k in Q_COLOURS]
+    ucs = [f"s52_ucs_{s}_a{a:g}" for s in S.SEEDS for a in (S.ALPHA_CAL, S.ALPHA_RUN)]
+    jm = [r.path for (j, s3), r in J.items() if j == round(monitor_joint()) and s3 == S.CONFINEMENTS_51[-1]]
+    return {"table_5_1, table_5_1_calibration": cal["cal51"], "table_4_3_s52, table_4_3_s52_calibration": cal["cal52"],
+            "table_5_3, fig_5_2b": [r.path for r in R51.values()] + [r.path for r in J.values()],
+            "table_5_4, table_5_5": [r.path for _, _, r in monitored(R51, J)],
+            "fig_5_4, fig_5_5": [R51[s].path for s in (S.CONFINEMENTS_51[0], S.CONFINEMENTS_51[-1])] + jm,
+            "fig_5_2a": [r.path for r in R51.values()],
+            "table_5_6, table_5_6_low_damping": paths(ucs),
+            "table_5_7, table_5_7_fractions, table_5_8, table_energy_magnitude, fig_5_7 (left), fig_5_10 (left), "
+            "fig_5_11, fig_5_13": paths(seeds),
+            "table_5_damping, fig_5_7 (right), fig_5_8 (right), fig_5_10 (right)": paths(q),
+            "fig_5_9, fig_5_12": paths([f"s52_S{S.SEEDS[0]}", f"s52_S{S.SEEDS[0]}w"])}
 
 
 if __name__ == "__main__":
