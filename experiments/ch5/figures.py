@@ -678,7 +678,7 @@ def fig_5_1(path, figdir, g):
                      fontsize=9)
     slice_balls(axs[2], c["x"], c["rad"], g, 0, [(np.ones(len(c["rad"]), bool), "0.9")], edge="0.75")
     draw_cracks(axs[2], c, 0)
-    axs[2].set_title("c) cracks after the 40 MPa test\n(all, projected)", fontsize=9)
+    axs[2].set_title(f"c) cracks after the {S.CONFINEMENTS_51[-1]} MPa test\n(all, projected)", fontsize=9)
     axs[2].legend(fontsize=8, loc="lower left")
     axs[0].set_ylabel("z [mm]")
     fig.suptitle(f"Fig 5.1: the section-5.1 sandstone sample ({len(rad)} balls)")
@@ -695,7 +695,7 @@ def fig_5_3(path, figdir, g):
     a, c = snapshot(path, 0), snapshot(path, -1)
     t = np.array([-n[2], 0.0, n[0]]) / np.hypot(n[0], n[2])  # the disc's trace in the x-z plane
     fig, axs = plt.subplots(1, 2, figsize=(8.5, 7.5), constrained_layout=True, sharey=True)
-    for ax, s_, title in ((axs[0], a, "a) before the test"), (axs[1], c, "b) after the 40 MPa test")):
+    for ax, s_, title in ((axs[0], a, "a) before the test"), (axs[1], c, f"b) after the {S.CONFINEMENTS_51[-1]} MPa test")):
         side = s_["x"] @ n > 0
         slice_balls(ax, s_["x"], s_["rad"], g, 0, [(side, "0.65" if s_ is a else "0.9"),
                                                    (~side, "0.85" if s_ is a else "0.97")], edge="0.6")

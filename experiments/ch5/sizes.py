@@ -1,6 +1,6 @@
 """Chapter 5 at both sizes: what the small (CI) samples change against the thesis-scale ones.
 
-Usage: python sizes.py SMALL_FIGDIR FULL_FIGDIR OUTDIR. Reads the tables that figures.py wrote for
+Usage: python -m experiments.ch5.sizes SMALL_FIGDIR FULL_FIGDIR OUTDIR. Reads the tables that figures.py wrote for
 each size and writes OUTDIR/sizes.csv and sizes.md: every headline number of the chapter (Tables
 5.3 to 5.8, the damping runs, the energy-magnitude fit) at both sizes beside the thesis', with the
 change from small to full. The small README's caveats (more scatter between seeds, a measurement
@@ -10,9 +10,9 @@ import csv
 import pathlib
 import sys
 
-HERE = pathlib.Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parents[1] / "analysis"))
-from bpm_analysis.tables import rel, write_table  # noqa: E402
+from bpm_analysis.tables import rel, write_table
+
+from experiments.common import report
 
 # (label, table, row, column, scale): the row and column as figures.py names them; the thesis value is the
 # column after it when that is a "thesis" column
@@ -39,9 +39,10 @@ QUANTITIES = [
     ("5.1 peak at 20 MPa [MPa]", "table_5_3", "20", "no joint: peak [MPa]", 1.0),
     ("5.1 peak at 40 MPa [MPa]", "table_5_3", "40", "no joint: peak [MPa]", 1.0),
 ]
-# b-values and event counts: Table 5.8's rows, means over the five seeds here
-B_ROWS = [("b (LSQ), intact, mean of 5", [f"S{s}" for s in (7, 8, 9, 11, 12)]),
-          ("b (LSQ), weakened, mean of 5", [f"S{s}w" for s in (7, 8, 9, 11, 12)])]
+# b-values and event counts: Table 5.8's rows (the thesis' simulations), means over the five seeds here
+TABLE_5_8 = report.read_ref("ch5", "table_5_8.csv")
+B_ROWS = [(f"b (LSQ), {label}, mean of 5", [r["simulation"] for r in TABLE_5_8 if r["weakened"] == weakened])
+          for label, weakened in (("intact", "no"), ("weakened", "yes"))]
 
 
 def read(figdir, table):
@@ -90,5 +91,5 @@ def main(small, full, outdir):
 
 if __name__ == "__main__":
     if len(sys.argv) != 4:
-        sys.exit(f"usage: {sys.argv[0]} SMALL_FIGDIR FULL_FIGDIR OUTDIR")
+        sys.exit("usage: python -m experiments.ch5.sizes SMALL_FIGDIR FULL_FIGDIR OUTDIR")
     main(*sys.argv[1:])
