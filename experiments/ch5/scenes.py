@@ -78,7 +78,7 @@ CHECKPOINT = 50000
 
 @dataclass
 class Test:
-    """One laboratory test of chapter 5 (a spec: scenes() turns it into a scene text)."""
+    """One laboratory test of chapter 5 (a spec: scenes() turns it into scene data)."""
     name: str               # file stem in the run folder
     section: str            # "5.1" or "5.2"
     sample: str             # genesis run whose sample it loads

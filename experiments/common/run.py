@@ -62,12 +62,13 @@ def stamped(path):
 
 
 def prepare(rundir, name, data, title=""):
-    """Write scene `data` as RUNDIR/NAME.toml for `run`; where its data change, the checkpoint of the
-    former scene goes with it (the solver resumes only the scene it was written for)."""
+    """Write scene `data` as RUNDIR/NAME.toml for `run`; where its text changes, the checkpoints of the
+    former text go (the solver resumes only the scene text they were written for)."""
     path = pathlib.Path(rundir) / f"{name}.toml"
     new = scene.text(data, title)
-    if path.exists() and canonical(path.read_text()) != canonical(new):
-        (path.parent / f"{outputs(path.read_text())[0]}.ckpt").unlink(missing_ok=True)
+    if path.exists() and path.read_text() != new:
+        for ckpt in (".ckpt", ".genesis.ckpt"):
+            (path.parent / f"{outputs(path.read_text())[0]}{ckpt}").unlink(missing_ok=True)
     scene.replace_text(path, new)
 
 

@@ -70,6 +70,17 @@ def test_stamp_is_of_the_scene_data_not_its_text():
     assert run.digest(a) != run.digest(a.replace("steps = 2", "steps = 3"))
 
 
+def test_a_scene_written_anew_keeps_its_checkpoint_only_for_the_same_text(tmp_path):
+    """The solver resumes a checkpoint only for the scene text it was written for."""
+    data = {"run": {"seed": 1}, "output": {"file": "a.h5"}}
+    run.prepare(tmp_path, "a", data)
+    (tmp_path / "a.h5.ckpt").write_text("state")
+    run.prepare(tmp_path, "a", data)
+    assert (tmp_path / "a.h5.ckpt").exists()
+    run.prepare(tmp_path, "a", data, "a new title")
+    assert not (tmp_path / "a.h5.ckpt").exists()
+
+
 def write_output(path, status):
     with h5py.File(path, "w") as f:
         f.attrs["status"] = np.bytes_(status)
