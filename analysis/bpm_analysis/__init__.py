@@ -10,7 +10,8 @@ mohr        continuum rock-mechanics helpers (stress on a plane, Mohr-Coulomb fi
 plots       matplotlib figures (Hudson plot, frequency-magnitude, event locations,
             events and stress against time).
 lab         laboratory-test measurements (stress-strain curves, E, nu, peak, crack initiation).
-runs        run bookkeeping (a finished run, the same run, a finished copy to reuse).
+runs        run bookkeeping (a finished run, the same run) and run metadata (provenance,
+            wall time, genesis attributes, loading start).
 tables      tables written as CSV and Markdown, with relative differences.
 
 All quantities are SI (m, s, Pa, N, N*m, J) unless a docstring says otherwise; see

@@ -1,4 +1,3 @@
-import hashlib
 import tomllib
 
 import h5py
@@ -26,24 +25,6 @@ def test_same_run_ignores_only_the_output_file_names():
     assert runs.same_run(SCENE, SCENE.replace("# a", "# b").replace('"a.h5"', '"b.h5"').replace('"sa.h5"', '"sb.h5"'))
     assert not runs.same_run(SCENE, SCENE.replace("seed = 1", "seed = 2"))
     assert not runs.same_run(SCENE, SCENE.replace("progress_seconds = 30", "progress_seconds = 31"))
-
-
-def test_finished_same_run_needs_the_scene_its_stamp_and_a_complete_output(tmp_path):
-    wanted = SCENE.replace('"a.h5"', '"mine.h5"')
-    d = tmp_path / "other"
-    d.mkdir()
-    assert runs.finished_same_run(wanted, [d]) is None
-    scene = d / "a.toml"
-    scene.write_text(SCENE)
-    write_output(d / "a.h5", "complete")
-    assert runs.finished_same_run(wanted, [d]) is None  # no stamp
-    (d / "a.done").write_text("0" * 64 + "  a.toml\n")
-    assert runs.finished_same_run(wanted, [d]) is None  # a stamp of another scene text
-    (d / "a.done").write_text(hashlib.sha256(SCENE.encode()).hexdigest() + "  a.toml\n")
-    assert runs.finished_same_run(wanted, [tmp_path, d]) == scene
-    assert runs.finished_same_run(wanted.replace("seed = 1", "seed = 2"), [d]) is None  # another run
-    write_output(d / "a.h5", "running")
-    assert runs.finished_same_run(wanted, [d]) is None  # its output not complete
 
 
 def write_provenance(path, scene_text, root_wall=None, provenance_wall=None):
