@@ -130,9 +130,9 @@ def calibration_tables(figdir, cal, thesis, start, thesis_column, stem, title):
     report.micro_parameter_table(figdir, stem, rows, thesis_column, title, cal)
     t = cal["targets"]
     report.calibration_iterations_table(figdir, f"{stem}_calibration", cal,
-                                        f"Calibration iterations (experiments/ch4/calibrate.py) to E {t['E'] / 1e9:g} GPa, "
-                                        f"nu {t['nu']:g}, UCS {t['ucs'] / 1e6:g} MPa; test 1 uses the thesis' "
-                                        "micro-parameters")
+                                        f"Calibration iterations (experiments/common/calibration.py) to E "
+                                        f"{t['E'] / 1e9:g} GPa, nu {t['nu']:g}, UCS {t['ucs'] / 1e6:g} MPa; test 1 uses "
+                                        "the thesis' micro-parameters")
 
 
 def table_5_2(res, genesis, density, figdir):
@@ -910,7 +910,7 @@ def calibration_lines(cal51, cal52):
     t52 = {r["property"]: r["value"] for r in read_ref("table_5_2.csv")}
     last = cal52["iterations"][-1]
     return [f"- Section 5.2 micro-parameters: thesis Table 4.3 calibrated here to the Piceance sandstone (E {E} GPa, "
-            f"nu {nu}, UCS {ucs} MPa) on the seed-{S.DEFAULT_SEED} sample with `experiments/ch4/calibrate.py` "
+            f"nu {nu}, UCS {ucs} MPa) on the seed-{S.DEFAULT_SEED} sample with `experiments/common/calibration.py` "
             f"({'converged' if cal52['converged'] else 'NOT converged'} in {len(cal52['iterations'])} tests; last: E "
             f"{last['E'] / 1e9:.1f} GPa, nu {last['nu']:.3f}, UCS {last['ucs'] / 1e6:.1f} MPa); the same set for all "
             "five packings (table_4_3_s52).",
@@ -1091,8 +1091,8 @@ def kinetic_energy_line(size, R52, q, cap52, g):
 
 def readings_lines(cal51, cal52):
     tol = ", ".join(sorted({f"{100 * c['tolerance']:g}" for c in (cal51, cal52)}))
-    return [f"- Calibration is automatic here (calibrate.py: E, nu, UCS to {tol} %) and by hand in the thesis; where it "
-            "did not converge the macro-properties carry its last error.",
+    return [f"- Calibration is automatic here (experiments/common/calibration.py: E, nu, UCS to {tol} %) and by hand in "
+            "the thesis; where it did not converge the macro-properties carry its last error.",
             "- Event clustering, the measurement sphere (its cap, 2 V_P T_ev, is not stated in the thesis) and which "
             "kinetic energy fills which column of Table 5.7 are our readings of the thesis (physics.md 13, 17 #19, #21); "
             "E_R uses Kanamori's formula in joules (the thesis prints the erg constant, physics.md 17 #5)."]
