@@ -272,7 +272,10 @@ def section_51(rundir, figdir, size, out):
     fig_5_2(R, figdir)
     fig_5_2b(R, J, figdir, g["radius"] / S.THESIS_RADIUS_51)
     jm = J.get((round(monitor_joint()), float(S.CONFINEMENTS_51[-1])))
-    fig_5_4_5_5(R, figdir, g, jm)
+    shown = located_runs(R, jm)
+    for r, _, tag, what in shown:
+        fig_5_4(r, tag, what, g, figdir)
+    fig_5_5([(r, title) for r, title, _, _ in shown], figdir)
     fig_5_1(rundir / "s51_triax_40.h5", figdir, g)
     if jm is not None:
         fig_5_3(jm.path, figdir, g)
@@ -324,42 +327,54 @@ def fig_5_2b(R, J, figdir, scale):
     plt.close(fig)
 
 
-def fig_5_4_5_5(R, figdir, g, jointed=None):
-    """The intact 5.1 tests {sigma3: Run} at the lowest and highest confinement and, when it ran with the
-    monitors, the jointed Run at the highest (the 6 mm joint)."""
-    names = ("stage I (< 80 % of peak)", "stage II (80 % to peak)", "stage III (post-peak)")
-    cols = ("tab:blue", "tab:orange", "tab:red")
+STAGES = ("stage I (< 80 % of peak)", "stage II (80 % to peak)", "stage III (post-peak)")
+STAGE_COLOURS = ("tab:blue", "tab:orange", "tab:red")
+
+
+def located_runs(R, jointed=None):
+    """(Run, Hudson-plot title, file tag, Fig 5.4 caption) of Figs 5.4 and 5.5: the intact 5.1 tests {sigma3:
+    Run} at the lowest and highest confinement and, when it ran with the monitors, the jointed Run (6 mm joint)."""
     ends = map(float, (S.CONFINEMENTS_51[0], S.CONFINEMENTS_51[-1]))
     show = [(R[s], f"{s:g} MPa, no joint", f"{s:g}MPa", f"{s:g} MPa intact") for s in ends if s in R]
     if jointed is not None and jointed.n_events:
         s, j = jointed.t.sigma3 / 1e6, monitor_joint()
         show.append((jointed, f"{s:g} MPa, smooth joint {j:g} mm", f"{s:g}MPa_joint{j:g}mm",
                      f"{s:g} MPa, {j:g} mm smooth joint"))
-    hfig, haxs = plt.subplots(1, len(show), figsize=(6 * len(show), 5), constrained_layout=True, squeeze=False)
-    for k, (r, title, tag, what) in enumerate(show):
-        st, (t80, tpk) = stage_of(r)
-        fig = plt.figure(figsize=(8.5, 10), constrained_layout=True)
-        axs = fig.subplots(3, 3)
-        for i in range(3):
-            sel = st == i
-            plots.event_locations_plot(r.ev["location"][sel], radius=g["radius"], height=g["height"], axes=axs[i],
-                                       color=cols[i], s=8)
-            axs[i][0].set_title(f"{names[i]}: {sel.sum()} events\nmap view", fontsize=9)
-        fig.suptitle(f"Fig 5.4: event locations, {what} (stage II from {1e3 * t80:.2f} ms, peak at "
-                     f"{1e3 * tpk:.2f} ms)")
-        fig.savefig(figdir / f"fig_5_4_locations_{tag}.png", dpi=110)
-        plt.close(fig)
-        ax = haxs[0][k]
+    return show
+
+
+def fig_5_4(r, tag, what, g, figdir):
+    """Event locations of Run r by stage (stage_of), in three views."""
+    st, (t80, tpk) = stage_of(r)
+    fig = plt.figure(figsize=(8.5, 10), constrained_layout=True)
+    axs = fig.subplots(3, 3)
+    for i in range(3):
+        sel = st == i
+        plots.event_locations_plot(r.ev["location"][sel], radius=g["radius"], height=g["height"], axes=axs[i],
+                                   color=STAGE_COLOURS[i], s=8)
+        axs[i][0].set_title(f"{STAGES[i]}: {sel.sum()} events\nmap view", fontsize=9)
+    fig.suptitle(f"Fig 5.4: event locations, {what} (stage II from {1e3 * t80:.2f} ms, peak at "
+                 f"{1e3 * tpk:.2f} ms)")
+    fig.savefig(figdir / f"fig_5_4_locations_{tag}.png", dpi=110)
+    plt.close(fig)
+
+
+def fig_5_5(shown, figdir):
+    """Source types by stage on Hudson plots, one per (Run, title) of shown."""
+    fig, axs = plt.subplots(1, len(shown), figsize=(6 * len(shown), 5), constrained_layout=True, squeeze=False)
+    for ax, (r, title) in zip(axs[0], shown):
+        st, _ = stage_of(r)
         plots.hudson_grid(ax)
         u, v = source.hudson_uv(r.ev["tensor"])
         for i in range(3):
             sel = st == i
-            ax.scatter(u[sel], v[sel], s=10, color=cols[i], alpha=0.7, lw=0, zorder=3, label=f"{names[i]} ({sel.sum()})")
+            ax.scatter(u[sel], v[sel], s=10, color=STAGE_COLOURS[i], alpha=0.7, lw=0, zorder=3,
+                       label=f"{STAGES[i]} ({sel.sum()})")
         ax.set_title(title, pad=14)
         ax.legend(fontsize=7, loc="upper right", frameon=False)
-    hfig.suptitle("Fig 5.5: source types on Hudson plots by stage")
-    hfig.savefig(figdir / "fig_5_5_hudson.png", dpi=130)
-    plt.close(hfig)
+    fig.suptitle("Fig 5.5: source types on Hudson plots by stage")
+    fig.savefig(figdir / "fig_5_5_hudson.png", dpi=130)
+    plt.close(fig)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -382,7 +397,10 @@ def section_52(rundir, figdir, size, out):
     fig_5_6(R[f"s52_S{S.SEEDS[0]}w"].path, figdir, g)
     fig_5_7(R, figdir)
     fig_5_8(R, figdir)
-    fig_5_9_5_12(R, figdir, g)
+    first = f"S{S.SEEDS[0]}"
+    fig_5_9(R[f"s52_{first}"], "a", first, g, figdir)
+    fig_5_9(R[f"s52_{first}w"], "b", f"{first}w", g, figdir)
+    fig_5_12(R[f"s52_{first}"], first, figdir)
     fig_5_10(R, figdir)
     fig_5_11(R, figdir)
 
@@ -771,21 +789,23 @@ def fig_5_8(R, figdir):
     plt.close(fig)
 
 
-def fig_5_9_5_12(R, figdir, g):
-    for tag, lab_ in (("a", f"S{S.SEEDS[0]}"), ("b", f"S{S.SEEDS[0]}w")):
-        r = R[f"s52_{lab_}"]
-        order = np.argsort(r.ev["t_start"], kind="stable")
-        fig = plt.figure(figsize=(8.5, 3.2 * N_WINDOWS), constrained_layout=True)
-        axs = fig.subplots(N_WINDOWS, 3)
-        for i, w in enumerate(windows(len(order))):
-            idx = order[w]
-            plots.event_locations_plot(r.ev["location"][idx], radius=g["radius"], height=g["height"], axes=axs[i], s=8)
-            t = r.ev["t_start"][idx] * 1e3
-            axs[i][0].set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)\nmap view", fontsize=9, color="tab:red")
-        fig.suptitle(f"Fig 5.9{tag}: event locations of {lab_} in {N_WINDOWS} windows of equal event counts")
-        fig.savefig(figdir / f"fig_5_9{tag}_locations_{lab_}.png", dpi=110)
-        plt.close(fig)
-    r = R[f"s52_S{S.SEEDS[0]}"]
+def fig_5_9(r, tag, label, g, figdir):
+    """Event locations of Run r in N_WINDOWS windows of equal event counts."""
+    order = np.argsort(r.ev["t_start"], kind="stable")
+    fig = plt.figure(figsize=(8.5, 3.2 * N_WINDOWS), constrained_layout=True)
+    axs = fig.subplots(N_WINDOWS, 3)
+    for i, w in enumerate(windows(len(order))):
+        idx = order[w]
+        plots.event_locations_plot(r.ev["location"][idx], radius=g["radius"], height=g["height"], axes=axs[i], s=8)
+        t = r.ev["t_start"][idx] * 1e3
+        axs[i][0].set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)\nmap view", fontsize=9, color="tab:red")
+    fig.suptitle(f"Fig 5.9{tag}: event locations of {label} in {N_WINDOWS} windows of equal event counts")
+    fig.savefig(figdir / f"fig_5_9{tag}_locations_{label}.png", dpi=110)
+    plt.close(fig)
+
+
+def fig_5_12(r, label, figdir):
+    """Source types of Run r on Hudson plots in N_WINDOWS windows of equal event counts."""
     order = np.argsort(r.ev["t_start"], kind="stable")
     ncol = 2
     fig = plt.figure(figsize=(11, 4.6 * ((N_WINDOWS + ncol - 1) // ncol)), constrained_layout=True)
@@ -795,8 +815,8 @@ def fig_5_9_5_12(R, figdir, g):
         plots.hudson_plot(r.ev["tensor"][idx], ax=ax, s=10)
         t = r.ev["t_start"][idx] * 1e3
         ax.set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)", color="tab:red", fontsize=10)
-    fig.suptitle(f"Fig 5.12: source types of S{S.SEEDS[0]} on Hudson plots, {N_WINDOWS} windows of equal event counts")
-    fig.savefig(figdir / "fig_5_12_hudson_S7.png", dpi=120)
+    fig.suptitle(f"Fig 5.12: source types of {label} on Hudson plots, {N_WINDOWS} windows of equal event counts")
+    fig.savefig(figdir / f"fig_5_12_hudson_{label}.png", dpi=120)
     plt.close(fig)
 
 
