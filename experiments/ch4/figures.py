@@ -68,8 +68,8 @@ def table_4_3(cal, figdir):
 
 
 def table_4_2(before, after, genesis_before, genesis_after, figdir):
-    """Porosity reduction (thesis 4.4): the 10 MPa triaxial test (Compression) before and after inserting
-    balls, with the geneses' run files; Table 4.2 and Fig 4.2."""
+    """Porosity reduction (thesis 4.4, Table 4.2): the 10 MPa triaxial test (Compression) before and after
+    inserting balls, with the geneses' run files."""
     g0, g1 = runs.genesis_attributes(genesis_before), runs.genesis_attributes(genesis_after)
     ref = {r["sample"]: r for r in read_ref("table_4_2.csv")}
     rows = []
@@ -84,7 +84,6 @@ def table_4_2(before, after, genesis_before, genesis_after, figdir):
                 "Table 4.2: 10 MPa triaxial test before and after the porosity-reduction insertion (thesis 4.4; the "
                 f"thesis used an older parameter set, E about {min(thesis_E):.0f}-{max(thesis_E):.0f} GPa, so compare "
                 "the changes, not the values)")
-    fig_4_2(before, after, g0, g1, figdir)
     return rows
 
 
@@ -147,20 +146,26 @@ def table_4_5(tests, figdir):
     return rows
 
 
-def envelope(tests, figdir):
+def mohr_coulomb(tests, figdir):
     """Mohr-Coulomb fits of the peaks of the compression tests {sigma3: Compression}, the thesis' and the
-    laboratory's; the table and the envelope figure."""
+    laboratory's; returns the table's rows and {data: (sigma3, peaks, fit)}."""
     thesis = {int(float(r["confinement_MPa"])): r for r in read_ref("table_4_5.csv")}
     labv = {int(float(r["confinement_MPa"])): r for r in read_ref("table_4_4.csv")}
     s3 = np.array(sorted(tests)) * 1.0
-    fits = {"this work": (s3, np.array([tests[k].res.peak_stress / 1e6 for k in sorted(tests)])),
-            "thesis (PFC3D)": (s3, np.array([float(thesis[int(k)]["peak_stress_MPa"]) for k in s3])),
-            "laboratory (Senseny 1983)": (s3, np.array([float(labv[int(k)]["peak_stress_MPa"]) for k in s3]))}
-    rows = []
+    data = {"this work": np.array([tests[k].res.peak_stress / 1e6 for k in sorted(tests)]),
+            "thesis (PFC3D)": np.array([float(thesis[int(k)]["peak_stress_MPa"]) for k in s3]),
+            "laboratory (Senseny 1983)": np.array([float(labv[int(k)]["peak_stress_MPa"]) for k in s3])}
+    fits = {label: (s3, y, mohr.mohr_coulomb_fit(s3, y)) for label, y in data.items()}
+    rows = [[label, f.C0, f.q, f.S0, np.degrees(f.phi)] for label, (_, _, f) in fits.items()]
+    write_table(figdir, "mohr_coulomb", ["data", "C0 [MPa]", "q", "cohesion S0 [MPa]", "friction angle [deg]"], rows,
+                "Mohr-Coulomb fit sigma_1 = C0 + q sigma_3 of the peak stresses")
+    return rows, fits
+
+
+def fig_envelope(fits, figdir):
+    """The peaks and their Mohr-Coulomb lines, {data: (sigma3, peaks, fit)} from mohr_coulomb."""
     fig, ax = plt.subplots(figsize=(6, 4.5), constrained_layout=True)
-    for (label, (x, y)), mk in zip(fits.items(), "osd"):
-        f = mohr.mohr_coulomb_fit(x, y)
-        rows.append([label, f.C0, f.q, f.S0, np.degrees(f.phi)])
+    for (label, (x, y, f)), mk in zip(fits.items(), "osd"):
         ax.plot(x, y, mk, label=f"{label}: C0 = {f.C0:.0f} MPa, phi = {np.degrees(f.phi):.1f} deg")
         xx = np.linspace(0, x.max() * 1.05, 50)
         ax.plot(xx, f.C0 + f.q * xx, "-", color=ax.lines[-1].get_color(), lw=1)
@@ -170,9 +175,6 @@ def envelope(tests, figdir):
     ax.legend(fontsize=8)
     fig.savefig(figdir / "fig_envelope.png", dpi=150)
     plt.close(fig)
-    write_table(figdir, "mohr_coulomb", ["data", "C0 [MPa]", "q", "cohesion S0 [MPa]", "friction angle [deg]"], rows,
-                "Mohr-Coulomb fit sigma_1 = C0 + q sigma_3 of the peak stresses")
-    return rows
 
 
 def thesis_uniaxial():
@@ -386,14 +388,19 @@ def main(size, rundir, figdir):
     names = ["uniaxial"] + [f"triaxial_{s}" for s in CONFINEMENTS_MPA]
     tests = {0: Compression(h5("uniaxial"), g["radius"])}
     tests.update({s3: Compression(h5(f"triaxial_{s3}"), g["radius"]) for s3 in CONFINEMENTS_MPA})
-    reduced = (rundir / "triaxial_10_reduced.done").exists()
+    reduced = (rundir / "triaxial_10_reduced.done").exists()  # `make ch4-porosity` has run
     t41 = table_4_1(sweep, figdir)
     table_4_3(cal, figdir)
     qs = quasi_static(tests[0], h5("uniaxial_half_rate"), g["radius"], figdir)
-    t42 = table_4_2(tests[10], Compression(h5("triaxial_10_reduced"), g["radius"]), h5("genesis"),
-                    h5("genesis_reduced"), figdir) if reduced else None
+    t42 = None
+    if reduced:
+        after = Compression(h5("triaxial_10_reduced"), g["radius"])
+        t42 = table_4_2(tests[10], after, h5("genesis"), h5("genesis_reduced"), figdir)
+        fig_4_2(tests[10], after, runs.genesis_attributes(h5("genesis")), runs.genesis_attributes(h5("genesis_reduced")),
+                figdir)
     t45 = table_4_5(tests, figdir)
-    mc = envelope(tests, figdir)
+    mc, fits = mohr_coulomb(tests, figdir)
+    fig_envelope(fits, figdir)
     fig_4_3(tests[0], figdir)
     fig_4_4(tests, figdir)
     fig_sample(h5("genesis"), figdir)
