@@ -26,7 +26,7 @@ NUMBERS = report.numbers("ch5")
 THESIS_43 = report.micro_parameters("ch4", "table_4_3.csv")
 # Table 5.1 leaves out the radii and the calibration damping: chapter 4's (scenes.TABLE_5_1)
 THESIS_51 = {**{k: THESIS_43[k] for k in ("rmin", "rmax", "damping")}, **report.micro_parameters("ch5", "table_5_1.csv")}
-SEED_COLOURS = {7: "black", 8: "tab:red", 9: "tab:blue", 11: "tab:green", 12: "gold"}  # thesis Figs 5.7-5.13
+SEED_COLOURS = dict(zip(S.SEEDS, ("black", "tab:red", "tab:blue", "tab:green", "gold")))  # thesis Figs 5.7-5.13
 Q_COLOURS = {"Q2": "black", "Q30": "tab:red", "Q200": "tab:blue"}                       # thesis Fig 5.7 right
 B_RANGE = (NUMBERS["s52_GR_linear_range_Mw_min"], NUMBERS["s52_GR_linear_range_Mw_max"])  # 5.2.4: b by least squares
 N_WINDOWS = 4           # Figs 5.9, 5.12: windows of equal event counts (thesis: "the same number of events")
