@@ -1,6 +1,7 @@
 # Chapter 4 (included by the top Makefile): genesis, calibration, uniaxial (at the production
-# loading rate and at half of it), triaxial and Brazilian tests, porosity sweep; tables and figures in figures/ch4/$(SIZE). Runs live in runs/ch4/$(SIZE); each
-# is done when its .done stamp exists, and an interrupted run resumes from its checkpoint.
+# loading rate and at half of it), triaxial and Brazilian tests, porosity sweep; tables and figures in
+# figures/ch4/$(SIZE). Runs live in runs/ch4/$(SIZE); each is done when its .done stamp holds its scene
+# data's digest (run_scene), and an interrupted run resumes from its checkpoint.
 CH4_RUNDIR := runs/ch4/$(SIZE)
 CH4_FIGDIR := figures/ch4/$(SIZE)
 # Table 4.1 (as scenes.sweep_run): at full size the sweep's cylinder is the sample's, and its 2.8 row is genesis

@@ -2,8 +2,8 @@
 # uniaxial at two dampings, 20 MPa triaxial to 1 % strain intact and with an unbonded weak region,
 # damping runs Q2/Q30/Q200 on the seed-10000 sample) and 5.1 (the Table 5.1 sandstone, calibrated like
 # chapter 4's, triaxial at 0, 20, 40 MPa, and with a smooth joint at 20 and 40 MPa). Tables and
-# figures in figures/ch5/$(SIZE); runs in runs/ch5/$(SIZE), each done when its .done stamp exists,
-# an interrupted run resumes from its checkpoint. The run list is experiments/ch5/scenes.py's.
+# figures in figures/ch5/$(SIZE); runs in runs/ch5/$(SIZE), each done when its .done stamp holds its
+# scene data's digest (run_scene), an interrupted run resumes from its checkpoint. The run list is experiments/ch5/scenes.py's.
 CH5_RUNDIR := runs/ch5/$(SIZE)
 CH5_FIGDIR := figures/ch5/$(SIZE)
 CH5_SEEDS := 7 8 9 11 12
