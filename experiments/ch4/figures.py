@@ -67,8 +67,13 @@ def table_4_3(cal, figdir):
                                         f"nu {t['nu']:g}, UCS {t['ucs'] / 1e6:g} MPa; test 1 uses thesis Table 4.3")
 
 
+def reduction_confinement():
+    """The confinement [MPa] of Table 4.2's triaxial tests."""
+    return int(float(read_ref("table_4_2.csv")[0]["confinement_MPa"]))
+
+
 def table_4_2(before, after, genesis_before, genesis_after, figdir):
-    """Porosity reduction (thesis 4.4, Table 4.2): the 10 MPa triaxial test (Compression) before and after
+    """Porosity reduction (thesis 4.4, Table 4.2): the triaxial test (Compression) before and after
     inserting balls, with the geneses' run files."""
     g0, g1 = runs.genesis_attributes(genesis_before), runs.genesis_attributes(genesis_after)
     ref = {r["sample"]: r for r in read_ref("table_4_2.csv")}
@@ -81,21 +86,21 @@ def table_4_2(before, after, genesis_before, genesis_after, figdir):
     thesis_E = [float(t["E_GPa"]) for t in ref.values()]
     write_table(figdir, "table_4_2", ["sample", "balls", "porosity", "thesis porosity", "peak [MPa]", "thesis peak", "rel. diff",
                                       "E [GPa]", "thesis E", "nu", "thesis nu", "floaters left"], rows,
-                "Table 4.2: 10 MPa triaxial test before and after the porosity-reduction insertion (thesis 4.4; the "
-                f"thesis used an older parameter set, E about {min(thesis_E):.0f}-{max(thesis_E):.0f} GPa, so compare "
-                "the changes, not the values)")
+                f"Table 4.2: {reduction_confinement()} MPa triaxial test before and after the porosity-reduction "
+                f"insertion (thesis 4.4; the thesis used an older parameter set, E about {min(thesis_E):.0f}-"
+                f"{max(thesis_E):.0f} GPa, so compare the changes, not the values)")
     return rows
 
 
 def fig_4_2(before, after, genesis_before, genesis_after, figdir):
-    """Stress-strain curves of the 10 MPa tests before and after the insertion (genesis attributes beside)."""
+    """Stress-strain curves of Table 4.2's tests before and after the insertion (genesis attributes beside)."""
     fig, axs = plt.subplots(1, 2, figsize=(10, 4.2), constrained_layout=True, sharey=True)
     for ax, (t, label, g) in zip(axs, ((before, "before", genesis_before), (after, "after", genesis_after))):
         ax.plot(t.strain * 100, t.stress / 1e6)
         ax.set_title(f"{label} insertion: {int(g['balls'])} balls, porosity {g['porosity']:.3f}", fontsize=10)
         ax.set_xlabel("axial strain [%] (from the start of axial loading)")
     axs[0].set_ylabel("axial stress sigma_1 [MPa]")
-    fig.suptitle("10 MPa triaxial test before and after porosity reduction (thesis Fig 4.2)")
+    fig.suptitle(f"{reduction_confinement()} MPa triaxial test before and after porosity reduction (thesis Fig 4.2)")
     fig.savefig(figdir / "fig_4_2_porosity_reduction.png", dpi=150)
     plt.close(fig)
 
@@ -357,7 +362,7 @@ def porosity_line(size, t42):
     ref = {r["sample"]: r for r in read_ref("table_4_2.csv")}
     a, b = ref["before_insertion"], ref["after_insertion"]
     return (f"- Porosity reduction (Table 4.2, {'part of `make ch4`' if size == 'full' else '`make ch4-porosity`'}): " +
-            "; ".join(f"{r[0]}: {r[1]} balls, porosity {r[2]:.3f}, 10 MPa peak {r[4]:.1f} MPa, E {r[7]:.1f} GPa, "
+            "; ".join(f"{r[0]}: {r[1]} balls, porosity {r[2]:.3f}, {reduction_confinement()} MPa peak {r[4]:.1f} MPa, E {r[7]:.1f} GPa, "
                       f"nu {r[9]:.3f}, {r[11]} floaters" for r in t42) +
             f" (thesis: {float(a['porosity']):.4f} -> {float(b['porosity']):.4f}, peak {float(a['peak_stress_MPa']):.1f} -> "
             f"{float(b['peak_stress_MPa']):.1f} MPa, E {float(a['E_GPa']):.1f} -> {float(b['E_GPa']):.1f} GPa, "
@@ -395,8 +400,9 @@ def main(size, rundir, figdir):
     t42 = None
     if reduced:
         after = Compression(h5("triaxial_10_reduced"), g["radius"])
-        t42 = table_4_2(tests[10], after, h5("genesis"), h5("genesis_reduced"), figdir)
-        fig_4_2(tests[10], after, runs.genesis_attributes(h5("genesis")), runs.genesis_attributes(h5("genesis_reduced")),
+        before = tests[reduction_confinement()]
+        t42 = table_4_2(before, after, h5("genesis"), h5("genesis_reduced"), figdir)
+        fig_4_2(before, after, runs.genesis_attributes(h5("genesis")), runs.genesis_attributes(h5("genesis_reduced")),
                 figdir)
     t45 = table_4_5(tests, figdir)
     mc, fits = mohr_coulomb(tests, figdir)
