@@ -378,7 +378,7 @@ def readme(size, rundir, figdir, lines, inputs, files):
               f"crack count reaches 5 % of its value at the peak; platen speed 0.5 x {STRAIN_RATE:g}/s x h per platen.", ""]
     wall = report.wall_time_line("Wall time of each run (s, from its run file; on 2 cores shared by the runs Make "
                                  "starts together)", files)
-    out = head + lines[0] + lines[1] + method + lines[2] + [""] + report.commits_note(inputs) + [wall, "", "Files: " +
+    out = head + lines[0] + lines[1] + method + lines[2] + report.commits_note(inputs) + [wall, "", "Files: " +
           ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
     (figdir / "README.md").write_text("\n".join(out) + "\n")
 
