@@ -3,6 +3,8 @@
 chapter 4's full-size genesis as chapter 5's seed-10000 sample); the run recipe's stamps of scene data
 and its lock; chapters found by wildcard; the two sizes of chapter 5 side by side."""
 import csv
+import importlib
+import json
 import os
 import pathlib
 import shutil
@@ -60,6 +62,23 @@ def test_resolution_check_at_full_size_copies_the_chapters_full_size_geneses(tmp
     for s in resolution.SEEDS[1:]:
         assert same_run(mine[s], ch5_full[f"s52_genesis_{s}"])
     assert not same_run(mine[7], ch5_full["s52_genesis_8"])
+
+
+@pytest.mark.parametrize("chapter", sorted(p.stem for p in ROOT.glob("experiments/*/*.mk")))
+def test_committed_full_size_runs_are_the_scenes_the_code_builds(chapter):
+    """Every finished full-size run (calibration tests included) is stamped with the digest of the scene the
+    chapter's code builds today: a change to a scene builder that would redo hours of committed runs fails here."""
+    mod, rundir = importlib.import_module(f"experiments.{chapter}.scenes"), ROOT / "runs" / chapter / "full"
+    if not rundir.exists():
+        pytest.skip(f"{chapter} has no full-size runs yet")
+    built = {rundir / name: data for name, data in mod.scenes("full", rundir).items()}
+    for cal in mod.calibrations("full", rundir).values():
+        for it in json.loads((cal.folder / "calibration.json").read_text())["iterations"]:
+            name = f"calibration_{it['iteration']}"
+            built[cal.folder / name] = cal.test(name, {**cal.start, **it["params"]})
+    stamps = {p.with_suffix(""): p.read_text().split()[0] for p in rundir.glob("**/*.done")}
+    assert stamps and set(stamps) <= set(built)
+    assert {p: run.digest(text(built[p])) for p in stamps} == stamps
 
 
 def test_stamp_is_of_the_scene_data_not_its_text():
