@@ -984,7 +984,8 @@ def jointed_lines(size, g, J):
              f"the intact triaxial runs. The thesis' radii are for its {r5:g} mm specimen; here each is scaled by "
              f"r_specimen / {r5:g} mm = {scale:.3f}"
              + (f" (the {jm:g} mm joint is clipped by the specimen, as in the thesis). Run at this size: "
-                + ", ".join(f"{j} mm ({j * scale:.2f} mm here) at {s3:g} MPa" for j, s3 in sorted(J))
+                + ", ".join(f"{j} mm ({j * g['radius'] / S.THESIS_RADIUS_51:.2f} mm here) at {s3:g} MPa"
+                            for j, s3 in sorted(J))
                 + (f"; Table 5.3's {', '.join(map(str, others[:-1]))} and {others[-1]} mm joints only at SIZE=full "
                    "(CI time)" if size != "full" else "")) +
              f". Energy and AE monitors on the {jm:g} mm runs (Tables 5.4, 5.5, Fig 5.5 right). Sample pictures: Fig 5.1 "
