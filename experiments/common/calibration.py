@@ -58,9 +58,9 @@ def test(cal, k, params, bpm):
     path = cal.folder / f"{name}.toml"
     if not run.stamped(path) and (same := run.finished_same_run(path.read_text(), cal.reuse)) is not None:
         run.copy_finished(same, cal.folder, name)
-        print(f"{name}: copied from {same}", flush=True)
+        print(f"calibration {k}: copied from {same}", flush=True)
     elif not run.run(cal.folder, name, bpm):
-        print(f"{name}: reusing {name}.h5", flush=True)
+        print(f"calibration {k}: reusing {name}.h5", flush=True)
     return lab.analyse(lab.read_curve(cal.folder / f"{name}.h5", gauge="gauge", specimen_radius=cal.radius))
 
 
