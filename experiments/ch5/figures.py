@@ -1,14 +1,11 @@
 """Chapter 5 tables and figures (thesis 5.1 intact and jointed, 5.2) from the runs of one size.
 
-Usage: python figures.py SIZE RUNDIR FIGDIR. Every table is written as CSV and Markdown beside
+Usage: python -m experiments.ch5.figures SIZE RUNDIR FIGDIR. Every table is written as CSV and Markdown beside
 the thesis' numbers (experiments/ch5/reference/) with relative differences; figures are PNG;
 FIGDIR/README.md states how the reproduction compares. Event statistics, source types, energies
-and plots come from analysis/bpm_analysis.
+and plots come from analysis/bpm_analysis. Each table and figure is one function of the runs it uses.
 """
-import csv
-import json
 import pathlib
-import re
 import sys
 
 import h5py
@@ -18,31 +15,27 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 import numpy as np  # noqa: E402
-
-HERE = pathlib.Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parents[1] / "analysis"))
-sys.path.insert(0, str(HERE))
-from bpm_analysis import lab, plots, source, statistics  # noqa: E402
+from bpm_analysis import lab, plots, runs, source, statistics  # noqa: E402
 from bpm_analysis.tables import rel, write_table  # noqa: E402
-import scenes as S  # noqa: E402  (experiments/ch5/scenes.py)
 
-REF = HERE / "reference"
-SEED_COLOURS = {7: "black", 8: "tab:red", 9: "tab:blue", 11: "tab:green", 12: "gold"}  # thesis Figs 5.7-5.13
+from experiments.ch5 import scenes as S  # noqa: E402
+from experiments.common import report  # noqa: E402
+from experiments.common.compression import Compression  # noqa: E402
+
+NUMBERS = report.numbers("ch5")
+THESIS_43 = report.micro_parameters("ch4", "table_4_3.csv")
+# Table 5.1 leaves out the radii and the calibration damping: chapter 4's (scenes.TABLE_5_1)
+THESIS_51 = {**{k: THESIS_43[k] for k in ("rmin", "rmax", "damping")}, **report.micro_parameters("ch5", "table_5_1.csv")}
+SEED_COLOURS = dict(zip(S.SEEDS, ("black", "tab:red", "tab:blue", "tab:green", "gold")))  # thesis Figs 5.7-5.13
 Q_COLOURS = {"Q2": "black", "Q30": "tab:red", "Q200": "tab:blue"}                       # thesis Fig 5.7 right
-B_RANGE = (-7.4, -6.3)  # thesis 5.2.4: b by least squares between these magnitudes
+B_RANGE = (NUMBERS["s52_GR_linear_range_Mw_min"], NUMBERS["s52_GR_linear_range_Mw_max"])  # 5.2.4: b by least squares
 N_WINDOWS = 4           # Figs 5.9, 5.12: windows of equal event counts (thesis: "the same number of events")
 
 
 # ----------------------------------------------------------------------------------------------
 # helpers
 def read_ref(name):
-    with open(REF / name, newline="") as f:
-        return list(csv.DictReader(f))
-
-
-def wall_seconds(path):
-    m = re.search(r"([0-9.]+) s wall", path.read_text()) if path.exists() else None
-    return float(m.group(1)) if m else float("nan")
+    return report.read_ref("ch5", name)
 
 
 def mean_sd(x):
@@ -63,26 +56,12 @@ def safe(f, *a, **k):
 
 # ----------------------------------------------------------------------------------------------
 # one run
-class Run:
-    """A finished test: stress-strain curve and its analysis, event catalogue, energy ledger."""
+class Run(Compression):
+    """A finished test of spec `t` (scenes.Test): the compression test, event catalogue, energy ledger."""
 
     def __init__(self, rundir, t, r0):
-        self.t, self.path = t, rundir / f"{t.name}.h5"
-        if t.sigma3 == 0:
-            self.curve = lab.read_curve(self.path, gauge="gauge", specimen_radius=r0)
-        else:
-            self.curve = lab.read_curve(self.path, cylinder="cylinder")
-        self.i0 = int(np.searchsorted(self.curve.step, S.CONFINE_STEPS)) if t.sigma3 else 0
-        self.loaded = self.i0 < len(self.curve.step) - 1  # False: the stop rule ended it while confining
-        if not self.loaded:
-            self.i0 = 0
-        if self.loaded:
-            self.res = lab.analyse(self.curve, start=self.i0)
-        else:  # no loading branch: the peak axial stress of the run, no moduli
-            c, ipk = self.curve, int(np.argmax(self.curve.axial_stress))
-            self.res = lab.LabResult(float(c.axial_stress[ipk]), float(c.axial_strain[ipk]), np.nan, np.nan, np.nan,
-                                     int(c.cracks[ipk]), float(np.mean(c.confinement[:ipk + 1])))
-        self.wall = wall_seconds(rundir / f"{t.name}.log")
+        super().__init__(rundir / f"{t.name}.h5", r0)
+        self.t = t
         self.ev, self.en = {}, {}
         with h5py.File(self.path, "r") as f:
             if "events" in f:
@@ -118,15 +97,6 @@ class Run:
     def total(self, key):
         return float(np.sum(self.ev[key])) if self.n_events else 0.0
 
-    @property
-    def strain(self):  # axial strain from the start of axial loading
-        c = self.curve
-        return c.axial_strain[self.i0:] - c.axial_strain[self.i0]
-
-    @property
-    def stress(self):
-        return self.curve.axial_stress[self.i0:]
-
 
 def stage_of(run):
     """5.1 stages (Figs 5.4, 5.5; times not given in the thesis): I before the axial stress first
@@ -148,59 +118,53 @@ def windows(n, k=N_WINDOWS):
 
 # ----------------------------------------------------------------------------------------------
 # section 5.1
-def calibration_tables(figdir, caldir, start, thesis_rows, stem, title, r0):
-    cal = json.loads((caldir / "calibration.json").read_text())
+def calibration_tables(figdir, cal, thesis, start, thesis_column, stem, title):
+    """The thesis' micro-parameters beside the calibrated ones (`start`: the set the calibration began
+    from) and the calibration's iterations."""
     c = {**start, **cal["params"]}
-    keys = [("Ec", "E_c [GPa]", 1e-9), ("kn_ks", "k_n/k_s", 1), ("Ec_bar", "E_c_bar [GPa]", 1e-9),
-            ("kn_ks_bar", "k_n_bar/k_s_bar", 1), ("sigma_c", "sigma_c_bar mean [MPa]", 1e-6),
-            ("sigma_sd", "sigma_c_bar sd [MPa]", 1e-6), ("tau_c", "tau_c_bar mean [MPa]", 1e-6),
-            ("tau_sd", "tau_c_bar sd [MPa]", 1e-6), ("density", "rho_p [kg/m3]", 1), ("mu", "mu", 1),
-            ("lam", "lambda_bar", 1), ("rmin", "R_min [mm]", 1e3), ("rmax", "R_max [mm]", 1e3),
-            ("damping", "damping (calibration)", 1)]
-    rows = [[name, start[k] * f, c[k] * f, rel(c[k], start[k])] for k, name, f in keys]
-    state = "converged" if cal["converged"] else "NOT converged"
-    write_table(figdir, stem, ["micro-parameter", thesis_rows, "calibrated here", "rel. diff"], rows,
-                f"{title} ({state}, {len(cal['iterations'])} uniaxial tests, tolerance {100 * cal['tolerance']:g} %)")
+    keys = ["Ec", "kn_ks", "Ec_bar", "kn_ks_bar", "sigma_c", "sigma_sd", "tau_c", "tau_sd", "density", "mu", "lam",
+            "rmin", "rmax", "damping"]
+    label = {**{k: v[0] for k, v in report.PARAMETERS.items()}, "damping": "damping (calibration)"}
+    rows = [[label[k], thesis[k] * report.PARAMETERS[k][1], c[k] * report.PARAMETERS[k][1], rel(c[k], thesis[k])]
+            for k in keys]
+    report.micro_parameter_table(figdir, stem, rows, thesis_column, title, cal)
     t = cal["targets"]
-    it = [[i["iteration"], i["E"] / 1e9, pct(i["error"]["E"]), i["nu"], pct(i["error"]["nu"]), i["ucs"] / 1e6,
-           pct(i["error"]["ucs"])] for i in cal["iterations"]]
-    write_table(figdir, f"{stem}_calibration", ["test", "E [GPa]", "E error [%]", "nu", "nu error [%]", "UCS [MPa]",
-                                                "UCS error [%]"], it,
-                f"Calibration iterations (experiments/ch4/calibrate.py) to E {t['E'] / 1e9:g} GPa, nu {t['nu']:g}, "
-                f"UCS {t['ucs'] / 1e6:g} MPa; test 1 uses the thesis' micro-parameters")
-    last = caldir / f"calibration_{cal['iterations'][-1]['iteration']}.h5"
-    res = lab.analyse(lab.read_curve(last, gauge="gauge", specimen_radius=r0))
-    return cal, res
+    report.calibration_iterations_table(figdir, f"{stem}_calibration", cal,
+                                        f"Calibration iterations (experiments/common/calibration.py) to E "
+                                        f"{t['E'] / 1e9:g} GPa, nu {t['nu']:g}, UCS {t['ucs'] / 1e6:g} MPa; test 1 uses "
+                                        "the thesis' micro-parameters")
 
 
-def section_51(rundir, figdir, size, out):
-    g = S.geometry(size)
-    cal, res = calibration_tables(figdir, rundir / "cal51", S.TABLE_5_1, "thesis Table 5.1", "table_5_1",
-                                  "Table 5.1: micro-parameters of the section-5.1 sandstone, thesis (PFC3D) and "
-                                  "this work's calibration", g["radius"])
-    gen = genesis_attrs(rundir / "s51_genesis.h5")
-    rho_b = S.TABLE_5_1["density"] * (1 - gen["porosity"])
+def table_5_2(res, genesis, density, figdir):
+    """Table 5.2 from the analysis of the last calibration test and the genesis run of its sample (bulk
+    density from the grain `density`)."""
+    rho_b = density * (1 - runs.genesis_attributes(genesis)["porosity"])
     ref = {r["property"]: float(r["value"]) for r in read_ref("table_5_2.csv")}
     rows = [["E [GPa]", res.E / 1e9, ref["E"]], ["nu", res.nu, ref["nu"]], ["sigma_f [MPa]", res.peak_stress / 1e6,
                                                                              ref["sigma_f"]],
             ["sigma_ci [MPa]", res.crack_initiation / 1e6, ref["sigma_ci"]], ["rho (bulk) [kg/m3]", rho_b, ref["rho"]]]
     rows = [[a, b, c, rel(b, c)] for a, b, c in rows]
     write_table(figdir, "table_5_2", ["property", "this work (last calibration test)", "thesis Table 5.2", "rel. diff"],
-                rows, "Table 5.2: macro-properties of the section-5.1 sample from its uniaxial test (damping 0.7)",
-                ["sigma_ci: axial stress where the crack count reaches 5 % of its value at the peak (thesis 5.1.2). "
-                 "rho: bulk density rho_p (1 - n) after genesis."])
-    out["t52"] = rows
-    out["cal51"] = cal
-    tests = [t for t in S.runs() if t.section == "5.1"]
-    R = {t.sigma3 / 1e6: Run(rundir, t, g["radius"]) for t in tests}
-    out["r51"] = R
-    # jointed runs (scenes.jointed: Table 5.3's thesis radius, scaled by r_specimen / 5 mm in the scene)
-    J = {(round(t.joint["radius"] * 1e3), t.sigma3 / 1e6): Run(rundir, t, g["radius"]) for t in S.jointed(size)}
-    out["r51j"] = J
-    scale = g["radius"] / S.THESIS_RADIUS_51
-    # Table 5.3
+                rows, f"Table 5.2: macro-properties of the section-5.1 sample from its uniaxial test (damping "
+                f"{S.ALPHA_CAL:g})",
+                [f"sigma_ci: axial stress where the crack count reaches {100 * NUMBERS['s51_crack_initiation_fraction']:g} "
+                 "% of its value at the peak (thesis 5.1.2). rho: bulk density rho_p (1 - n) after genesis."])
+    return rows
+
+
+def joint_plane():
+    """The thesis' smooth joint (5.1.4): its angle to the axis [deg] as read here (the plane), the dip, mu_j."""
+    a = NUMBERS["s51_joint_angle_from_vertical_axis"]
+    return a, 90 - a, NUMBERS["s51_joint_friction"]
+
+
+def table_5_3(R, J, r_specimen, figdir):
+    """Table 5.3 from the intact 5.1 tests {sigma3 [MPa]: Run} and the jointed ones {(joint radius [mm],
+    sigma3): Run} of a specimen of radius r_specimen [m]."""
+    scale = r_specimen / S.THESIS_RADIUS_51
     t53 = {(float(r["confinement_MPa"]), r["joint"], r["joint_radius_mm"]): float(r["absolute_peak_stress_MPa"])
            for r in read_ref("table_5_3.csv")}
+    radii = sorted({int(k[2]) for k in t53 if k[2]}, reverse=True)
 
     def joint_cell(s3, j):
         th = t53.get((s3, "smooth_joint", str(j)))
@@ -213,60 +177,108 @@ def section_51(rundir, figdir, size, out):
     for s3, r in sorted(R.items()):
         th = t53.get((s3, "none", ""), np.nan)
         rows.append([f"{s3:g}", r.res.peak_stress / 1e6, th, rel(r.res.peak_stress / 1e6, th),
-                     (r.res.peak_stress - r.res.confinement) / 1e6] + [joint_cell(s3, j) for j in (6, 4, 3, 2)])
-    write_table(figdir, "table_5_3", ["sigma3 [MPa]", "no joint: peak [MPa]", "thesis", "rel. diff", "differential [MPa]",
-                                      "joint 6 mm", "joint 4 mm", "joint 3 mm", "joint 2 mm"], rows,
+                     (r.res.peak_stress - r.res.confinement) / 1e6] + [joint_cell(s3, j) for j in radii])
+    angle, dip, mu = joint_plane()
+    write_table(figdir, "table_5_3", ["sigma3 [MPa]", "no joint: peak [MPa]", "thesis", "rel. diff", "differential [MPa]"] +
+                [f"joint {j} mm" for j in radii], rows,
                 "Table 5.3: absolute peak axial stress, intact and with a circular smooth joint",
-                [f"Joint columns: the thesis' radius (5 mm specimen); the joint run here has radius x r_specimen / 5 mm "
-                 f"= x {scale:.3f} (r_specimen {g['radius'] * 1e3:g} mm), plane at 27 deg to the axis (dip 63), "
-                 "through the centre, mu_j 0.2 (physics.md 17 #28). Jointed cells: measured peak (thesis, rel. diff)."])
-    out["t53"] = rows
-    # Table 5.4 and 5.5: intact rows, then the jointed runs with the monitors (6 mm joint)
+                [f"Joint columns: the thesis' radius ({S.THESIS_RADIUS_51 * 1e3:g} mm specimen); the joint run here has "
+                 f"radius x r_specimen / {S.THESIS_RADIUS_51 * 1e3:g} mm = x {scale:.3f} (r_specimen {r_specimen * 1e3:g} "
+                 f"mm), plane at {angle:g} deg to the axis (dip {dip:g}), through the centre, mu_j {mu:g} (physics.md 17 "
+                 "#28). Jointed cells: measured peak (thesis, rel. diff)."])
+    return rows
+
+
+def monitored(R, J):
+    """(sigma3, jointed "no"/"yes", Run) of the intact 5.1 tests and the jointed ones with the monitors."""
+    return [(s3, "no", r) for s3, r in sorted(R.items())] + [(s3, "yes", r) for (j, s3), r in sorted(J.items())
+                                                             if r.t.monitors]
+
+
+def open_ledgers(tests):
+    """Notes on the jointed runs whose energy ledger does not close (residual above 5 % of the boundary work)."""
+    return [f"{r.t.label}: closure residual {r.en['residual']:.3g} J against boundary work {r.en['boundary_work']:.3g} J "
+            "(the ledger does not close: its energy columns are not usable)" for _, jn, r in tests
+            if jn == "yes" and abs(r.en["residual"]) > 0.05 * abs(r.en["boundary_work"])]
+
+
+def monitor_joint():
+    """The thesis' joint radius [mm] of the monitored jointed runs (Tables 5.4, 5.5)."""
+    return NUMBERS["s51_joint_radius"] * 1e3
+
+
+def table_5_4(tests, figdir):
+    """Table 5.4 from monitored(R, J)."""
     t54 = {(float(r["confinement_MPa"]), r["jointed"]): r for r in read_ref("table_5_4.csv")}
-    t55 = {(float(r["confinement_MPa"]), r["jointed"]): r for r in read_ref("table_5_5.csv")}
-    rows4, rows5 = [], []
-    both = [(s3, "no", r) for s3, r in sorted(R.items())] + \
-        [(s3, "yes", r) for (j, s3), r in sorted(J.items()) if r.t.monitors]
-    for s3, jn, r in both:
+    rows = []
+    for s3, jn, r in tests:
         bw, ke = r.en["boundary_work"], r.total("kinetic_energy")
         a = t54[(s3, jn)]
-        rows4.append([r.t.label, ke, float(a["kinetic_energy_bond_breakages_J"]), bw, float(a["boundary_work_J"]),
-                      pct(ke / bw), float(a["brittle_failure_pct"]), rel(pct(ke / bw), float(a["brittle_failure_pct"])),
-                      r.total("kinetic_energy_sphere"), r.en["friction"], r.en["damping"], r.en["residual"],
-                      r.total("kinetic_energy_per_crack")])
+        rows.append([r.t.label, ke, float(a["kinetic_energy_bond_breakages_J"]), bw, float(a["boundary_work_J"]),
+                     pct(ke / bw), float(a["brittle_failure_pct"]), rel(pct(ke / bw), float(a["brittle_failure_pct"])),
+                     r.total("kinetic_energy_sphere"), r.en["friction"], r.en["damping"], r.en["residual"],
+                     r.total("kinetic_energy_per_crack")])
+    write_table(figdir, "table_5_4", ["experiment", "KE from bond breakages [J]", "thesis", "boundary work [J]", "thesis",
+                                      "brittle [%]", "thesis", "rel. diff", "measurement-sphere KE [J]", "friction [J]",
+                                      "damping [J]", "closure residual [J]", "KE per breakage [J]"], rows,
+                f"Table 5.4: energy content at the end of the simulations (stop at "
+                f"{100 * NUMBERS['s51_stop_post_peak_fraction']:g} % of the peak after it; jointed: {monitor_joint():g} mm "
+                "joint, scaled to the specimen)",
+                ["KE from bond breakages: sum over events of the whole-sample kinetic-energy rise (physics.md 13.4a); "
+                 "brittle % = that / boundary work. Absolute energies scale with the sample volume: compare the "
+                 "percentages at SIZE=small."] + open_ledgers(tests))
+    return rows
+
+
+def table_5_5(tests, figdir):
+    """Table 5.5 from monitored(R, J)."""
+    t55 = {(float(r["confinement_MPa"]), r["jointed"]): r for r in read_ref("table_5_5.csv")}
+    rows = []
+    for s3, jn, r in tests:
+        bw = r.en["boundary_work"]
         b, D = r.b_lsq(), r.D()
         er = r.total("kanamori_energy")
         c = t55[(s3, jn)]
-        rows5.append([r.t.label, r.n_events, int(c["n_events"]), pct(r.single_fraction), float(c["single_bond_event_pct"]),
-                      er, float(c["radiated_energy_J"]), pct(er / bw), float(c["radiated_over_boundary_work_pct"]),
-                      b.b if b else np.nan, b.b_err if b else np.nan, float(c["b_value"]),
-                      D.D if D else np.nan, D.D_err if D else np.nan, float(c["D_value"])])
-    write_table(figdir, "table_5_4", ["experiment", "KE from bond breakages [J]", "thesis", "boundary work [J]", "thesis",
-                                      "brittle [%]", "thesis", "rel. diff", "measurement-sphere KE [J]", "friction [J]",
-                                      "damping [J]", "closure residual [J]", "KE per breakage [J]"], rows4,
-                "Table 5.4: energy content at the end of the simulations (stop at 80 % of the peak after it; jointed: "
-                "6 mm joint, scaled to the specimen)",
-                ["KE from bond breakages: sum over events of the whole-sample kinetic-energy rise (physics.md 13.4a); "
-                 "brittle % = that / boundary work. Absolute energies scale with the sample volume: compare the "
-                 "percentages at SIZE=small."] +
-                [f"{r.t.label}: closure residual {r.en['residual']:.3g} J against boundary work {r.en['boundary_work']:.3g} J "
-                 "(the ledger does not close: its energy columns are not usable)" for _, jn, r in both
-                 if jn == "yes" and abs(r.en["residual"]) > 0.05 * abs(r.en["boundary_work"])])
+        rows.append([r.t.label, r.n_events, int(c["n_events"]), pct(r.single_fraction), float(c["single_bond_event_pct"]),
+                     er, float(c["radiated_energy_J"]), pct(er / bw), float(c["radiated_over_boundary_work_pct"]),
+                     b.b if b else np.nan, b.b_err if b else np.nan, float(c["b_value"]),
+                     D.D if D else np.nan, D.D_err if D else np.nan, float(c["D_value"])])
     write_table(figdir, "table_5_5", ["sample", "events", "thesis", "single-bond [%]", "thesis", "radiated E_s [J]", "thesis",
                                       "E_s / boundary work [%]", "thesis", "b", "b err", "thesis b", "D", "D err",
-                                      "thesis D"], rows5,
-                "Table 5.5: microseismicity (jointed: 6 mm joint, scaled to the specimen)",
+                                      "thesis D"], rows,
+                f"Table 5.5: microseismicity (jointed: {monitor_joint():g} mm joint, scaled to the specimen)",
                 [f"E_s: Kanamori, log10 E[J] = 1.5 Mw + 4.8 (thesis eq 5.1 prints the erg constant, physics.md 17 #5). "
                  f"b: least squares on cumulative counts over Mw {B_RANGE[0]} to {B_RANGE[1]}; D: correlation "
                  "dimension of the event locations (bpm_analysis.statistics, automatic fit range)."])
-    out["t54"], out["t55"] = rows4, rows5
-    fig_5_2(R, figdir)
-    fig_5_2b(R, J, figdir, scale)
-    fig_5_4_5_5(R, figdir, g, J.get((6, 40.0)))
-    fig_5_1(rundir, figdir, g)
-    if (6, 40.0) in J:
-        fig_5_3(rundir, figdir, g)
+    return rows
 
+
+def section_51(rundir, figdir, size, out):
+    g = S.geometry(size)
+    cal = report.read_calibration(rundir / "cal51")
+    calibration_tables(figdir, cal, THESIS_51, S.TABLE_5_1, "thesis Table 5.1", "table_5_1",
+                       "Table 5.1: micro-parameters of the section-5.1 sandstone, thesis (PFC3D) and this work's "
+                       "calibration")
+    out["cal51"] = cal
+    last = list(report.calibration_runs(rundir / "cal51", cal).values())[-1]
+    res = lab.analyse(lab.read_curve(last, gauge="gauge", specimen_radius=g["radius"]))
+    out["t52"] = table_5_2(res, rundir / "s51_genesis.h5", S.TABLE_5_1["density"], figdir)
+    R = {t.sigma3 / 1e6: Run(rundir, t, g["radius"]) for t in S.runs() if t.section == "5.1"}
+    # jointed runs (scenes.jointed: Table 5.3's thesis radius, scaled by r_specimen / THESIS_RADIUS_51 in the scene)
+    J = {(round(t.joint["radius"] * 1e3), t.sigma3 / 1e6): Run(rundir, t, g["radius"]) for t in S.jointed(size)}
+    out["r51"], out["r51j"] = R, J
+    out["t53"] = table_5_3(R, J, g["radius"], figdir)
+    out["t54"], out["t55"] = table_5_4(monitored(R, J), figdir), table_5_5(monitored(R, J), figdir)
+    fig_5_2(R, figdir)
+    fig_5_2b(R, J, figdir, g["radius"] / S.THESIS_RADIUS_51)
+    jm = J.get((round(monitor_joint()), float(S.CONFINEMENTS_51[-1])))
+    shown = located_runs(R, jm)
+    for r, _, tag, what in shown:
+        fig_5_4(r, tag, what, g, figdir)
+    fig_5_5([(r, title) for r, title, _, _ in shown], figdir)
+    fig_5_1(rundir / "s51_triax_40.h5", figdir, g)
+    if jm is not None:
+        fig_5_3(jm.path, figdir, g)
 
 def mean_radius(sample):
     with h5py.File(sample, "r") as f:
@@ -278,11 +290,6 @@ def overlap_fraction(run):
     o = np.argsort(run.ev["t_start"], kind="stable")
     ts, te = run.ev["t_start"][o], run.ev["t_end"][o]
     return float(np.mean(ts[1:] <= np.maximum.accumulate(te)[:-1])) if len(ts) > 1 else np.nan
-
-
-def genesis_attrs(path):
-    with h5py.File(path, "r") as f:
-        return {k: float(v) for k, v in f["genesis"].attrs.items()}
 
 
 def fig_5_2(R, figdir):
@@ -311,73 +318,95 @@ def fig_5_2b(R, J, figdir, scale):
                 label=f"{s3:g} MPa, joint {j} mm" + ("" if r.loaded else " (ended while confining: from step 0)"))
     ax.set_xlabel("axial strain [%] (from the start of axial loading)")
     ax.set_ylabel("differential stress sigma_1 - sigma_3 [MPa]")
-    ax.set_title(f"Fig 5.2b: circular smooth joint, 27 deg to the axis, mu_j 0.2\n(thesis radius; run with radius "
-                 f"x {scale:.3f} = r_specimen / 5 mm)", fontsize=10)
+    angle, _, mu = joint_plane()
+    ax.set_title(f"Fig 5.2b: circular smooth joint, {angle:g} deg to the axis, mu_j {mu:g}\n(thesis radius; run with "
+                 f"radius x {scale:.3f} = r_specimen / {S.THESIS_RADIUS_51 * 1e3:g} mm)", fontsize=10)
     ax.legend(fontsize=8)
     ax.set_xlim(left=0)
     fig.savefig(figdir / "fig_5_2b_stress_strain_jointed.png", dpi=150)
     plt.close(fig)
 
 
-def fig_5_4_5_5(R, figdir, g, jointed=None):
-    """Intact 0 and 40 MPa and, when it ran with the monitors, the 40 MPa sample with the 6 mm joint."""
-    names = ("stage I (< 80 % of peak)", "stage II (80 % to peak)", "stage III (post-peak)")
-    cols = ("tab:blue", "tab:orange", "tab:red")
-    show = [(R[s], f"{s:g} MPa, no joint", f"{s:g}MPa", f"{s:g} MPa intact") for s in (0.0, 40.0) if s in R]
+STAGES = ("stage I (< 80 % of peak)", "stage II (80 % to peak)", "stage III (post-peak)")
+STAGE_COLOURS = ("tab:blue", "tab:orange", "tab:red")
+
+
+def located_runs(R, jointed=None):
+    """(Run, Hudson-plot title, file tag, Fig 5.4 caption) of Figs 5.4 and 5.5: the intact 5.1 tests {sigma3:
+    Run} at the lowest and highest confinement and, when it ran with the monitors, the jointed Run (6 mm joint)."""
+    ends = map(float, (S.CONFINEMENTS_51[0], S.CONFINEMENTS_51[-1]))
+    show = [(R[s], f"{s:g} MPa, no joint", f"{s:g}MPa", f"{s:g} MPa intact") for s in ends if s in R]
     if jointed is not None and jointed.n_events:
-        show.append((jointed, "40 MPa, smooth joint 6 mm", "40MPa_joint6mm", "40 MPa, 6 mm smooth joint"))
-    hfig, haxs = plt.subplots(1, len(show), figsize=(6 * len(show), 5), constrained_layout=True, squeeze=False)
-    for k, (r, title, tag, what) in enumerate(show):
-        st, (t80, tpk) = stage_of(r)
-        fig = plt.figure(figsize=(8.5, 10), constrained_layout=True)
-        axs = fig.subplots(3, 3)
-        for i in range(3):
-            sel = st == i
-            plots.event_locations_plot(r.ev["location"][sel], radius=g["radius"], height=g["height"], axes=axs[i],
-                                       color=cols[i], s=8)
-            axs[i][0].set_title(f"{names[i]}: {sel.sum()} events\nmap view", fontsize=9)
-        fig.suptitle(f"Fig 5.4: event locations, {what} (stage II from {1e3 * t80:.2f} ms, peak at "
-                     f"{1e3 * tpk:.2f} ms)")
-        fig.savefig(figdir / f"fig_5_4_locations_{tag}.png", dpi=110)
-        plt.close(fig)
-        ax = haxs[0][k]
+        s, j = jointed.t.sigma3 / 1e6, monitor_joint()
+        show.append((jointed, f"{s:g} MPa, smooth joint {j:g} mm", f"{s:g}MPa_joint{j:g}mm",
+                     f"{s:g} MPa, {j:g} mm smooth joint"))
+    return show
+
+
+def fig_5_4(r, tag, what, g, figdir):
+    """Event locations of Run r by stage (stage_of), in three views."""
+    st, (t80, tpk) = stage_of(r)
+    fig = plt.figure(figsize=(8.5, 10), constrained_layout=True)
+    axs = fig.subplots(3, 3)
+    for i in range(3):
+        sel = st == i
+        plots.event_locations_plot(r.ev["location"][sel], radius=g["radius"], height=g["height"], axes=axs[i],
+                                   color=STAGE_COLOURS[i], s=8)
+        axs[i][0].set_title(f"{STAGES[i]}: {sel.sum()} events\nmap view", fontsize=9)
+    fig.suptitle(f"Fig 5.4: event locations, {what} (stage II from {1e3 * t80:.2f} ms, peak at "
+                 f"{1e3 * tpk:.2f} ms)")
+    fig.savefig(figdir / f"fig_5_4_locations_{tag}.png", dpi=110)
+    plt.close(fig)
+
+
+def fig_5_5(shown, figdir):
+    """Source types by stage on Hudson plots, one per (Run, title) of shown."""
+    fig, axs = plt.subplots(1, len(shown), figsize=(6 * len(shown), 5), constrained_layout=True, squeeze=False)
+    for ax, (r, title) in zip(axs[0], shown):
+        st, _ = stage_of(r)
         plots.hudson_grid(ax)
         u, v = source.hudson_uv(r.ev["tensor"])
         for i in range(3):
             sel = st == i
-            ax.scatter(u[sel], v[sel], s=10, color=cols[i], alpha=0.7, lw=0, zorder=3, label=f"{names[i]} ({sel.sum()})")
+            ax.scatter(u[sel], v[sel], s=10, color=STAGE_COLOURS[i], alpha=0.7, lw=0, zorder=3,
+                       label=f"{STAGES[i]} ({sel.sum()})")
         ax.set_title(title, pad=14)
         ax.legend(fontsize=7, loc="upper right", frameon=False)
-    hfig.suptitle("Fig 5.5: source types on Hudson plots by stage")
-    hfig.savefig(figdir / "fig_5_5_hudson.png", dpi=130)
-    plt.close(hfig)
+    fig.suptitle("Fig 5.5: source types on Hudson plots by stage")
+    fig.savefig(figdir / "fig_5_5_hudson.png", dpi=130)
+    plt.close(fig)
 
 
 # ----------------------------------------------------------------------------------------------
 # section 5.2
 def section_52(rundir, figdir, size, out):
     g = S.geometry(size)
-    cal, res_cal = calibration_tables(figdir, rundir / "cal52", S.TABLE_4_3, "thesis Table 4.3", "table_4_3_s52",
-                                      "Section 5.2 micro-parameters (thesis: Table 4.3, calibrated to the Piceance "
-                                      "sandstone on the seed-10000 sample)", g["radius"])
+    cal = report.read_calibration(rundir / "cal52")
+    calibration_tables(figdir, cal, THESIS_43, S.TABLE_4_3, "thesis Table 4.3", "table_4_3_s52",
+                       f"Section 5.2 micro-parameters (thesis: Table 4.3, calibrated to the Piceance sandstone on the "
+                       f"seed-{S.DEFAULT_SEED} sample)")
     out["cal52"] = cal
-    tests = {t.name: t for t in S.runs() if t.section == "5.2"}
-    R = {n: Run(rundir, t, g["radius"]) for n, t in tests.items()}
+    R = {t.name: Run(rundir, t, g["radius"]) for t in S.runs() if t.section == "5.2"}
     out["r52"] = R
-    table_5_6(R, figdir, out)
-    table_5_7(R, figdir, out)
-    table_5_8(R, figdir, out)
-    table_damping(R, figdir, out)
-    energy_magnitude(R, figdir, out)
-    fig_5_6(rundir, figdir, g)
+    out["t56"] = table_5_6(R, figdir)
+    out["t56low"] = table_5_6_low_damping(R, *out["t56"], figdir)
+    out["t57"], out["t57f"] = table_5_7(R, figdir)
+    out["t58"] = table_5_8(R, figdir)
+    out["tq"] = table_damping(R, figdir)
+    out["emw"] = energy_magnitude(R, figdir)
+    fig_5_6(R[f"s52_S{S.SEEDS[0]}w"].path, figdir, g)
     fig_5_7(R, figdir)
     fig_5_8(R, figdir)
-    fig_5_9_5_12(R, figdir, g)
+    first = f"S{S.SEEDS[0]}"
+    fig_5_9(R[f"s52_{first}"], "a", first, g, figdir)
+    fig_5_9(R[f"s52_{first}w"], "b", f"{first}w", g, figdir)
+    fig_5_12(R[f"s52_{first}"], first, figdir)
     fig_5_10(R, figdir)
-    fig_5_11(R, figdir, out)
+    fig_5_11(R, figdir)
 
 
-def table_5_6(R, figdir, out):
+def table_5_6(R, figdir):
+    """Table 5.6 from the uniaxial tests at the calibration damping; returns our and the thesis' means and sds."""
     ref = {int(r["seed"]): r for r in read_ref("table_5_6.csv")}
     rows, cols = [], {"E": [], "nu": [], "UCS": []}
     for s in S.SEEDS:
@@ -395,12 +424,15 @@ def table_5_6(R, figdir, out):
                  rel(me["nu"][1], th["nu"][1]), me["UCS"][1], th["UCS"][1], rel(me["UCS"][1], th["UCS"][1])])
     write_table(figdir, "table_5_6", ["sample", "E [GPa]", "thesis", "rel. diff", "nu", "thesis", "rel. diff", "UCS [MPa]",
                                       "thesis", "rel. diff"], rows,
-                "Table 5.6: uniaxial tests on the five packings, damping 0.7 (identical micro-parameters)",
+                f"Table 5.6: uniaxial tests on the five packings, damping {S.ALPHA_CAL:g} (identical micro-parameters)",
                 ["Our packings are not PFC's even with the same seeds: compare the mean and the spread (sd, n - 1), "
                  "not the rows."])
-    out["t56"] = (me, th)
-    # the same five samples at damping 0.05236 (5.2.3 prints only the means)
-    fig_ = {r["item"]: float(r["value"]) for r in read_ref("figures_numbers.csv")}
+    return me, th
+
+
+def table_5_6_low_damping(R, me, th, figdir):
+    """The five samples at the AE runs' damping (5.2.3 prints only the means) beside table_5_6's means `me`
+    and the thesis' `th`."""
     low = {"E": [], "nu": [], "UCS": []}
     for s in S.SEEDS:
         r = R[f"s52_ucs_{s}_a{S.ALPHA_RUN:g}"].res
@@ -408,17 +440,19 @@ def table_5_6(R, figdir, out):
     ml = {k: mean_sd(v) for k, v in low.items()}
     rows = []
     for k, unit, key in (("UCS", "MPa", "UCS"), ("E", "GPa", "E"), ("nu", "-", "nu")):
-        tm, ts = fig_[f"s52_{key}_mean_alpha0.05236"], fig_[f"s52_{key}_sd_alpha0.05236"]
+        tm, ts = NUMBERS[f"s52_{key}_mean_alpha{S.ALPHA_RUN:g}"], NUMBERS[f"s52_{key}_sd_alpha{S.ALPHA_RUN:g}"]
         rows.append([f"{k} [{unit}]", ml[k][0], tm, rel(ml[k][0], tm), ml[k][1], ts, me[k][0], rel(ml[k][0], me[k][0]),
                      rel(tm, th[k][0])])
-    write_table(figdir, "table_5_6_low_damping", ["quantity", "mean, alpha 0.05236", "thesis mean", "rel. diff", "sd",
-                                                  "thesis sd", "mean, alpha 0.7", "change 0.7 -> 0.05236",
+    a, b = f"{S.ALPHA_CAL:g}", f"{S.ALPHA_RUN:g}"
+    write_table(figdir, "table_5_6_low_damping", ["quantity", f"mean, alpha {b}", "thesis mean", "rel. diff", "sd",
+                                                  "thesis sd", f"mean, alpha {a}", f"change {a} -> {b}",
                                                   "thesis change"], rows,
-                "Section 5.2.3: the five samples at damping 0.05236 (the thesis prints only the means and spreads)")
-    out["t56low"] = rows
+                f"Section 5.2.3: the five samples at damping {b} (the thesis prints only the means and spreads)")
+    return rows
 
 
-def table_5_7(R, figdir, out):
+def table_5_7(R, figdir):
+    """Table 5.7 and its fractions of the boundary work from the 20 MPa triaxial runs."""
     ref = {r["sample"]: r for r in read_ref("table_5_7.csv")}
     cols = [("peak [MPa]", "peak_stress_MPa"), ("boundary work [J]", "boundary_work_J"),
             ("friction [J]", "frictional_work_J"), ("total KE [J]", "total_kinetic_energy_J"), ("E_K [J]", "E_K_J"),
@@ -472,7 +506,8 @@ def table_5_7(R, figdir, out):
         head += [name, "thesis", "rel. diff"]
     write_table(figdir, "table_5_7", head + ["damping [J]", "strain energy at end [J]", "closure residual [J]",
                                              "residual / boundary work", "total KE per breakage [J]"], rows,
-                "Table 5.7: peak stress and energies, 20 MPa triaxial to 1 % axial strain, damping 0.05236, "
+                f"Table 5.7: peak stress and energies, {S.SIGMA3_52 / 1e6:g} MPa triaxial to "
+                f"{100 * S.STRAIN_STOP_52:g} % axial strain, damping {S.ALPHA_RUN:g}, "
                 "extended with the damping work and the energy ledger's closure residual",
                 ["total KE: sum over events of the whole-sample kinetic-energy rise; total KE per breakage: the same "
                  "rise summed over each crack's own window [t_c, t_c + T_ev], as the thesis summed it (overlapping "
@@ -486,10 +521,11 @@ def table_5_7(R, figdir, out):
     write_table(figdir, "table_5_7_fractions", head + ["damping / BW", "strain energy / BW", "residual / BW",
                                                        "total KE per breakage / BW"], frac_rows,
                 "Table 5.7 as fractions of the boundary work (BW), the comparison that holds at any sample size")
-    out["t57"], out["t57f"] = rows, frac_rows
+    return rows, frac_rows
 
 
-def table_5_8(R, figdir, out):
+def table_5_8(R, figdir):
+    """Table 5.8 from the 20 MPa triaxial runs; returns the b-values (LSQ), the thesis' means and the MLE b."""
     ref = {r["simulation"]: r for r in read_ref("table_5_8.csv")}
     rows, bs, mles = [], {"intact": [], "weak": []}, {"intact": [], "weak": []}
     for lab_ in [f"S{s}" for s in S.SEEDS] + [f"S{s}w" for s in S.SEEDS]:
@@ -510,12 +546,12 @@ def table_5_8(R, figdir, out):
                                       "thesis err", "rel. diff", "b (MLE)", "MLE err", "Mc"], rows,
                 f"Table 5.8: b-values, least squares on cumulative counts over Mw {B_RANGE[0]} to {B_RANGE[1]} "
                 "(thesis 5.2.4), and Aki-Utsu maximum likelihood above Mc (max curvature + 0.2) as a check")
-    out["t58"] = (bs, th, mles)
+    return bs, th, mles
 
 
-def table_damping(R, figdir, out):
-    fig_ = {r["item"]: float(r["value"]) for r in read_ref("figures_numbers.csv")}
-    thesis = {"Q2": fig_["s52_Q2.2_KE_over_boundary_work"], "Q200": fig_["s52_Q200_KE_over_boundary_work"]}
+def table_damping(R, figdir):
+    """The damping runs Q2, Q30, Q200."""
+    thesis = {"Q2": NUMBERS["s52_Q2.2_KE_over_boundary_work"], "Q200": NUMBERS["s52_Q200_KE_over_boundary_work"]}
     rows = []
     for q, a in (("Q2", S.ALPHA_Q2), ("Q30", S.ALPHA_RUN), ("Q200", S.ALPHA_Q200)):
         r = R[f"s52_{q}"]
@@ -528,15 +564,19 @@ def table_damping(R, figdir, out):
                                             "E_K / BW [%]", "thesis as printed [%]", "total KE / BW [%]",
                                             "damping / BW [%]", "friction / BW [%]", "events", "single-bond [%]",
                                             "b (LSQ)"], rows,
-                "Damping runs on the seed-10000 sample (thesis 5.2.3-5.2.4), 20 MPa to 1 % strain",
+                f"Damping runs on the seed-{S.DEFAULT_SEED} sample (thesis 5.2.3-5.2.4), {S.SIGMA3_52 / 1e6:g} MPa to "
+                f"{100 * S.STRAIN_STOP_52:g} % strain",
                 [f"Thesis: 'Q200 and Q2.2 ... {thesis['Q200']:g} % and {thesis['Q2']:g} %, respectively'; almost certainly "
                  "swapped (low damping must release more kinetic energy, physics.md 17 #21); Q2 has "
-                 f"{fig_['s52_Q2_single_bond_fraction']:g} % single-bond events. 'Q = 10' of "
-                 "the thesis figures is read as the alpha = 0.05236 run, Q30."])
-    out["tq"] = rows
+                 f"{NUMBERS['s52_Q2_single_bond_fraction']:g} % single-bond events. 'Q = "
+                 f"{NUMBERS['Q_label_fig5.7_5.8_5.10_red']:g}' of the thesis figures is read as the alpha = "
+                 f"{S.ALPHA_RUN:g} run, Q30."])
+    return rows
 
 
-def energy_magnitude(R, figdir, out):
+def energy_magnitude(R, figdir):
+    """The energy-magnitude fit over the events of the 20 MPa triaxial runs (table and Fig 5.13); returns the
+    measurement-sphere fit, the whole-sample one and the fraction of events with E_K = 0."""
     mw, ek, sd, wk = [], [], [], []
     for s in S.SEEDS:
         for w in ("", "w"):
@@ -547,8 +587,7 @@ def energy_magnitude(R, figdir, out):
     fit = statistics.energy_magnitude_fit(mw, ek)
     fw = statistics.energy_magnitude_fit(mw, np.concatenate([R[f"s52_S{s}{w}"].ev["kinetic_energy"]
                                                              for s in S.SEEDS for w in ("", "w")]))
-    fig_ = {r["item"]: float(r["value"]) for r in read_ref("figures_numbers.csv")}
-    ts, ti = fig_["eq5.6_slope"], fig_["eq5.6_intercept"]
+    ts, ti = NUMBERS["eq5.6_slope"], NUMBERS["eq5.6_intercept"]
     rows = [["slope", fit.slope, fit.slope_err, ts, rel(fit.slope, ts), fw.slope, 1.5],
             ["intercept", fit.intercept, fit.intercept_err, ti, rel(fit.intercept, ti), fw.intercept, 4.8],
             ["events with E_K > 0", fit.n, "", "", "", fw.n, ""], ["all events", len(mw), "", "", "", len(mw), ""],
@@ -557,8 +596,14 @@ def energy_magnitude(R, figdir, out):
                                                    "thesis eq 5.6", "rel. diff", "whole sample (per event)",
                                                    "Kanamori"], rows,
                 "Energy-magnitude relation (thesis eq 5.6, Fig 5.13): least squares over all events of the ten "
-                "20 MPa runs with E_K > 0")
-    out["emw"] = (fit, fw, (ek <= 0).mean())
+                f"{S.SIGMA3_52 / 1e6:g} MPa runs with E_K > 0")
+    fig_5_13(mw, ek, sd, wk, fit, figdir)
+    return fit, fw, (ek <= 0).mean()
+
+
+def fig_5_13(mw, ek, sd, wk, fit, figdir):
+    """Event energy E_K against Mw (per event: seed sd, weak or not wk) with the fit, eq 5.6 and Kanamori's line."""
+    ts, ti = NUMBERS["eq5.6_slope"], NUMBERS["eq5.6_intercept"]
     fig, ax = plt.subplots(figsize=(6.5, 5), constrained_layout=True)
     keep = ek > 0
     many = keep.sum() > 5000  # (full size) drawn seed by seed, the last seed's points would hide the others'
@@ -623,13 +668,13 @@ def draw_cracks(ax, c, i):
                    label=f"{name} ({sel.sum()})")
 
 
-def fig_5_1(rundir, figdir, g):
+def fig_5_1(path, figdir, g):
     """The 5.1 sample: (a) balls and the confining walls, (b) contact-force chains before loading (linear
     contacts, F_n = k_n U_n with k_n the series stiffness of 4 E_c R per ball, thesis eq 3.12; bonds carry no
-    force yet), (c) the cracks after the 40 MPa test."""
+    force yet), (c) the cracks after the 40 MPa test (its run file)."""
     from scipy.spatial import cKDTree
-    a = snapshot(rundir / "s51_triax_40.h5", 0)
-    c = snapshot(rundir / "s51_triax_40.h5", -1)
+    a = snapshot(path, 0)
+    c = snapshot(path, -1)
     x, rad = a["x"], a["rad"]
     fig, axs = plt.subplots(1, 3, figsize=(11, 6.5), constrained_layout=True, sharey=True)
     slice_balls(axs[0], x, rad, g, 0, [(np.ones(len(rad), bool), "0.75")])
@@ -651,7 +696,7 @@ def fig_5_1(rundir, figdir, g):
                      fontsize=9)
     slice_balls(axs[2], c["x"], c["rad"], g, 0, [(np.ones(len(c["rad"]), bool), "0.9")], edge="0.75")
     draw_cracks(axs[2], c, 0)
-    axs[2].set_title("c) cracks after the 40 MPa test\n(all, projected)", fontsize=9)
+    axs[2].set_title(f"c) cracks after the {S.CONFINEMENTS_51[-1]} MPa test\n(all, projected)", fontsize=9)
     axs[2].legend(fontsize=8, loc="lower left")
     axs[0].set_ylabel("z [mm]")
     fig.suptitle(f"Fig 5.1: the section-5.1 sandstone sample ({len(rad)} balls)")
@@ -659,18 +704,16 @@ def fig_5_1(rundir, figdir, g):
     plt.close(fig)
 
 
-def fig_5_3(rundir, figdir, g):
-    """The 40 MPa sample with the 6 mm smooth joint: (a) before the test, balls on either side of the joint
-    plane in two shades, the joint disc's trace; (b) after it, with all cracks (thesis Fig 5.3)."""
-    import tomllib
-    name = "s51_joint6_40"
-    jt = tomllib.loads((rundir / f"{name}.toml").read_text())["joints"][0]
+def fig_5_3(path, figdir, g):
+    """The 40 MPa sample with the 6 mm smooth joint (its run file): (a) before the test, balls on either side
+    of the joint plane in two shades, the joint disc's trace; (b) after it, with all cracks (thesis Fig 5.3)."""
+    jt = runs.run_info(path).scene["joints"][0]
     dip, ddir = np.radians(jt["dip"]), np.radians(jt["dip_direction"])
     n = np.array([np.sin(dip) * np.sin(ddir), np.sin(dip) * np.cos(ddir), np.cos(dip)])  # physics.md 9
-    a, c = snapshot(rundir / f"{name}.h5", 0), snapshot(rundir / f"{name}.h5", -1)
+    a, c = snapshot(path, 0), snapshot(path, -1)
     t = np.array([-n[2], 0.0, n[0]]) / np.hypot(n[0], n[2])  # the disc's trace in the x-z plane
     fig, axs = plt.subplots(1, 2, figsize=(8.5, 7.5), constrained_layout=True, sharey=True)
-    for ax, s_, title in ((axs[0], a, "a) before the test"), (axs[1], c, "b) after the 40 MPa test")):
+    for ax, s_, title in ((axs[0], a, "a) before the test"), (axs[1], c, f"b) after the {S.CONFINEMENTS_51[-1]} MPa test")):
         side = s_["x"] @ n > 0
         slice_balls(ax, s_["x"], s_["rad"], g, 0, [(side, "0.65" if s_ is a else "0.9"),
                                                    (~side, "0.85" if s_ is a else "0.97")], edge="0.6")
@@ -681,14 +724,15 @@ def fig_5_3(rundir, figdir, g):
     axs[1].legend(fontsize=8, loc="lower left")
     axs[0].set_ylabel("z [mm]")
     fig.suptitle(f"Fig 5.3: circular smooth joint at {90 - jt['dip']:g} deg to the axis, mu_j {jt['mu']:g} "
-                 f"\n(thesis: radius 6 mm in a 5 mm-radius sample; here 6 mm x r_specimen / 5 mm)", fontsize=10)
+                 f"\n(thesis: radius {monitor_joint():g} mm in a {S.THESIS_RADIUS_51 * 1e3:g} mm-radius sample; here "
+                 f"{monitor_joint():g} mm x r_specimen / {S.THESIS_RADIUS_51 * 1e3:g} mm)", fontsize=10)
     fig.savefig(figdir / "fig_5_3_joint_sample.png", dpi=150)
     plt.close(fig)
 
 
-def fig_5_6(rundir, figdir, g):
-    t = next(t for t in S.runs() if t.name == f"s52_S{S.SEEDS[0]}w")
-    with h5py.File(rundir / f"{t.name}.h5", "r") as f:
+def fig_5_6(path, figdir, g):
+    """The weakened sample S7w (its run file) before the test, the balls of the unbonded region in red."""
+    with h5py.File(path, "r") as f:
         s = f["snapshots/000000"]
         x, rad = s["position"][:], s["radius"][:]
         bb, intact = s["bonds/balls"][:], s["bonds/intact"][:].astype(bool)
@@ -716,12 +760,13 @@ def fig_5_7(R, figdir):
     for q, c in Q_COLOURS.items():
         r = R[f"s52_{q}"]
         axs[1].plot(100 * r.strain, r.stress / 1e6, color=c, lw=1.2, label=f"{q} (alpha {r.t.damping:g})")
-    for ax, title in zip(axs, ("5 intact (solid) and 5 weakened (dashed) samples", "seed 10000, three dampings")):
+    for ax, title in zip(axs, (f"{len(S.SEEDS)} intact (solid) and {len(S.SEEDS)} weakened (dashed) samples",
+                               f"seed {S.DEFAULT_SEED}, three dampings")):
         ax.set_xlabel("axial strain [%] (from the start of axial loading)")
         ax.set_title(title, fontsize=10)
         ax.legend(fontsize=7, ncol=2)
         ax.set_xlim(left=0)
-    axs[0].set_ylabel("axial stress sigma_1 [MPa] (sigma_3 = 20 MPa)")
+    axs[0].set_ylabel(f"axial stress sigma_1 [MPa] (sigma_3 = {S.SIGMA3_52 / 1e6:g} MPa)")
     fig.suptitle("Fig 5.7: stress-strain curves")
     fig.savefig(figdir / "fig_5_7_stress_strain.png", dpi=150)
     plt.close(fig)
@@ -737,28 +782,30 @@ def fig_5_8(R, figdir):
         axs[1].step(np.r_[0, t], np.r_[0, np.arange(1, t.size + 1)], where="post", color=c, label=q)
     axs[1].set_xlabel("Time [ms]")
     axs[1].set_ylabel("Cumulative number of events")
-    axs[1].set_title("seed 10000 at three dampings", fontsize=10)
+    axs[1].set_title(f"seed {S.DEFAULT_SEED} at three dampings", fontsize=10)
     axs[1].legend()
     fig.suptitle("Fig 5.8: events against time")
     fig.savefig(figdir / "fig_5_8_events_time.png", dpi=150)
     plt.close(fig)
 
 
-def fig_5_9_5_12(R, figdir, g):
-    for tag, lab_ in (("a", f"S{S.SEEDS[0]}"), ("b", f"S{S.SEEDS[0]}w")):
-        r = R[f"s52_{lab_}"]
-        order = np.argsort(r.ev["t_start"], kind="stable")
-        fig = plt.figure(figsize=(8.5, 3.2 * N_WINDOWS), constrained_layout=True)
-        axs = fig.subplots(N_WINDOWS, 3)
-        for i, w in enumerate(windows(len(order))):
-            idx = order[w]
-            plots.event_locations_plot(r.ev["location"][idx], radius=g["radius"], height=g["height"], axes=axs[i], s=8)
-            t = r.ev["t_start"][idx] * 1e3
-            axs[i][0].set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)\nmap view", fontsize=9, color="tab:red")
-        fig.suptitle(f"Fig 5.9{tag}: event locations of {lab_} in {N_WINDOWS} windows of equal event counts")
-        fig.savefig(figdir / f"fig_5_9{tag}_locations_{lab_}.png", dpi=110)
-        plt.close(fig)
-    r = R[f"s52_S{S.SEEDS[0]}"]
+def fig_5_9(r, tag, label, g, figdir):
+    """Event locations of Run r in N_WINDOWS windows of equal event counts."""
+    order = np.argsort(r.ev["t_start"], kind="stable")
+    fig = plt.figure(figsize=(8.5, 3.2 * N_WINDOWS), constrained_layout=True)
+    axs = fig.subplots(N_WINDOWS, 3)
+    for i, w in enumerate(windows(len(order))):
+        idx = order[w]
+        plots.event_locations_plot(r.ev["location"][idx], radius=g["radius"], height=g["height"], axes=axs[i], s=8)
+        t = r.ev["t_start"][idx] * 1e3
+        axs[i][0].set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)\nmap view", fontsize=9, color="tab:red")
+    fig.suptitle(f"Fig 5.9{tag}: event locations of {label} in {N_WINDOWS} windows of equal event counts")
+    fig.savefig(figdir / f"fig_5_9{tag}_locations_{label}.png", dpi=110)
+    plt.close(fig)
+
+
+def fig_5_12(r, label, figdir):
+    """Source types of Run r on Hudson plots in N_WINDOWS windows of equal event counts."""
     order = np.argsort(r.ev["t_start"], kind="stable")
     ncol = 2
     fig = plt.figure(figsize=(11, 4.6 * ((N_WINDOWS + ncol - 1) // ncol)), constrained_layout=True)
@@ -768,8 +815,8 @@ def fig_5_9_5_12(R, figdir, g):
         plots.hudson_plot(r.ev["tensor"][idx], ax=ax, s=10)
         t = r.ev["t_start"][idx] * 1e3
         ax.set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)", color="tab:red", fontsize=10)
-    fig.suptitle(f"Fig 5.12: source types of S{S.SEEDS[0]} on Hudson plots, {N_WINDOWS} windows of equal event counts")
-    fig.savefig(figdir / "fig_5_12_hudson_S7.png", dpi=120)
+    fig.suptitle(f"Fig 5.12: source types of {label} on Hudson plots, {N_WINDOWS} windows of equal event counts")
+    fig.savefig(figdir / f"fig_5_12_hudson_{label}.png", dpi=120)
     plt.close(fig)
 
 
@@ -788,7 +835,7 @@ def fig_5_10(R, figdir):
         ax.axvspan(*B_RANGE, fc="0.93", ec="0.8", zorder=0, lw=0.8)
         ax.legend(fontsize=7, ncol=2, frameon=False)
     axs[0].set_title("10 runs (circles intact, triangles weak); shaded: b-value range", fontsize=10)
-    axs[1].set_title("seed 10000 at three dampings", fontsize=10)
+    axs[1].set_title(f"seed {S.DEFAULT_SEED} at three dampings", fontsize=10)
     fig.suptitle("Fig 5.10: frequency-magnitude distributions (cumulative)")
     fig.savefig(figdir / "fig_5_10_frequency_magnitude.png", dpi=150)
     plt.close(fig)
@@ -800,23 +847,18 @@ def temporal_window(n):
     return max(50, n // 5)
 
 
-def fig_5_11(R, figdir, out):
+def fig_5_11(R, figdir):
     fig, ax = plt.subplots(figsize=(7.5, 4.8), constrained_layout=True)
-    mins = []
     for s in S.SEEDS:
         for w, mk in (("", "o"), ("w", "^")):
             r = R[f"s52_S{s}{w}"]
             tb = statistics.b_value_temporal(r.ev["t_start"], r.mw, window=temporal_window(r.n_events), method="lsq",
                                              m_lo=B_RANGE[0], m_hi=B_RANGE[1])
             ax.plot(tb.t_mid * 1e3, tb.b, mk + "-", color=SEED_COLOURS[s], ms=4, lw=0.8, label=f"S{s}{w}")
-            ok = np.isfinite(tb.b)
-            if ok.any():
-                tpk = r.curve.time[r.i0 + int(np.argmax(r.stress))]
-                mins.append((tb.t_mid[ok][np.argmin(tb.b[ok])], tpk))
     r = R[f"s52_S{S.SEEDS[0]}"]
     ax2 = ax.twinx()
     ax2.plot(r.curve.time * 1e3, r.curve.axial_stress / 1e6, color="0.6", lw=1, label=f"S{S.SEEDS[0]} stress")
-    ax2.set_ylabel("axial stress of S7 [MPa] (grey)")
+    ax2.set_ylabel(f"axial stress of S{S.SEEDS[0]} [MPa] (grey)")
     ax.set_zorder(ax2.get_zorder() + 1)  # b-values over the stress curve
     ax.patch.set_visible(False)
     ax.set_xlabel("time [ms] (window mean)")
@@ -825,7 +867,6 @@ def fig_5_11(R, figdir, out):
     ax.legend(fontsize=7, ncol=2, loc="upper left")
     fig.savefig(figdir / "fig_5_11_temporal_b.png", dpi=150)
     plt.close(fig)
-    out["bmin_vs_peak"] = mins
 
 
 # ----------------------------------------------------------------------------------------------
@@ -847,172 +888,272 @@ def full_size_b_note(intact, b_lsq, b_thesis, mles):
             "checked here.")
 
 
-def readme(size, rundir, figdir, out, times):
-    intact = [out["r52"][f"s52_S{sd}"] for sd in S.SEEDS]
-    ke_compare = ("Summed per breakage instead, over each crack's own window as the thesis did, the intact samples' "
-                  f"total is {pct(np.mean([r.total('kinetic_energy_per_crack') / r.en['boundary_work'] for r in intact])):.1f} % "
-                  f"of the boundary work against {pct(np.mean([r.total('kinetic_energy') / r.en['boundary_work'] for r in intact])):.1f} % "
-                  "per event (mean of S7..S12, Table 5.7's last column). ")
-    g = S.geometry(size)
-    gens = {n: genesis_attrs(rundir / f"{n}.h5") for n in ["s51_genesis"] + [f"s52_genesis_{s}" for s in S.SEEDS + [S.DEFAULT_SEED]]}
-    me, th = out["t56"]
-    low = out["t56low"]
-    f57 = {r[0]: r for r in out["t57f"]}
-    t57 = {r[0]: r for r in out["t57"]}
-    bs, bth, mles = out["t58"]
-    fit, fw, zero = out["emw"]
-    fig_ = {r["item"]: float(r["value"]) for r in read_ref("figures_numbers.csv")}
-    emw_t = (fig_["eq5.6_slope"], fig_["eq5.6_intercept"])
-    cal51, cal52 = out["cal51"], out["cal52"]
+def ch4_lab_targets():
+    """Senseny's (1983) E [GPa], nu and UCS [MPa], as chapter 4's Table 4.4 prints them."""
+    t = next(r for r in report.read_ref("ch4", "table_4_4.csv") if float(r["confinement_MPa"]) == 0)
+    return t["E_GPa"], t["nu"], t["peak_stress_MPa"]
+
+
+def thesis_sample():
+    """The thesis' sample: radius and height [mm], about how many balls, final porosity (Table 4.1's R_max/R_min
+    = 2.8 row)."""
+    ratio = next(float(r["value"]) for r in report.read_ref("ch4", "table_4_3.csv") if r["symbol"] == "Rmax/Rmin")
+    final = next(r["final_porosity"] for r in report.read_ref("ch4", "table_4_1.csv") if float(r["Rmax_over_Rmin"]) == ratio)
+    return (NUMBERS["s52_specimen_radius"] * 1e3, NUMBERS["s52_specimen_height"] * 1e3,
+            report.numbers("ch4")["min_particle_count"], final)
+
+
+def wave_speeds(rundir):
+    """V_P, V_S and their inputs of both sections, and the default measurement-sphere cap of section 5.2 [m]."""
     _, vs51, w51 = S.wave_speeds(rundir / "cal51", rundir / "s51_genesis.h5", S.TABLE_5_1["density"], S.TARGETS_5_1)
     vp52, vs52, w52 = S.wave_speeds(rundir / "cal52", rundir / f"s52_genesis_{S.DEFAULT_SEED}.h5", S.TABLE_4_3["density"],
                                     S.TARGETS_5_2)
     rbar = mean_radius(rundir / f"sample_s52_genesis_{S.DEFAULT_SEED}.h5")
     cap52 = 2.0 * vp52 * 4.0 * rbar / vs52  # default sphere cap 2 V_P T_ev, T_ev = 4 r_mean / V_S (physics.md 13)
-    t53 = out["t53"]
-    t54, t55 = out["t54"], out["t55"]
-    q = {r[0]: r for r in out["tq"]}
-    mb = {k: mean_sd(v) for k, v in bs.items()}
+    return dict(vs51=vs51, w51=w51, vp52=vp52, vs52=vs52, w52=w52, cap52=cap52)
+
+
+def samples_line(g, gens):
     nb = [int(a["balls"]) for k, a in gens.items() if k != "s51_genesis"]
+    por = [a["porosity"] for k, a in gens.items() if k != "s51_genesis"]
+    r, h, n, final = thesis_sample()
+    return (f"- Samples: cylinders r = {g['radius'] * 1e3:g} mm, h = {g['height'] * 1e3:g} mm (thesis {r:g} x {h:g} mm), "
+            f"radii {THESIS_43['rmin'] * 1e3:g}-{THESIS_43['rmax'] * 1e3:g} mm as the thesis; section 5.2: seeds "
+            f"{', '.join(map(str, S.SEEDS))} and {S.DEFAULT_SEED} with "
+            f"{f'{min(nb)} balls each' if min(nb) == max(nb) else f'{min(nb)}-{max(nb)} balls'}, "
+            f"porosity {min(por):.3f}-{max(por):.3f} after genesis (thesis about {n:,.0f} balls, {final}); section 5.1: "
+            f"{int(gens['s51_genesis']['balls'])} balls of the Table 5.1 sandstone (seed {S.DEFAULT_SEED}).")
+
+
+def calibration_lines(cal51, cal52):
+    E, nu, ucs = ch4_lab_targets()
+    t52 = {r["property"]: r["value"] for r in read_ref("table_5_2.csv")}
+    last = cal52["iterations"][-1]
+    return [f"- Section 5.2 micro-parameters: thesis Table 4.3 calibrated here to the Piceance sandstone (E {E} GPa, "
+            f"nu {nu}, UCS {ucs} MPa) on the seed-{S.DEFAULT_SEED} sample with `experiments/common/calibration.py` "
+            f"({'converged' if cal52['converged'] else 'NOT converged'} in {len(cal52['iterations'])} tests; last: E "
+            f"{last['E'] / 1e9:.1f} GPa, nu {last['nu']:.3f}, UCS {last['ucs'] / 1e6:.1f} MPa); the same set for all "
+            "five packings (table_4_3_s52).",
+            f"- Section 5.1 micro-parameters: thesis Table 5.1 calibrated to Table 5.2 (E {t52['E']} GPa, nu {t52['nu']}, "
+            f"UCS {t52['sigma_f']} MPa) with the same command ({'converged' if cal51['converged'] else 'NOT converged'} "
+            f"in {len(cal51['iterations'])} tests; table_5_1, table_5_2)."]
+
+
+def acoustic_emission_line(w):
+    return (f"- Acoustic emission (physics.md 13): V_S = sqrt(E / (2 (1 + nu) rho_b)) and V_P = sqrt((1 - nu) E / ((1 + nu)"
+            f"(1 - 2 nu) rho_b)) (physics.md 11.5) from the E and nu of each section's last calibration test and the bulk "
+            f"density rho_b = rho_p (1 - n) of its calibration sample: section 5.2 V_S = {w['vs52']:.0f} m/s, V_P = "
+            f"{w['vp52']:.0f} m/s (E {w['w52']['E'] / 1e9:.1f} GPa, nu {w['w52']['nu']:.3f}, rho_b {w['w52']['rho_b']:.0f} "
+            f"kg/m3); section 5.1 V_S = {w['vs51']:.0f} m/s (E {w['w51']['E'] / 1e9:.1f} GPa, nu {w['w51']['nu']:.3f}, "
+            f"rho_b {w['w51']['rho_b']:.0f} kg/m3). Event duration 4 r_mean / V_S; Mw = 2/3 log10 M0 - "
+            f"{S.MW_CONSTANT:g}; constant local damping (the monitor's optional dynamic damping, `event_damping`, is "
+            "off: physics.md 17 #18).")
+
+
+def tests_line():
+    stop = f"to {100 * NUMBERS['s51_stop_post_peak_fraction']:g} % of the peak after it"
+    s0, s1 = S.SEEDS[0], S.SEEDS[-1]
+    return (f"- Tests: chapter 4's protocol (platens at {S.STRAIN_RATE:g}/s, servo cylinder, {S.CONFINE_STEPS:,} servo "
+            f"steps before loading). Section 5.2: uniaxial tests of the five packings at damping {S.ALPHA_CAL:g} and "
+            f"{S.ALPHA_RUN:g} ({stop}); {S.SIGMA3_52 / 1e6:g} MPa triaxial tests to {100 * S.STRAIN_STOP_52:g} % axial "
+            f"strain at damping {S.ALPHA_RUN:g} on S{s0}..S{s1} and on S{s0}w..S{s1}w; Q2 ({S.ALPHA_Q2:g}), Q30 "
+            f"({S.ALPHA_RUN:g}, the figures' 'Q = {NUMBERS['Q_label_fig5.7_5.8_5.10_red']:g}', physics.md 17 #21) and "
+            f"Q200 ({S.ALPHA_Q200:g}) on the seed-{S.DEFAULT_SEED} sample. Section 5.1: triaxial at "
+            f"{', '.join(map(str, S.CONFINEMENTS_51))} MPa {stop}, damping {S.ALPHA_RUN:g} (not stated in the thesis).")
+
+
+def weak_region_line():
+    return (f"- Weak region of S{S.SEEDS[0]}w..S{S.SEEDS[-1]}w (Fig 5.6 gives no geometry; our choice): an unbonded "
+            f"disc-shaped band through the centre, plane at {S.WEAK_DIP_DEG:g} deg to the axis, radius "
+            f"{S.WEAK_RADIUS_FRACTION:g} x the specimen radius, {S.WEAK_THICKNESS * 1e3:g} mm thick (overlapping "
+            "`[[bonds.exclude]]` spheres).")
+
+
+def jointed_lines(size, g, J):
+    """The jointed runs of 5.1 {(joint radius [mm], sigma3): Run}: what was run, and one line per monitored run."""
+    angle, dip, mu = joint_plane()
+    r5, jm = S.THESIS_RADIUS_51 * 1e3, monitor_joint()
+    scale = g["radius"] / S.THESIS_RADIUS_51
+    others = sorted({int(r["joint_radius_mm"]) for r in read_ref("table_5_3.csv") if r["joint_radius_mm"]} - {jm},
+                    reverse=True)
+    confinements = [f"{NUMBERS[f's51_confinement_jointed_{i}']:g}" for i in (1, 2)]
+    lines = [f"- Jointed runs of 5.1 (Table 5.3, Fig 5.2b): a circular smooth joint (`[[joints]]` type disc, unbonded, "
+             f"stiffness the parallel bonds', no dilation) through the specimen centre, its plane at {angle:g} deg to the "
+             f"axis (\"{angle:g} degrees from the vertical axis\" read as the plane: dip {dip:g} deg, dip direction "
+             f"{S.JOINT_DIP_DIRECTION:g}, physics.md 17 #28), friction {mu:g}, at {' and '.join(confinements)} MPa like "
+             f"the intact triaxial runs. The thesis' radii are for its {r5:g} mm specimen; here each is scaled by "
+             f"r_specimen / {r5:g} mm = {scale:.3f}"
+             + (f" (the {jm:g} mm joint is clipped by the specimen, as in the thesis). Run at this size: "
+                + ", ".join(f"{j} mm ({j * g['radius'] / S.THESIS_RADIUS_51:.2f} mm here) at {s3:g} MPa"
+                            for j, s3 in sorted(J))
+                + (f"; Table 5.3's {', '.join(map(str, others[:-1]))} and {others[-1]} mm joints only at SIZE=full "
+                   "(CI time)" if size != "full" else "")) +
+             f". Energy and AE monitors on the {jm:g} mm runs (Tables 5.4, 5.5, Fig 5.5 right). Sample pictures: Fig 5.1 "
+             f"(the 5.1 sample, its contact-force chains before loading, its cracks after the "
+             f"{S.CONFINEMENTS_51[-1]} MPa test) and Fig 5.3 (the {jm:g} mm joint's sample before and after the "
+             f"{S.CONFINEMENTS_51[-1]} MPa test), as slices through the axis."]
+    for _, r in sorted(J.items()):
+        if not r.en:
+            continue
+        start = runs.loading_start_step(runs.run_info(r.path).scene)
+        lines.append(f"- **{r.t.label}**: " + ("" if r.loaded else "the post-peak stop rule ended it at step "
+                                               f"{int(r.curve.step[-1])}, while confining (before axial loading, step "
+                                               f"{start}), after a dynamic failure under the servo confinement; its "
+                                               "'peak' is that transient, not a strength. ")
+                     + f"Energy ledger: closure residual {r.en['residual']:.3g} J, boundary work {r.en['boundary_work']:.3g} J"
+                     + (" (does not close: energy appears in the jointed sample, so its Table 5.4 row is not usable; a "
+                        "smooth-joint solver issue to investigate, not a result)"
+                        if abs(r.en["residual"]) > 0.05 * abs(r.en["boundary_work"]) else "") + ".")
+    return lines
+
+
+def table_5_6_lines(me, th, low):
+    return [f"- Table 5.6 (damping {S.ALPHA_CAL:g}, five packings): UCS {fmt_ms(*me['UCS'])} MPa (thesis "
+            f"{fmt_ms(*th['UCS'])}), E {fmt_ms(*me['E'], '{:.2f}')} GPa (thesis {fmt_ms(*th['E'], '{:.2f}')}), nu "
+            f"{fmt_ms(*me['nu'], '{:.3f}')} (thesis {fmt_ms(*th['nu'], '{:.3f}')}). The mean UCS differs by "
+            f"{pct(rel(me['UCS'][0], th['UCS'][0])):+.1f} % and our spread is {me['UCS'][1] / th['UCS'][1]:.1f}x the thesis'.",
+            f"- Damping {S.ALPHA_RUN:g}: UCS {low[0][1]:.1f} +/- {low[0][4]:.1f} MPa (thesis {low[0][2]:g} +/- "
+            f"{low[0][5]:g}), change from {S.ALPHA_CAL:g} {pct(low[0][7]):+.1f} % (thesis {pct(low[0][8]):+.1f} %); E "
+            f"{low[1][1]:.1f} +/- {low[1][4]:.1f} GPa (thesis {low[1][2]:g} +/- {low[1][5]:g}), nu {low[2][1]:.3f} +/- "
+            f"{low[2][4]:.3f} (thesis {low[2][2]:g} +/- {low[2][5]:g})."]
+
+
+def table_5_7_lines(t57, f57, g):
+    """t57, f57: Table 5.7's rows and its fractions' rows by their first cell."""
+    i, w, fi = t57["intact mean"], t57["weak mean"], f57["intact mean"]
+    volume = (g["radius"] / NUMBERS["s52_specimen_radius"]) ** 2 * g["height"] / NUMBERS["s52_specimen_height"]
+    return [f"- Table 5.7 peaks ({S.SIGMA3_52 / 1e6:g} MPa): intact {i[1]:.1f} +/- {t57['intact sd'][1]:.1f} MPa (thesis "
+            f"{i[2]:.1f} +/- {t57['intact sd'][2]:.1f}, {pct(i[3]):+.1f} %), weakened {w[1]:.1f} +/- "
+            f"{t57['weak sd'][1]:.1f} MPa (thesis {w[2]:.1f} +/- {t57['weak sd'][2]:.1f}); the weak region lowers the "
+            f"peak by {pct(1 - w[1] / i[1]):.1f} % (thesis {pct(1 - w[2] / i[2]):.1f} %).",
+            f"- Energy budget, intact mean (fractions of the boundary work; thesis in brackets): friction "
+            f"{pct(fi[1]):.1f} % ({pct(fi[2]):.1f} %), whole-sample KE {pct(fi[4]):.2f} % ({pct(fi[5]):.2f} %), E_K "
+            f"(measurement sphere) {pct(fi[7]):.2f} % ({pct(fi[8]):.2f} %), E_R (Kanamori) {pct(fi[10]):.3f} % "
+            f"({pct(fi[11]):.3f} %); damping {pct(fi[13]):.1f} %, strain energy left {pct(fi[14]):.1f} %, closure "
+            f"residual {fi[15]:.1e} of the boundary work (the thesis did not track damping). E_K / E_R = "
+            f"{fi[7] / fi[10]:.1f} (thesis {fi[8] / fi[11]:.1f}). Boundary work {i[4]:.3g} J against the thesis' "
+            f"{i[5]:.3g} J (sample volume ratio {volume:.3f})."]
+
+
+def table_5_8_line(mb, bth):
+    return (f"- Table 5.8 b (LSQ, Mw {B_RANGE[0]:g} to {B_RANGE[1]:g}): intact {mb['intact'][0]:.2f} +/- "
+            f"{mb['intact'][1]:.2f} (thesis {bth['intact'][0]:.2f} +/- {bth['intact'][1]:.2f}), weakened "
+            f"{mb['weak'][0]:.2f} +/- {mb['weak'][1]:.2f} (thesis {bth['weak'][0]:.2f} +/- {bth['weak'][1]:.2f}).")
+
+
+def energy_magnitude_line(fit, fw, zero):
+    return (f"- Energy-magnitude fit (Fig 5.13, measurement-sphere E_K of {fit.n} events with E_K > 0, "
+            f"{pct(zero):.0f} % of events have E_K = 0): log10 E_K = {fit.slope:.2f} (+/- {fit.slope_err:.2f}) Mw + "
+            f"{fit.intercept:.2f} (+/- {fit.intercept_err:.2f}), thesis {NUMBERS['eq5.6_slope']:g} Mw + "
+            f"{NUMBERS['eq5.6_intercept']:g}; the whole-sample per-event estimate gives {fw.slope:.2f} Mw + "
+            f"{fw.intercept:.2f}.")
+
+
+def damping_line(q):
+    """q: the damping table's rows by sample."""
+    return (f"- Damping runs (E_K / boundary work): Q2 {q['Q2'][5]:.2f} %, Q30 {q['Q30'][5]:.2f} %, Q200 {q['Q200'][5]:.2f} % "
+            f"(thesis as printed: Q200 {q['Q200'][6]:g} %, Q2.2 {q['Q2'][6]:g} %, probably swapped); single-bond events "
+            f"Q2 {q['Q2'][11]:.0f} % (thesis {NUMBERS['s52_Q2_single_bond_fraction']:g} %), Q30 {q['Q30'][11]:.0f} %, "
+            f"Q200 {q['Q200'][11]:.0f} %.")
+
+
+def section_51_line(t52, t53, J, t54, t55):
+    return ("- Section 5.1: Table 5.2 from the last calibration test: " +
+            ", ".join(f"{r[0]} {r[1]:.3g} (thesis {r[2]:g}, {pct(r[3]):+.0f} %)" for r in t52) + "; Table 5.3 peaks: " +
+            ", ".join(f"{r[0]} MPa {r[1]:.1f} MPa" + (f" (thesis {r[2]:.1f}, {pct(r[3]):+.0f} %)" if np.isfinite(r[2]) else "")
+                      for r in t53) + "; jointed peaks (Table 5.3): " +
+            ", ".join(f"{s3:g} MPa joint {j} mm {r.res.peak_stress / 1e6:.1f} MPa" for (j, s3), r in sorted(J.items()))
+            + "; Table 5.4 brittle %: " + ", ".join(f"{r[0]} {r[5]:.2f} % (thesis {r[6]:.2f} %)" for r in t54) +
+            "; Table 5.5: " +
+            ", ".join(f"{r[0]}: {r[1]} events (thesis {r[2]}), {r[3]:.0f} % single (thesis {r[4]:g}), b {r[9]:.2f} "
+                      f"(thesis {r[11]:g}), D {r[12]:.2f} (thesis {r[14]:g})" for r in t55) + ".")
+
+
+def size_line(size, R52, gens, mb, bth, mles):
+    """How the sample size shows in the numbers: at SIZE=small the scatter; at full the steep b."""
+    intact = [R52[f"s52_S{sd}"] for sd in S.SEEDS]
+    nb = [int(a["balls"]) for k, a in gens.items() if k != "s51_genesis"]
+    head = ("- Our packings cannot be PFC's even with the same seeds, so rows are not compared one to one; the means and "
+            "spreads over the five seeds are. ")
+    if size == "full":
+        return head + full_size_b_note(intact, mb["intact"][0], bth["intact"][0], mles["intact"])
+    return head + (f"At SIZE={size} the samples hold about {int(np.mean(nb))} balls instead of about "
+                   f"{thesis_sample()[2]:,.0f}: more of each sample lies within a ball or two of the walls (higher "
+                   "porosity), strengths and moduli scatter more between seeds, and large events (which need many bonds) "
+                   "are rarer, which steepens the magnitude distribution and makes b and the energy fit noisy. Absolute "
+                   "energies scale with the volume; compare fractions of the boundary work.")
+
+
+def kinetic_energy_line(size, R52, q, cap52, g):
+    """Why the kinetic-energy sums overcount, and how large the measurement sphere is against the sample."""
+    intact = [R52[f"s52_S{sd}"] for sd in S.SEEDS]
+    first = R52[f"s52_S{S.SEEDS[0]}"]
+    head = ("- The kinetic-energy estimates sum each event's kinetic-energy rise over its window. Summed per breakage "
+            "instead, over each crack's own window as the thesis did, the intact samples' total is "
+            f"{pct(np.mean([r.total('kinetic_energy_per_crack') / r.en['boundary_work'] for r in intact])):.1f} % of the "
+            f"boundary work against {pct(np.mean([r.total('kinetic_energy') / r.en['boundary_work'] for r in intact])):.1f} "
+            f"% per event (mean of S{S.SEEDS[0]}..S{S.SEEDS[-1]}, Table 5.7's last column). "
+            f"{pct(overlap_fraction(first)):.0f} % of the events of S{S.SEEDS[0]} begin while another is active")
+    if size == "full":
+        return head + (", so concurrent events share (and count again) the same kinetic energy. The measurement "
+                       f"sphere's cap, 2 V_P T_ev = {1e3 * cap52:.2f} mm, is still {cap52 / g['radius']:.2f}x the "
+                       "specimen radius at this size, so a sphere often takes in much of the sample, and E_K (with the "
+                       "E-Mw intercept) likely includes kinetic energy from elsewhere in it.")
+    return head + (f" (Q2: {pct(overlap_fraction(R52['s52_Q2'])):.0f} %), and in Q200 the measurement-sphere sum "
+                   f"({q['Q200'][5]:.1f} % of the boundary work) exceeds all the damping and friction work of the run "
+                   f"({q['Q200'][8] + q['Q200'][9]:.1f} %): the sums count kinetic energy more than once (concurrent "
+                   "events share it; kinetic energy that returns to strain energy is counted again). The measurement "
+                   f"sphere's cap, 2 V_P T_ev = {1e3 * cap52:.2f} mm here, is {cap52 / g['radius']:.1f}x the specimen "
+                   f"radius, so at this size most events see the whole sample, while in the thesis' "
+                   f"{NUMBERS['s52_specimen_radius'] * 1e3:g} mm specimen the sphere is local; E_K, the whole-sample sum "
+                   "and the E-Mw intercept are therefore likely to depend on the sample size (not checked: SIZE=full "
+                   "was not run for this report).")
+
+
+def readings_lines(cal51, cal52):
+    tol = ", ".join(sorted({f"{100 * c['tolerance']:g}" for c in (cal51, cal52)}))
+    return [f"- Calibration is automatic here (experiments/common/calibration.py: E, nu, UCS to {tol} %) and by hand in "
+            "the thesis; where it did not converge the macro-properties carry its last error.",
+            "- Event clustering, the measurement sphere (its cap, 2 V_P T_ev, is not stated in the thesis) and which "
+            "kinetic energy fills which column of Table 5.7 are our readings of the thesis (physics.md 13, 17 #19, #21); "
+            "E_R uses Kanamori's formula in joules (the thesis prints the erg constant, physics.md 17 #5)."]
+
+
+def method_line():
+    return ("E and nu: least-squares slopes between 30 % and 60 % of the peak deviatoric stress on the loading branch; "
+            "radial strain from gauge balls (uniaxial) or the servo cylinder (triaxial); crack initiation where the crack "
+            f"count reaches {100 * NUMBERS['s51_crack_initiation_fraction']:g} % of its value at the peak. Peaks are "
+            "absolute axial stress. Energies from the solver's ledger ([monitors] energy = true) at the end of each run; "
+            f"event energies summed over the /events catalogue. b: bpm_analysis.statistics.b_value_lsq over Mw "
+            f"{B_RANGE[0]} to {B_RANGE[1]}; D: correlation_dimension; Hudson coordinates: bpm_analysis.source.hudson_uv.")
+
+
+def readme(size, rundir, figdir, out, files, inputs):
+    g = S.geometry(size)
+    gens = {n: runs.genesis_attributes(rundir / f"{n}.h5")
+            for n in ["s51_genesis"] + [f"s52_genesis_{s}" for s in S.SEEDS + [S.DEFAULT_SEED]]}
+    w = wave_speeds(rundir)
+    bs, bth, mles = out["t58"]
+    mb = {k: mean_sd(v) for k, v in bs.items()}
+    q = {r[0]: r for r in out["tq"]}
     L = [f"# Chapter 5 reproduction, SIZE={size}", "",
          f"Generated by `make ch5 SIZE={size}` from the runs in `{rundir}`; thesis values from "
          "`experiments/ch5/reference/`. Tables are CSV + Markdown beside the thesis' numbers; figures PNG.", "",
          "## What was run", "",
-         f"- Samples: cylinders r = {g['radius'] * 1e3:g} mm, h = {g['height'] * 1e3:g} mm (thesis 5 x 20 mm), radii "
-         f"0.14-0.392 mm as the thesis; section 5.2: seeds 7, 8, 9, 11, 12 and 10000 with "
-         f"{f'{min(nb)} balls each' if min(nb) == max(nb) else f'{min(nb)}-{max(nb)} balls'}, "
-         f"porosity {min(a['porosity'] for k, a in gens.items() if k != 's51_genesis'):.3f}-"
-         f"{max(a['porosity'] for k, a in gens.items() if k != 's51_genesis'):.3f} after genesis (thesis about 10,000 "
-         f"balls, 0.359); section 5.1: {int(gens['s51_genesis']['balls'])} balls of the Table 5.1 sandstone (seed 10000).",
-         f"- Section 5.2 micro-parameters: thesis Table 4.3 calibrated here to the Piceance sandstone (E 39.6 GPa, nu 0.26, "
-         f"UCS 175.6 MPa) on the seed-10000 sample with `experiments/ch4/calibrate.py` "
-         f"({'converged' if cal52['converged'] else 'NOT converged'} in {len(cal52['iterations'])} tests; last: E "
-         f"{cal52['iterations'][-1]['E'] / 1e9:.1f} GPa, nu {cal52['iterations'][-1]['nu']:.3f}, UCS "
-         f"{cal52['iterations'][-1]['ucs'] / 1e6:.1f} MPa); the same set for all five packings (table_4_3_s52).",
-         f"- Section 5.1 micro-parameters: thesis Table 5.1 calibrated to Table 5.2 (E 14.5 GPa, nu 0.30, UCS 105 MPa) "
-         f"with the same command ({'converged' if cal51['converged'] else 'NOT converged'} in "
-         f"{len(cal51['iterations'])} tests; table_5_1, table_5_2).",
-         f"- Acoustic emission (physics.md 13): V_S = sqrt(E / (2 (1 + nu) rho_b)) and V_P = sqrt((1 - nu) E / ((1 + nu)"
-         f"(1 - 2 nu) rho_b)) (physics.md 11.5) from the E and nu of each section's last calibration test and the bulk "
-         f"density rho_b = rho_p (1 - n) of its calibration sample: section 5.2 V_S = {vs52:.0f} m/s, V_P = {vp52:.0f} "
-         f"m/s (E {w52['E'] / 1e9:.1f} GPa, nu {w52['nu']:.3f}, rho_b {w52['rho_b']:.0f} kg/m3); section 5.1 V_S = "
-         f"{vs51:.0f} m/s (E {w51['E'] / 1e9:.1f} GPa, nu {w51['nu']:.3f}, rho_b {w51['rho_b']:.0f} kg/m3). Event "
-         "duration 4 r_mean / V_S; Mw = 2/3 log10 M0 - 6; constant local damping (the monitor's optional dynamic "
-         "damping, `event_damping`, is off: physics.md 17 #18).",
-         "- Tests: chapter 4's protocol (platens at 5/s, servo cylinder, 20,000 servo steps before loading). Section 5.2: "
-         "uniaxial tests of the five packings at damping 0.7 and 0.05236 (to 80 % of the peak after it); 20 MPa triaxial "
-         "tests to 1 % axial strain at damping 0.05236 on S7..S12 and on S7w..S12w; Q2 (0.7854), Q30 (0.05236, the "
-         "figures' 'Q = 10', physics.md 17 #21) and Q200 (0.00785) on the seed-10000 sample. Section 5.1: triaxial at "
-         "0, 20, 40 MPa to 80 % of the peak after it, damping 0.05236 (not stated in the thesis).",
-         f"- Weak region of S7w..S12w (Fig 5.6 gives no geometry; our choice): an unbonded disc-shaped band through "
-         f"the centre, plane at {S.WEAK_DIP_DEG:g} deg to the axis, radius {S.WEAK_RADIUS_FRACTION:g} x the specimen "
-         f"radius, {S.WEAK_THICKNESS * 1e3:g} mm thick (overlapping `[[bonds.exclude]]` spheres).",
-         f"- Jointed runs of 5.1 (Table 5.3, Fig 5.2b): a circular smooth joint (`[[joints]]` type disc, unbonded, "
-         f"stiffness the parallel bonds', no dilation) through the specimen centre, its plane at 27 deg to the axis "
-         f"(\"27 degrees from the vertical axis\" read as the plane: dip 63 deg, dip direction "
-         f"{S.JOINT_DIP_DIRECTION:g}, physics.md 17 #28), friction 0.2, at 20 and 40 MPa like the intact triaxial "
-         f"runs. The thesis' radii are for its 5 mm specimen; here each is scaled by r_specimen / 5 mm = "
-         f"{g['radius'] / S.THESIS_RADIUS_51:.3f}"
-         + (" (the 6 mm joint is clipped by the specimen, as in the thesis). Run at this size: "
-            + ", ".join(f"{j} mm ({j * g['radius'] / S.THESIS_RADIUS_51:.2f} mm here) at {s3:g} MPa"
-                        for j, s3 in sorted(out["r51j"]))
-            + ("; Table 5.3's 4, 3 and 2 mm joints only at SIZE=full (CI time)" if size != "full" else "")) +
-         ". Energy and AE monitors on the 6 mm runs (Tables 5.4, 5.5, Fig 5.5 right). Sample pictures: Fig 5.1 "
-         "(the 5.1 sample, its contact-force chains before loading, its cracks after the 40 MPa test) and Fig 5.3 "
-         "(the 6 mm joint's sample before and after the 40 MPa test), as slices through the axis.",
-         *[f"- **{r.t.label}**: " + ("" if r.loaded else "the post-peak stop rule ended it at step "
-                                     f"{int(r.curve.step[-1])}, while confining (before axial loading, step "
-                                     f"{S.CONFINE_STEPS}), after a dynamic failure under the servo confinement; its "
-                                     "'peak' is that transient, not a strength. ")
-           + f"Energy ledger: closure residual {r.en['residual']:.3g} J, boundary work {r.en['boundary_work']:.3g} J"
-           + (" (does not close: energy appears in the jointed sample, so its Table 5.4 row is not usable; a smooth-joint "
-              "solver issue to investigate, not a result)" if abs(r.en["residual"]) > 0.05 * abs(r.en["boundary_work"])
-              else "") + "."
-           for _, r in sorted(out["r51j"].items()) if r.en], "",
+         samples_line(g, gens), *calibration_lines(out["cal51"], out["cal52"]), acoustic_emission_line(w), tests_line(),
+         weak_region_line(), *jointed_lines(size, g, out["r51j"]), "",
          "## How it compares (numbers)", "",
-         f"- Table 5.6 (damping 0.7, five packings): UCS {fmt_ms(*me['UCS'])} MPa (thesis {fmt_ms(*th['UCS'])}), E "
-         f"{fmt_ms(*me['E'], '{:.2f}')} GPa (thesis {fmt_ms(*th['E'], '{:.2f}')}), nu {fmt_ms(*me['nu'], '{:.3f}')} "
-         f"(thesis {fmt_ms(*th['nu'], '{:.3f}')}). The mean UCS differs by {pct(rel(me['UCS'][0], th['UCS'][0])):+.1f} % "
-         f"and our spread is {me['UCS'][1] / th['UCS'][1]:.1f}x the thesis'.",
-         f"- Damping 0.05236: UCS {low[0][1]:.1f} +/- {low[0][4]:.1f} MPa (thesis {low[0][2]:g} +/- {low[0][5]:g}), "
-         f"change from 0.7 {pct(low[0][7]):+.1f} % (thesis {pct(low[0][8]):+.1f} %); E {low[1][1]:.1f} +/- "
-         f"{low[1][4]:.1f} GPa (thesis {low[1][2]:g} +/- {low[1][5]:g}), nu {low[2][1]:.3f} +/- {low[2][4]:.3f} "
-         f"(thesis {low[2][2]:g} +/- {low[2][5]:g}).",
-         f"- Table 5.7 peaks (20 MPa): intact {t57['intact mean'][1]:.1f} +/- {t57['intact sd'][1]:.1f} MPa (thesis "
-         f"{t57['intact mean'][2]:.1f} +/- {t57['intact sd'][2]:.1f}, {pct(t57['intact mean'][3]):+.1f} %), weakened "
-         f"{t57['weak mean'][1]:.1f} +/- {t57['weak sd'][1]:.1f} MPa (thesis {t57['weak mean'][2]:.1f} +/- "
-         f"{t57['weak sd'][2]:.1f}); the weak region lowers the peak by "
-         f"{pct(1 - t57['weak mean'][1] / t57['intact mean'][1]):.1f} % (thesis "
-         f"{pct(1 - t57['weak mean'][2] / t57['intact mean'][2]):.1f} %).",
-         f"- Energy budget, intact mean (fractions of the boundary work; thesis in brackets): friction "
-         f"{pct(f57['intact mean'][1]):.1f} % ({pct(f57['intact mean'][2]):.1f} %), whole-sample KE "
-         f"{pct(f57['intact mean'][4]):.2f} % ({pct(f57['intact mean'][5]):.2f} %), E_K (measurement sphere) "
-         f"{pct(f57['intact mean'][7]):.2f} % ({pct(f57['intact mean'][8]):.2f} %), E_R (Kanamori) "
-         f"{pct(f57['intact mean'][10]):.3f} % ({pct(f57['intact mean'][11]):.3f} %); damping {pct(f57['intact mean'][13]):.1f} %, "
-         f"strain energy left {pct(f57['intact mean'][14]):.1f} %, closure residual {f57['intact mean'][15]:.1e} of the "
-         f"boundary work (the thesis did not track damping). E_K / E_R = "
-         f"{f57['intact mean'][7] / f57['intact mean'][10]:.1f} (thesis {f57['intact mean'][8] / f57['intact mean'][11]:.1f}). "
-         f"Boundary work {t57['intact mean'][4]:.3g} J against the thesis' {t57['intact mean'][5]:.3g} J "
-         f"(sample volume ratio {(g['radius'] / 5e-3) ** 2 * g['height'] / 20e-3:.3f}).",
-         f"- Table 5.8 b (LSQ, Mw -7.4 to -6.3): intact {mb['intact'][0]:.2f} +/- {mb['intact'][1]:.2f} (thesis "
-         f"{bth['intact'][0]:.2f} +/- {bth['intact'][1]:.2f}), weakened {mb['weak'][0]:.2f} +/- {mb['weak'][1]:.2f} "
-         f"(thesis {bth['weak'][0]:.2f} +/- {bth['weak'][1]:.2f}).",
-         f"- Energy-magnitude fit (Fig 5.13, measurement-sphere E_K of {fit.n} events with E_K > 0, "
-         f"{pct(zero):.0f} % of events have E_K = 0): log10 E_K = {fit.slope:.2f} (+/- {fit.slope_err:.2f}) Mw + "
-         f"{fit.intercept:.2f} (+/- {fit.intercept_err:.2f}), thesis {emw_t[0]:g} Mw + {emw_t[1]:g}; the whole-sample per-event "
-         f"estimate gives {fw.slope:.2f} Mw + {fw.intercept:.2f}.",
-         f"- Damping runs (E_K / boundary work): Q2 {q['Q2'][5]:.2f} %, Q30 {q['Q30'][5]:.2f} %, Q200 {q['Q200'][5]:.2f} % "
-         f"(thesis as printed: Q200 {q['Q200'][6]:g} %, Q2.2 {q['Q2'][6]:g} %, probably swapped); single-bond events Q2 "
-         f"{q['Q2'][11]:.0f} % (thesis {fig_['s52_Q2_single_bond_fraction']:g} %), Q30 {q['Q30'][11]:.0f} %, Q200 "
-         f"{q['Q200'][11]:.0f} %.",
-         "- Section 5.1: Table 5.2 from the last calibration test: " +
-         ", ".join(f"{r[0]} {r[1]:.3g} (thesis {r[2]:g}, {pct(r[3]):+.0f} %)" for r in out["t52"]) + "; Table 5.3 peaks: " +
-         ", ".join(f"{r[0]} MPa {r[1]:.1f} MPa" + (f" (thesis {r[2]:.1f}, {pct(r[3]):+.0f} %)" if np.isfinite(r[2]) else "")
-                   for r in t53) + "; jointed peaks (Table 5.3): " +
-         ", ".join(f"{s3:g} MPa joint {j} mm {r.res.peak_stress / 1e6:.1f} MPa" for (j, s3), r in sorted(out["r51j"].items()))
-         + "; Table 5.4 brittle %: " +
-         ", ".join(f"{r[0]} {r[5]:.2f} % (thesis {r[6]:.2f} %)" for r in t54) + "; Table 5.5: " +
-         ", ".join(f"{r[0]}: {r[1]} events (thesis {r[2]}), {r[3]:.0f} % single (thesis {r[4]:g}), b {r[9]:.2f} "
-                   f"(thesis {r[11]:g}), D {r[12]:.2f} (thesis {r[14]:g})" for r in t55) + ".", "",
+         *table_5_6_lines(*out["t56"], out["t56low"]),
+         *table_5_7_lines({r[0]: r for r in out["t57"]}, {r[0]: r for r in out["t57f"]}, g),
+         table_5_8_line(mb, bth), energy_magnitude_line(*out["emw"]), damping_line(q),
+         section_51_line(out["t52"], out["t53"], out["r51j"], out["t54"], out["t55"]), "",
          "## Where it differs and why (likely)", "",
-         "- Our packings cannot be PFC's even with the same seeds, so rows are not compared one to one; the means and "
-         "spreads over the five seeds are. "
-         + (f"At SIZE={size} the samples hold about {int(np.mean(nb))} balls instead of about 10,000: more of each "
-            "sample lies within a ball or two of the walls (higher porosity), strengths and moduli scatter more between "
-            "seeds, and large events (which need many bonds) are rarer, which steepens the magnitude distribution and "
-            "makes b and the energy fit noisy. Absolute energies scale with the volume; compare fractions of the "
-            "boundary work." if size != "full" else full_size_b_note(intact, mb["intact"][0], bth["intact"][0], mles["intact"])),
-         f"- The kinetic-energy estimates sum each event's kinetic-energy rise over its window. " + ke_compare +
-         f"{pct(overlap_fraction(out['r52'][f's52_S{S.SEEDS[0]}'])):.0f} % of the events of S{S.SEEDS[0]} begin while "
-         f"another is active (Q2: {pct(overlap_fraction(out['r52']['s52_Q2'])):.0f} %), and in Q200 the "
-         f"measurement-sphere sum ({q['Q200'][5]:.1f} % of the boundary work) exceeds all the damping and friction work of "
-         f"the run ({q['Q200'][8] + q['Q200'][9]:.1f} %): the sums count kinetic energy more than once (concurrent events "
-         "share it; kinetic energy that returns to strain energy is counted again). The measurement sphere's cap, "
-         f"2 V_P T_ev = {1e3 * cap52:.2f} mm here, is {cap52 / g['radius']:.1f}x the specimen radius, so at this size "
-         "most events see the whole sample, while in the thesis' 5 mm specimen the sphere is local; E_K, the "
-         "whole-sample sum and the E-Mw intercept are therefore likely to depend on the sample size (not checked: "
-         "SIZE=full was not run for this report)." if size != "full" else
-         f"- The kinetic-energy estimates sum each event's kinetic-energy rise over its window. " + ke_compare +
-         f"{pct(overlap_fraction(out['r52'][f's52_S{S.SEEDS[0]}'])):.0f} % of the events of S{S.SEEDS[0]} begin while "
-         "another is active, so concurrent events share (and count again) the same kinetic energy. The measurement "
-         f"sphere's cap, 2 V_P T_ev = {1e3 * cap52:.2f} mm, is still {cap52 / g['radius']:.2f}x the specimen radius at "
-         "this size, so a sphere often takes in much of the sample, and E_K (with the E-Mw intercept) likely includes "
-         "kinetic energy from elsewhere in it.",
-         "- Calibration is automatic here (calibrate.py: E, nu, UCS to 3 %) and by hand in the thesis; where it did not "
-         "converge the macro-properties carry its last error.",
-         "- Event clustering, the measurement sphere (its cap, 2 V_P T_ev, is not stated in the thesis) and which kinetic "
-         "energy fills which column of Table 5.7 are our readings of the thesis (physics.md 13, 17 #19, #21); E_R uses "
-         "Kanamori's formula in joules (the thesis prints the erg constant, physics.md 17 #5).", "",
-         "## Method", "",
-         "E and nu: least-squares slopes between 30 % and 60 % of the peak deviatoric stress on the loading branch; "
-         "radial strain from gauge balls (uniaxial) or the servo cylinder (triaxial); crack initiation where the crack "
-         "count reaches 5 % of its value at the peak. Peaks are absolute axial stress. Energies from the solver's "
-         "ledger ([monitors] energy = true) at the end of each run; event energies summed over the /events catalogue. "
-         f"b: bpm_analysis.statistics.b_value_lsq over Mw {B_RANGE[0]} to {B_RANGE[1]}; D: correlation_dimension; "
-         "Hudson coordinates: bpm_analysis.source.hudson_uv.", "",
-         "Wall time of each run (s, 2 cores shared, OMP_NUM_THREADS as set by the caller): " +
-         ", ".join(f"{n} {t:.0f}" if np.isfinite(t) else f"{n} (not run here)" for n, t in times.items()) + f"; total {np.nansum(list(times.values())) / 60:.1f} min "
-         "of run time.", "",
+         size_line(size, out["r52"], gens, mb, bth, mles), kinetic_energy_line(size, out["r52"], q, w["cap52"], g),
+         *readings_lines(out["cal51"], out["cal52"]), "",
+         "## Method", "", method_line(), "",
+         *report.commits_note(inputs),
+         report.wall_time_line("Wall time of each run (s, from its run file; 2 cores shared, OMP_NUM_THREADS as set by "
+                               "the caller)", files), "",
          "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
     (figdir / "README.md").write_text("\n".join(L) + "\n")
 
@@ -1023,15 +1164,34 @@ def main(size, rundir, figdir):
     out = {}
     section_52(rundir, figdir, size, out)
     section_51(rundir, figdir, size, out)
-    names = [g.name for g in S.geneses()] + [t.name for t in S.runs() + S.jointed(size)]
-    times = {n: wall_seconds(rundir / f"{n}.log") for n in names}
-    for c in ("cal51", "cal52"):
-        for log in sorted((rundir / c).glob("calibration_*.log")):
-            times[f"{c}/{log.stem}"] = wall_seconds(log)
-    readme(size, rundir, figdir, out, times)
+    files = {n: rundir / f"{n}.h5" for n in [g.name for g in S.geneses()] + [t.name for t in S.runs() + S.jointed(size)]}
+    cal = {c: list(report.calibration_runs(rundir / c, out[c]).values()) for c in ("cal51", "cal52")}
+    for c in cal:
+        files.update({f"{c}/{p.stem}": p for p in cal[c]})
+    readme(size, rundir, figdir, out, files, inputs(out, cal))
+
+
+def inputs(out, cal):
+    """The run files of each table and figure, for the README's note on solver commits."""
+    R, R51, J = out["r52"], out["r51"], out["r51j"]
+    paths = lambda names: [R[n].path for n in names]  # noqa: E731
+    seeds = [f"s52_S{s}{w}" for s in S.SEEDS for w in ("", "w")]
+    q = [f"s52_{k}" for k in Q_COLOURS]
+    ucs = [f"s52_ucs_{s}_a{a:g}" for s in S.SEEDS for a in (S.ALPHA_CAL, S.ALPHA_RUN)]
+    jm = [r.path for (j, s3), r in J.items() if j == round(monitor_joint()) and s3 == S.CONFINEMENTS_51[-1]]
+    return {"table_5_1, table_5_1_calibration": cal["cal51"], "table_4_3_s52, table_4_3_s52_calibration": cal["cal52"],
+            "table_5_3, fig_5_2b": [r.path for r in R51.values()] + [r.path for r in J.values()],
+            "table_5_4, table_5_5": [r.path for _, _, r in monitored(R51, J)],
+            "fig_5_4, fig_5_5": [R51[s].path for s in (S.CONFINEMENTS_51[0], S.CONFINEMENTS_51[-1])] + jm,
+            "fig_5_2a": [r.path for r in R51.values()],
+            "table_5_6, table_5_6_low_damping": paths(ucs),
+            "table_5_7, table_5_7_fractions, table_5_8, table_energy_magnitude, fig_5_7 (left), fig_5_10 (left), "
+            "fig_5_11, fig_5_13": paths(seeds),
+            "table_5_damping, fig_5_7 (right), fig_5_8 (right), fig_5_10 (right)": paths(q),
+            "fig_5_9, fig_5_12": paths([f"s52_S{S.SEEDS[0]}", f"s52_S{S.SEEDS[0]}w"])}
 
 
 if __name__ == "__main__":
     if len(sys.argv) != 4:
-        sys.exit(f"usage: {sys.argv[0]} SIZE RUNDIR FIGDIR")
+        sys.exit("usage: python -m experiments.ch5.figures SIZE RUNDIR FIGDIR")
     main(*sys.argv[1:])
