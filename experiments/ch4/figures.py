@@ -376,7 +376,7 @@ def readme(size, rundir, figdir, lines, inputs, files):
     method = ["", "Method: E and nu are least-squares slopes between 30 % and 60 % of the peak deviatoric stress; "
               "radial strain from gauge balls (uniaxial) or the servo cylinder (triaxial); crack initiation where the "
               f"crack count reaches 5 % of its value at the peak; platen speed 0.5 x {STRAIN_RATE:g}/s x h per platen.", ""]
-    wall = report.wall_time_line("Wall time of each run (s, from its run file; on 2 cores shared by the runs Make "
+    wall = report.wall_time_line("Wall time of each run (s, from its run file, or its log where the file predates the record; on 2 cores shared by the runs Make "
                                  "starts together)", files)
     out = head + lines[0] + lines[1] + method + lines[2] + report.commits_note(inputs) + [wall, "", "Files: " +
           ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]

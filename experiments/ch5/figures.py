@@ -1152,7 +1152,7 @@ def readme(size, rundir, figdir, out, files, inputs):
          *readings_lines(out["cal51"], out["cal52"]), "",
          "## Method", "", method_line(), "",
          *report.commits_note(inputs),
-         report.wall_time_line("Wall time of each run (s, from its run file; 2 cores shared, OMP_NUM_THREADS as set by "
+         report.wall_time_line("Wall time of each run (s, from its run file, or its log where the file predates the record; 2 cores shared, OMP_NUM_THREADS as set by "
                                "the caller)", files), "",
          "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
     (figdir / "README.md").write_text("\n".join(L) + "\n")

@@ -3,6 +3,7 @@ calibration tables, and the README lines on run times and solver commits read fr
 import csv
 import json
 import pathlib
+import re
 from decimal import Decimal
 
 import numpy as np
@@ -80,16 +81,32 @@ def calibration_runs(caldir, cal):
             for i in cal["iterations"]}
 
 
+def logged_wall_seconds(path):
+    """The wall time in the `done:` line of a run's log (NAME.log beside NAME.h5), for run files
+    written before the solver recorded `wall_seconds`; None where the log has none."""
+    log = pathlib.Path(path).with_suffix(".log")
+    found = re.findall(r"^done: .*?, ([0-9.]+) s wall", log.read_text(errors="replace"), re.M) if log.exists() else []
+    return float(found[-1]) if found else None
+
+
 def wall_time_line(intro, files):
-    """README line: the wall time each run file records (files: {name: path}) and their total."""
+    """README line: the wall time each run file records (files: {name: path}), or its log's for files
+    written before the solver recorded it (marked "log"), and their total."""
     cells, told = [], []
     for n, p in files.items():
         t = runs.run_info(p).wall_seconds if p.exists() else None
-        if t is None or not np.isfinite(t):
-            cells.append(f"{n} ({'not run' if t is None else 'not recorded'})")
-        else:
-            cells.append(f"{n} {t:.0f}")
-            told.append(t)
+        if t is None:
+            cells.append(f"{n} (not run)")
+            continue
+        logged = not np.isfinite(t)
+        t = logged_wall_seconds(p) if logged else t
+        if t is None:
+            log = p.with_suffix(".log")
+            copied = log.exists() and log.read_text(errors="replace").startswith("copied from")
+            cells.append(f"{n} ({'copied, not run here' if copied else 'not recorded'})")
+            continue
+        cells.append(f"{n} {t:.0f}" + (" (log)" if logged else ""))
+        told.append(t)
     return (f"{intro}: " + ", ".join(cells) + f"; total {sum(told) / 60:.1f} min" +
             (f" over the {len(told)} runs that record it." if len(told) < len(files) else "."))
 

@@ -22,7 +22,7 @@ import subprocess
 import sys
 import tomllib
 
-from bpm_analysis.runs import run_complete, same_run
+from bpm_analysis.runs import run_complete, run_info, same_run
 
 from experiments.common import scene
 
@@ -72,6 +72,22 @@ def prepare(rundir, name, data, title=""):
     scene.replace_text(path, new)
 
 
+def clear_former(path):
+    """Remove the output files (and their checkpoints) that an earlier text of scene file `path` left:
+    the solver refuses to replace a run of another scene text, and these are the pipeline's own files
+    of a scene that no longer exists."""
+    text = path.read_text()
+    for out in outputs(text):
+        f = path.parent / out
+        try:
+            former = run_info(f).scene_text if f.is_file() else text
+        except (OSError, KeyError):
+            continue  # not a bpm file: the solver refuses it with a message naming it
+        if former != text:
+            for stale in (f, f.with_name(f.name + ".ckpt"), f.with_name(f.name + ".genesis.ckpt")):
+                stale.unlink(missing_ok=True)
+
+
 def run(rundir, name, bpm=BPM, label="", env=None):
     """Run RUNDIR/NAME.toml unless it is finished (then its stamp is touched, for Make); `bpm` is the
     solver command with its launcher, if any. Returns whether the solver ran."""
@@ -87,6 +103,7 @@ def run(rundir, name, bpm=BPM, label="", env=None):
             raise RunError(f"{rundir}/{name} is already running (another process holds {name}.lock)") from None
         if stamped(path):  # finished while this one waited for the lock
             return False
+        clear_former(path)
         log = rundir / f"{name}.log"
         print(f"{prefix(label)}running {name} (log: {log})", flush=True)
         with open(log, "w") as out:
@@ -101,7 +118,7 @@ def run(rundir, name, bpm=BPM, label="", env=None):
 
 def outputs(text):
     """The files a scene's run writes: [output].file and, for a genesis, [output].sample."""
-    out = tomllib.loads(text)["output"]
+    out = tomllib.loads(text).get("output", {})
     return [out[k] for k in ("file", "sample") if k in out]
 
 

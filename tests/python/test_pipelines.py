@@ -100,6 +100,23 @@ def test_a_scene_written_anew_keeps_its_checkpoint_only_for_the_same_text(tmp_pa
     assert not (tmp_path / "a.h5.ckpt").exists()
 
 
+def test_a_changed_scene_replaces_its_former_run_and_a_foreign_file_is_kept(bpm, tmp_path):
+    """The solver refuses to replace a run of another scene text; the recipe clears the former run
+    of a scene it reruns, but never a file that is not a bpm output."""
+    from bpm_run import write_scene
+    scene = write_scene(tmp_path / "a.toml", "a.h5", steps=20)
+    assert run.run(tmp_path, "a", bpm=str(bpm))
+    write_scene(scene, "a.h5", steps=40)
+    assert run.run(tmp_path, "a", bpm=str(bpm))
+    with h5py.File(tmp_path / "a.h5", "r") as f:
+        assert f["history/step"][-1] == 40
+    (tmp_path / "a.h5").write_text("not ours")
+    write_scene(scene, "a.h5", steps=60)
+    with pytest.raises(run.RunError, match="is not a bpm output"):
+        run.run(tmp_path, "a", bpm=str(bpm))
+    assert (tmp_path / "a.h5").read_text() == "not ours"
+
+
 def write_output(path, status):
     with h5py.File(path, "w") as f:
         f.attrs["status"] = np.bytes_(status)
