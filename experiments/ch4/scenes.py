@@ -9,12 +9,13 @@ import functools
 import math
 import pathlib
 
-from experiments.common import calibration, scene
+from experiments.common import calibration, report, scene
 
 # Thesis Table 4.3 with R_min, R_max and sigma_0 of section 4.5; damping 0.7 (thesis 5.2.3).
-TABLE_4_3 = dict(density=3400.0, Ec=37.9e9, kn_ks=1.9, mu=0.6, lam=1.0, Ec_bar=38.9e9, kn_ks_bar=1.9,
-                 sigma_c=156e6, sigma_sd=35e6, tau_c=156e6, tau_sd=35e6, rmin=0.14e-3, rmax=0.392e-3,
-                 sigma0=1.0e6, porosity=0.35, damping=0.7)
+# Thesis Table 4.3 in SI units (reference/table_4_3.csv, with R_min, R_max, sigma_0 from the 4.5 text and
+# the calibration damping of 5.2.3), and the genesis porosity of 4.2 (reference/figures_numbers.csv).
+TABLE_4_3 = {**report.micro_parameters("ch4", "table_4_3.csv"),
+             "porosity": report.numbers("ch4")["genesis_input_porosity"]}
 SEED = 10000                    # thesis 5.2.3: "the default seed"
 CONFINEMENTS_MPA = [10, 20, 30, 50]
 RATIOS = [2.8, 5.0, 10.0, 15.0]  # Table 4.1, R_max fixed at 0.392 mm
@@ -31,7 +32,9 @@ CYLINDER_SERVO_ALPHA = 0.8
 REDUCTION = dict(target_porosity=0.34, r_insert_min=0.5 * TABLE_4_3["rmin"], r_insert_max=TABLE_4_3["rmin"],
                  angle=60.0, max_attempts=2_000_000, max_iterations=6)
 
-TARGETS = dict(E=39.6e9, nu=0.26, ucs=175.6e6)  # Piceance sandstone (Senseny 1983), thesis 4.5
+# Piceance sandstone (Senseny 1983), thesis 4.5: the unconfined row of Table 4.4 (reference/table_4_4.csv)
+_LAB = next(r for r in report.read_ref("ch4", "table_4_4.csv") if r["confinement_MPa"] == "0")
+TARGETS = dict(E=report.si(_LAB["E_GPa"], "GPa"), nu=report.si(_LAB["nu"], "-"), ucs=report.si(_LAB["peak_stress_MPa"], "MPa"))
 TEST_STEPS = 2_000_000  # upper bound; the post-peak rule ends each test
 CHECKPOINT = 50000
 

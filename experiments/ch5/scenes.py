@@ -25,7 +25,7 @@ import h5py
 from bpm_analysis import mohr
 
 from experiments.ch4 import scenes as ch4
-from experiments.common import calibration, scene
+from experiments.common import calibration, report, scene
 from experiments.common.scene import override, rounded
 
 TABLE_4_3 = ch4.TABLE_4_3
@@ -35,10 +35,10 @@ CONFINE_STEPS = ch4.CONFINE_STEPS
 # Thesis Table 5.1 (section 5.1 sandstone, Chorney et al. 2012). Not stated there: R_min (the
 # chapter-4 radii, R_max/R_min = 2.8 as printed, physics.md 17 #10), sigma_0 and the genesis
 # porosity (chapter 4's), the calibration damping (0.7, the thesis' default, 5.2.3).
-TABLE_5_1 = dict(density=3000.0, Ec=16e9, kn_ks=8.423, mu=0.5, lam=1.0, Ec_bar=16e9, kn_ks_bar=8.423,
-                 sigma_c=112e6, sigma_sd=33e6, tau_c=112e6, tau_sd=33e6, rmin=TABLE_4_3["rmin"],
-                 rmax=TABLE_4_3["rmax"], sigma0=TABLE_4_3["sigma0"], porosity=TABLE_4_3["porosity"], damping=0.7)
-TARGETS_5_1 = dict(E=14.5e9, nu=0.30, ucs=105e6)    # Table 5.2 (sigma_ci 47 MPa is compared, not a target)
+TABLE_5_1 = {**report.micro_parameters("ch5", "table_5_1.csv"),
+             **{k: TABLE_4_3[k] for k in ("rmin", "rmax", "sigma0", "porosity", "damping")}}
+_T52 = {r["property"]: r for r in report.read_ref("ch5", "table_5_2.csv")}  # sigma_ci is compared, not a target
+TARGETS_5_1 = {key: report.si(_T52[p]["value"], _T52[p]["unit"]) for key, p in (("E", "E"), ("nu", "nu"), ("ucs", "sigma_f"))}
 TARGETS_5_2 = ch4.TARGETS  # Piceance sandstone (Senseny 1983), thesis 5.2.3
 
 SEEDS = [7, 8, 9, 11, 12]   # thesis 5.2.3: samples S7, S8, S9, S11, S12

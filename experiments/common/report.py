@@ -32,6 +32,12 @@ SYMBOLS = {"rho": ("density",), "E_c": ("Ec",), "kn/ks": ("kn_ks",), "mu": ("mu"
 SI = {"GPa": "1e9", "MPa": "1e6"}
 
 
+def si(text, unit):
+    """A number of a reference CSV in SI units, exactly as the literal of its decimal value would be
+    ("37.9", "GPa" -> 37.9e9)."""
+    return float(Decimal(text) * Decimal(SI.get(unit, "1")))
+
+
 def micro_parameters(chapter, name):
     """A thesis micro-parameter table (table_4_3.csv, table_5_1.csv) in SI units, keyed as the scenes'
     parameter sets; parameters the thesis leaves blank are left out."""
@@ -39,7 +45,7 @@ def micro_parameters(chapter, name):
     for r in read_ref(chapter, name):
         for key, col in zip(SYMBOLS.get(r["symbol"], ()), ("value", "sd")):
             if r[col]:
-                out[key] = float(Decimal(r[col]) * Decimal(SI.get(r["unit"], "1")))
+                out[key] = si(r[col], r["unit"])
     return out
 
 
