@@ -40,10 +40,11 @@ int main(int argc, char** argv) {
   try {
     const bpm::Scene scene = bpm::load_scene(argv[2]);
     if (cmd == "check") {
-      if (scene.balls.kind == bpm::BallSource::Kind::File) {  // the sample file, checked as a run would
-        std::vector<bpm::Vec3> x;
-        std::vector<double> R;
-        bpm::read_sample(scene.balls.file, x, R);
+      // Balls from a sample file or a list are built as a run would build them, so the checks on
+      // the balls, walls, joints and exclusions apply; a packing is the genesis run itself.
+      if (scene.balls.kind != bpm::BallSource::Kind::Packing) {
+        bpm::Simulation sim;
+        bpm::build_simulation(scene, sim);
       }
       std::printf("%s: valid scene\n", argv[2]);
       return 0;

@@ -156,6 +156,13 @@ void read_walls(SceneTable& root, Scene& s) {
       }
       w.area = t.number("area", Range::non_negative("m^2"), 0.0);
       w.area_from = t.string("area_from", {}, "");
+      w.overlap_from = t.string("overlap_from", {}, "");
+      if (!w.overlap_from.empty()) {
+        if (w.area == 0.0) t.fail("overlap_from", "needs area > 0 [m^2]: the area it reduces");
+        w.overlap_width = t.number("overlap_width", Range::positive("m"));
+      } else if (t.has("overlap_width")) {
+        t.fail("overlap_width", "needs overlap_from (the wall whose displacement reduces the area)");
+      }
     }
     if (auto sv = t.optional_table("servo")) {
       w.servo.on = true;
@@ -165,6 +172,10 @@ void read_walls(SceneTable& root, Scene& s) {
       w.servo.steps = sv->integer("steps", 0, INT64_MAX, 0);
       w.ramp_start = w.servo.steps;  // the prescribed motion, if any, ramps up after the servo phase
       sv->finish();
+    }
+    if (t.has("ramp_start")) {
+      if (w.servo.on) t.fail("ramp_start", "is not allowed with a servo: the motion starts when servo.steps end");
+      w.ramp_start = t.integer("ramp_start", 0, INT64_MAX, 0);
     }
     t.finish();
     s.walls.push_back(w);
@@ -180,6 +191,10 @@ void read_walls(SceneTable& root, Scene& s) {
     const std::string at = "walls[" + std::to_string(k) + "].";
     if (!w.area_from.empty() && (!find(w.area_from) || find(w.area_from)->shape != WallShape::Cylinder))
       throw InputError("scene error: " + at + "area_from = \"" + w.area_from + "\" is not allowed: it must name a cylinder wall");
+    if (!w.overlap_from.empty() && (!find(w.overlap_from) || find(w.overlap_from)->shape == WallShape::Cylinder ||
+                                    w.overlap_from == w.name))
+      throw InputError("scene error: " + at + "overlap_from = \"" + w.overlap_from +
+                       "\" is not allowed: it must name another plane, disc or rectangle wall");
     for (int e = 0; e < 2; ++e)
       if (!w.height_from[e].empty() && (!find(w.height_from[e]) || find(w.height_from[e])->shape == WallShape::Cylinder))
         throw InputError("scene error: " + at + (e ? "height_from_b" : "height_from_a") + " = \"" + w.height_from[e] +
@@ -428,6 +443,34 @@ bool in_group(const GroupSpec& g, const Vec3& x, std::int64_t id) {
   }
   return false;
 }
+/// Every ball centre must lie on the balls' side of every wall that covers it (inside a cylinder, in
+/// front of a plane, disc or rectangle): a ball behind a wall would be shot through it.
+void check_enclosed(const Simulation& sim) {
+  for (std::size_t k = 0; k < sim.walls.size(); ++k) {
+    const Wall& w = sim.walls[k];
+    for (std::size_t i = 0; i < sim.balls.size(); ++i) {
+      const Vec3 rel = sim.balls.x[i] - w.point;
+      double behind;
+      if (w.shape == WallShape::Cylinder) {
+        behind = (rel - rel.dot(w.normal) * w.normal).norm() - w.radius;
+      } else {
+        const double dist = rel.dot(w.normal);
+        const Vec3 in_plane = rel - dist * w.normal;
+        if (w.shape == WallShape::Disc && in_plane.norm() > w.radius) continue;
+        if (w.shape == WallShape::Rectangle &&
+            (std::abs(in_plane.dot(w.u_axis)) > w.half_u || std::abs(in_plane.dot(w.normal.cross(w.u_axis))) > w.half_v))
+          continue;
+        behind = -dist;
+      }
+      if (behind > 0.0) {
+        std::ostringstream msg;
+        msg << "scene error: walls[" << k << "] (\"" << w.name << "\") does not enclose the balls: ball " << i
+            << " has its centre " << behind << " m on the far side of it (allowed: every centre on the balls' side)";
+        throw InputError(msg.str());
+      }
+    }
+  }
+}
 }  // namespace
 
 PackingReport build_simulation(const Scene& scene, Simulation& sim, const GenesisCheckpoint& ck) {
@@ -479,11 +522,25 @@ PackingReport build_simulation(const Scene& scene, Simulation& sim, const Genesi
       if (g.fixed) b.fixed[i] = 1, b.v[i] = g.velocity, b.w[i].setZero();
     }
   }
+  check_enclosed(sim);
   sim.neighbors.skin = scene.skin;
   sim.prepare();
-  if (scene.bonds_install == "touching") sim.install_bonds(scene.bond_gap, scene.bond_exclusions);
+  if (scene.bonds_install == "touching") {
+    std::vector<std::int64_t> excluded;
+    sim.install_bonds(scene.bond_gap, scene.bond_exclusions, &excluded);
+    for (std::size_t k = 0; k < excluded.size(); ++k)
+      if (excluded[k] == 0)
+        throw InputError("scene error: bonds.exclude[" + std::to_string(k) +
+                         "] misses the sample: no touching pair of balls lies in it, so it leaves no bond out");
+  }
   sim.joints = scene.joints;
   sim.install_joints();
+  std::vector<std::int64_t> joined(sim.joints.size(), 0);
+  for (const JointContact& jc : sim.joint_contacts) ++joined[jc.joint];
+  for (std::size_t k = 0; k < joined.size(); ++k)
+    if (joined[k] == 0)
+      throw InputError("scene error: joints[" + std::to_string(k) +
+                       "] misses the sample: no pair of neighbouring balls lies across it");
   sim.prepare();
   sim.energy = EnergyLedger{};
   sim.energy.on = scene.energy;  // the ledger covers the run, not genesis

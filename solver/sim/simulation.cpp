@@ -52,6 +52,11 @@ double Simulation::wall_area(const Wall& w) const {
       return 2.0 * M_PI * w.radius * h;
     }
     default:
+      if (w.area > 0.0 && !w.overlap_from.empty()) {
+        // A = A_0 - W |d|: the part of the joint the two slabs still share after a shear offset d
+        const double d = walls[wall_index(w.overlap_from)].displacement.norm();
+        return std::max(w.area - w.overlap_width * d, 0.0);
+      }
       if (w.area > 0.0) return w.area;
       if (!w.area_from.empty()) {
         const Wall& c = walls[wall_index(w.area_from)];
@@ -140,8 +145,10 @@ double Simulation::estimate_critical_dt() {
   return crit;
 }
 
-std::int64_t Simulation::install_bonds(double gap_ratio, const std::vector<BondExclusion>& exclusions) {
+std::int64_t Simulation::install_bonds(double gap_ratio, const std::vector<BondExclusion>& exclusions,
+                                       std::vector<std::int64_t>* excluded) {
   if (neighbors.needs_rebuild(balls)) rebuild_list();
+  if (excluded) excluded->assign(exclusions.size(), 0);
   std::int64_t added = 0;
   for (Pair& p : pairs) {
     if ((p.bond >= 0 && bonds[p.bond].intact) || p.joint >= 0) continue;
@@ -150,9 +157,13 @@ std::int64_t Simulation::install_bonds(double gap_ratio, const std::vector<BondE
     const double d = l.norm();
     if (d - Ra - Rb > gap_ratio * 0.5 * (Ra + Rb)) continue;
     const Vec3 xc = balls.x[p.a] + (Ra - 0.5 * (Ra + Rb - d)) * (l / d);
-    bool excluded = false;
-    for (const BondExclusion& e : exclusions) excluded = excluded || e.excludes(balls.x[p.a], balls.x[p.b], xc);
-    if (excluded) continue;
+    bool skip = false;
+    for (std::size_t k = 0; k < exclusions.size(); ++k)
+      if (exclusions[k].excludes(balls.x[p.a], balls.x[p.b], xc)) {
+        skip = true;
+        if (excluded) ++(*excluded)[k];
+      }
+    if (skip) continue;
     ParallelBond pb;
     pb.a = p.a, pb.b = p.b;
     pb.R = bond.lambda * std::min(Ra, Rb);

@@ -66,8 +66,10 @@ class Simulation {
   void cycle();
   /// Install a parallel bond between every pair whose surface gap is at most
   /// gap_ratio * (R_A + R_B)/2, with strengths drawn from bond_rng (physics.md 4.4, 8 step 4),
-  /// except where an exclusion (unbonded region, cut plane) applies.
-  std::int64_t install_bonds(double gap_ratio, const std::vector<BondExclusion>& exclusions = {});
+  /// except where an exclusion (unbonded region, cut plane) applies; `excluded`, if given, gets the
+  /// number of touching pairs each exclusion left unbonded.
+  std::int64_t install_bonds(double gap_ratio, const std::vector<BondExclusion>& exclusions = {},
+                             std::vector<std::int64_t>* excluded = nullptr);
   /// Make every listed pair across a joint a smooth-joint contact, deleting its parallel bond and
   /// linear contact (physics.md 9); it starts bonded where the joint is bonded and the pair held
   /// an intact parallel bond. Pairs new to the list at later rebuilds join unbonded. Returns the

@@ -37,6 +37,8 @@ struct Wall {
   Servo servo;
   double area = 0.0;             ///< plane: loaded area for stress [m^2]; 0: from a named cylinder
   std::string area_from;         ///< plane: cylinder whose cross-section is the loaded area
+  std::string overlap_from;      ///< plane: the loaded area shrinks by overlap_width x this wall's displacement
+  double overlap_width = 0.0;    ///< (two slabs sheared past each other: the joint's contact area) [m]
   double height = 0.0;           ///< cylinder: loaded height [m]; 0: distance between height_from walls
   std::string height_from[2];
 
