@@ -242,6 +242,7 @@ void read_output(SceneTable& root, Scene& s) {
   out.history_interval = o.integer("history_interval", 1, INT64_MAX, 100);
   out.snapshot_interval = o.integer("snapshot_interval", 0, INT64_MAX, 0);
   out.snapshot_times = o.numbers("snapshot_times", Range::positive("s"));
+  out.end_snapshots = o.boolean("end_snapshots", true);
   out.vtk = o.boolean("vtk", false);
   out.checkpoint_interval = o.integer("checkpoint_interval", 0, INT64_MAX, 0);
   out.flush_seconds = o.number("flush_seconds", Range::positive("s"), 5.0);

@@ -55,6 +55,7 @@ struct OutputSpec {
   std::int64_t history_interval = 100;      ///< steps between history rows
   std::int64_t snapshot_interval = 0;       ///< steps between ball snapshots (0: none besides first/last)
   std::vector<double> snapshot_times;       ///< also a snapshot at the first step reaching each of these times [s]
+  bool end_snapshots = true;                ///< snapshots of the first and the last state
   bool vtk = false;                         ///< also write each snapshot as legacy VTK
   std::int64_t checkpoint_interval = 0;     ///< steps between checkpoints (0: none)
   double flush_seconds = 5.0;               ///< wall-clock seconds between HDF5 flushes

@@ -342,8 +342,10 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
     for (StopRule& r : stops)
       if (r.kind == StopRule::Kind::AxialStrain) r.h0 = platen_gap(sim, r);
     out.history_row(sim);
-    const std::int64_t k = out.snapshot(sim);
-    if (scene.output.vtk) write_vtk(vtk_path(scene, k), sim);
+    if (scene.output.end_snapshots) {
+      const std::int64_t k = out.snapshot(sim);
+      if (scene.output.vtk) write_vtk(vtk_path(scene, k), sim);
+    }
   }
   const bool tty = isatty(fileno(stderr));
   auto last_flush = clock::now(), last_progress = clock::now();
@@ -417,7 +419,8 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   if (sim.step % scene.output.history_interval != 0) out.history_row(sim);
   sim.ae.close_all(sim);
   out.collect_cracks(sim);
-  if (scene.output.snapshot_interval == 0 || sim.step % scene.output.snapshot_interval != 0) {
+  if (scene.output.end_snapshots &&
+      (scene.output.snapshot_interval == 0 || sim.step % scene.output.snapshot_interval != 0)) {
     const std::int64_t k = out.snapshot(sim);  // the last state, unless the interval just wrote it
     if (scene.output.vtk) write_vtk(vtk_path(scene, k), sim);
   }

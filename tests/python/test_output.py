@@ -53,6 +53,16 @@ def test_completed_run_has_the_documented_layout(bpm, tmp_path):
         assert set(f["cracks"]) >= {"time", "position", "balls", "mode", "sigma", "tau"}
 
 
+def test_end_snapshots_false_writes_only_the_asked_snapshots(bpm, tmp_path):
+    out = tmp_path / "run.h5"
+    scene = write_scene(tmp_path / "s.toml", out, steps=400, output="snapshot_interval = 300\nend_snapshots = false")
+    r = run(bpm, scene)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out, "r") as f:
+        assert sorted(f["snapshots"]) == ["000000"] and f["snapshots/000000"].attrs["step"] == 300
+        assert f["history/step"][-1] == 400
+
+
 def test_a_killed_run_leaves_a_readable_file(bpm, tmp_path):
     out = tmp_path / "killed.h5"
     scene = write_scene(tmp_path / "k.toml", out, steps=10_000_000,
