@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Where no parallel bond is installed (thesis 5.2.2 Fig 5.6 weak region, 6.1 joints):
-//  - region: an unbonded sphere, box, or slab of a thickness about a plane, judged by the
-//    contact point of the pair;
+//  - region: an unbonded sphere, box, or slab of a thickness about a plane (optionally a disc of a
+//    radius about its point: a thick joint of finite size), judged by the contact point of the pair;
 //  - cut: a plane (optionally a disc of a radius about its point) that no bond may cross,
 //    judged by the two ball centres lying on opposite sides.
 #pragma once
@@ -17,7 +17,7 @@ struct BondExclusion {
   Vec3 point = Vec3::Zero();   ///< sphere centre, slab or cut plane point [m]
   Vec3 normal = Vec3::UnitZ(); ///< slab / cut plane unit normal
   Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  ///< box corners [m]
-  double radius = 0.0;         ///< sphere radius; cut: disc radius (0: infinite plane) [m]
+  double radius = 0.0;         ///< sphere radius; slab, cut: disc radius (0: infinite plane) [m]
   double thickness = 0.0;      ///< slab thickness [m]
 
   /// True if a bond between balls at xa and xb, touching at xc, is not to be installed.
@@ -25,7 +25,11 @@ struct BondExclusion {
     switch (kind) {
       case Kind::Sphere: return (xc - point).norm() <= radius;
       case Kind::Box: return (xc.array() >= lo.array()).all() && (xc.array() <= hi.array()).all();
-      case Kind::Slab: return std::abs((xc - point).dot(normal)) <= 0.5 * thickness;
+      case Kind::Slab: {
+        const Vec3 rel = xc - point;
+        const double h = rel.dot(normal);
+        return std::abs(h) <= 0.5 * thickness && (radius == 0.0 || (rel - h * normal).norm() <= radius);
+      }
       case Kind::Cut: return CutPlane{point, normal, radius}.crossed_by(xa, xb, xc);
     }
     return false;

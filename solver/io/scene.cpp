@@ -388,7 +388,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
         e.point = t.vec3("point", "m");
         e.normal = unit(t, "normal", Vec3::UnitZ());
         if (shape == "slab") e.thickness = t.number("thickness", Range::positive("m"));
-        else e.radius = t.number("radius", Range::non_negative("m"), 0.0);
+        e.radius = t.number("radius", Range::non_negative("m"), 0.0);
       }
       t.finish();
       s.bond_exclusions.push_back(e);

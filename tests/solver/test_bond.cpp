@@ -163,6 +163,10 @@ TEST_CASE("bond exclusions: unbonded sphere, box and slab regions, and planes no
   BondExclusion slab;
   slab.kind = BondExclusion::Kind::Slab, slab.point = Vec3(0, 0, 4 * R), slab.normal = Vec3::UnitZ(), slab.thickness = R;
   CHECK(lattice_bonds({slab}) == 300 - 40);  // the horizontal bonds of layer 2
+  slab.point = Vec3(4 * R, 4 * R, 4 * R), slab.radius = 1.1 * R;
+  CHECK(lattice_bonds({slab}) == 300 - 4);   // a disc: the four bonds of layer 2's centre ball
+  slab.radius = 2.5 * R;
+  CHECK(lattice_bonds({slab}) == 300 - 12);  // the layer-2 bonds whose midpoints lie within 2.5 R of it
   BondExclusion sphere;
   sphere.kind = BondExclusion::Kind::Sphere, sphere.point = Vec3(4 * R, 4 * R, 4 * R), sphere.radius = 1.1 * R;
   CHECK(lattice_bonds({sphere}) == 300 - 6);  // the six bonds of the centre ball
