@@ -76,6 +76,8 @@ def genesis_attributes(path) -> dict:
 
 
 def loading_start_step(scene: dict) -> int:
-    """The step at which a compression test's axial loading starts: walls with a servo phase of
-    `steps` steps are stress-controlled that long before their prescribed motion (0: no such phase)."""
-    return max((int(w.get("servo", {}).get("steps", 0)) for w in scene.get("walls", [])), default=0)
+    """The step at which a test's loading starts: walls with a servo phase of `steps` steps are
+    stress-controlled that long before their prescribed motion, and a wall's `ramp_start` delays its
+    motion to that step (0: neither)."""
+    return max((max(int(w.get("servo", {}).get("steps", 0)), int(w.get("ramp_start", 0)))
+                for w in scene.get("walls", [])), default=0)

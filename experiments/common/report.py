@@ -20,8 +20,15 @@ def read_ref(chapter, name):
 
 
 def numbers(chapter):
-    """A chapter's figures_numbers.csv as {item: value}."""
-    return {r["item"]: float(r["value"]) for r in read_ref(chapter, "figures_numbers.csv")}
+    """A chapter's figures_numbers.csv as {item: value}, for the rows whose value is one number (the
+    others hold a list, a note or nothing)."""
+    out = {}
+    for r in read_ref(chapter, "figures_numbers.csv"):
+        try:
+            out[r["item"]] = float(r["value"])
+        except ValueError:
+            pass
+    return out
 
 
 # symbol in table_4_3.csv / table_5_1.csv: key of the scenes' parameter sets (value, then sd)

@@ -72,12 +72,15 @@ def test_committed_full_size_runs_are_the_scenes_the_code_builds(chapter):
     if not rundir.exists():
         pytest.skip(f"{chapter} has no full-size runs yet")
     built = {rundir / name: data for name, data in mod.scenes("full", rundir).items()}
-    for cal in mod.calibrations("full", rundir).values():
+    calibrations = getattr(mod, "calibrations", lambda size, rundir: {})  # chapter 6 uses chapters 4 and 5's
+    for cal in calibrations("full", rundir).values():
         for it in json.loads((cal.folder / "calibration.json").read_text())["iterations"]:
             name = f"calibration_{it['iteration']}"
             built[cal.folder / name] = cal.test(name, {**cal.start, **it["params"]})
     stamps = {p.with_suffix(""): p.read_text().split()[0] for p in rundir.glob("**/*.done")}
-    assert stamps and set(stamps) <= set(built)
+    if not stamps:
+        pytest.skip(f"{chapter} has no finished full-size runs yet")
+    assert set(stamps) <= set(built)
     assert {p: run.digest(text(built[p])) for p in stamps} == stamps
 
 
@@ -187,6 +190,16 @@ def test_chapters_are_found_by_wildcard():
     out = subprocess.run(["make", "-s", "-C", str(ROOT), "--eval", "chapters: ; @echo $(CHAPTERS)", "chapters"],
                          capture_output=True, text=True, env=MAKE_ENV, check=True).stdout.split()
     assert out == sorted(p.stem for p in ROOT.glob("experiments/*/*.mk")) and {"ch4", "ch5"} <= set(out)
+
+
+@pytest.mark.parametrize("size", ["small", "full"])
+def test_chapter_6_makefile_runs_the_scenes_it_builds(size):
+    # ch6.mk lists its runs for Make; they must be the runs of experiments/ch6/scenes.py at that size
+    from experiments.ch6 import scenes as ch6
+    out = subprocess.run(["make", "-s", "-C", str(ROOT), "--eval", "ch6-runs: ; @echo $(CH6_RUNS)", "ch6-runs", f"SIZE={size}"],
+                         capture_output=True, text=True, env=MAKE_ENV, check=True).stdout.split()
+    names = ["genesis_block"] + [n for n, *_ in ch6.shear_runs(size)] + [n for n, *_ in ch6.jointed_runs(size)]
+    assert sorted(out) == sorted(names) and len(out) == len(set(out))
 
 
 def test_size_comparison_reads_each_number_with_its_thesis_value(tmp_path):

@@ -129,6 +129,23 @@ def test_a_joint_or_exclusion_that_misses_the_sample_is_refused(bpm, tmp_path, e
     assert message in refused(bpm, tmp_path, PAIR, "", extra)
 
 
+@pytest.mark.parametrize("extra, message", [
+    ('[[joints]]\ntype = "plane"\ncentre = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 0.0]\nmu = 0.3\n',
+     "joints[0].normal = [0, 0, 0] is not allowed: a direction must be non-zero"),
+    ('[bonds]\ninstall = "touching"\n[[bonds.exclude]]\nshape = "slab"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 0.0]\n'
+     'thickness = 1e-4\n', "bonds.exclude[0].normal = [0, 0, 0] is not allowed"),
+    ('[bonds]\ninstall = "touching"\n[[bonds.exclude]]\nshape = "slab"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n'
+     'thickness = 0.0\n', "bonds.exclude[0].thickness = 0"),
+    ('[bonds]\ninstall = "touching"\n[[bonds.exclude]]\nshape = "slab"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n'
+     'thickness = 1e-4\nradius = -1e-4\n', "bonds.exclude[0].radius = -0.0001"),
+    ('[[joints]]\ntype = "disc"\ncentre = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\nradius = -1.0\nmu = 0.3\n',
+     "joints[0].radius = -1"),
+])
+def test_a_joint_or_exclusion_with_a_zero_normal_or_a_bad_size_is_refused(bpm, tmp_path, extra, message):
+    err = refused(bpm, tmp_path, PAIR, "", extra)
+    assert message in err and "allowed" in err, err
+
+
 @pytest.mark.parametrize("wall, message", [
     ('overlap_from = "nowhere"\noverlap_width = 0.01\narea = 1e-4\n', 'overlap_from = "nowhere" is not allowed'),
     ('overlap_from = "lid"\noverlap_width = 0.01\n', "overlap_from needs area > 0"),

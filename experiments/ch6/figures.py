@@ -1,0 +1,444 @@
+"""Chapter 6 tables and figures (thesis 6.1: joint calibration by direct shear) from the runs of one size.
+
+Usage: python -m experiments.ch6.figures SIZE RUNDIR FIGDIR. Tables as CSV and Markdown beside the thesis'
+numbers (experiments/ch6/reference/), figures as PNG, FIGDIR/README.md summarising; each table and figure
+is one function of the runs it uses.
+"""
+import pathlib
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from bpm_analysis import mohr, runs, shear  # noqa: E402
+from bpm_analysis.tables import rel, write_table  # noqa: E402
+
+from experiments.ch5 import scenes as ch5  # noqa: E402
+from experiments.ch6 import scenes  # noqa: E402
+from experiments.ch6.scenes import SIZES, SLAB_THICKNESS, SMOOTH_MU, SNAPSHOT_STRESS_MPA, shear_name  # noqa: E402
+from experiments.common import report  # noqa: E402
+from experiments.common.compression import Compression  # noqa: E402
+
+NUMBERS = report.numbers("ch6")
+JOINTS = {"cut": "bonds crossing the plane removed (thesis Fig 6.3, 6.6a)",
+          "slab": f"{SLAB_THICKNESS * 1e3:g} mm unbonded slab (thesis Fig 6.5, 6.6b)",
+          "smooth": f"smooth joint, mu_j = {SMOOTH_MU:g} (not in the thesis)"}
+THESIS_FIT = {"cut": (NUMBERS["shear_thin_mu_s"], NUMBERS["shear_thin_S0"] * 1e6),
+              "slab": (NUMBERS["shear_thick_mu_s"], NUMBERS["shear_thick_S0"] * 1e6),
+              "smooth": (SMOOTH_MU, 0.0)}
+COLOURS = {"cut": "tab:red", "slab": "tab:blue", "smooth": "tab:green"}
+
+
+def results(h5, size):
+    """{(joint, sigma_n MPa): (curve, result)} of every production-speed test."""
+    out = {}
+    for name, kind, s, half in scenes.shear_runs(size):
+        if not half and kind in JOINTS:
+            c = shear.read_curve(h5(name))
+            out[kind, s] = (c, shear.analyse(c))
+    return out
+
+
+def of(res, kind):
+    """{sigma_n MPa: result} of one joint's tests."""
+    return {s: r for (k, s), (_, r) in res.items() if k == kind}
+
+
+def table_shear(res, figdir):
+    """One row per test: peak and sliding strength, the kind of sliding, cracks, dilation, sigma_n held."""
+    rows = [[kind, s, r.normal_stress / 1e6, 100 * r.normal_stress_spread, 100 * r.normal_stress_held, r.peak / 1e6,
+             100 * r.peak_strain,
+             r.peak / r.normal_stress, r.plateau / 1e6, r.plateau / r.normal_stress, r.drops, r.kind, r.cracks,
+             r.dilation * 1e6] for (kind, s), (_, r) in res.items()]
+    write_table(figdir, "table_direct_shear",
+                ["joint", "sigma_n target [MPa]", "sigma_n held [MPa]", "max |dev| [%]", "rows within 1 % [%]",
+                 "peak tau [MPa]",
+                 "wall strain at peak [%]", "tau_peak/sigma_n", "plateau tau [MPa]", "tau_plateau/sigma_n",
+                 "stress drops", "kind", "cracks", "dilation [um]"], rows,
+                "Direct shear tests (thesis 6.1): peak and plateau (mean over the last third of the travel) shear stress",
+                [kind_rule()])
+    return rows
+
+
+def kind_rule():
+    return (f"Kind of sliding: still rising where the stress grows by more than {100 * shear.DROP_FRACTION:g} % of the "
+            f"peak over the last third of the travel (least-squares trend); else stick-slip with at least "
+            f"{shear.STICK_SLIP_DROPS} stress drops of at least {100 * shear.DROP_FRACTION:g} % of the peak (on the "
+            f"running mean over {100 * shear.SMOOTHING_STRAIN:g} % of wall strain, which removes the sliding slab's "
+            f"elastic ringing); else strain softening where the plateau is below {100 * shear.SOFTENING_RATIO:g} % of "
+            "the peak; else stable sliding.")
+
+
+def coulomb(res, figdir):
+    """Coulomb fits (thesis eq 2.25) of peak and plateau shear stress against normal stress, per joint."""
+    fits, rows = {}, []
+    for kind in JOINTS:
+        rs = of(res, kind).values()
+        sn = [r.normal_stress for r in rs]
+        peak = shear.coulomb_fit(sn, [r.peak for r in rs])
+        dyn = shear.coulomb_fit(sn, [r.plateau for r in rs])
+        fits[kind] = (peak, dyn)
+        mu_t, S0_t = THESIS_FIT[kind]
+        rows.append([kind, peak.mu, mu_t, rel(peak.mu, mu_t), peak.S0 / 1e6, S0_t / 1e6, rel(peak.S0, S0_t) if S0_t else
+                     float("nan"), peak.r2, dyn.mu, dyn.S0 / 1e6, dyn.r2])
+    write_table(figdir, "table_coulomb", ["joint", "mu_s (peak)", "thesis mu_s", "rel. diff", "S0 [MPa]",
+                                          "thesis S0 [MPa]", "rel. diff", "r2", "mu_d (plateau)", "S0_d [MPa]", "r2 (plateau)"],
+                rows, "Coulomb fits tau = S0 + mu sigma_n (thesis eq 2.25, Fig 6.6) of peak and plateau shear stress",
+                ["The smooth joint's row has mu_j and zero cohesion, its input, in the thesis columns: the check of the test."])
+    return fits
+
+
+def quasi_static(h5, size, figdir):
+    """The tests at half the panel speed against the same at the production speed."""
+    rows = []
+    for kind, s in scenes.half_speed(size):
+        a = shear.analyse(shear.read_curve(h5(shear_name(kind, s))))
+        b = shear.analyse(shear.read_curve(h5(shear_name(kind, s, True))))
+        rows.append([kind, s, a.peak / 1e6, b.peak / 1e6, 100 * rel(b.peak, a.peak), a.plateau / 1e6, b.plateau / 1e6,
+                     100 * rel(b.plateau, a.plateau)])
+    write_table(figdir, "table_quasi_static", ["joint", "sigma_n [MPa]", "peak tau [MPa]", "at half speed",
+                                               "change [%]", "plateau tau [MPa]", "at half speed", "change [%]"],
+                rows, "Quasi-static check: the panel at half speed (target: peak within 3 %)")
+    return rows
+
+
+def thickness(h5, size, res, figdir):
+    """Friction against the thickness of the unbonded zone: cut (none), slab, wide, at the wide joint's stresses."""
+    rows = []
+    for s in scenes.WIDE_STRESSES_MPA[size]:
+        wide = shear.analyse(shear.read_curve(h5(shear_name("wide", s))))
+        for kind, t, r in (("cut", 0.0, of(res, "cut").get(s)), ("slab", SLAB_THICKNESS, of(res, "slab").get(s)),
+                           ("wide", scenes.WIDE_FACTOR * SLAB_THICKNESS, wide)):
+            if r is not None:
+                rows.append([s, kind, 1e3 * t, r.peak / r.normal_stress, r.plateau / r.normal_stress, r.cracks,
+                             r.dilation * 1e6, r.kind])
+    write_table(figdir, "table_thickness", ["sigma_n [MPa]", "joint", "unbonded thickness [mm]", "tau_peak/sigma_n",
+                                            "tau_plateau/sigma_n", "cracks", "dilation [um]", "kind"], rows,
+                "Friction against the thickness of the unbonded zone (thesis 6.1: 'inversely proportional')")
+    return rows
+
+
+def thickness_line(rows):
+    by = {}
+    for s, kind, t, peak, plateau, *_ in rows:
+        by.setdefault(s, []).append(f"{t:g} mm {peak:.2f} ({plateau:.2f})")
+    return ("- Thickness of the unbonded zone against friction, tau_peak/sigma_n (plateau): " +
+            "; ".join(f"at {s:g} MPa " + ", ".join(v) for s, v in by.items()) +
+            " (thesis 6.1 concludes that friction falls as the zone thickens; `table_thickness`).")
+
+
+def fig_curves(res, kind, stem, title, figdir):
+    """Shear stress (and dilation) against wall strain, one panel per normal stress."""
+    stresses = sorted(of(res, kind))
+    cols = 4 if len(stresses) > 6 else 3
+    rows = int(np.ceil(len(stresses) / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 2.9 * rows), sharex=True, squeeze=False)
+    for ax, s, letter in zip(axes.flat, stresses, "abcdefgh"):
+        c, r = res[kind, s]
+        ax.plot(100 * c.wall_strain, c.shear_stress / 1e6, color=COLOURS[kind], lw=1)
+        ax.axhline(r.plateau / 1e6, color="0.5", ls=":", lw=0.8)
+        ax.plot(100 * r.peak_strain, r.peak / 1e6, "k.", ms=5)
+        ax.set_title(f"{letter}) sigma_n {s:g} MPa: {r.kind}", fontsize=9)
+        ax.set_ylim(bottom=0)
+        ax2 = ax.twinx()
+        ax2.plot(100 * c.wall_strain, c.dilation * 1e6, color="0.6", lw=0.8)
+        ax2.tick_params(labelsize=7, colors="0.4")
+        if ax in axes[:, -1]:
+            ax2.set_ylabel("dilation [um]", color="0.4", fontsize=8)
+        if ax in axes[:, 0]:
+            ax.set_ylabel("shear stress [MPa]")
+        if ax in axes[-1]:
+            ax.set_xlabel("wall strain [%]")
+    for ax in list(axes.flat)[len(stresses):]:
+        ax.set_visible(False)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(figdir / f"{stem}.png", dpi=130)
+    plt.close(fig)
+
+
+def fig_6_6(res, fits, figdir):
+    """Peak (filled) and plateau (open) shear stress against normal stress with their Coulomb lines, and
+    the thesis' lines (dashed)."""
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8), sharey=True)
+    for ax, kind, letter in zip(axes, JOINTS, "abc"):
+        pts = [(r.normal_stress, r.peak, r.plateau) for r in of(res, kind).values()]
+        sn, pk, pl = (np.array(v) / 1e6 for v in zip(*pts))
+        x = np.linspace(0, 1.05 * sn.max(), 50)
+        peak, dyn = fits[kind]
+        c = COLOURS[kind]
+        ax.plot(sn, pk, "o", color=c, label="peak")
+        ax.plot(x, peak.S0 / 1e6 + peak.mu * x, "-", color=c, lw=1,
+                label=f"mu_s {peak.mu:.2f}, S0 {peak.S0 / 1e6:.2f} MPa")
+        ax.plot(sn, pl, "o", mfc="none", color=c, label="plateau")
+        ax.plot(x, dyn.S0 / 1e6 + dyn.mu * x, ":", color=c, lw=1, label=f"mu_d {dyn.mu:.2f}, S0 {dyn.S0 / 1e6:.2f} MPa")
+        mu_t, S0_t = THESIS_FIT[kind]
+        ax.plot(x, S0_t / 1e6 + mu_t * x, "k--", lw=1,
+                label=("input" if kind == "smooth" else "thesis") + f": mu {mu_t:g}, S0 {S0_t / 1e6:g} MPa")
+        ax.set_title(f"{letter}) {JOINTS[kind]}", fontsize=9)
+        ax.set_xlabel("normal stress [MPa]")
+        ax.legend(fontsize=7, loc="upper left")
+        ax.set_xlim(0, x[-1])
+        ax.set_ylim(bottom=0)
+    axes[0].set_ylabel("shear stress [MPa]")
+    fig.tight_layout()
+    fig.savefig(figdir / "fig_6_6_coulomb.png", dpi=130)
+    plt.close(fig)
+
+
+def displacement_field(path):
+    """Ball positions of the last snapshot and their displacement since the first [m]."""
+    with h5py.File(path, "r") as f:
+        snaps = sorted(f["snapshots"])
+        x0, x1 = f[f"snapshots/{snaps[0]}/position"][:], f[f"snapshots/{snaps[-1]}/position"][:]
+        radius = f[f"snapshots/{snaps[-1]}/radius"][:]
+    return x1, x1 - x0, radius
+
+
+def fig_joint_zone(h5, g, figdir):
+    """Where the slabs slide: a slice |y| < W/6 of the slab joint's test at SNAPSHOT_STRESS_MPA coloured by
+    the balls' displacement along the shear, and the mean displacement against height for every joint."""
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(12, 4), gridspec_kw={"width_ratios": [2.2, 1]})
+    x, u, radius = displacement_field(h5(shear_name("slab", SNAPSHOT_STRESS_MPA)))
+    keep = np.abs(x[:, 1]) < g["W"] / 6
+    sc = ax.scatter(1e3 * x[keep, 0], 1e3 * x[keep, 2], s=(radius[keep] / radius.max() * 9) ** 2,
+                    c=-1e6 * u[keep, 0], cmap="viridis", edgecolors="none")
+    ax.axhspan(-0.5e3 * SLAB_THICKNESS, 0.5e3 * SLAB_THICKNESS, color="tab:red", alpha=0.12, lw=0)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [mm] (the panel pushes toward -x)")
+    ax.set_ylabel("z [mm]")
+    ax.set_title(f"a) slab joint, sigma_n {SNAPSHOT_STRESS_MPA:g} MPa, at the end: slice |y| < W/6 "
+                 "(red: the unbonded slab)", fontsize=9)
+    fig.colorbar(sc, ax=ax, label="displacement along the shear [um]", shrink=0.8)
+    edges = np.linspace(-g["H"] / 2, g["H"] / 2, 25)
+    mid = 0.5 * (edges[1:] + edges[:-1])
+    for kind in JOINTS:
+        x, u, _ = displacement_field(h5(shear_name(kind, SNAPSHOT_STRESS_MPA)))
+        which = np.digitize(x[:, 2], edges) - 1
+        prof = [np.mean(-u[which == k, 0]) if np.any(which == k) else np.nan for k in range(len(mid))]
+        bx.plot(1e6 * np.array(prof), 1e3 * mid, "o-", ms=3, color=COLOURS[kind], label=kind)
+    bx.axhspan(-0.5e3 * SLAB_THICKNESS, 0.5e3 * SLAB_THICKNESS, color="tab:red", alpha=0.12, lw=0)
+    bx.set_xlabel("mean displacement along the shear [um]")
+    bx.set_ylabel("z [mm]")
+    bx.set_title(f"b) profile across the joint, sigma_n {SNAPSHOT_STRESS_MPA:g} MPa", fontsize=9)
+    bx.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(figdir / "fig_6_4_joint_zone.png", dpi=130)
+    plt.close(fig)
+
+
+def jointed(size, h5):
+    """{beta: [LabResult per packing]} of the jointed uniaxial tests, and [LabResult] of the same packings'
+    intact uniaxial tests (chapter 5's, damping 0.7)."""
+    r = ch5.geometry(size)["radius"]
+    out = {}
+    for name, _, beta in scenes.jointed_runs(size):
+        out.setdefault(beta, []).append(Compression(h5(name), r).res)
+    intact = [Compression(scenes.RUNS / "ch5" / size / f"s52_ucs_{s}_a0.7.h5", r).res for s in scenes.JOINTED_SEEDS]
+    return out, intact
+
+
+def paired_ratio(rs, intact):
+    """Each packing's jointed E over its intact E (the lists are in the order of scenes.JOINTED_SEEDS)."""
+    return np.array([r.E / i.E for r, i in zip(rs, intact)])
+
+
+def theory_E(beta_deg, E_m):
+    """Eq 2.27 (clamped, physics.md 11.4) with the thesis' inputs and the intact modulus E_m [Pa]."""
+    n = NUMBERS
+    return mohr.sliding_crack_modulus(np.radians(beta_deg), E_m, n["theory_mu"], n["theory_L"], n["theory_b"],
+                                      n["theory_c"])
+
+
+def table_6_1(tests, intact, figdir):
+    """Table 6.1: E and UCS by beta, mean and spread over the packings, beside the thesis and eq 2.27."""
+    ref = {float(r["beta_deg"]): r for r in report.read_ref("ch6", "table_6_1.csv")}
+    E_m = np.mean([r.E for r in intact])
+    rows = []
+    for beta, rs in sorted(tests.items()):
+        E, ucs = np.array([r.E for r in rs]), np.array([r.peak_stress for r in rs])
+        paired = paired_ratio(rs, intact)
+        t = ref[float(beta)]
+        tE, tC = report.si(t["E_GPa"], "GPa"), report.si(t["C0_MPa"], "MPa")
+        rows.append([beta, E.mean() / 1e9, E.std(ddof=1) / 1e9, tE / 1e9, rel(E.mean(), tE), paired.mean(),
+                     paired.std(ddof=1), float(theory_E(beta, E_m)) / E_m, tE / (NUMBERS["theory_E_m"] * 1e9),
+                     ucs.mean() / 1e6, ucs.std(ddof=1) / 1e6, tC / 1e6, rel(ucs.mean(), tC)])
+    Ei = np.array([r.E for r in intact])
+    Ci = np.array([r.peak_stress for r in intact])
+    write_table(figdir, "table_6_1", ["beta [deg]", "E [GPa]", "sd", "thesis E", "rel. diff", "E / E_intact (paired)",
+                                      "sd", "eq 2.27 E / E_m", "thesis E / 39.0 GPa", "UCS [MPa]", "sd", "thesis C0",
+                                      "rel. diff"], rows,
+                f"Table 6.1: E and UCS of the jointed sample against beta (axis to joint normal), mean and sample sd over "
+                f"{len(intact)} packings",
+                [f"E_m = {E_m / 1e9:.2f} GPa (sd {Ei.std(ddof=1) / 1e9:.2f}) and UCS {Ci.mean() / 1e6:.1f} MPa (sd "
+                 f"{Ci.std(ddof=1) / 1e6:.1f}): the same packings intact (chapter 5's uniaxial tests at damping 0.7); eq 2.27 "
+                 "with the thesis' mu, L, b and c. E / E_intact (paired): each packing's jointed E over its own intact E, "
+                 "which takes out the packing-to-packing spread of E."])
+    return rows, E_m
+
+
+def fig_6_7(tests, intact, E_m, figdir):
+    """Fig 6.7: E against beta, each packing, the mean, the thesis' points and eq 2.27; and the UCS."""
+    ref = report.read_ref("ch6", "table_6_1.csv")
+    fig, (ax, rx, bx) = plt.subplots(1, 3, figsize=(15, 4))
+    b = np.linspace(0, 90, 181)
+    rx.plot(b, 100 * theory_E(b, 1.0), "b-", label="eq 2.27")
+    rx.plot([float(r["beta_deg"]) for r in ref], [100 * float(r["E_GPa"]) / NUMBERS["theory_E_m"] for r in ref], "s",
+            color="tab:green", label="thesis, E / 39.0 GPa")
+    ax.plot(b, theory_E(b, E_m) / 1e9, "b-", label=f"eq 2.27, E_m {E_m / 1e9:.2f} GPa (ours)")
+    ax.plot(b, theory_E(b, NUMBERS["theory_E_m"] * 1e9) / 1e9, "b:", label="eq 2.27, E_m 39.0 GPa (thesis)")
+    ax.plot([float(r["beta_deg"]) for r in ref], [float(r["E_GPa"]) for r in ref], "s", color="tab:green",
+            label="thesis (Table 6.1)")
+    bx.plot([float(r["beta_deg"]) for r in ref], [float(r["C0_MPa"]) for r in ref], "s", color="tab:green",
+            label="thesis (Table 6.1)")
+    betas = sorted(tests)
+    for k in range(len(tests[betas[0]])):
+        lab = "each packing" if k == 0 else None
+        ax.plot(betas, [tests[x][k].E / 1e9 for x in betas], ".", color="0.5", label=lab)
+        bx.plot(betas, [tests[x][k].peak_stress / 1e6 for x in betas], ".", color="0.5", label=lab)
+    ratios = {x: 100 * paired_ratio(tests[x], intact) for x in betas}
+    for k in range(len(intact)):
+        rx.plot(betas, [ratios[x][k] for x in betas], ".", color="0.5", label="each packing" if k == 0 else None)
+    rx.errorbar(betas, [ratios[x].mean() for x in betas], [ratios[x].std(ddof=1) for x in betas], fmt="o-", color="k",
+                capsize=3, label="mean +- sd (ours)")
+    rx.set_ylabel("E / E of the same packing intact [%]")
+    rx.set_title("b) E over the intact E, packing by packing", fontsize=9)
+    ax.errorbar(betas, [np.mean([r.E for r in tests[x]]) / 1e9 for x in betas],
+                [np.std([r.E for r in tests[x]], ddof=1) / 1e9 for x in betas], fmt="o-", color="k", capsize=3,
+                label="mean +- sd (ours)")
+    bx.errorbar(betas, [np.mean([r.peak_stress for r in tests[x]]) / 1e6 for x in betas],
+                [np.std([r.peak_stress for r in tests[x]], ddof=1) / 1e6 for x in betas], fmt="o-", color="k", capsize=3,
+                label="mean +- sd (ours)")
+    ax.set_ylabel("Young's modulus [GPa]")
+    bx.set_ylabel("UCS [MPa]")
+    for a, where in ((ax, "upper right"), (rx, "lower left"), (bx, "lower left")):
+        a.set_xlabel("beta, axis to joint normal [deg]")
+        a.set_xticks(range(0, 91, 15))
+        a.legend(fontsize=7, loc=where)
+    ax.set_title("a) E against the joint's angle", fontsize=9)
+    bx.set_title("c) strength against the joint's angle", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(figdir / "fig_6_7_jointed.png", dpi=130)
+    plt.close(fig)
+
+
+def jointed_line(rows, E_m):
+    sd = max(r[2] for r in rows)
+    ratio = [r[5] for r in rows]
+    sd_paired = max(r[6] for r in rows)
+    lo, hi = rows[int(np.argmin(ratio))], rows[int(np.argmax(ratio))]
+    ucs_lo = rows[int(np.argmin([r[9] for r in rows]))]
+    return (f"- Table 6.1: the packings' E differ by a sd of up to {sd:.2f} GPa ({100 * sd / E_m * 1e9:.1f} % of E_m "
+            f"{E_m / 1e9:.2f} GPa), more than eq 2.27's largest effect ({100 * (1 - min(r[7] for r in rows)):.1f} %) and the "
+            f"thesis' whole range (1.8 %); taken packing by packing, E over the same packing's intact E runs from "
+            f"{100 * lo[5]:.1f} % (beta {lo[0]:g}) to {100 * hi[5]:.1f} % (beta {hi[0]:g}) with a sd of up to "
+            f"{100 * sd_paired:.1f} %, so differences across beta smaller than about {200 * sd_paired:.1f} % of E are "
+            f"not resolved. The lowest mean UCS is {ucs_lo[9]:.0f} MPa at beta {ucs_lo[0]:g} (thesis: 158 MPa at 45 deg), "
+            f"with a sd of {ucs_lo[10]:.0f} MPa.")
+
+
+def fit_line(kind, fit):
+    mu_t, S0_t = THESIS_FIT[kind]
+    peak, dyn = fit
+    theirs = (f"input mu_j {mu_t:g}, no cohesion" if kind == "smooth" else
+              f"thesis mu_s {mu_t:g}, S0 {S0_t / 1e6:g} MPa")
+    return (f"- **{JOINTS[kind]}**: peak mu_s {peak.mu:.3f}, S0 {peak.S0 / 1e6:.2f} MPa (r2 {peak.r2:.3f}; {theirs}, "
+            f"mu {100 * rel(peak.mu, mu_t):+.0f} %); plateau mu_d {dyn.mu:.3f}, S0 {dyn.S0 / 1e6:.2f} MPa.")
+
+
+def smooth_check_line(res, fits):
+    peak, _ = fits["smooth"]
+    tau_max = max(r.peak for r in of(res, "smooth").values())
+    ok = abs(peak.mu / SMOOTH_MU - 1) <= 0.05 and abs(peak.S0) <= 0.05 * tau_max
+    return (f"- Check of the test: the smooth joint's fit gives mu {peak.mu:.3f} against its input {SMOOTH_MU:g} "
+            f"({100 * rel(peak.mu, SMOOTH_MU):+.1f} %) and S0 {peak.S0 / 1e6:.2f} MPa, {100 * peak.S0 / tau_max:+.1f} % "
+            f"of the largest peak: {'within' if ok else 'NOT within'} the 5 % asked.")
+
+
+def cracks_line(res):
+    slab = of(res, "slab")
+    return (f"- Cracks of the {SLAB_THICKNESS * 1e3:g} mm slab joint: {sum(r.cracks for r in slab.values())} over its "
+            f"{len(slab)} tests ({', '.join(f'{r.cracks} at {s:g}' for s, r in sorted(slab.items()))} MPa); "
+            f"thesis: {NUMBERS['shear_thick_bond_breakages']:g} (whether per test or for the series is not stated).")
+
+
+def kinds_line(res):
+    out = []
+    for kind in JOINTS:
+        ks = [f"{s:g}: {r.kind} ({r.drops} drops)" for s, r in sorted(of(res, kind).items())]
+        out.append(f"{kind}: " + "; ".join(ks))
+    return "- Kind of sliding by normal stress [MPa]: " + ". ".join(out) + ". " + kind_rule()
+
+
+def servo_line(res):
+    worst = max(res.values(), key=lambda cr: cr[1].normal_stress_spread)[1]
+    held = min(r.normal_stress_held for _, r in res.values())
+    within = sum(r.normal_stress_spread <= 0.01 for _, r in res.values())
+    return (f"- Normal stress: within 1 % of its mean for the whole of {within} of the {len(res)} tests, and for at least "
+            f"{100 * held:.1f} % of the history rows of every test while shearing; the largest excursion "
+            f"{100 * worst.normal_stress_spread:.1f} % (during a slip, when the slabs move faster than the servo can follow; "
+            "`table_direct_shear`, column max |dev|).")
+
+
+def quasi_static_line(qs):
+    return "- Quasi-static check (panel at half speed): " + "; ".join(
+        f"{k} at {s:g} MPa, peak {d:+.1f} %, plateau {p:+.1f} %" for k, s, _, _, d, _, _, p in qs) + \
+        f" (target: peak within 3 %: {'met' if all(abs(r[4]) < 3 for r in qs) else 'NOT met'})."
+
+
+def block_line(size, gen, g, sample_file):
+    return (f"- Block: {g['L'] * 1e3:g} x {g['W'] * 1e3:g} x {g['H'] * 1e3:g} mm (L x W x H, sheared along L; "
+            f"`experiments/ch6/scenes.py` gives the reasons), {int(gen['balls'])} balls, porosity {gen['porosity']:.3f}, "
+            f"chapter 4's Table 4.3 genesis and its SIZE={size} calibration (`runs/ch4/{size}/calibration.json`); "
+            f"panel at {g['panel_speed']:g} m/s to a wall strain of {100 * g['travel']:g} %.")
+
+
+def main(size, rundir, figdir):
+    rundir, figdir = pathlib.Path(rundir), pathlib.Path(figdir)
+    figdir.mkdir(parents=True, exist_ok=True)
+    g = SIZES[size]
+    h5 = lambda name: rundir / f"{name}.h5"  # noqa: E731
+    res = results(h5, size)
+    table_shear(res, figdir)
+    fits = coulomb(res, figdir)
+    qs = quasi_static(h5, size, figdir)
+    th = thickness(h5, size, res, figdir)
+    fig_curves(res, "cut", "fig_6_3_cut", "Fig 6.3: shear stress against wall strain, " + JOINTS["cut"], figdir)
+    fig_curves(res, "slab", "fig_6_5_slab", "Fig 6.5: shear stress against wall strain, " + JOINTS["slab"], figdir)
+    fig_curves(res, "smooth", "fig_smooth_joint", "Shear stress against wall strain, " + JOINTS["smooth"], figdir)
+    fig_6_6(res, fits, figdir)
+    fig_joint_zone(h5, g, figdir)
+    tests, intact = jointed(size, h5)
+    t61, E_m = table_6_1(tests, intact, figdir)
+    fig_6_7(tests, intact, E_m, figdir)
+    gen = runs.genesis_attributes(h5("genesis_block"))
+    names = ["genesis_block"] + [n for n, *_ in scenes.shear_runs(size)] + [n for n, *_ in scenes.jointed_runs(size)]
+    files = {n: h5(n) for n in names}
+    inputs = {"table_direct_shear, table_coulomb, fig_6_3, fig_6_5, fig_6_6, fig_6_4, fig_smooth_joint":
+              [h5(n) for n, *_ in scenes.shear_runs(size)],
+              "table_6_1, fig_6_7": [h5(n) for n, *_ in scenes.jointed_runs(size)]}
+    lines = [f"# Chapter 6 reproduction (6.1, joint calibration by direct shear), SIZE={size}", "",
+             f"Generated by `make ch6 SIZE={size}` from the runs in `{rundir}`; thesis values from "
+             "`experiments/ch6/reference/`.", "",
+             block_line(size, gen, g, "sample_block.h5"),
+             *(fit_line(k, fits[k]) for k in JOINTS), smooth_check_line(res, fits), cracks_line(res),
+             kinds_line(res), servo_line(res), quasi_static_line(qs), thickness_line(th), jointed_line(t61, E_m), "",
+             "Method: shear stress = panel force / the area the slabs share, W (L - d); wall strain = panel travel d / L "
+             "(the thesis' definition); peak = largest shear stress; plateau = mean over the last third of the travel; "
+             "dilation = change of the top-bottom wall distance from the start of shearing. Table 6.1: chapter 5's uniaxial "
+             "test of packings S7, S8, S9 with a disc of unbonded contacts (the slab joint) through the centre, radius "
+             "2.5 mm x r / 5 mm, E and UCS as in chapter 4. Not yet here: the H1/J1 energy budget (6.3) and slip "
+             "events.", "",
+             *report.commits_note(inputs),
+             report.wall_time_line("Wall time of each run (s, from its run file; on 2 cores)", files), "",
+             "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
+    (figdir / "README.md").write_text("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 4:
+        sys.exit("usage: python -m experiments.ch6.figures SIZE RUNDIR FIGDIR")
+    main(*sys.argv[1:])
