@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
@@ -22,8 +24,12 @@ namespace bpm {
 
 namespace {
 
-constexpr char kMagic[8] = {'B', 'P', 'M', 'C', 'K', 'P', 'T', '4'};  // format version 4 (per-breakage kinetic energy)
-constexpr char kGenesisMagic[8] = {'B', 'P', 'M', 'G', 'E', 'N', 'C', '1'};  // genesis checkpoints, version 1 (no monitor events in a genesis)
+// Checkpoint formats: version 5 ends with a checksum of all that precedes it; version 4, the same
+// body without it, is still read. Genesis checkpoints: version 2 with the checksum, 1 without.
+constexpr char kMagic[8] = {'B', 'P', 'M', 'C', 'K', 'P', 'T', '5'};
+constexpr char kMagicUnsummed[8] = {'B', 'P', 'M', 'C', 'K', 'P', 'T', '4'};
+constexpr char kGenesisMagic[8] = {'B', 'P', 'M', 'G', 'E', 'N', 'C', '2'};
+constexpr char kGenesisMagicUnsummed[8] = {'B', 'P', 'M', 'G', 'E', 'N', 'C', '1'};
 
 /// A testing hook's way out of a genesis, as if the process were killed after a stage.
 struct GenesisAbandoned {};
@@ -76,49 +82,78 @@ bool stop_reached(StopRule& r, const Simulation& sim, std::string& reason) {
   return false;
 }
 
-/// Write a checkpoint file (`kind` names it in messages) atomically: magic, scene hash, what `body`
-/// writes, then the run's wall time so far [s]; a kill leaves the old or the new file.
+/// Write `bytes` to `path` and fsync it; a failure names the file and the system's reason.
+void write_durably(const std::string& path, const std::string& bytes, const char* kind) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  std::size_t done = 0;
+  while (fd >= 0 && done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    done += static_cast<std::size_t>(n);
+  }
+  const int err = fd < 0 || done < bytes.size() || ::fsync(fd) != 0 ? errno : 0;
+  if (fd >= 0) ::close(fd);
+  if (err != 0 || done < bytes.size()) {
+    std::filesystem::remove(path);
+    throw std::runtime_error(std::string("cannot write ") + kind + " \"" + path + "\": " + std::strerror(err ? err : EIO));
+  }
+}
+
+/// Write a checkpoint file (`kind` names it in messages): magic, scene hash, what `body` writes, the
+/// run's wall time so far [s], then the FNV-1a checksum of all of that; written to a temporary file,
+/// fsynced and renamed over the old one, so a kill or a full disk leaves the old or the new file.
 template <class Body>
 void write_checkpoint_file(const std::string& path, const char (&magic)[8], std::uint64_t hash, const char* kind,
                            const RunClock& wall, Body body) {
+  std::ostringstream o(std::ios::binary);
+  o.write(magic, sizeof magic);
+  o.write(reinterpret_cast<const char*>(&hash), sizeof hash);
+  body(o);
+  const double seconds = wall.total();
+  o.write(reinterpret_cast<const char*>(&seconds), sizeof seconds);
+  std::string bytes = o.str();
+  const std::uint64_t sum = text_hash(bytes);
+  bytes.append(reinterpret_cast<const char*>(&sum), sizeof sum);
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    o.write(magic, sizeof magic);
-    o.write(reinterpret_cast<const char*>(&hash), sizeof hash);
-    body(o);
-    const double seconds = wall.total();
-    o.write(reinterpret_cast<const char*>(&seconds), sizeof seconds);
-    o.flush();
-    if (!o) throw std::runtime_error(std::string("cannot write ") + kind + " " + tmp);
-  }
+  write_durably(tmp, bytes, kind);
   std::filesystem::rename(tmp, path);
 }
 
-/// Open a checkpoint file after checking its magic and scene hash (InputError otherwise).
-std::ifstream read_checkpoint_file(const std::string& path, const char (&magic)[8], std::uint64_t hash, const std::string& kind) {
+/// A checkpoint file's body after checking its magic (`magic`, or the older `unsummed` one without a
+/// checksum), its checksum and its scene hash; InputError otherwise.
+std::istringstream read_checkpoint_file(const std::string& path, const char (&magic)[8], const char (&unsummed)[8],
+                                        std::uint64_t hash, const std::string& kind) {
   std::ifstream in(path, std::ios::binary);
-  char m[8];
+  const bool opened = static_cast<bool>(in);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string again = "; delete it or run with --fresh";
+  const bool summed = bytes.size() >= 8 && bytes.compare(0, 8, magic, 8) == 0;
+  if (!opened || bytes.size() < 16 || (!summed && bytes.compare(0, 8, unsummed, 8) != 0))
+    throw InputError("restart error: \"" + path + "\" is not a " + kind + " of this bpm version" + again);
+  if (summed) {
+    std::uint64_t sum = 0;
+    if (bytes.size() >= 24) std::memcpy(&sum, bytes.data() + bytes.size() - sizeof sum, sizeof sum);
+    bytes.resize(bytes.size() - sizeof sum);
+    if (bytes.size() < 16 || text_hash(bytes) != sum)
+      throw InputError("restart error: " + kind + " \"" + path + "\" is corrupt (its checksum does not match)" + again);
+  }
   std::uint64_t h = 0;
-  in.read(m, sizeof m);
-  in.read(reinterpret_cast<char*>(&h), sizeof h);
-  if (!in || std::string(m, 8) != std::string(magic, 8))
-    throw InputError("restart error: \"" + path + "\" is not a " + kind + " of this bpm version; delete it or run with --fresh");
-  if (h != hash)
-    throw InputError("restart error: " + kind + " \"" + path +
-                     "\" was written for a different scene text; delete it or run with --fresh");
-  return in;
+  std::memcpy(&h, bytes.data() + 8, sizeof h);
+  if (h != hash) throw InputError("restart error: " + kind + " \"" + path + "\" was written for a different scene text" + again);
+  std::istringstream body(bytes.substr(16), std::ios::binary);
+  return body;
 }
 
 /// The wall time that ends a checkpoint read up to it; 0 where an older file has none.
-double read_wall_time(std::ifstream& in) {
+double read_wall_time(std::istream& in) {
   double seconds = 0.0;
   return in.read(reinterpret_cast<char*>(&seconds), sizeof seconds) ? seconds : 0.0;
 }
 
 void save_checkpoint(const std::string& path, std::uint64_t hash, const Simulation& sim, const OutputCounters& c,
                      const std::vector<StopRule>& stops, const RunClock& wall) {
-  write_checkpoint_file(path, kMagic, hash, "checkpoint", wall, [&](std::ofstream& o) {
+  write_checkpoint_file(path, kMagic, hash, "checkpoint", wall, [&](std::ostream& o) {
     o.write(reinterpret_cast<const char*>(&c), sizeof c);
     sim.save_state(o);
     for (const StopRule& r : stops) o.write(reinterpret_cast<const char*>(&r.peak), sizeof r.peak),
@@ -128,7 +163,7 @@ void save_checkpoint(const std::string& path, std::uint64_t hash, const Simulati
 
 OutputCounters load_checkpoint(const std::string& path, std::uint64_t hash, Simulation& sim,
                                std::vector<StopRule>& stops, RunClock& wall) {
-  std::ifstream in = read_checkpoint_file(path, kMagic, hash, "checkpoint");
+  std::istringstream in = read_checkpoint_file(path, kMagic, kMagicUnsummed, hash, "checkpoint");
   OutputCounters c;
   in.read(reinterpret_cast<char*>(&c), sizeof c);
   sim.load_state(in);
@@ -144,7 +179,7 @@ GenesisCheckpoint genesis_checkpoint(const std::string& path, std::uint64_t hash
                                      RunClock& wall) {
   GenesisCheckpoint ck;
   ck.save = [=, &saves, &wall](const GenesisStage& st, const Simulation& sim) {
-    write_checkpoint_file(path, kGenesisMagic, hash, "genesis checkpoint", wall, [&](std::ofstream& o) {
+    write_checkpoint_file(path, kGenesisMagic, hash, "genesis checkpoint", wall, [&](std::ostream& o) {
       o.write(reinterpret_cast<const char*>(&st.stage), sizeof st.stage);
       o.write(reinterpret_cast<const char*>(&st.round), sizeof st.round);
       o.write(reinterpret_cast<const char*>(&st.rep), sizeof st.rep);
@@ -157,7 +192,7 @@ GenesisCheckpoint genesis_checkpoint(const std::string& path, std::uint64_t hash
   };
   ck.load = [=, &wall](GenesisStage& st, Simulation& sim) {
     if (!std::filesystem::exists(path)) return false;
-    std::ifstream in = read_checkpoint_file(path, kGenesisMagic, hash, "genesis checkpoint");
+    std::istringstream in = read_checkpoint_file(path, kGenesisMagic, kGenesisMagicUnsummed, hash, "genesis checkpoint");
     std::uint64_t n = 0;
     in.read(reinterpret_cast<char*>(&st.stage), sizeof st.stage);
     in.read(reinterpret_cast<char*>(&st.round), sizeof st.round);

@@ -139,3 +139,41 @@ def test_a_signal_stops_after_a_step_and_the_same_command_resumes_bit_identicall
     assert r.returncode == 0 and "resuming" in r.stderr, r.stderr
     with h5py.File(whole.parent / "run.h5", "r") as a, h5py.File(out, "r") as b:
         assert differences(a, b) == []
+
+
+def interrupted(bpm, folder, balls):
+    """A run of 3000 steps stopped by SIGTERM between its checkpoints at 1000 and 2000 steps."""
+    folder.mkdir()
+    write_scene(folder / "s.toml", "run.h5", steps=3000, balls=balls,
+                output="checkpoint_interval = 1000\nprogress_seconds = 0.05\nflush_seconds = 0.05")
+    p = subprocess.Popen([str(bpm), "run", "s.toml"], cwd=folder, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                         text=True)
+    for line in p.stderr:
+        if line.startswith("step ") and 1100 < int(line.split()[1]) < 2500:
+            break
+    p.send_signal(signal.SIGTERM)
+    p.stderr.read()
+    assert p.wait() == 143
+    return folder / "run.h5.ckpt"
+
+
+@pytest.mark.parametrize("damage", ["flip", "truncate"])
+def test_a_corrupt_checkpoint_is_refused_and_the_intact_one_resumes(bpm, tmp_path, balls, damage):
+    ckpt = interrupted(bpm, tmp_path / "run", balls)
+    good = ckpt.read_bytes()
+    bad = bytearray(good)
+    if damage == "flip":  # eight bytes inverted at 60 % of its length (the reliability probe's bit-rot)
+        k = int(0.6 * len(bad))
+        bad[k:k + 8] = bytes(b ^ 0xFF for b in bad[k:k + 8])
+    else:
+        bad = bad[: len(bad) // 2]
+    ckpt.write_bytes(bytes(bad))
+    out = ckpt.parent / "run.h5"
+    before = out.read_bytes()
+    r = subprocess.run([str(bpm), "run", "s.toml"], cwd=ckpt.parent, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 2, r.stderr
+    assert 'checkpoint "run.h5.ckpt" is corrupt (its checksum does not match); delete it or run with --fresh' in r.stderr
+    assert out.read_bytes() == before  # nothing written
+    ckpt.write_bytes(good)
+    r = subprocess.run([str(bpm), "run", "s.toml"], cwd=ckpt.parent, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0 and "resuming" in r.stderr, r.stderr
