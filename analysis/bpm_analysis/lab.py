@@ -15,6 +15,8 @@ from dataclasses import dataclass
 import h5py
 import numpy as np
 
+from bpm_analysis.runs import check_complete
+
 
 @dataclass
 class Curve:
@@ -45,9 +47,13 @@ class LabResult:
     confinement: float       # mean sigma_3 over the loading branch [Pa]
 
 
-def read_curve(path, top="top", bottom="bottom", cylinder=None, gauge=None, specimen_radius=None) -> Curve:
+def read_curve(path, top="top", bottom="bottom", cylinder=None, gauge=None, specimen_radius=None,
+               allow_incomplete=False) -> Curve:
     """Read a compression test: platens `top`/`bottom`, optional confining `cylinder` wall and
-    `gauge` group (for the radial strain of uniaxial tests)."""
+    `gauge` group (for the radial strain of uniaxial tests). A run that has not completed is refused
+    (runs.check_complete) unless `allow_incomplete`."""
+    if not allow_incomplete:
+        check_complete(path)
     with h5py.File(path, "r") as f:
         h = f["history"]
         t = h["time"][:]

@@ -11,12 +11,30 @@ import h5py
 import numpy as np
 
 
+def run_status(path) -> str | None:
+    """The root attribute `status` of a solver output file ("running", "complete", "interrupted",
+    "failed: ..."); None where the file is missing, is not HDF5 or has none."""
+    try:
+        with h5py.File(path, "r") as f:
+            status = f.attrs.get("status")
+    except OSError:
+        return None
+    return _value(status) if status is not None else None
+
+
 def run_complete(path) -> bool:
-    """Whether a solver output file exists and holds a completed run (root attribute status)."""
-    if not pathlib.Path(path).exists():
-        return False
-    with h5py.File(path, "r") as f:
-        return f.attrs.get("status", b"") in (b"complete", "complete")
+    """Whether a solver output file exists and holds a completed run (root attribute status); False for
+    a missing file or one that is not HDF5."""
+    return run_status(path) == "complete"
+
+
+def check_complete(path):
+    """Refuse (ValueError) a solver output whose run has not completed: a killed, interrupted or failed
+    run's histories end where it stopped, and an analysis of them would read as a finished test's.
+    Files without a status (not written by the solver) pass."""
+    status = run_status(path)
+    if status is not None and status != "complete":
+        raise ValueError(f"{path}: the run is not complete (status {status!r}); its histories end where it stopped")
 
 
 def _without_output_names(text):

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import h5py
 import numpy as np
 
-from bpm_analysis.runs import loading_start_step, run_info
+from bpm_analysis.runs import check_complete, loading_start_step, run_info
 
 
 @dataclass
@@ -48,8 +48,11 @@ def _wall(scene, name):
     return next(w for w in scene["walls"] if w["name"] == name)
 
 
-def read_curve(path, panel="panel", top="top", bottom="bottom") -> ShearCurve:
-    """The shear curve of a direct-shear run, from the step the panel starts moving."""
+def read_curve(path, panel="panel", top="top", bottom="bottom", allow_incomplete=False) -> ShearCurve:
+    """The shear curve of a direct-shear run, from the step the panel starts moving; a run that has not
+    completed is refused (runs.check_complete) unless `allow_incomplete`."""
+    if not allow_incomplete:
+        check_complete(path)
     scene = run_info(path).scene
     with h5py.File(path, "r") as f:
         h = f["history"]

@@ -113,6 +113,11 @@ def _tol(dm: float) -> float:
     return 1e-6 * dm
 
 
+def _bin_width(dm: float):
+    if not dm > 0:
+        raise ValueError(f"dm = {dm!r}: the magnitude bin width must be > 0")
+
+
 def magnitude_histogram(mags, dm: float = 0.1):
     """Incremental and cumulative counts on the dm grid.
 
@@ -125,6 +130,7 @@ def magnitude_histogram(mags, dm: float = 0.1):
     cumulative : ndarray of int
         N(M >= centre).
     """
+    _bin_width(dm)
     m = np.asarray(mags, dtype=float).ravel()
     m = m[np.isfinite(m)]
     if m.size == 0:
@@ -147,6 +153,7 @@ def b_value_lsq(mags, m_lo: float = -7.4, m_hi: float = -6.3, dm: float = 0.1) -
     b_err = sqrt(sum r_k^2/(n-2) / sum (M_k - Mbar)^2); it understates the true error
     because cumulative counts are correlated.
     """
+    _bin_width(dm)
     m = np.asarray(mags, dtype=float).ravel()
     m = m[np.isfinite(m)]
     nk = int(np.floor((m_hi - m_lo) / dm + 0.5)) + 1
@@ -179,12 +186,18 @@ def b_value_mle(mags, mc: float, dm: float = 0.1, estimator: str = "utsu") -> BV
     mc : float
         Completeness magnitude, on the dm grid.
     """
+    if dm < 0:
+        raise ValueError(f"dm = {dm!r}: the magnitude bin width must be >= 0")
     m = np.asarray(mags, dtype=float).ravel()
     m = m[np.isfinite(m) & (m >= mc - _tol(dm))]
     n = m.size
     if n < 2:
         raise ValueError("fewer than two events above Mc")
+    if np.ptp(m) == 0:  # the estimators would give a number (8.69 at dm 0.1) or inf, with no spread
+        raise ValueError(f"all {n} magnitudes above Mc are equal ({m[0]:g}): a catalogue of one magnitude has no b")
     mbar = m.mean()
+    if mbar - (mc - dm / 2.0) <= 0:
+        raise ValueError(f"the mean magnitude {mbar:g} does not exceed Mc - dm/2 = {mc - dm / 2:g}: b is not defined")
     if estimator == "utsu":
         b = LOG10_E / (mbar - (mc - dm / 2.0))
     elif estimator == "bender":

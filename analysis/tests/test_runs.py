@@ -2,6 +2,7 @@ import tomllib
 
 import h5py
 import numpy as np
+import pytest
 from bpm_analysis import runs
 
 
@@ -12,6 +13,8 @@ def write_output(path, status):
 
 def test_run_complete_only_for_a_finished_run(tmp_path):
     assert not runs.run_complete(tmp_path / "missing.h5")
+    (tmp_path / "text.h5").write_text("not HDF5")
+    assert not runs.run_complete(tmp_path / "text.h5") and runs.run_status(tmp_path / "text.h5") is None
     for status, done in (("running", False), ("failed: unstable", False), ("complete", True)):
         p = tmp_path / f"{status[:6]}.h5"
         write_output(p, status)
@@ -79,3 +82,13 @@ def test_loading_start_step_is_the_longest_servo_phase():
     assert runs.loading_start_step(tomllib.loads(SCENE)) == 0
     assert runs.loading_start_step(tomllib.loads(uniaxial)) == 0
     assert runs.loading_start_step(tomllib.loads(triaxial)) == 20000
+
+
+def test_an_unfinished_run_is_refused_by_the_curve_readers(tmp_path):
+    from bpm_analysis import lab, shear
+    p = tmp_path / "killed.h5"
+    write_output(p, "interrupted")
+    for read in (lab.read_curve, shear.read_curve):
+        with pytest.raises(ValueError, match="not complete \\(status 'interrupted'\\)"):
+            read(p)
+    runs.check_complete(tmp_path / "missing.h5")  # no status: not the solver's file, nothing to refuse

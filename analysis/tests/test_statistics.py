@@ -159,3 +159,20 @@ def test_linear_fit_exact_line():
 def test_lsq_needs_points():
     with pytest.raises(ValueError):
         st.b_value_lsq(np.array([-7.4, -7.3]), -7.4, -6.3)
+
+
+@pytest.mark.parametrize("mags, mc, dm, message", [
+    ([-7.0] * 20, -7.4, 0.1, "all 20 magnitudes above Mc are equal"),
+    ([-7.0] * 20, -7.0, 0.0, "all 20 magnitudes above Mc are equal"),
+    ([-7.0, -6.9], -7.0, -0.1, "bin width must be >= 0"),
+])
+def test_b_value_of_a_degenerate_catalogue_is_refused(mags, mc, dm, message):
+    with pytest.raises(ValueError, match=message):
+        st.b_value_mle(mags, mc, dm)
+
+
+def test_a_zero_bin_width_is_refused_where_bins_are_counted():
+    with pytest.raises(ValueError, match="bin width must be > 0"):
+        st.magnitude_histogram([-7.0, -6.9], dm=0.0)
+    with pytest.raises(ValueError, match="bin width must be > 0"):
+        st.b_value_lsq([-7.0, -6.9, -6.8], dm=0.0)
