@@ -450,19 +450,7 @@ void check_enclosed(const Simulation& sim) {
   for (std::size_t k = 0; k < sim.walls.size(); ++k) {
     const Wall& w = sim.walls[k];
     for (std::size_t i = 0; i < sim.balls.size(); ++i) {
-      const Vec3 rel = sim.balls.x[i] - w.point;
-      double behind;
-      if (w.shape == WallShape::Cylinder) {
-        behind = (rel - rel.dot(w.normal) * w.normal).norm() - w.radius;
-      } else {
-        const double dist = rel.dot(w.normal);
-        const Vec3 in_plane = rel - dist * w.normal;
-        if (w.shape == WallShape::Disc && in_plane.norm() > w.radius) continue;
-        if (w.shape == WallShape::Rectangle &&
-            (std::abs(in_plane.dot(w.u_axis)) > w.half_u || std::abs(in_plane.dot(w.normal.cross(w.u_axis))) > w.half_v))
-          continue;
-        behind = -dist;
-      }
+      const double behind = w.behind(sim.balls.x[i]);
       if (behind > 0.0) {
         std::ostringstream msg;
         msg << "scene error: walls[" << k << "] (\"" << w.name << "\") does not enclose the balls: ball " << i

@@ -612,6 +612,21 @@ double Simulation::unbalanced_ratio() const {
   return (fsum / static_cast<double>(nfree)) / (csum / static_cast<double>(n_contacts));
 }
 
+void Simulation::check_walls_hold() const {
+  // A ball whose centre crossed a wall went through it: a wall or ball faster than the contact can
+  // stop within a step, or a time step too large (reliability issue: such runs ended "complete").
+  for (const Wall& w : walls)
+    for (std::size_t i = 0; i < balls.size(); ++i) {
+      const double behind = w.behind(balls.x[i]);
+      if (behind <= 0.0) continue;
+      std::ostringstream s;
+      s << "numerical instability at step " << step << " (t = " << time << " s): ball " << i << " passed through wall \""
+        << w.name << "\" (its centre " << behind << " m behind it); time step " << dt << " s, critical estimate "
+        << dt_critical << " s. Lower the wall speed, the loads or timestep.safety.";
+      throw InstabilityError(s.str());
+    }
+}
+
 void Simulation::check_finite() const {
   for (std::size_t i = 0; i < balls.size(); ++i) {
     if (!balls.x[i].allFinite() || !balls.v[i].allFinite() || !balls.w[i].allFinite()) {

@@ -3,6 +3,7 @@
 // inside. Normal force only, series stiffness of wall and ball (thesis eqs 3.7-3.8).
 // Motion is velocity-controlled, ramped linearly, or set by a stress servo (physics.md 7.1).
 #pragma once
+#include <limits>
 #include <string>
 
 #include "core/types.hpp"
@@ -79,6 +80,20 @@ struct Wall {
     }
     n = normal;
     return true;
+  }
+
+  /// How far a ball centre x lies on the far side of this wall [m] (> 0: behind it; a cylinder's far
+  /// side is outside it); -infinity where a disc or rectangle does not cover x.
+  double behind(const Vec3& x) const {
+    const Vec3 rel = x - point;
+    if (shape == WallShape::Cylinder) return (rel - rel.dot(normal) * normal).norm() - radius;
+    const double dist = rel.dot(normal);
+    const Vec3 in_plane = rel - dist * normal;
+    if (shape == WallShape::Disc && in_plane.norm() > radius) return -std::numeric_limits<double>::infinity();
+    if (shape == WallShape::Rectangle &&
+        (std::abs(in_plane.dot(u_axis)) > half_u || std::abs(in_plane.dot(normal.cross(u_axis))) > half_v))
+      return -std::numeric_limits<double>::infinity();
+    return -dist;
   }
 
   /// Ramp factor of the prescribed velocity at a step.
