@@ -8,14 +8,6 @@ import pytest
 from bpm_run import run, write_scene
 
 
-@pytest.fixture(scope="module")
-def sample(bpm, tmp_path_factory):
-    folder = tmp_path_factory.mktemp("sample")
-    path = folder / "sample.h5"
-    assert run(bpm, write_scene(folder / "g.toml", folder / "g.h5", steps=1, output=f'sample = "{path}"')).returncode == 0
-    return path
-
-
 def blown(bpm, tmp_path, sample, edit, steps=2000):
     out = tmp_path / "run.h5"
     scene = write_scene(tmp_path / "s.toml", out, steps=steps, balls=f'source = "file"\nfile = "{sample}"')

@@ -15,15 +15,6 @@ def bpm_run(bpm, scene, *flags):
     return subprocess.run([str(bpm), "run", str(scene), *flags], capture_output=True, text=True, timeout=300)
 
 
-@pytest.fixture(scope="module")
-def sample(bpm, tmp_path_factory):
-    """A packed block's sample file, so that no test packs again."""
-    folder = tmp_path_factory.mktemp("sample")
-    path = folder / "sample.h5"
-    assert run(bpm, write_scene(folder / "g.toml", folder / "g.h5", steps=1, output=f'sample = "{path}"')).returncode == 0
-    return path
-
-
 @pytest.fixture
 def balls(sample):
     """The [balls] section that reads `sample`."""
