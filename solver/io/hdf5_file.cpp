@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/text.hpp"
 #include "io/scene.hpp"
 
 namespace bpm {
@@ -232,7 +233,7 @@ void OutputFile::create(const std::string& path, const Scene& scene, Simulation&
   H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST);
   file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
   H5Pclose(fapl);
-  if (file_ < 0) throw InputError("output error: cannot create \"" + path + "\"");
+  if (file_ < 0) throw InputError("output error: cannot create " + quote(path));
   write_provenance(file_, scene);
   attr_string(file_, "status", "running");
   std::vector<std::int64_t> grp(sim.group_names.size());
@@ -250,7 +251,7 @@ void OutputFile::reopen(const std::string& path, const Scene& scene, Simulation&
                         std::int64_t crack_rows, std::int64_t event_rows, std::int64_t snapshots) {
   close();
   file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  if (file_ < 0) throw InputError("restart error: cannot open output \"" + path + "\" for appending");
+  if (file_ < 0) throw InputError("restart error: cannot open output " + quote(path) + " for appending");
   define_channels(scene, sim);
   open_channels();
   for (auto* list : {&history_, &cracks_, &events_}) {
@@ -451,7 +452,7 @@ void OutputFile::close() {
 void write_sample(const std::string& path, const Scene& scene, const Simulation& sim) {
   const std::string tmp = path + ".tmp";
   hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) throw InputError("output error: cannot create sample \"" + path + "\"");
+  if (f < 0) throw InputError("output error: cannot create sample " + quote(path));
   write_provenance(f, scene);
   const Balls& b = sim.balls;
   write_vec3s(f, "/balls/position", b.x);
@@ -551,7 +552,7 @@ ExistingOutput probe_output(const std::string& path) {
 }
 
 void read_sample(const std::string& path, std::vector<Vec3>& x, std::vector<double>& R) {
-  const std::string where = "scene error: balls.file = \"" + path + "\"";
+  const std::string where = "scene error: balls.file = " + quote(path);
   QuietHdf5 quiet;
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw InputError(where + " cannot be opened as an HDF5 file");
@@ -573,7 +574,7 @@ void read_sample(const std::string& path, std::vector<Vec3>& x, std::vector<doub
     x[i] = Vec3(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
     if (!x[i].allFinite()) throw InputError(where + ": ball " + std::to_string(i) + " has a position that is not finite");
     if (!(R[i] > 0.0) || !std::isfinite(R[i]))
-      throw InputError(where + ": ball " + std::to_string(i) + " has radius " + std::to_string(R[i]) + "; a finite radius > 0 is required");
+      throw InputError(where + ": ball " + std::to_string(i) + " has radius " + number_text(R[i]) + "; a finite radius > 0 is required");
   }
 }
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "core/text.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/scene_reader.hpp"
 
@@ -16,6 +17,12 @@ Vec3 unit(SceneTable& t, const std::string& key, const Vec3& fallback) {
   const Vec3 v = t.vec3(key, "-", fallback);
   if (v.norm() == 0.0) t.fail(key, "= [0, 0, 0] is not allowed: a direction must be non-zero");
   return v.normalized();
+}
+
+/// The upper end of a range given as two keys (rmin, rmax): refused below the lower end, with both values.
+void at_least(SceneTable& t, const char* key, double value, const char* lo_key, double lo, const char* unit) {
+  if (value < lo)
+    t.fail(key, "= " + number_text(value) + " is out of range: allowed >= " + lo_key + " = " + number_text(lo) + " [" + unit + "]");
 }
 
 void read_material(SceneTable& root, Scene& s) {
@@ -60,7 +67,7 @@ void read_balls(SceneTable& root, Scene& s) {
     }
     ps.rmin = p.number("rmin", Range::positive("m"));
     ps.rmax = p.number("rmax", Range::positive("m"));
-    if (ps.rmax < ps.rmin) p.fail("rmax", "= " + std::to_string(ps.rmax) + " is out of range: allowed >= rmin [m]");
+    at_least(p, "rmax", ps.rmax, "rmin", ps.rmin, "m");
     ps.count = p.integer("count", 0, 50'000'000, 0);
     ps.porosity = p.number("porosity", Range{0.0, 1.0, true, true, "-"}, ps.count > 0 ? 0.36 : -1.0);
     if (ps.porosity < 0.0) p.fail("porosity", "is missing: give porosity in (0, 1) or a ball count");
@@ -89,11 +96,7 @@ void read_balls(SceneTable& root, Scene& s) {
       pr.angle = t->number("angle", Range{0.0, 180.0, false, true, "deg"}, 60.0) * M_PI / 180.0;
       pr.r_min = t->number("r_insert_min", Range::positive("m"));
       pr.r_max = t->number("r_insert_max", Range::positive("m"));
-      if (pr.r_max < pr.r_min) {
-        std::ostringstream msg;
-        msg << "= " << pr.r_max << " is out of range: allowed >= r_insert_min = " << pr.r_min << " [m]";
-        t->fail("r_insert_max", msg.str());
-      }
+      at_least(*t, "r_insert_max", pr.r_max, "r_insert_min", pr.r_min, "m");
       pr.max_attempts = t->integer("max_attempts", 1, INT64_MAX, 1'000'000);
       pr.max_iterations = static_cast<int>(t->integer("max_iterations", 1, 10000, ps.max_iterations));
       t->finish();
@@ -125,7 +128,7 @@ void read_walls(SceneTable& root, Scene& s) {
     Wall w;
     w.name = t.string("name", {});
     for (const Wall& o : s.walls)
-      if (o.name == w.name) t.fail("name", "= \"" + w.name + "\" is not allowed: wall names must be unique");
+      if (o.name == w.name) t.fail("name", "= " + quote(w.name) + " is not allowed: wall names must be unique");
     const std::string type = t.string("type", {"plane", "disc", "rectangle", "cylinder"});
     w.kn = t.number("kn", Range::non_negative("N/m"), 0.0);
     w.ramp_steps = t.integer("ramp_steps", 0, INT64_MAX, 0);
@@ -190,15 +193,15 @@ void read_walls(SceneTable& root, Scene& s) {
     const Wall& w = s.walls[k];
     const std::string at = "walls[" + std::to_string(k) + "].";
     if (!w.area_from.empty() && (!find(w.area_from) || find(w.area_from)->shape != WallShape::Cylinder))
-      throw InputError("scene error: " + at + "area_from = \"" + w.area_from + "\" is not allowed: it must name a cylinder wall");
+      throw InputError("scene error: " + at + "area_from = " + quote(w.area_from) + " is not allowed: it must name a cylinder wall");
     if (!w.overlap_from.empty() && (!find(w.overlap_from) || find(w.overlap_from)->shape == WallShape::Cylinder ||
                                     w.overlap_from == w.name))
-      throw InputError("scene error: " + at + "overlap_from = \"" + w.overlap_from +
-                       "\" is not allowed: it must name another plane, disc or rectangle wall");
+      throw InputError("scene error: " + at + "overlap_from = " + quote(w.overlap_from) +
+                       " is not allowed: it must name another plane, disc or rectangle wall");
     for (int e = 0; e < 2; ++e)
       if (!w.height_from[e].empty() && (!find(w.height_from[e]) || find(w.height_from[e])->shape == WallShape::Cylinder))
-        throw InputError("scene error: " + at + (e ? "height_from_b" : "height_from_a") + " = \"" + w.height_from[e] +
-                         "\" is not allowed: it must name a plane wall");
+        throw InputError("scene error: " + at + (e ? "height_from_b" : "height_from_a") + " = " + quote(w.height_from[e]) +
+                         " is not allowed: it must name a plane wall");
     if (w.servo.on && w.shape != WallShape::Cylinder && w.area == 0.0 && w.area_from.empty() && w.shape == WallShape::Plane)
       throw InputError("scene error: " + at + "servo needs a loaded area: give area > 0 [m^2] or area_from (a cylinder)");
   }
@@ -254,7 +257,7 @@ void read_output(SceneTable& root, Scene& s) {
     bool known = false;
     for (const GroupSpec& gs : s.groups) known = known || gs.name == g;
     for (const BallSpec& b : s.balls.list) known = known || b.group == g;
-    if (!known) o.fail("history_groups", "names \"" + g + "\", which is not a group of this scene");
+    if (!known) o.fail("history_groups", "names " + quote(g) + ", which is not a group of this scene");
   }
   o.finish();
 }
@@ -264,7 +267,7 @@ void read_stops(SceneTable& root, Scene& s) {
     const std::string name = t.string(key, {});
     for (const Wall& w : s.walls)
       if (w.name == name) return name;
-    t.fail(key, "= \"" + name + "\" is not allowed: it must name a wall of this scene");
+    t.fail(key, "= " + quote(name) + " is not allowed: it must name a wall of this scene");
   };
   for (SceneTable t : root.tables("stop")) {
     StopRule r;
@@ -422,7 +425,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
 
 Scene load_scene(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw InputError("scene error: cannot open scene file \"" + path + "\"");
+  if (!in) throw InputError("scene error: cannot open scene file " + quote(path));
   std::stringstream buf;
   buf << in.rdbuf();
   return parse_scene(buf.str(), path);
@@ -465,7 +468,7 @@ void check_enclosed(const Simulation& sim) {
       }
       if (behind > 0.0) {
         std::ostringstream msg;
-        msg << "scene error: walls[" << k << "] (\"" << w.name << "\") does not enclose the balls: ball " << i
+        msg << "scene error: walls[" << k << "] (" << quote(w.name) << ") does not enclose the balls: ball " << i
             << " has its centre " << behind << " m on the far side of it (allowed: every centre on the balls' side)";
         throw InputError(msg.str());
       }

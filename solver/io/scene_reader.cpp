@@ -4,15 +4,9 @@
 #include <cmath>
 #include <sstream>
 
-namespace bpm {
+#include "core/text.hpp"
 
-namespace {
-std::string num_text(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-}  // namespace
+namespace bpm {
 
 bool Range::contains(double v) const {
   if (!std::isfinite(v)) return false;
@@ -24,21 +18,42 @@ bool Range::contains(double v) const {
 std::string Range::describe() const {
   std::string s;
   const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
-  if (has_lo && has_hi) s = std::string(lo_open ? "(" : "[") + num_text(lo) + ", " + num_text(hi) + (hi_open ? ")" : "]");
-  else if (has_lo) s = std::string(lo_open ? "> " : ">= ") + num_text(lo);
-  else if (has_hi) s = std::string(hi_open ? "< " : "<= ") + num_text(hi);
+  if (has_lo && has_hi) s = std::string(lo_open ? "(" : "[") + number_text(lo) + ", " + number_text(hi) + (hi_open ? ")" : "]");
+  else if (has_lo) s = std::string(lo_open ? "> " : ">= ") + number_text(lo);
+  else if (has_hi) s = std::string(hi_open ? "< " : "<= ") + number_text(hi);
   else s = "any finite number";
   if (*unit) s += std::string(" [") + unit + "]";
   return s;
 }
 
+std::string Range::wanted() const {
+  return std::isfinite(lo) || std::isfinite(hi) ? "a number " + describe() : "a finite number" + (*unit ? std::string(" [") + unit + "]" : "");
+}
+
 std::string node_text(const toml::node& n) {
+  if (n.is_string()) return quote(*n.value<std::string>());
+  if (n.is_table()) return "a table";
   std::ostringstream s;
-  if (n.is_string()) s << '"' << *n.value<std::string>() << '"';
-  else if (n.is_table()) s << "a table";
-  else if (n.is_array()) s << "an array";
+  if (n.is_floating_point()) return number_text(*n.value<double>());
+  if (n.is_array()) s << toml::toml_formatter(*n.as_array(), toml::format_flags::none);
   else n.visit([&](auto&& v) { s << v; });
-  return s.str();
+  return printable(s.str());
+}
+
+std::string type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a floating-point number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array of " + std::to_string(n.as_array()->size());
+    case toml::node_type::table: return "a table";
+    default: return "a date or time";
+  }
+}
+
+void SceneTable::wrong_type(const std::string& key, const toml::node& n, const std::string& want) const {
+  fail(key, "= " + node_text(n) + " has the wrong type: " + type_name(n) + " where " + want + " is expected");
 }
 
 void SceneTable::fail(const std::string& key, const std::string& what) const {
@@ -54,10 +69,10 @@ const toml::node* SceneTable::get(const std::string& key) {
 
 double SceneTable::number(const std::string& key, const Range& r) {
   const toml::node* n = get(key);
-  if (!n) fail(key, "is missing: a number " + r.describe() + " is required");
+  if (!n) fail(key, "is missing: " + r.wanted() + " is required");
   std::optional<double> v = n->is_integer() ? std::optional<double>(static_cast<double>(*n->value<std::int64_t>()))
                                             : n->value<double>();
-  if (!v || n->is_boolean()) fail(key, "= " + node_text(*n) + " has the wrong type: expected a number " + r.describe());
+  if (!v || n->is_boolean()) wrong_type(key, *n, r.wanted());
   if (!r.contains(*v)) fail(key, "= " + node_text(*n) + " is out of range: allowed " + r.describe());
   return *v;
 }
@@ -70,7 +85,7 @@ std::int64_t SceneTable::integer(const std::string& key, std::int64_t lo, std::i
   const toml::node* n = get(key);
   const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   if (!n) fail(key, "is missing: an integer in " + range + " is required");
-  if (!n->is_integer()) fail(key, "= " + node_text(*n) + " has the wrong type: expected an integer in " + range);
+  if (!n->is_integer()) wrong_type(key, *n, "an integer in " + range);
   const std::int64_t v = *n->value<std::int64_t>();
   if (v < lo || v > hi) fail(key, "= " + node_text(*n) + " is out of range: allowed " + range);
   return v;
@@ -83,22 +98,22 @@ std::int64_t SceneTable::integer(const std::string& key, std::int64_t lo, std::i
 bool SceneTable::boolean(const std::string& key, bool fallback) {
   const toml::node* n = get(key);
   if (!n) return fallback;
-  if (!n->is_boolean()) fail(key, "= " + node_text(*n) + " has the wrong type: expected true or false");
+  if (!n->is_boolean()) wrong_type(key, *n, "true or false");
   return *n->value<bool>();
 }
 
 std::string SceneTable::string(const std::string& key, const std::vector<std::string>& allowed) {
   const toml::node* n = get(key);
   std::string list;
-  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + quote(a);
   const std::string want = allowed.empty() ? "a string" : "one of " + list;
   if (!n) fail(key, "is missing: " + want + " is required");
-  if (!n->is_string()) fail(key, "= " + node_text(*n) + " has the wrong type: expected " + want);
+  if (!n->is_string()) wrong_type(key, *n, want);
   const std::string v = *n->value<std::string>();
   if (!allowed.empty()) {
     bool ok = false;
     for (const auto& a : allowed) ok = ok || a == v;
-    if (!ok) fail(key, "= \"" + v + "\" is not allowed: expected " + want);
+    if (!ok) fail(key, "= " + quote(v) + " is not allowed: expected " + want);
   }
   return v;
 }
@@ -113,13 +128,16 @@ Vec3 SceneTable::vec3(const std::string& key, const char* unit) {
   const std::string want = std::string("an array of three numbers [") + unit + "]";
   if (!n) fail(key, "is missing: " + want + " is required");
   const toml::array* a = n->as_array();
-  if (!a || a->size() != 3) fail(key, "= " + node_text(*n) + " has the wrong type: expected " + want);
+  if (!a) wrong_type(key, *n, want);
+  if (a->size() != 3) fail(key, "= " + node_text(*n) + " has length " + std::to_string(a->size()) + ": expected " + want);
   Vec3 v;
   for (int c = 0; c < 3; ++c) {
     const toml::node& e = *a->get(c);
+    const std::string at = key + "[" + std::to_string(c) + "]";
     std::optional<double> x = e.is_integer() ? std::optional<double>(static_cast<double>(*e.value<std::int64_t>()))
                                              : e.value<double>();
-    if (!x || !std::isfinite(*x)) fail(key, "[" + std::to_string(c) + "] = " + node_text(e) + " is not a finite number");
+    if (!x || e.is_boolean()) wrong_type(at, e, std::string("a finite number [") + unit + "]");
+    if (!std::isfinite(*x)) fail(at, "= " + node_text(e) + " is not a finite number");
     v[c] = *x;
   }
   return v;
@@ -134,12 +152,12 @@ std::vector<double> SceneTable::numbers(const std::string& key, const Range& r) 
   std::vector<double> out;
   if (!n) return out;
   const toml::array* a = n->as_array();
-  if (!a) fail(key, "= " + node_text(*n) + " has the wrong type: expected an array of numbers " + r.describe());
+  if (!a) wrong_type(key, *n, "an array of numbers " + r.describe());
   for (std::size_t k = 0; k < a->size(); ++k) {
     const toml::node& e = *a->get(k);
     std::optional<double> x = e.is_integer() ? std::optional<double>(static_cast<double>(*e.value<std::int64_t>()))
                                              : e.value<double>();
-    if (!x) fail(key + "[" + std::to_string(k) + "]", "= " + node_text(e) + " has the wrong type: expected a number");
+    if (!x || e.is_boolean()) wrong_type(key + "[" + std::to_string(k) + "]", e, r.wanted());
     if (!r.contains(*x)) fail(key + "[" + std::to_string(k) + "]", "= " + node_text(e) + " is out of range: allowed " + r.describe());
     out.push_back(*x);
   }
@@ -151,10 +169,10 @@ std::vector<std::string> SceneTable::strings(const std::string& key) {
   std::vector<std::string> out;
   if (!n) return out;
   const toml::array* a = n->as_array();
-  if (!a) fail(key, "= " + node_text(*n) + " has the wrong type: expected an array of strings");
+  if (!a) wrong_type(key, *n, "an array of strings");
   for (std::size_t k = 0; k < a->size(); ++k) {
     const toml::node& e = *a->get(k);
-    if (!e.is_string()) fail(key + "[" + std::to_string(k) + "]", "= " + node_text(e) + " has the wrong type: expected a string");
+    if (!e.is_string()) wrong_type(key + "[" + std::to_string(k) + "]", e, "a string");
     out.push_back(*e.value<std::string>());
   }
   return out;
@@ -166,10 +184,10 @@ std::vector<std::int64_t> SceneTable::integers(const std::string& key, std::int6
   if (!n) return out;
   const toml::array* a = n->as_array();
   const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-  if (!a) fail(key, "= " + node_text(*n) + " has the wrong type: expected an array of integers in " + range);
+  if (!a) wrong_type(key, *n, "an array of integers in " + range);
   for (std::size_t k = 0; k < a->size(); ++k) {
     const toml::node& e = *a->get(k);
-    if (!e.is_integer()) fail(key + "[" + std::to_string(k) + "]", "= " + node_text(e) + " has the wrong type: expected an integer");
+    if (!e.is_integer()) wrong_type(key + "[" + std::to_string(k) + "]", e, "an integer in " + range);
     const std::int64_t v = *e.value<std::int64_t>();
     if (v < lo || v > hi) fail(key + "[" + std::to_string(k) + "]", "= " + node_text(e) + " is out of range: allowed " + range);
     out.push_back(v);
@@ -180,7 +198,7 @@ std::vector<std::int64_t> SceneTable::integers(const std::string& key, std::int6
 SceneTable SceneTable::table(const std::string& key) {
   const toml::node* n = get(key);
   if (!n) fail(key, "is missing: a table is required");
-  if (!n->is_table()) fail(key, "= " + node_text(*n) + " has the wrong type: expected a table");
+  if (!n->is_table()) wrong_type(key, *n, "a table");
   return SceneTable(n->as_table(), key_path(key));
 }
 
@@ -197,10 +215,10 @@ std::vector<SceneTable> SceneTable::tables(const std::string& key) {
   std::vector<SceneTable> out;
   if (!n) return out;
   const toml::array* a = n->as_array();
-  if (!a) fail(key, "= " + node_text(*n) + " has the wrong type: expected an array of tables ([[" + key + "]])");
+  if (!a) wrong_type(key, *n, "an array of tables ([[" + key + "]])");
   for (std::size_t k = 0; k < a->size(); ++k) {
     const toml::table* t = a->get(k)->as_table();
-    if (!t) fail(key + "[" + std::to_string(k) + "]", "has the wrong type: expected a table");
+    if (!t) wrong_type(key + "[" + std::to_string(k) + "]", *a->get(k), "a table");
     out.emplace_back(t, key_path(key) + "[" + std::to_string(k) + "]");
   }
   return out;
@@ -213,7 +231,7 @@ void SceneTable::finish() const {
     if (read_.count(key)) continue;
     std::string allowed;
     for (const auto& r : read_) allowed += (allowed.empty() ? "" : ", ") + r;
-    fail(key, "is not a known key (allowed here: " + (allowed.empty() ? std::string("none") : allowed) + ")");
+    fail(printable(key), "is not a known key (allowed here: " + (allowed.empty() ? std::string("none") : allowed) + ")");
   }
 }
 

@@ -27,6 +27,8 @@ struct Range {
   static Range any(const char* unit) { return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), false, false, unit}; }
   bool contains(double v) const;
   std::string describe() const;
+  /// "a number " + describe(), or "a finite number [unit]" when unbounded.
+  std::string wanted() const;
 };
 
 class SceneTable {
@@ -59,6 +61,8 @@ class SceneTable {
   void finish() const;
 
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  /// Refusal of a value of the wrong type: its text, its type and `want`, what the key takes.
+  [[noreturn]] void wrong_type(const std::string& key, const toml::node& n, const std::string& want) const;
 
  private:
   const toml::node* get(const std::string& key);
@@ -68,7 +72,9 @@ class SceneTable {
   std::set<std::string> read_;
 };
 
-/// Text of a TOML node for messages.
+/// Text of a TOML node for messages, escaped and shortened (core/text.hpp).
 std::string node_text(const toml::node& n);
+/// "a string", "an integer", "an array of 2", ...: what a node is, for messages.
+std::string type_name(const toml::node& n);
 
 }  // namespace bpm

@@ -3,11 +3,13 @@
 
 #include <fstream>
 
+#include "core/text.hpp"
+
 namespace bpm {
 
 void write_vtk(const std::string& path, const Simulation& sim) {
   std::ofstream o(path);
-  if (!o) throw InputError("output error: cannot create \"" + path + "\"");
+  if (!o) throw InputError("output error: cannot create " + quote(path));
   o.precision(9);
   const Balls& b = sim.balls;
   const std::size_t n = b.size(), nb = sim.bonds.size();
@@ -27,7 +29,7 @@ void write_vtk(const std::string& path, const Simulation& sim) {
   o << "CELL_DATA " << n + nb << "\nSCALARS bond_intact int 1\nLOOKUP_TABLE default\n";
   for (std::size_t i = 0; i < n; ++i) o << "-1\n";  // vertices are balls, not bonds
   for (const ParallelBond& pb : sim.bonds) o << static_cast<int>(pb.intact) << '\n';
-  if (!o) throw std::runtime_error("output error: writing \"" + path + "\" failed");
+  if (!o) throw std::runtime_error("output error: writing " + quote(path) + " failed");
 }
 
 }  // namespace bpm

@@ -15,6 +15,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include "core/text.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/vtk.hpp"
 
@@ -103,10 +104,9 @@ std::ifstream read_checkpoint_file(const std::string& path, const char (&magic)[
   in.read(m, sizeof m);
   in.read(reinterpret_cast<char*>(&h), sizeof h);
   if (!in || std::string(m, 8) != std::string(magic, 8))
-    throw InputError("restart error: \"" + path + "\" is not a " + kind + " of this bpm version; delete it or run with --fresh");
+    throw InputError("restart error: " + quote(path) + " is not a " + kind + " of this bpm version; delete it or run with --fresh");
   if (h != hash)
-    throw InputError("restart error: " + kind + " \"" + path +
-                     "\" was written for a different scene text; delete it or run with --fresh");
+    throw InputError("restart error: " + kind + " " + quote(path) + " was written for a different scene text; delete it or run with --fresh");
   return in;
 }
 
@@ -133,7 +133,7 @@ OutputCounters load_checkpoint(const std::string& path, std::uint64_t hash, Simu
   in.read(reinterpret_cast<char*>(&c), sizeof c);
   sim.load_state(in);
   for (StopRule& r : stops) in.read(reinterpret_cast<char*>(&r.peak), sizeof r.peak), in.read(reinterpret_cast<char*>(&r.h0), sizeof r.h0);
-  if (!in) throw InputError("restart error: checkpoint \"" + path + "\" is truncated");
+  if (!in) throw InputError("restart error: checkpoint " + quote(path) + " is truncated");
   wall.earlier = read_wall_time(in);
   return c;
 }
@@ -163,11 +163,11 @@ GenesisCheckpoint genesis_checkpoint(const std::string& path, std::uint64_t hash
     in.read(reinterpret_cast<char*>(&st.round), sizeof st.round);
     in.read(reinterpret_cast<char*>(&st.rep), sizeof st.rep);
     in.read(reinterpret_cast<char*>(&n), sizeof n);
-    if (!in || n > (1ULL << 40)) throw InputError("restart error: genesis checkpoint \"" + path + "\" is truncated");
+    if (!in || n > (1ULL << 40)) throw InputError("restart error: genesis checkpoint " + quote(path) + " is truncated");
     st.floaters.resize(n);
     in.read(reinterpret_cast<char*>(st.floaters.data()), static_cast<std::streamsize>(n * sizeof(Index)));
     sim.load_state(in);
-    if (!in) throw InputError("restart error: genesis checkpoint \"" + path + "\" is truncated");
+    if (!in) throw InputError("restart error: genesis checkpoint " + quote(path) + " is truncated");
     wall.earlier = read_wall_time(in);
     return true;
   };
@@ -234,18 +234,18 @@ void check_output_paths(const Scene& scene, const RunOptions& options) {
   for (const auto& [key, path] : outputs) {
     for (const auto& [what, input] : inputs)
       if (same_file(path, input))
-        throw InputError("scene error: " + key + " = \"" + path + "\" is " + what + "; an output may not overwrite an input");
+        throw InputError("scene error: " + key + " = " + quote(path) + " is " + what + "; an output may not overwrite an input");
     const ExistingOutput e = probe_output(path);
     if (!e.exists || options.fresh) continue;
     if (!e.ours)
-      throw InputError("output error: " + key + " = \"" + path + "\" exists and is not a bpm output; it is left as it is "
+      throw InputError("output error: " + key + " = " + quote(path) + " exists and is not a bpm output; it is left as it is "
                        "(choose another " + key + ", or run with --fresh to replace it)");
     if (e.scene_text != scene.text)
-      throw InputError("output error: " + key + " = \"" + path + "\" holds a run of another scene text; it is left as it is "
+      throw InputError("output error: " + key + " = " + quote(path) + " holds a run of another scene text; it is left as it is "
                        "(run with --fresh to replace it)");
   }
   if (outputs.size() > 1 && same_file(outputs[0].second, outputs[1].second))
-    throw InputError("scene error: output.sample = \"" + scene.output.sample + "\" is output.file");
+    throw InputError("scene error: output.sample = " + quote(scene.output.sample) + " is output.file");
 }
 
 volatile std::sig_atomic_t g_signal = 0;  ///< SIGINT or SIGTERM received while cycling
@@ -277,10 +277,10 @@ class OutputLock {
   explicit OutputLock(const std::string& output) : path_(output + ".lock") {
     fd_ = ::open(path_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
     if (fd_ < 0)
-      throw InputError("output error: cannot create \"" + path_ + "\": " + std::strerror(errno) + " (output.file's folder must exist)");
+      throw InputError("output error: cannot create " + quote(path_) + ": " + std::strerror(errno) + " (output.file's folder must exist)");
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd_);
-      throw InputError("output error: \"" + output + "\" is being written by another bpm process (it holds \"" + path_ + "\")");
+      throw InputError("output error: " + quote(output) + " is being written by another bpm process (it holds " + quote(path_) + ")");
     }
   }
   ~OutputLock() { ::close(fd_); }

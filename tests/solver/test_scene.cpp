@@ -96,6 +96,30 @@ TEST_CASE("bad scenes are refused with the key, the value and the allowed range"
   CHECK_THAT(e, Contains("timestep.value") && Contains("missing"));
 }
 
+TEST_CASE("refusals show the value as the file holds it: escaped, shortened, its type and length", "[scene]") {
+  using Catch::Matchers::Contains;
+  std::string e = error_of(with("point = [0.0, 0.0, -2.5e-4]", "point = [0.0, \"0.0\", -2.5e-4]"));
+  CHECK_THAT(e, Contains("walls[0].point[1] = \"0.0\" has the wrong type: a string where a finite number [m] is expected"));
+  e = error_of(with("normal = [0.0, 0.0, 1.0]", "normal = [0.0, 1.0]"));
+  CHECK_THAT(e, Contains("walls[0].normal = [ 0.0, 1.0 ] has length 2: expected an array of three numbers"));
+  e = error_of(with("type = \"plane\"", "type = \"pl\u200Bane\""));  // a zero-width space
+  CHECK_THAT(e, Contains("walls[0].type = \"pl\\u200Bane\" is not allowed"));
+  e = error_of(with("progress = false", "history_groups = [\"a\\u0001b\"]"));
+  CHECK_THAT(e, Contains("output.history_groups names \"a\\x01b\", which is not a group"));
+  e = error_of(with("type = \"plane\"", "type = \"" + std::string(100000, 'p') + "\""));
+  CHECK_THAT(e, Contains("walls[0].type = \"" + std::string(100, 'p') + "...\" (100000 bytes) is not allowed"));
+  CHECK(e.size() < 300);
+  e = error_of(with("damping = 0.7", "damping = 1.0000001"));  // in full, not to six digits
+  CHECK_THAT(e, Contains("material.damping = 1.0000001 is out of range"));
+  e = error_of(with("[output]", "[[groups]]\nname = \"g\"\nshape = \"cylinder_shell\"\ninner = 0.0\nouter = 1.0\nz_lo = 0.0\n[output]"));
+  CHECK_THAT(e, Contains("groups[0].z_hi is missing: a finite number [m] is required"));
+  e = error_of(with("source = \"list\"", "source = \"packing\"\n[balls.packing]\nregion = \"box\"\nlo = [0.0, 0.0, 0.0]\n"
+                                          "hi = [1e-3, 1e-3, 1e-3]\nrmin = 1e-6\nrmax = 1e-7\nporosity = 0.4\n[balls.x]"));
+  CHECK_THAT(e, Contains("balls.packing.rmax = 1e-07 is out of range: allowed >= rmin = 1e-06 [m]"));
+  e = error_of(with("steps = 100", "steps = 1.5"));
+  CHECK_THAT(e, Contains("run.steps = 1.5 has the wrong type: a floating-point number where an integer in [0, "));
+}
+
 TEST_CASE("the command line refuses a bad scene with exit code 2 and writes no file", "[scene][cli]") {
   namespace fs = std::filesystem;
   const std::string out = bpm::test::scratch("cli_bad.h5"), scene = bpm::test::scratch("cli_bad.toml");
