@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "io/scene.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -25,6 +26,16 @@ void at_least(SceneTable& t, const char* key, double value, const char* lo_key, 
     t.fail(key, "= " + number_text(value) + " is out of range: allowed >= " + lo_key + " = " + number_text(lo) + " [" + unit + "]");
 }
 
+/// A ball group's name, in the order build_simulation gives the groups their bits (balls.list
+/// groups first, then [[groups]]): refused at key once the scene would need more than kMaxGroups.
+void count_group(SceneTable& t, const char* key, const std::string& name, std::vector<std::string>& names) {
+  if (name.empty() || std::find(names.begin(), names.end(), name) != names.end()) return;
+  if (names.size() == kMaxGroups)
+    t.fail(key, "= " + quote(name) + " is one group too many: allowed at most " + std::to_string(kMaxGroups) +
+                    " ball groups (the names of [[groups]] and of balls.list groups together)");
+  names.push_back(name);
+}
+
 void read_material(SceneTable& root, Scene& s) {
   SceneTable m = root.table("material");
   s.contact.density = m.number("density", Range::positive("kg/m^3"));
@@ -46,7 +57,7 @@ void read_material(SceneTable& root, Scene& s) {
   m.finish();
 }
 
-void read_balls(SceneTable& root, Scene& s) {
+void read_balls(SceneTable& root, Scene& s, std::vector<std::string>& groups) {
   SceneTable b = root.table("balls");
   const std::string src = b.string("source", {"packing", "list", "file"});
   if (src == "packing") {
@@ -112,6 +123,7 @@ void read_balls(SceneTable& root, Scene& s) {
       bs.w = e.vec3("w", "rad/s", Vec3::Zero());
       bs.fixed = e.boolean("fixed", false);
       bs.group = e.string("group", {}, "");
+      count_group(e, "group", bs.group, groups);
       e.finish();
       s.balls.list.push_back(bs);
     }
@@ -207,10 +219,11 @@ void read_walls(SceneTable& root, Scene& s) {
   }
 }
 
-void read_groups(SceneTable& root, Scene& s) {
+void read_groups(SceneTable& root, Scene& s, std::vector<std::string>& names) {
   for (SceneTable t : root.tables("groups")) {
     GroupSpec g;
     g.name = t.string("name", {});
+    count_group(t, "name", g.name, names);
     const std::string shape = t.string("shape", {"box", "sphere", "cylinder_shell", "ids"});
     if (shape == "box") {
       g.shape = GroupSpec::Shape::Box;
@@ -371,7 +384,8 @@ Scene parse_scene(const std::string& text, const std::string& path) {
     t->finish();
   }
   read_material(root, s);
-  read_balls(root, s);
+  std::vector<std::string> groups;  // ball group names, counted against kMaxGroups
+  read_balls(root, s, groups);
   if (auto b = root.optional_table("bonds")) {
     s.bonds_install = b->string("install", {"none", "touching"});
     s.bond_gap = b->number("gap", Range::non_negative("-"), 1e-6);
@@ -402,7 +416,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   }
   read_joints(root, s);
   read_walls(root, s);
-  read_groups(root, s);
+  read_groups(root, s, groups);
   read_output(root, s);
   read_stops(root, s);
   if (auto m = root.optional_table("monitors")) {

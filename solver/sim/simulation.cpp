@@ -29,7 +29,8 @@ inline double wall_contact_stiffness(const Wall& w, double kn_ball) {
 std::uint32_t Simulation::group_bit(const std::string& name) {
   for (std::size_t g = 0; g < group_names.size(); ++g)
     if (group_names[g] == name) return 1u << g;
-  if (group_names.size() >= 32) throw InputError("too many ball groups (at most 32): " + name);
+  if (group_names.size() >= kMaxGroups)  // parse_scene refuses such scenes first
+    throw InputError("too many ball groups (at most " + std::to_string(kMaxGroups) + "): " + name);
   group_names.push_back(name);
   return 1u << (group_names.size() - 1);
 }

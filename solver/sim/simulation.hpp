@@ -23,6 +23,9 @@
 
 namespace bpm {
 
+/// Ball groups a simulation can tell apart: one bit each of a ball's 32-bit group mask.
+constexpr std::size_t kMaxGroups = 32;
+
 struct TimestepControl {
   bool fixed = false;       ///< true: dt stays at `value`
   double value = 0.0;       ///< fixed dt [s]
@@ -86,7 +89,7 @@ class Simulation {
   int wall_index(const std::string& name) const;
   /// Loaded area of a wall for its stress [m^2].
   double wall_area(const Wall& w) const;
-  /// Bit of a group name (adds it if new).
+  /// Bit of a group name (adds it if new; at most kMaxGroups).
   std::uint32_t group_bit(const std::string& name);
   /// Throws InstabilityError if a ball position or velocity is not finite.
   void check_finite() const;

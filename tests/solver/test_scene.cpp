@@ -120,6 +120,19 @@ TEST_CASE("refusals show the value as the file holds it: escaped, shortened, its
   CHECK_THAT(e, Contains("run.steps = 1.5 has the wrong type: a floating-point number where an integer in [0, "));
 }
 
+TEST_CASE("more than 32 ball groups are refused at parse time, at the key of the 33rd name", "[scene]") {
+  using Catch::Matchers::Contains;
+  std::string groups;
+  for (int k = 0; k < 32; ++k) groups += "[[groups]]\nname = \"g" + std::to_string(k) + "\"\nshape = \"ids\"\nids = [0]\n";
+  CHECK(error_of(with("[output]", groups + "[output]")).empty());
+  // a name given twice is one group
+  CHECK(error_of(with("[output]", groups + "[[groups]]\nname = \"g0\"\nshape = \"ids\"\nids = [1]\n[output]")).empty());
+  // a balls.list group takes the first bit, so g31 is the 33rd group
+  std::string text = with("radius = 2.5e-4\n[[balls.list]]", "radius = 2.5e-4\ngroup = \"L\"\n[[balls.list]]");
+  text.replace(text.find("[output]"), 8, groups + "[output]");
+  CHECK_THAT(error_of(text), Contains("scene error: groups[31].name = \"g31\" is one group too many: allowed at most 32"));
+}
+
 TEST_CASE("the command line refuses a bad scene with exit code 2 and writes no file", "[scene][cli]") {
   namespace fs = std::filesystem;
   const std::string out = bpm::test::scratch("cli_bad.h5"), scene = bpm::test::scratch("cli_bad.toml");
