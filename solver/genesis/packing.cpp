@@ -26,9 +26,13 @@ Vec3 Region::random_point(Rng& rng, double margin) const {
   return centre + Vec3(px, py, rng.uniform(-0.5 * height + margin, 0.5 * height - margin));
 }
 
-std::int64_t ball_count_for_porosity(double volume, double porosity, double rmin, double rmax) {
+double ball_count_exact(double volume, double porosity, double rmin, double rmax) {
   const double er3 = rmax > rmin ? (std::pow(rmax, 4) - std::pow(rmin, 4)) / (4.0 * (rmax - rmin)) : rmin * rmin * rmin;
-  return static_cast<std::int64_t>(std::llround(volume * (1.0 - porosity) / (4.0 / 3.0 * M_PI * er3)));
+  return volume * (1.0 - porosity) / (4.0 / 3.0 * M_PI * er3);
+}
+
+std::int64_t ball_count_for_porosity(double volume, double porosity, double rmin, double rmax) {
+  return static_cast<std::int64_t>(std::llround(ball_count_exact(volume, porosity, rmin, rmax)));
 }
 
 std::vector<Index> spatial_sort(Balls& balls) {

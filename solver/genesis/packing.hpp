@@ -82,6 +82,8 @@ struct PackingReport {
 
 /// Number of balls of a uniform radius distribution filling volume V at porosity n:
 /// N = V (1 - n) / (4/3 pi E[R^3]), E[R^3] = (Rmax^4 - Rmin^4) / (4 (Rmax - Rmin)) (physics.md 8).
+/// ball_count_exact is N unrounded (any size: parse_scene bounds it), ball_count_for_porosity rounded.
+double ball_count_exact(double volume, double porosity, double rmin, double rmax);
 std::int64_t ball_count_for_porosity(double volume, double porosity, double rmin, double rmax);
 
 /// Where a genesis stands at the end of one of its stages (steps 1-3): 1 packed and settled, 2

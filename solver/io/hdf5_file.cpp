@@ -477,8 +477,8 @@ struct QuietHdf5 {
   ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func, data); }
 };
 
-/// Sample files above this many balls are refused before anything is allocated (the cap of a packing's count).
-constexpr hsize_t kMaxSampleBalls = 50'000'000;
+/// Sample files above this many balls are refused before anything is allocated.
+constexpr hsize_t kMaxSampleBalls = kMaxBalls;
 
 /// Read numeric dataset `name` of shape (n) (cols 0) or (n, cols), checked before allocating.
 std::vector<double> read_checked(hid_t f, const std::string& where, const char* name, hsize_t cols) {

@@ -2,6 +2,7 @@
 #include "io/scene.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -24,6 +25,13 @@ Vec3 unit(SceneTable& t, const std::string& key, const Vec3& fallback) {
 void at_least(SceneTable& t, const char* key, double value, const char* lo_key, double lo, const char* unit) {
   if (value < lo)
     t.fail(key, "= " + number_text(value) + " is out of range: allowed >= " + lo_key + " = " + number_text(lo) + " [" + unit + "]");
+}
+
+/// A ball count of any size for messages, to three digits.
+std::string count_text(double n) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", n);
+  return buf;
 }
 
 /// A ball group's name, in the order build_simulation gives the groups their bits (balls.list
@@ -79,9 +87,17 @@ void read_balls(SceneTable& root, Scene& s, std::vector<std::string>& groups) {
     ps.rmin = p.number("rmin", Range::positive("m"));
     ps.rmax = p.number("rmax", Range::positive("m"));
     at_least(p, "rmax", ps.rmax, "rmin", ps.rmin, "m");
-    ps.count = p.integer("count", 0, 50'000'000, 0);
+    ps.count = p.integer("count", 0, kMaxBalls, 0);
     ps.porosity = p.number("porosity", Range{0.0, 1.0, true, true, "-"}, ps.count > 0 ? 0.36 : -1.0);
     if (ps.porosity < 0.0) p.fail("porosity", "is missing: give porosity in (0, 1) or a ball count");
+    if (ps.count == 0) {  // the count from the porosity is bounded as count itself is
+      const double n = ball_count_exact(ps.region.volume(), ps.porosity, ps.rmin, ps.rmax);
+      if (!(n <= static_cast<double>(kMaxBalls)))
+        p.fail("porosity", "= " + number_text(ps.porosity) + " with rmin = " + number_text(ps.rmin) + ", rmax = " +
+                               number_text(ps.rmax) + " [m] in a region of " + number_text(ps.region.volume()) +
+                               " m^3 gives " + count_text(n) + " balls (corrected eq 4.1): allowed at most " +
+                               std::to_string(kMaxBalls) + " (larger radii, a higher porosity or a smaller region)");
+    }
     ps.seed = static_cast<std::uint64_t>(p.integer("seed", 0, INT64_MAX, static_cast<std::int64_t>(s.seed)));
     ps.stages = static_cast<int>(p.integer("stages", 1, 1000, 8));
     ps.steps_per_stage = p.integer("steps_per_stage", 1, 100'000'000, 400);
@@ -101,7 +117,7 @@ void read_balls(SceneTable& root, Scene& s, std::vector<std::string>& groups) {
         p.fail("isotropic_stress", msg.str());
       }
       pr.target_porosity = t->number("target_porosity", Range{0.0, 1.0, true, true, "-"}, 0.0);
-      pr.count = t->integer("count", 1, 50'000'000, 0);
+      pr.count = t->integer("count", 1, kMaxBalls, 0);
       if (pr.target_porosity == 0.0 && pr.count == 0)
         t->fail("target_porosity", "is missing: give target_porosity in (0, 1) or a count of balls to insert");
       pr.angle = t->number("angle", Range{0.0, 180.0, false, true, "deg"}, 60.0) * M_PI / 180.0;

@@ -120,6 +120,21 @@ TEST_CASE("refusals show the value as the file holds it: escaped, shortened, its
   CHECK_THAT(e, Contains("run.steps = 1.5 has the wrong type: a floating-point number where an integer in [0, "));
 }
 
+TEST_CASE("a packing's ball count from its porosity is bounded as count is", "[scene]") {
+  using Catch::Matchers::Contains;
+  auto packing = [](const std::string& keys) {
+    return with("source = \"list\"", "source = \"packing\"\n[balls.packing]\nregion = \"box\"\nlo = [0.0, 0.0, 0.0]\n"
+                                       "hi = [1e-3, 1e-3, 1e-3]\n" + keys + "\n[balls.dummy]");
+  };
+  // corrected eq 4.1 gives 1.43e17 balls: bounded as count is, before anything is allocated
+  std::string e = error_of(packing("rmin = 1e-9\nrmax = 1e-9\nporosity = 0.4"));
+  CHECK_THAT(e, Contains("scene error: balls.packing.porosity = 0.4 with rmin = 1e-09, rmax = 1e-09") &&
+                    Contains("gives 1.43e+17 balls") && Contains("at most 50000000"));
+  e = error_of(packing("rmin = 1e-300\nrmax = 1e-300\nporosity = 0.4"));  // r^3 underflows: infinitely many
+  CHECK_THAT(e, Contains("balls.packing.porosity") && Contains("gives inf balls"));
+  CHECK_THAT(error_of(packing("rmin = 1e-5\nrmax = 1e-5\nporosity = 0.4")), Contains("balls.dummy"));  // 1.4e5: allowed
+}
+
 TEST_CASE("more than 32 ball groups are refused at parse time, at the key of the 33rd name", "[scene]") {
   using Catch::Matchers::Contains;
   std::string groups;
