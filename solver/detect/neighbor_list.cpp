@@ -6,6 +6,17 @@
 
 namespace bpm {
 
+double cells_along(double length, double h) {
+  const double c = std::floor(length / h) + 1.0;
+  return std::isfinite(c) ? c : 1.0;
+}
+
+double grid_edge(const Vec3& extent, double h, std::size_t points) {
+  const double cap = 8.0 * static_cast<double>(points) + 64.0;
+  while (cells_along(extent.x(), h) * cells_along(extent.y(), h) * cells_along(extent.z(), h) > cap) h *= 1.5;
+  return h;
+}
+
 bool NeighborList::needs_rebuild(const Balls& balls) const {
   if (force_rebuild || x_ref.size() != balls.size()) return true;
   const double half = 0.5 * skin;
@@ -33,18 +44,15 @@ void NeighborList::rebuild(const Balls& balls, std::vector<Pair>& pairs,
       hi = hi.cwiseMax(balls.x[i]);
       rmax = std::max(rmax, balls.R[i]);
     }
-    double h = 2.0 * rmax + skin;
     const Vec3 ext = hi - lo;
-    // Keep the grid at most ~8 cells per ball (very sparse scenes) to bound memory.
-    while ((std::floor(ext.x() / h) + 1) * (std::floor(ext.y() / h) + 1) * (std::floor(ext.z() / h) + 1) >
-           8.0 * static_cast<double>(n) + 64.0)
-      h *= 1.5;
-    const int nx = static_cast<int>(ext.x() / h) + 1, ny = static_cast<int>(ext.y() / h) + 1,
-              nz = static_cast<int>(ext.z() / h) + 1;
+    const double h = grid_edge(ext, 2.0 * rmax + skin, static_cast<std::size_t>(n));
+    const int nx = static_cast<int>(cells_along(ext.x(), h)), ny = static_cast<int>(cells_along(ext.y(), h)),
+              nz = static_cast<int>(cells_along(ext.z(), h));
     const std::int64_t ncell = static_cast<std::int64_t>(nx) * ny * nz;
     std::vector<Index> cell_of(n);
     std::vector<Index> cell_start(ncell + 1, 0);
-    auto coord = [&](double v, double l, int m) { return std::min(m - 1, static_cast<int>((v - l) / h)); };
+    // in double before the cast: a ball beyond the largest double's reach lies in the last cell
+    auto coord = [&](double v, double l, int m) { return static_cast<int>(std::min<double>(m - 1, std::floor((v - l) / h))); };
     for (std::int64_t i = 0; i < n; ++i) {
       const Vec3& p = balls.x[i];
       const std::int64_t c =

@@ -12,6 +12,13 @@
 
 namespace bpm {
 
+/// Cells of edge h along a length: floor(length / h) + 1, or 1 where that is not finite (a length
+/// beyond the largest double, an infinite h).
+double cells_along(double length, double h);
+/// Edge of a cell grid over a box of this extent for `points` points: at least h, grown until the
+/// grid has at most 8 cells per point + 64, so that its memory follows the points, not the box.
+double grid_edge(const Vec3& extent, double h, std::size_t points);
+
 /// Candidate pair of the Verlet list together with the state of its linear contact.
 struct Pair {
   Index a = 0, b = 0;          ///< ball ids, a < b

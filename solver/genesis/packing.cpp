@@ -80,16 +80,16 @@ struct CellGrid {
   Eigen::Array3i dims;
   std::vector<std::vector<Index>> cells;
 
-  CellGrid(const Vec3& lo_, const Vec3& hi, double h_) : lo(lo_), h(h_) {
-    dims = (((hi - lo) / h).array().floor() + 1.0).cast<int>();
-    cells.resize(static_cast<std::size_t>(dims.prod()));
+  /// Cells of edge at least h_, as many as grid_edge allows for `points` balls.
+  CellGrid(const Vec3& lo_, const Vec3& hi, double h_, std::size_t points) : lo(lo_), h(grid_edge(hi - lo_, h_, points)) {
+    for (int c = 0; c < 3; ++c) dims[c] = static_cast<int>(cells_along(hi[c] - lo[c], h));
+    cells.resize(static_cast<std::size_t>(dims.cast<std::int64_t>().prod()));
   }
-  Eigen::Array3i cell_of(const Vec3& x) const {
-    Eigen::Array3i c = ((x - lo) / h).array().floor().cast<int>();
-    return c.max(0).min(dims - 1);
+  Eigen::Array3i cell_of(const Vec3& x) const {  // clamped in double before the cast
+    return ((x - lo) / h).array().floor().max(0.0).min((dims - 1).cast<double>()).cast<int>();
   }
   std::size_t flat(const Eigen::Array3i& c) const {
-    return static_cast<std::size_t>((c.z() * dims.y() + c.y()) * dims.x() + c.x());
+    return static_cast<std::size_t>((static_cast<std::int64_t>(c.z()) * dims.y() + c.y()) * dims.x() + c.x());
   }
   void add(Index i, const Vec3& x) { cells[flat(cell_of(x))].push_back(i); }
   /// f(j) for the balls of the 27 cells around x, in a fixed order, until f returns false;
@@ -116,7 +116,7 @@ void place_without_overlap(Balls& b, const PackingSpec& spec, double s0, Rng& rn
   const Region& reg = spec.region;
   const Vec3 lo = reg.kind == Region::Kind::Box ? reg.lo : reg.centre - Vec3(reg.radius, reg.radius, 0.5 * reg.height);
   const Vec3 hi = reg.kind == Region::Kind::Box ? reg.hi : reg.centre + Vec3(reg.radius, reg.radius, 0.5 * reg.height);
-  CellGrid grid(lo, hi, 2.0 * s0 * spec.rmax);
+  CellGrid grid(lo, hi, 2.0 * s0 * spec.rmax, b.size());
   for (std::int64_t i = 0; i < n; ++i) {
     b.R[i] = rng.uniform(spec.rmin, spec.rmax);
     for (int attempt = 0;; ++attempt) {
@@ -186,7 +186,7 @@ std::int64_t insert_balls(Simulation& sim, const PorosityReduction& spec, double
     lo = lo.cwiseMin(b.x[i]), hi = hi.cwiseMax(b.x[i]);
   }
   const double h = 2.0 * (rbig + spec.r_max);
-  CellGrid grid(lo - Vec3::Constant(h), hi + Vec3::Constant(h), h);
+  CellGrid grid(lo - Vec3::Constant(h), hi + Vec3::Constant(h), h, b.size());
   for (std::size_t i = 0; i < b.size(); ++i) grid.add(static_cast<Index>(i), b.x[i]);
   const double cos_angle = std::cos(spec.angle);
   auto reached = [&] {

@@ -234,6 +234,7 @@ std::int64_t Simulation::install_joints() {
 }
 
 void Simulation::rebuild_list() {
+  check_finite();  // a ball gone to infinity would have no cell
   if (joints.empty()) {
     neighbors.rebuild(balls, pairs, bonds);
     return;

@@ -63,6 +63,61 @@ TEST_CASE("the Verlet list holds exactly the pairs a brute-force search finds", 
   CHECK(nl.needs_rebuild(b));
 }
 
+TEST_CASE("cell grids stay small however sparse the balls, and take balls 1e308 m apart", "[detect]") {
+  // at most 8 cells per ball + 64, 64-bit counts: a 1 m box of 1e-4 m cells would be 1e12 of them
+  const double h = grid_edge(Vec3(1.0, 1.0, 1.0), 1e-4, 1);
+  CHECK(cells_along(1.0, h) * cells_along(1.0, h) * cells_along(1.0, h) <= 72.0);
+  CHECK(h >= 1e-4);
+  CHECK(cells_along(std::numeric_limits<double>::infinity(), 1e-4) == 1.0);
+  Balls b;
+  b.resize(3);
+  b.x = {Vec3(1e308, 0, 0), Vec3(-1e308, 0, 0), Vec3(-1e308 + 1e-4, 0, 0)};  // span: beyond the largest double
+  b.R = {1e-4, 1e-4, 1e-4};
+  NeighborList nl;
+  std::vector<Pair> pairs;
+  nl.rebuild(b, pairs, {});
+  REQUIRE(pairs.size() == 1);
+  CHECK((pairs[0].a == 1 && pairs[0].b == 2));
+}
+
+TEST_CASE("a packing of one ball in a box of 4e9 or 1e12 of its grid cells is built", "[genesis]") {
+  // the packing's cell grid overflowed an int (SIGSEGV) or asked for 1e12 cells (length_error)
+  for (const char* hi : {"0.16255", "1.0"}) {
+    const std::string text = std::string(R"([run]
+seed = 1
+steps = 1
+[material]
+density = 3400.0
+Ec = 37.9e9
+kn_ks = 1.9
+mu = 0.6
+damping = 0.7
+[balls]
+source = "packing"
+[balls.packing]
+region = "box"
+rmin = 1e-4
+rmax = 1e-4
+count = 1
+lo = [0.0, 0.0, 0.0]
+hi = [)") + hi + ", " + hi + ", " + hi + "]\n[output]\nfile = \"unused.h5\"\nprogress = false\n";
+    Simulation s;
+    build(text, s);
+    CHECK(s.balls.size() == 1);
+  }
+}
+
+TEST_CASE("a ball gone to infinity is an instability at the next list rebuild, not a crash", "[stability]") {
+  Simulation s;
+  thesis_material(s);
+  bpm::test::add_ball(s, Vec3::Zero(), 1e-4);
+  bpm::test::add_ball(s, Vec3(3e-4, 0, 0), 1e-4);
+  s.prepare();
+  s.balls.x[1].x() = std::numeric_limits<double>::infinity();
+  s.neighbors.force_rebuild = true;
+  CHECK_THROWS_AS(s.prepare(), InstabilityError);
+}
+
 TEST_CASE("contact and bond forces conserve linear and angular momentum exactly", "[contact][bond]") {
   Simulation s;
   build(block_scene(bpm::test::scratch("momentum.h5"), 0.1e-3, 0.15e-3, 0.0, 10), s);
