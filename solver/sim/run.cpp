@@ -3,6 +3,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -292,6 +293,17 @@ class OutputLock {
   int fd_ = -1;
 };
 
+/// run.threads, capped at the processors this process may use (a note says so): results are the
+/// same for any thread count, and more threads than processors only cost (libgomp may fail to make them).
+void set_threads(int threads) {
+  if (threads <= 0) return;
+  const int procs = omp_get_num_procs();
+  if (threads > procs)
+    std::fprintf(stderr, "note: run.threads = %d is more than the %d processors this process may use; running %d threads\n",
+                 threads, procs, procs);
+  omp_set_num_threads(std::min(threads, procs));
+}
+
 }  // namespace
 
 std::string checkpoint_path(const Scene& scene) { return scene.output.file + ".ckpt"; }
@@ -299,7 +311,7 @@ std::string genesis_checkpoint_path(const Scene& scene) { return scene.output.fi
 
 RunResult run_scene(const Scene& scene, const RunOptions& options) {
   using clock = std::chrono::steady_clock;
-  if (scene.threads > 0) omp_set_num_threads(scene.threads);
+  set_threads(scene.threads);
   RunClock wall;
   const std::string ckpt = checkpoint_path(scene);
   const std::uint64_t hash = text_hash(scene.text);
