@@ -227,13 +227,22 @@ void OutputFile::open_channels() {
     }
 }
 
-void OutputFile::create(const std::string& path, const Scene& scene, Simulation& sim) {
-  close();
+namespace {
+/// A new HDF5 file in the 1.8 format, whose attributes may exceed 64 KiB (a long scene_text);
+/// `what` names it in the error.
+hid_t create_hdf5(const std::string& path, const std::string& what) {
   hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST);
-  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
   H5Pclose(fapl);
-  if (file_ < 0) throw InputError("output error: cannot create " + quote(path));
+  if (f < 0) throw InputError("output error: cannot create " + what);
+  return f;
+}
+}  // namespace
+
+void OutputFile::create(const std::string& path, const Scene& scene, Simulation& sim) {
+  close();
+  file_ = create_hdf5(path, quote(path));
   write_provenance(file_, scene);
   attr_string(file_, "status", "running");
   std::vector<std::int64_t> grp(sim.group_names.size());
@@ -451,18 +460,23 @@ void OutputFile::close() {
 
 void write_sample(const std::string& path, const Scene& scene, const Simulation& sim) {
   const std::string tmp = path + ".tmp";
-  hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) throw InputError("output error: cannot create sample " + quote(path));
-  write_provenance(f, scene);
-  const Balls& b = sim.balls;
-  write_vec3s(f, "/balls/position", b.x);
-  write_array(f, "/balls/radius", b.R.data(), b.size(), 0);
-  std::vector<std::int64_t> grp(b.groups.begin(), b.groups.end());
-  write_array(f, "/balls/group", grp.data(), b.size(), 0);
-  std::vector<std::int64_t> ends;
-  for (const ParallelBond& pb : sim.bonds)
-    if (pb.intact) ends.push_back(pb.a), ends.push_back(pb.b);
-  write_array(f, "/bonds/balls", ends.data(), ends.size() / 2, 2);
+  hid_t f = create_hdf5(tmp, "sample " + quote(path));
+  try {
+    write_provenance(f, scene);
+    const Balls& b = sim.balls;
+    write_vec3s(f, "/balls/position", b.x);
+    write_array(f, "/balls/radius", b.R.data(), b.size(), 0);
+    std::vector<std::int64_t> grp(b.groups.begin(), b.groups.end());
+    write_array(f, "/balls/group", grp.data(), b.size(), 0);
+    std::vector<std::int64_t> ends;
+    for (const ParallelBond& pb : sim.bonds)
+      if (pb.intact) ends.push_back(pb.a), ends.push_back(pb.b);
+    write_array(f, "/bonds/balls", ends.data(), ends.size() / 2, 2);
+  } catch (...) {  // no half-written .tmp left behind
+    H5Fclose(f);
+    std::remove(tmp.c_str());
+    throw;
+  }
   H5Fclose(f);
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp);
 }

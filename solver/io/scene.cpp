@@ -27,6 +27,15 @@ void at_least(SceneTable& t, const char* key, double value, const char* lo_key, 
     t.fail(key, "= " + number_text(value) + " is out of range: allowed >= " + lo_key + " = " + number_text(lo) + " [" + unit + "]");
 }
 
+/// A wall or ball group name names HDF5 objects of the output (/history/walls/NAME, /groups
+/// attributes): one or more letters, digits, _ and -.
+void check_name(SceneTable& t, const char* key, const std::string& name) {
+  const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  });
+  if (!ok) t.fail(key, "= " + quote(name) + " is not allowed: a name is one or more letters, digits, _ and - (it names HDF5 objects)");
+}
+
 /// A ball count of any size for messages, to three digits.
 std::string count_text(double n) {
   char buf[32];
@@ -139,6 +148,7 @@ void read_balls(SceneTable& root, Scene& s, std::vector<std::string>& groups) {
       bs.w = e.vec3("w", "rad/s", Vec3::Zero());
       bs.fixed = e.boolean("fixed", false);
       bs.group = e.string("group", {}, "");
+      if (e.has("group")) check_name(e, "group", bs.group);
       count_group(e, "group", bs.group, groups);
       e.finish();
       s.balls.list.push_back(bs);
@@ -155,6 +165,7 @@ void read_walls(SceneTable& root, Scene& s) {
   for (SceneTable t : root.tables("walls")) {
     Wall w;
     w.name = t.string("name", {});
+    check_name(t, "name", w.name);
     for (const Wall& o : s.walls)
       if (o.name == w.name) t.fail("name", "= " + quote(w.name) + " is not allowed: wall names must be unique");
     const std::string type = t.string("type", {"plane", "disc", "rectangle", "cylinder"});
@@ -239,6 +250,7 @@ void read_groups(SceneTable& root, Scene& s, std::vector<std::string>& names) {
   for (SceneTable t : root.tables("groups")) {
     GroupSpec g;
     g.name = t.string("name", {});
+    check_name(t, "name", g.name);
     count_group(t, "name", g.name, names);
     const std::string shape = t.string("shape", {"box", "sphere", "cylinder_shell", "ids"});
     if (shape == "box") {

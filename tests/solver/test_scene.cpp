@@ -116,6 +116,10 @@ TEST_CASE("refusals show the value as the file holds it: escaped, shortened, its
   e = error_of(with("source = \"list\"", "source = \"packing\"\n[balls.packing]\nregion = \"box\"\nlo = [0.0, 0.0, 0.0]\n"
                                           "hi = [1e-3, 1e-3, 1e-3]\nrmin = 1e-6\nrmax = 1e-7\nporosity = 0.4\n[balls.x]"));
   CHECK_THAT(e, Contains("balls.packing.rmax = 1e-07 is out of range: allowed >= rmin = 1e-06 [m]"));
+  for (const char* name : {"fl\\u0000oor", "a/b", ".", ""}) {  // names of HDF5 objects in the output
+    e = error_of(with("name = \"floor\"", std::string("name = \"") + name + "\""));
+    CHECK_THAT(e, Contains("walls[0].name = \"") && Contains("is not allowed: a name is one or more letters, digits, _ and -"));
+  }
   e = error_of(with("steps = 100", "steps = 1.5"));
   CHECK_THAT(e, Contains("run.steps = 1.5 has the wrong type: a floating-point number where an integer in [0, "));
 }
