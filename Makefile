@@ -2,6 +2,7 @@
 #   make deps    install what is missing (Debian packages, Python venv); quick when nothing is
 #   make test      build everything and run the fast tier: Catch2 cases not tagged [slow], pytest -m "not slow"
 #   make test-all  build everything and run the whole suite, slow cases included (tests/README.md)
+#   make test-sanitize  the fast tier against an ASan + UBSan build in build-sanitize/ (tests/README.md)
 #   make bench   throughput and memory benchmark (JSON under bench/out/)
 #   make chN     regenerate chapter N's tables and figures under figures/chN (SIZE=small|full)
 
@@ -71,6 +72,20 @@ test: build
 test-all: build
 	$(BUILD)/tests/bpm_tests
 	$(PY) -m pytest -q analysis tests/python
+
+# The fast tier once more against a build with AddressSanitizer and UndefinedBehaviorSanitizer
+# (CMake option BPM_SANITIZE) in build-sanitize/: a memory error, a leak or undefined behaviour
+# fails the test that meets it.
+SANITIZE_BUILD ?= build-sanitize
+.PHONY: test-sanitize
+test-sanitize: export OMP_WAIT_POLICY := passive
+test-sanitize: export ASAN_OPTIONS := detect_leaks=1:abort_on_error=0
+test-sanitize: export UBSAN_OPTIONS := print_stacktrace=1
+test-sanitize: deps
+	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Release -DBPM_SANITIZE=ON >/dev/null
+	@cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	$(SANITIZE_BUILD)/tests/bpm_tests "~[slow]"
+	BUILD=$(SANITIZE_BUILD) $(PY) -m pytest -q -m "not slow" tests/python
 
 # About 10,000 and 40,000 balls (scale 1 is the thesis cylinder, r 5 mm x h 20 mm), 1 and 2
 # threads, energy ledger off and on; packed samples are cached in bench/out, results appended

@@ -457,7 +457,7 @@ void Simulation::ball_loop() {
   for (Wall& w : walls) w.force.setZero(), w.normal_force = 0.0, w.k_sum = 0.0, w.n_contacts = 0;
 #pragma omp parallel for schedule(static)
   for (std::int64_t bk = 0; bk < nb; ++bk) {
-    WallPartial* wp = &partial[bk * nw];
+    WallPartial* wp = partial.data() + bk * nw;  // no walls: partial is empty
     double block_dt = std::numeric_limits<double>::infinity();
     double e_wall = 0.0, e_damp = 0.0, e_kin = 0.0, e_body = 0.0, e_fixed = 0.0;
     for (std::int64_t i = bk * kBallBlock; i < std::min(n, (bk + 1) * kBallBlock); ++i) {
