@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/text.hpp"
 #include "io/scene.hpp"
 
 namespace bpm {
@@ -226,13 +227,22 @@ void OutputFile::open_channels() {
     }
 }
 
-void OutputFile::create(const std::string& path, const Scene& scene, Simulation& sim) {
-  close();
+namespace {
+/// A new HDF5 file in the 1.8 format, whose attributes may exceed 64 KiB (a long scene_text);
+/// `what` names it in the error.
+hid_t create_hdf5(const std::string& path, const std::string& what) {
   hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST);
-  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
   H5Pclose(fapl);
-  if (file_ < 0) throw InputError("output error: cannot create \"" + path + "\"");
+  if (f < 0) throw InputError("output error: cannot create " + what);
+  return f;
+}
+}  // namespace
+
+void OutputFile::create(const std::string& path, const Scene& scene, Simulation& sim) {
+  close();
+  file_ = create_hdf5(path, quote(path));
   write_provenance(file_, scene);
   attr_string(file_, "status", "running");
   std::vector<std::int64_t> grp(sim.group_names.size());
@@ -250,7 +260,7 @@ void OutputFile::reopen(const std::string& path, const Scene& scene, Simulation&
                         std::int64_t crack_rows, std::int64_t event_rows, std::int64_t snapshots) {
   close();
   file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  if (file_ < 0) throw InputError("restart error: cannot open output \"" + path + "\" for appending");
+  if (file_ < 0) throw InputError("restart error: cannot open output " + quote(path) + " for appending");
   define_channels(scene, sim);
   open_channels();
   for (auto* list : {&history_, &cracks_, &events_}) {
@@ -450,18 +460,23 @@ void OutputFile::close() {
 
 void write_sample(const std::string& path, const Scene& scene, const Simulation& sim) {
   const std::string tmp = path + ".tmp";
-  hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) throw InputError("output error: cannot create sample \"" + path + "\"");
-  write_provenance(f, scene);
-  const Balls& b = sim.balls;
-  write_vec3s(f, "/balls/position", b.x);
-  write_array(f, "/balls/radius", b.R.data(), b.size(), 0);
-  std::vector<std::int64_t> grp(b.groups.begin(), b.groups.end());
-  write_array(f, "/balls/group", grp.data(), b.size(), 0);
-  std::vector<std::int64_t> ends;
-  for (const ParallelBond& pb : sim.bonds)
-    if (pb.intact) ends.push_back(pb.a), ends.push_back(pb.b);
-  write_array(f, "/bonds/balls", ends.data(), ends.size() / 2, 2);
+  hid_t f = create_hdf5(tmp, "sample " + quote(path));
+  try {
+    write_provenance(f, scene);
+    const Balls& b = sim.balls;
+    write_vec3s(f, "/balls/position", b.x);
+    write_array(f, "/balls/radius", b.R.data(), b.size(), 0);
+    std::vector<std::int64_t> grp(b.groups.begin(), b.groups.end());
+    write_array(f, "/balls/group", grp.data(), b.size(), 0);
+    std::vector<std::int64_t> ends;
+    for (const ParallelBond& pb : sim.bonds)
+      if (pb.intact) ends.push_back(pb.a), ends.push_back(pb.b);
+    write_array(f, "/bonds/balls", ends.data(), ends.size() / 2, 2);
+  } catch (...) {  // no half-written .tmp left behind
+    H5Fclose(f);
+    std::remove(tmp.c_str());
+    throw;
+  }
   H5Fclose(f);
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp);
 }
@@ -476,8 +491,8 @@ struct QuietHdf5 {
   ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func, data); }
 };
 
-/// Sample files above this many balls are refused before anything is allocated (the cap of a packing's count).
-constexpr hsize_t kMaxSampleBalls = 50'000'000;
+/// Sample files above this many balls are refused before anything is allocated.
+constexpr hsize_t kMaxSampleBalls = kMaxBalls;
 
 /// Read numeric dataset `name` of shape (n) (cols 0) or (n, cols), checked before allocating.
 std::vector<double> read_checked(hid_t f, const std::string& where, const char* name, hsize_t cols) {
@@ -551,7 +566,7 @@ ExistingOutput probe_output(const std::string& path) {
 }
 
 void read_sample(const std::string& path, std::vector<Vec3>& x, std::vector<double>& R) {
-  const std::string where = "scene error: balls.file = \"" + path + "\"";
+  const std::string where = "scene error: balls.file = " + quote(path);
   QuietHdf5 quiet;
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw InputError(where + " cannot be opened as an HDF5 file");
@@ -573,7 +588,7 @@ void read_sample(const std::string& path, std::vector<Vec3>& x, std::vector<doub
     x[i] = Vec3(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
     if (!x[i].allFinite()) throw InputError(where + ": ball " + std::to_string(i) + " has a position that is not finite");
     if (!(R[i] > 0.0) || !std::isfinite(R[i]))
-      throw InputError(where + ": ball " + std::to_string(i) + " has radius " + std::to_string(R[i]) + "; a finite radius > 0 is required");
+      throw InputError(where + ": ball " + std::to_string(i) + " has radius " + number_text(R[i]) + "; a finite radius > 0 is required");
   }
 }
 

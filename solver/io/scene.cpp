@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "io/scene.hpp"
 
+#include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
+#include "core/text.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/scene_reader.hpp"
 
@@ -16,6 +19,38 @@ Vec3 unit(SceneTable& t, const std::string& key, const Vec3& fallback) {
   const Vec3 v = t.vec3(key, "-", fallback);
   if (v.norm() == 0.0) t.fail(key, "= [0, 0, 0] is not allowed: a direction must be non-zero");
   return v.normalized();
+}
+
+/// The upper end of a range given as two keys (rmin, rmax): refused below the lower end, with both values.
+void at_least(SceneTable& t, const char* key, double value, const char* lo_key, double lo, const char* unit) {
+  if (value < lo)
+    t.fail(key, "= " + number_text(value) + " is out of range: allowed >= " + lo_key + " = " + number_text(lo) + " [" + unit + "]");
+}
+
+/// A wall or ball group name names HDF5 objects of the output (/history/walls/NAME, /groups
+/// attributes): one or more letters, digits, _ and -.
+void check_name(SceneTable& t, const char* key, const std::string& name) {
+  const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  });
+  if (!ok) t.fail(key, "= " + quote(name) + " is not allowed: a name is one or more letters, digits, _ and - (it names HDF5 objects)");
+}
+
+/// A ball count of any size for messages, to three digits.
+std::string count_text(double n) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", n);
+  return buf;
+}
+
+/// A ball group's name, in the order build_simulation gives the groups their bits (balls.list
+/// groups first, then [[groups]]): refused at key once the scene would need more than kMaxGroups.
+void count_group(SceneTable& t, const char* key, const std::string& name, std::vector<std::string>& names) {
+  if (name.empty() || std::find(names.begin(), names.end(), name) != names.end()) return;
+  if (names.size() == kMaxGroups)
+    t.fail(key, "= " + quote(name) + " is one group too many: allowed at most " + std::to_string(kMaxGroups) +
+                    " ball groups (the names of [[groups]] and of balls.list groups together)");
+  names.push_back(name);
 }
 
 void read_material(SceneTable& root, Scene& s) {
@@ -39,7 +74,7 @@ void read_material(SceneTable& root, Scene& s) {
   m.finish();
 }
 
-void read_balls(SceneTable& root, Scene& s) {
+void read_balls(SceneTable& root, Scene& s, std::vector<std::string>& groups) {
   SceneTable b = root.table("balls");
   const std::string src = b.string("source", {"packing", "list", "file"});
   if (src == "packing") {
@@ -60,10 +95,18 @@ void read_balls(SceneTable& root, Scene& s) {
     }
     ps.rmin = p.number("rmin", Range::positive("m"));
     ps.rmax = p.number("rmax", Range::positive("m"));
-    if (ps.rmax < ps.rmin) p.fail("rmax", "= " + std::to_string(ps.rmax) + " is out of range: allowed >= rmin [m]");
-    ps.count = p.integer("count", 0, 50'000'000, 0);
+    at_least(p, "rmax", ps.rmax, "rmin", ps.rmin, "m");
+    ps.count = p.integer("count", 0, kMaxBalls, 0);
     ps.porosity = p.number("porosity", Range{0.0, 1.0, true, true, "-"}, ps.count > 0 ? 0.36 : -1.0);
     if (ps.porosity < 0.0) p.fail("porosity", "is missing: give porosity in (0, 1) or a ball count");
+    if (ps.count == 0) {  // the count from the porosity is bounded as count itself is
+      const double n = ball_count_exact(ps.region.volume(), ps.porosity, ps.rmin, ps.rmax);
+      if (!(n <= static_cast<double>(kMaxBalls)))
+        p.fail("porosity", "= " + number_text(ps.porosity) + " with rmin = " + number_text(ps.rmin) + ", rmax = " +
+                               number_text(ps.rmax) + " [m] in a region of " + number_text(ps.region.volume()) +
+                               " m^3 gives " + count_text(n) + " balls (corrected eq 4.1): allowed at most " +
+                               std::to_string(kMaxBalls) + " (larger radii, a higher porosity or a smaller region)");
+    }
     ps.seed = static_cast<std::uint64_t>(p.integer("seed", 0, INT64_MAX, static_cast<std::int64_t>(s.seed)));
     ps.stages = static_cast<int>(p.integer("stages", 1, 1000, 8));
     ps.steps_per_stage = p.integer("steps_per_stage", 1, 100'000'000, 400);
@@ -83,17 +126,13 @@ void read_balls(SceneTable& root, Scene& s) {
         p.fail("isotropic_stress", msg.str());
       }
       pr.target_porosity = t->number("target_porosity", Range{0.0, 1.0, true, true, "-"}, 0.0);
-      pr.count = t->integer("count", 1, 50'000'000, 0);
+      pr.count = t->integer("count", 1, kMaxBalls, 0);
       if (pr.target_porosity == 0.0 && pr.count == 0)
         t->fail("target_porosity", "is missing: give target_porosity in (0, 1) or a count of balls to insert");
       pr.angle = t->number("angle", Range{0.0, 180.0, false, true, "deg"}, 60.0) * M_PI / 180.0;
       pr.r_min = t->number("r_insert_min", Range::positive("m"));
       pr.r_max = t->number("r_insert_max", Range::positive("m"));
-      if (pr.r_max < pr.r_min) {
-        std::ostringstream msg;
-        msg << "= " << pr.r_max << " is out of range: allowed >= r_insert_min = " << pr.r_min << " [m]";
-        t->fail("r_insert_max", msg.str());
-      }
+      at_least(*t, "r_insert_max", pr.r_max, "r_insert_min", pr.r_min, "m");
       pr.max_attempts = t->integer("max_attempts", 1, INT64_MAX, 1'000'000);
       pr.max_iterations = static_cast<int>(t->integer("max_iterations", 1, 10000, ps.max_iterations));
       t->finish();
@@ -109,6 +148,8 @@ void read_balls(SceneTable& root, Scene& s) {
       bs.w = e.vec3("w", "rad/s", Vec3::Zero());
       bs.fixed = e.boolean("fixed", false);
       bs.group = e.string("group", {}, "");
+      if (e.has("group")) check_name(e, "group", bs.group);
+      count_group(e, "group", bs.group, groups);
       e.finish();
       s.balls.list.push_back(bs);
     }
@@ -124,8 +165,9 @@ void read_walls(SceneTable& root, Scene& s) {
   for (SceneTable t : root.tables("walls")) {
     Wall w;
     w.name = t.string("name", {});
+    check_name(t, "name", w.name);
     for (const Wall& o : s.walls)
-      if (o.name == w.name) t.fail("name", "= \"" + w.name + "\" is not allowed: wall names must be unique");
+      if (o.name == w.name) t.fail("name", "= " + quote(w.name) + " is not allowed: wall names must be unique");
     const std::string type = t.string("type", {"plane", "disc", "rectangle", "cylinder"});
     w.kn = t.number("kn", Range::non_negative("N/m"), 0.0);
     w.ramp_steps = t.integer("ramp_steps", 0, INT64_MAX, 0);
@@ -190,24 +232,26 @@ void read_walls(SceneTable& root, Scene& s) {
     const Wall& w = s.walls[k];
     const std::string at = "walls[" + std::to_string(k) + "].";
     if (!w.area_from.empty() && (!find(w.area_from) || find(w.area_from)->shape != WallShape::Cylinder))
-      throw InputError("scene error: " + at + "area_from = \"" + w.area_from + "\" is not allowed: it must name a cylinder wall");
+      throw InputError("scene error: " + at + "area_from = " + quote(w.area_from) + " is not allowed: it must name a cylinder wall");
     if (!w.overlap_from.empty() && (!find(w.overlap_from) || find(w.overlap_from)->shape == WallShape::Cylinder ||
                                     w.overlap_from == w.name))
-      throw InputError("scene error: " + at + "overlap_from = \"" + w.overlap_from +
-                       "\" is not allowed: it must name another plane, disc or rectangle wall");
+      throw InputError("scene error: " + at + "overlap_from = " + quote(w.overlap_from) +
+                       " is not allowed: it must name another plane, disc or rectangle wall");
     for (int e = 0; e < 2; ++e)
       if (!w.height_from[e].empty() && (!find(w.height_from[e]) || find(w.height_from[e])->shape == WallShape::Cylinder))
-        throw InputError("scene error: " + at + (e ? "height_from_b" : "height_from_a") + " = \"" + w.height_from[e] +
-                         "\" is not allowed: it must name a plane wall");
+        throw InputError("scene error: " + at + (e ? "height_from_b" : "height_from_a") + " = " + quote(w.height_from[e]) +
+                         " is not allowed: it must name a plane wall");
     if (w.servo.on && w.shape != WallShape::Cylinder && w.area == 0.0 && w.area_from.empty() && w.shape == WallShape::Plane)
       throw InputError("scene error: " + at + "servo needs a loaded area: give area > 0 [m^2] or area_from (a cylinder)");
   }
 }
 
-void read_groups(SceneTable& root, Scene& s) {
+void read_groups(SceneTable& root, Scene& s, std::vector<std::string>& names) {
   for (SceneTable t : root.tables("groups")) {
     GroupSpec g;
     g.name = t.string("name", {});
+    check_name(t, "name", g.name);
+    count_group(t, "name", g.name, names);
     const std::string shape = t.string("shape", {"box", "sphere", "cylinder_shell", "ids"});
     if (shape == "box") {
       g.shape = GroupSpec::Shape::Box;
@@ -254,7 +298,7 @@ void read_output(SceneTable& root, Scene& s) {
     bool known = false;
     for (const GroupSpec& gs : s.groups) known = known || gs.name == g;
     for (const BallSpec& b : s.balls.list) known = known || b.group == g;
-    if (!known) o.fail("history_groups", "names \"" + g + "\", which is not a group of this scene");
+    if (!known) o.fail("history_groups", "names " + quote(g) + ", which is not a group of this scene");
   }
   o.finish();
 }
@@ -264,7 +308,7 @@ void read_stops(SceneTable& root, Scene& s) {
     const std::string name = t.string(key, {});
     for (const Wall& w : s.walls)
       if (w.name == name) return name;
-    t.fail(key, "= \"" + name + "\" is not allowed: it must name a wall of this scene");
+    t.fail(key, "= " + quote(name) + " is not allowed: it must name a wall of this scene");
   };
   for (SceneTable t : root.tables("stop")) {
     StopRule r;
@@ -368,7 +412,8 @@ Scene parse_scene(const std::string& text, const std::string& path) {
     t->finish();
   }
   read_material(root, s);
-  read_balls(root, s);
+  std::vector<std::string> groups;  // ball group names, counted against kMaxGroups
+  read_balls(root, s, groups);
   if (auto b = root.optional_table("bonds")) {
     s.bonds_install = b->string("install", {"none", "touching"});
     s.bond_gap = b->number("gap", Range::non_negative("-"), 1e-6);
@@ -399,7 +444,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   }
   read_joints(root, s);
   read_walls(root, s);
-  read_groups(root, s);
+  read_groups(root, s, groups);
   read_output(root, s);
   read_stops(root, s);
   if (auto m = root.optional_table("monitors")) {
@@ -422,7 +467,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
 
 Scene load_scene(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw InputError("scene error: cannot open scene file \"" + path + "\"");
+  if (!in) throw InputError("scene error: cannot open scene file " + quote(path));
   std::stringstream buf;
   buf << in.rdbuf();
   return parse_scene(buf.str(), path);
@@ -453,7 +498,7 @@ void check_enclosed(const Simulation& sim) {
       const double behind = w.behind(sim.balls.x[i]);
       if (behind > 0.0) {
         std::ostringstream msg;
-        msg << "scene error: walls[" << k << "] (\"" << w.name << "\") does not enclose the balls: ball " << i
+        msg << "scene error: walls[" << k << "] (" << quote(w.name) << ") does not enclose the balls: ball " << i
             << " has its centre " << behind << " m on the far side of it (allowed: every centre on the balls' side)";
         throw InputError(msg.str());
       }

@@ -3,6 +3,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include "core/text.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/vtk.hpp"
 
@@ -96,7 +98,7 @@ void write_durably(const std::string& path, const std::string& bytes, const char
   if (fd >= 0) ::close(fd);
   if (err != 0 || done < bytes.size()) {
     std::filesystem::remove(path);
-    throw std::runtime_error(std::string("cannot write ") + kind + " \"" + path + "\": " + std::strerror(err ? err : EIO));
+    throw std::runtime_error(std::string("cannot write ") + kind + " " + quote(path) + ": " + std::strerror(err ? err : EIO));
   }
 }
 
@@ -130,17 +132,17 @@ std::istringstream read_checkpoint_file(const std::string& path, const char (&ma
   const std::string again = "; delete it or run with --fresh";
   const bool summed = bytes.size() >= 8 && bytes.compare(0, 8, magic, 8) == 0;
   if (!opened || bytes.size() < 16 || (!summed && bytes.compare(0, 8, unsummed, 8) != 0))
-    throw InputError("restart error: \"" + path + "\" is not a " + kind + " of this bpm version" + again);
+    throw InputError("restart error: " + quote(path) + " is not a " + kind + " of this bpm version" + again);
   if (summed) {
     std::uint64_t sum = 0;
     if (bytes.size() >= 24) std::memcpy(&sum, bytes.data() + bytes.size() - sizeof sum, sizeof sum);
     bytes.resize(bytes.size() - sizeof sum);
     if (bytes.size() < 16 || text_hash(bytes) != sum)
-      throw InputError("restart error: " + kind + " \"" + path + "\" is corrupt (its checksum does not match)" + again);
+      throw InputError("restart error: " + kind + " " + quote(path) + " is corrupt (its checksum does not match)" + again);
   }
   std::uint64_t h = 0;
   std::memcpy(&h, bytes.data() + 8, sizeof h);
-  if (h != hash) throw InputError("restart error: " + kind + " \"" + path + "\" was written for a different scene text" + again);
+  if (h != hash) throw InputError("restart error: " + kind + " " + quote(path) + " was written for a different scene text" + again);
   std::istringstream body(bytes.substr(16), std::ios::binary);
   return body;
 }
@@ -168,7 +170,7 @@ OutputCounters load_checkpoint(const std::string& path, std::uint64_t hash, Simu
   in.read(reinterpret_cast<char*>(&c), sizeof c);
   sim.load_state(in);
   for (StopRule& r : stops) in.read(reinterpret_cast<char*>(&r.peak), sizeof r.peak), in.read(reinterpret_cast<char*>(&r.h0), sizeof r.h0);
-  if (!in) throw InputError("restart error: checkpoint \"" + path + "\" is truncated");
+  if (!in) throw InputError("restart error: checkpoint " + quote(path) + " is truncated");
   wall.earlier = read_wall_time(in);
   return c;
 }
@@ -198,11 +200,11 @@ GenesisCheckpoint genesis_checkpoint(const std::string& path, std::uint64_t hash
     in.read(reinterpret_cast<char*>(&st.round), sizeof st.round);
     in.read(reinterpret_cast<char*>(&st.rep), sizeof st.rep);
     in.read(reinterpret_cast<char*>(&n), sizeof n);
-    if (!in || n > (1ULL << 40)) throw InputError("restart error: genesis checkpoint \"" + path + "\" is truncated");
+    if (!in || n > (1ULL << 40)) throw InputError("restart error: genesis checkpoint " + quote(path) + " is truncated");
     st.floaters.resize(n);
     in.read(reinterpret_cast<char*>(st.floaters.data()), static_cast<std::streamsize>(n * sizeof(Index)));
     sim.load_state(in);
-    if (!in) throw InputError("restart error: genesis checkpoint \"" + path + "\" is truncated");
+    if (!in) throw InputError("restart error: genesis checkpoint " + quote(path) + " is truncated");
     wall.earlier = read_wall_time(in);
     return true;
   };
@@ -269,18 +271,18 @@ void check_output_paths(const Scene& scene, const RunOptions& options) {
   for (const auto& [key, path] : outputs) {
     for (const auto& [what, input] : inputs)
       if (same_file(path, input))
-        throw InputError("scene error: " + key + " = \"" + path + "\" is " + what + "; an output may not overwrite an input");
+        throw InputError("scene error: " + key + " = " + quote(path) + " is " + what + "; an output may not overwrite an input");
     const ExistingOutput e = probe_output(path);
     if (!e.exists || options.fresh) continue;
     if (!e.ours)
-      throw InputError("output error: " + key + " = \"" + path + "\" exists and is not a bpm output; it is left as it is "
+      throw InputError("output error: " + key + " = " + quote(path) + " exists and is not a bpm output; it is left as it is "
                        "(choose another " + key + ", or run with --fresh to replace it)");
     if (e.scene_text != scene.text)
-      throw InputError("output error: " + key + " = \"" + path + "\" holds a run of another scene text; it is left as it is "
+      throw InputError("output error: " + key + " = " + quote(path) + " holds a run of another scene text; it is left as it is "
                        "(run with --fresh to replace it)");
   }
   if (outputs.size() > 1 && same_file(outputs[0].second, outputs[1].second))
-    throw InputError("scene error: output.sample = \"" + scene.output.sample + "\" is output.file");
+    throw InputError("scene error: output.sample = " + quote(scene.output.sample) + " is output.file");
 }
 
 volatile std::sig_atomic_t g_signal = 0;  ///< SIGINT or SIGTERM received while cycling
@@ -312,10 +314,10 @@ class OutputLock {
   explicit OutputLock(const std::string& output) : path_(output + ".lock") {
     fd_ = ::open(path_.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
     if (fd_ < 0)
-      throw InputError("output error: cannot create \"" + path_ + "\": " + std::strerror(errno) + " (output.file's folder must exist)");
+      throw InputError("output error: cannot create " + quote(path_) + ": " + std::strerror(errno) + " (output.file's folder must exist)");
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd_);
-      throw InputError("output error: \"" + output + "\" is being written by another bpm process (it holds \"" + path_ + "\")");
+      throw InputError("output error: " + quote(output) + " is being written by another bpm process (it holds " + quote(path_) + ")");
     }
   }
   ~OutputLock() { ::close(fd_); }
@@ -327,6 +329,17 @@ class OutputLock {
   int fd_ = -1;
 };
 
+/// run.threads, capped at the processors this process may use (a note says so): results are the
+/// same for any thread count, and more threads than processors only cost (libgomp may fail to make them).
+void set_threads(int threads) {
+  if (threads <= 0) return;
+  const int procs = omp_get_num_procs();
+  if (threads > procs)
+    std::fprintf(stderr, "note: run.threads = %d is more than the %d processors this process may use; running %d threads\n",
+                 threads, procs, procs);
+  omp_set_num_threads(std::min(threads, procs));
+}
+
 }  // namespace
 
 std::string checkpoint_path(const Scene& scene) { return scene.output.file + ".ckpt"; }
@@ -334,7 +347,7 @@ std::string genesis_checkpoint_path(const Scene& scene) { return scene.output.fi
 
 RunResult run_scene(const Scene& scene, const RunOptions& options) {
   using clock = std::chrono::steady_clock;
-  if (scene.threads > 0) omp_set_num_threads(scene.threads);
+  set_threads(scene.threads);
   RunClock wall;
   const std::string ckpt = checkpoint_path(scene);
   const std::uint64_t hash = text_hash(scene.text);

@@ -29,7 +29,8 @@ inline double wall_contact_stiffness(const Wall& w, double kn_ball) {
 std::uint32_t Simulation::group_bit(const std::string& name) {
   for (std::size_t g = 0; g < group_names.size(); ++g)
     if (group_names[g] == name) return 1u << g;
-  if (group_names.size() >= 32) throw InputError("too many ball groups (at most 32): " + name);
+  if (group_names.size() >= kMaxGroups)  // parse_scene refuses such scenes first
+    throw InputError("too many ball groups (at most " + std::to_string(kMaxGroups) + "): " + name);
   group_names.push_back(name);
   return 1u << (group_names.size() - 1);
 }
@@ -233,6 +234,7 @@ std::int64_t Simulation::install_joints() {
 }
 
 void Simulation::rebuild_list() {
+  check_finite();  // a ball gone to infinity would have no cell
   if (joints.empty()) {
     neighbors.rebuild(balls, pairs, bonds);
     return;
@@ -455,7 +457,7 @@ void Simulation::ball_loop() {
   for (Wall& w : walls) w.force.setZero(), w.normal_force = 0.0, w.k_sum = 0.0, w.n_contacts = 0;
 #pragma omp parallel for schedule(static)
   for (std::int64_t bk = 0; bk < nb; ++bk) {
-    WallPartial* wp = &partial[bk * nw];
+    WallPartial* wp = partial.data() + bk * nw;  // no walls: partial is empty
     double block_dt = std::numeric_limits<double>::infinity();
     double e_wall = 0.0, e_damp = 0.0, e_kin = 0.0, e_body = 0.0, e_fixed = 0.0;
     for (std::int64_t i = bk * kBallBlock; i < std::min(n, (bk + 1) * kBallBlock); ++i) {

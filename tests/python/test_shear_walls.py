@@ -137,7 +137,7 @@ def test_a_joint_or_exclusion_that_misses_the_sample_is_refused(bpm, tmp_path, e
     ('[bonds]\ninstall = "touching"\n[[bonds.exclude]]\nshape = "slab"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n'
      'thickness = 0.0\n', "bonds.exclude[0].thickness = 0"),
     ('[bonds]\ninstall = "touching"\n[[bonds.exclude]]\nshape = "slab"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n'
-     'thickness = 1e-4\nradius = -1e-4\n', "bonds.exclude[0].radius = -0.0001"),
+     'thickness = 1e-4\nradius = -1e-4\n', "bonds.exclude[0].radius = -1e-04"),
     ('[[joints]]\ntype = "disc"\ncentre = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\nradius = -1.0\nmu = 0.3\n',
      "joints[0].radius = -1"),
 ])
