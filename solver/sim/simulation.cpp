@@ -617,7 +617,10 @@ double Simulation::unbalanced_ratio() const {
 void Simulation::check_walls_hold() const {
   // A ball whose centre crossed a wall went through it: a wall or ball faster than the contact can
   // stop within a step, or a time step too large (reliability issue: such runs ended "complete").
-  for (const Wall& w : walls)
+  // Only infinite walls: a ball may leave past a disc's or rectangle's edge and drift behind it (a
+  // loose grain squeezed out of a shear box's gap), which is no instability.
+  for (const Wall& w : walls) {
+    if (w.shape == WallShape::Disc || w.shape == WallShape::Rectangle) continue;
     for (std::size_t i = 0; i < balls.size(); ++i) {
       const double behind = w.behind(balls.x[i]);
       if (behind <= 0.0) continue;
@@ -627,6 +630,7 @@ void Simulation::check_walls_hold() const {
         << dt_critical << " s. Lower the wall speed, the loads or timestep.safety.";
       throw InstabilityError(s.str());
     }
+  }
 }
 
 void Simulation::check_finite() const {

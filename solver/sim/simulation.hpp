@@ -93,7 +93,7 @@ class Simulation {
   std::uint32_t group_bit(const std::string& name);
   /// Throws InstabilityError if a ball position or velocity is not finite.
   void check_finite() const;
-  /// Throw InstabilityError if a ball centre lies behind a wall that covers it (it passed through).
+  /// Throw InstabilityError if a ball centre lies behind a plane or cylinder wall (it passed through).
   void check_walls_hold() const;
 
   /// Whole dynamic state (balls, pairs with shear history, bonds, joint contacts, walls and servo,

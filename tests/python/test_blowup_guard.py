@@ -54,3 +54,45 @@ def test_a_ball_shot_through_a_wall_fails_with_exit_3(bpm, tmp_path):
 def test_the_block_scene_itself_runs_to_complete(bpm, tmp_path, sample):
     r, status = blown(bpm, tmp_path, sample, lambda t: t.replace("steps = 2000", "steps = 2001"), steps=2000)
     assert r.returncode == 0 and status == "complete", r.stderr[-500:]
+
+
+def test_a_ball_that_leaves_past_a_rectangles_edge_is_no_instability(bpm, tmp_path):
+    # The ball passes beside a small rectangle at x = 1 mm and then drifts behind it (as a loose grain
+    # squeezed out of a shear box's gap can): no contact, no instability, the run completes.
+    out = tmp_path / "run.h5"
+    scene = tmp_path / "s.toml"
+    scene.write_text(f"""[run]
+seed = 1
+steps = 2500
+[timestep]
+mode = "fixed"
+value = 1e-6
+[material]
+density = 3400.0
+Ec = 37.9e9
+kn_ks = 1.9
+mu = 0.6
+damping = 0.0
+[balls]
+source = "list"
+[[balls.list]]
+x = [0.0, 2.0e-3, 0.0]
+radius = 1.0e-4
+v = [2.0, -1.0, 0.0]
+[[walls]]
+name = "gate"
+type = "rectangle"
+point = [1.0e-3, 0.0, 0.0]
+normal = [-1.0, 0.0, 0.0]
+u_axis = [0.0, 1.0, 0.0]
+half_u = 0.5e-3
+half_v = 0.5e-3
+[output]
+file = "{out}"
+progress = false
+""")
+    r = run(bpm, scene, timeout=60)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out, "r") as f:
+        x = f["snapshots/000001/position"][0]
+    assert x[0] > 1.0e-3 + 2e-3 and abs(x[1]) < 0.5e-3  # behind the rectangle, inside its extent
