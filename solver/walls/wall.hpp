@@ -72,6 +72,10 @@ struct Wall {
     const double dist = rel.dot(normal);
     Un = R - dist;
     if (Un <= 0.0 || dist <= -R) return false;
+    // A finite wall acts only on balls whose centre is in front of it: a ball that comes round its
+    // edge from behind (a grain squeezed out past a shear box's end wall) would otherwise meet it
+    // with an overlap of up to 2R at once.
+    if (shape != WallShape::Plane && dist <= 0.0) return false;
     if (shape == WallShape::Disc) {
       if ((rel - dist * normal).squaredNorm() > radius * radius) return false;
     } else if (shape == WallShape::Rectangle) {

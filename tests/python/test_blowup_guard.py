@@ -56,12 +56,9 @@ def test_the_block_scene_itself_runs_to_complete(bpm, tmp_path, sample):
     assert r.returncode == 0 and status == "complete", r.stderr[-500:]
 
 
-def test_a_ball_that_leaves_past_a_rectangles_edge_is_no_instability(bpm, tmp_path):
-    # The ball passes beside a small rectangle at x = 1 mm and then drifts behind it (as a loose grain
-    # squeezed out of a shear box's gap can): no contact, no instability, the run completes.
-    out = tmp_path / "run.h5"
-    scene = tmp_path / "s.toml"
-    scene.write_text(f"""[run]
+def gate_scene(path, out, x, v):
+    """A free ball at x with velocity v beside the rectangle "gate" at x = 1 mm (normal -x, |y|, |z| <= 0.5 mm)."""
+    path.write_text(f"""[run]
 seed = 1
 steps = 2500
 [timestep]
@@ -76,9 +73,9 @@ damping = 0.0
 [balls]
 source = "list"
 [[balls.list]]
-x = [0.0, 2.0e-3, 0.0]
+x = [{x[0]}, {x[1]}, {x[2]}]
 radius = 1.0e-4
-v = [2.0, -1.0, 0.0]
+v = [{v[0]}, {v[1]}, {v[2]}]
 [[walls]]
 name = "gate"
 type = "rectangle"
@@ -91,8 +88,27 @@ half_v = 0.5e-3
 file = "{out}"
 progress = false
 """)
-    r = run(bpm, scene, timeout=60)
+    return path
+
+
+def test_a_ball_that_leaves_past_a_rectangles_edge_is_no_instability(bpm, tmp_path):
+    # The ball passes beside the gate and then drifts behind it (as a loose grain squeezed out of a
+    # shear box's gap can): no contact, no instability, the run completes.
+    out = tmp_path / "run.h5"
+    r = run(bpm, gate_scene(tmp_path / "s.toml", out, (0.0, 2.0e-3, 0.0), (2.0, -1.0, 0.0)), timeout=60)
     assert r.returncode == 0, r.stderr
     with h5py.File(out, "r") as f:
         x = f["snapshots/000001/position"][0]
     assert x[0] > 1.0e-3 + 2e-3 and abs(x[1]) < 0.5e-3  # behind the rectangle, inside its extent
+
+
+def test_a_ball_that_comes_round_a_rectangles_edge_from_behind_meets_no_force(bpm, tmp_path):
+    # Centre 50 um behind the gate's plane (less than its radius), moving in -y across the gate's
+    # extent: a wall acting on it would push it with an overlap of 150 um; it must pass untouched.
+    out = tmp_path / "run.h5"
+    r = run(bpm, gate_scene(tmp_path / "s.toml", out, (1.05e-3, 2.0e-3, 0.0), (0.0, -1.0, 0.0)), timeout=60)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(out, "r") as f:
+        v = f["snapshots/000001/velocity"][0]
+        contacts = f["history/walls/gate/contacts"][:]
+    assert list(v) == [0.0, -1.0, 0.0] and contacts.max() == 0
