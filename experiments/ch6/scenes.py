@@ -66,10 +66,10 @@ SERVO = {"vmax": 5.0, "alpha": 0.8}
 MAX_STEPS = 5_000_000                 # upper bound; the travel ends each test
 CHECKPOINT = 50000
 
-# Panel speeds: the same rate of wall strain, about 10/s, at both sizes (0.1 m/s over 8 mm, 0.2 m/s over
-# 20 mm); the half-speed tests check that it is quasi-static at each size.
+# Panel speeds 0.2 m/s: a wall-strain rate of 10/s at full size, 25/s at small (CI time); the half-speed
+# tests check that each is quasi-static (at small, 0.1 against 0.05 m/s moved the peak by +0.3 %).
 SIZES = {
-    "small": dict(L=8.0e-3, W=4.0e-3, H=4.0e-3, panel_speed=0.1, travel=0.03),
+    "small": dict(L=8.0e-3, W=4.0e-3, H=4.0e-3, panel_speed=0.2, travel=0.03),
     "full": dict(L=20.0e-3, W=10.0e-3, H=10.0e-3, panel_speed=0.2, travel=0.03),
 }
 
