@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <utility>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
@@ -143,7 +144,8 @@ std::istringstream read_checkpoint_file(const std::string& path, const char (&ma
   std::uint64_t h = 0;
   std::memcpy(&h, bytes.data() + 8, sizeof h);
   if (h != hash) throw InputError("restart error: " + kind + " " + quote(path) + " was written for a different scene text" + again);
-  std::istringstream body(bytes.substr(16), std::ios::binary);
+  std::istringstream body(std::move(bytes), std::ios::binary);
+  body.seekg(16);  // past the magic and the scene hash
   return body;
 }
 

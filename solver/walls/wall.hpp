@@ -76,13 +76,16 @@ struct Wall {
     // edge from behind (a grain squeezed out past a shear box's end wall) would otherwise meet it
     // with an overlap of up to 2R at once.
     if (shape != WallShape::Plane && dist <= 0.0) return false;
-    if (shape == WallShape::Disc) {
-      if ((rel - dist * normal).squaredNorm() > radius * radius) return false;
-    } else if (shape == WallShape::Rectangle) {
-      const Vec3 v_axis = normal.cross(u_axis);
-      if (std::abs(rel.dot(u_axis)) > half_u || std::abs(rel.dot(v_axis)) > half_v) return false;
-    }
+    if (!covers(rel, dist)) return false;
     n = normal;
+    return true;
+  }
+
+  /// Whether a plane, disc or rectangle covers the point at `rel` from its point, `dist` along its normal.
+  bool covers(const Vec3& rel, double dist) const {
+    if (shape == WallShape::Disc) return (rel - dist * normal).squaredNorm() <= radius * radius;
+    if (shape == WallShape::Rectangle)
+      return std::abs(rel.dot(u_axis)) <= half_u && std::abs(rel.dot(normal.cross(u_axis))) <= half_v;
     return true;
   }
 
@@ -92,12 +95,7 @@ struct Wall {
     const Vec3 rel = x - point;
     if (shape == WallShape::Cylinder) return (rel - rel.dot(normal) * normal).norm() - radius;
     const double dist = rel.dot(normal);
-    const Vec3 in_plane = rel - dist * normal;
-    if (shape == WallShape::Disc && in_plane.norm() > radius) return -std::numeric_limits<double>::infinity();
-    if (shape == WallShape::Rectangle &&
-        (std::abs(in_plane.dot(u_axis)) > half_u || std::abs(in_plane.dot(normal.cross(u_axis))) > half_v))
-      return -std::numeric_limits<double>::infinity();
-    return -dist;
+    return covers(rel, dist) ? -dist : -std::numeric_limits<double>::infinity();
   }
 
   /// Ramp factor of the prescribed velocity at a step.
