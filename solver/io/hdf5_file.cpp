@@ -159,6 +159,39 @@ void write_provenance(hid_t file, const Scene& scene) {
   H5Gclose(g);
 }
 
+void attr_vec3(hid_t loc, const char* name, const Vec3& v) {
+  const hsize_t n = 3;
+  hid_t space = H5Screate_simple(1, &n, nullptr);
+  hid_t a = H5Acreate2(loc, name, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT);
+  check(H5Awrite(a, H5T_NATIVE_DOUBLE, v.data()), name);
+  H5Aclose(a), H5Sclose(space);
+}
+
+/// What the receivers' records are: /receivers (sample interval, count) and each /receivers/NAME (its
+/// ball, where it was asked for and where the ball was, units); /receivers/NAME/time links /receivers/time.
+void write_receiver_attributes(hid_t file, const Simulation& sim) {
+  if (!sim.receivers.on()) return;
+  hid_t g = H5Gopen2(file, "/receivers", H5P_DEFAULT);
+  attr_number(g, "sample_interval", sim.dt * static_cast<double>(sim.receivers.interval));
+  attr_number(g, "interval_steps", sim.receivers.interval);
+  attr_number(g, "count", static_cast<std::int64_t>(sim.receivers.list.size()));
+  attr_string(g, "units_time", "s");
+  attr_string(g, "time_base", "midpoint t - dt/2 of every interval_steps-th step (fixed dt)");
+  H5Gclose(g);
+  for (const Receiver& r : sim.receivers.list) {
+    const std::string path = "/receivers/" + r.name;
+    hid_t rg = H5Gopen2(file, path.c_str(), H5P_DEFAULT);
+    attr_number(rg, "ball", static_cast<std::int64_t>(r.ball));
+    attr_vec3(rg, "position", r.x0);
+    attr_vec3(rg, "requested_position", r.requested);
+    attr_string(rg, "array", r.array);
+    attr_string(rg, "units_velocity", "m/s");
+    if (r.displacement) attr_string(rg, "units_displacement", "m");
+    check(H5Lcreate_hard(file, "/receivers/time", rg, "time", H5P_DEFAULT, H5P_DEFAULT), "link " + path + "/time");
+    H5Gclose(rg);
+  }
+}
+
 Channel make_channel(const std::string& path, int cols, bool integer) {
   Channel c;
   c.path = path, c.cols = cols, c.integer = integer;
@@ -186,10 +219,12 @@ void OutputFile::define_channels(const Scene& scene, Simulation& sim) {
     const std::string b = "walls/" + w.name + "/";
     h(b + "point", 3), h(b + "force", 3), h(b + "stress"), h(b + "radius"), h(b + "contacts", 1, true);
   }
-  if (sim.energy.on)
+  if (sim.energy.on) {
     for (const char* e : {"boundary_work", "body_work", "kinetic", "contact_strain", "bond_strain", "friction", "damping",
                           "bond_break", "lost_contact", "residual"})
       h(std::string("energy/") + e);
+    if (sim.quiet.on()) h("energy/quiet_boundary");
+  }
   group_bits_.clear();
   for (const std::string& g : scene.output.history_groups) {
     group_bits_.push_back(sim.group_bit(g));
@@ -198,6 +233,14 @@ void OutputFile::define_channels(const Scene& scene, Simulation& sim) {
   auto c = [&](const std::string& p, int cols = 1, bool integer = false) { cracks_.push_back(make_channel("/cracks/" + p, cols, integer)); };
   c("step", 1, true), c("time"), c("position", 3), c("normal", 3), c("radius"), c("balls", 2, true);
   c("mode", 1, true), c("sigma"), c("tau"), c("Fn"), c("Fs"), c("Mt"), c("Mb"), c("energy");
+  receivers_.clear();
+  if (sim.receivers.on()) {
+    receivers_.push_back(make_channel("/receivers/time", 1, false));
+    for (const Receiver& r : sim.receivers.list) {
+      receivers_.push_back(make_channel("/receivers/" + r.name + "/velocity", 3, false));
+      if (r.displacement) receivers_.push_back(make_channel("/receivers/" + r.name + "/displacement", 3, false));
+    }
+  }
   if (sim.ae.on) {
     auto e = [&](const std::string& p, int cols = 1, bool integer = false) { events_.push_back(make_channel("/events/" + p, cols, integer)); };
     e("t_start"), e("t_end"), e("step", 1, true), e("location", 3), e("tensor", 6), e("M0"), e("Mw");
@@ -207,7 +250,7 @@ void OutputFile::define_channels(const Scene& scene, Simulation& sim) {
 }
 
 void OutputFile::open_channels() {
-  for (auto* list : {&history_, &cracks_, &events_})
+  for (auto* list : {&history_, &cracks_, &events_, &receivers_})
     for (Channel& ch : *list) {
       ensure_groups(file_, ch.path);
       hid_t type = ch.integer ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
@@ -251,6 +294,7 @@ void OutputFile::create(const std::string& path, const Scene& scene, Simulation&
   H5Gclose(g);
   define_channels(scene, sim);
   open_channels();
+  write_receiver_attributes(file_, sim);
   snapshots_ = 0;
   cracks_seen_ = 0;
   flush();
@@ -263,8 +307,11 @@ void OutputFile::reopen(const std::string& path, const Scene& scene, Simulation&
   if (file_ < 0) throw InputError("restart error: cannot open output " + quote(path) + " for appending");
   define_channels(scene, sim);
   open_channels();
-  for (auto* list : {&history_, &cracks_, &events_}) {
-    const std::int64_t rows = list == &history_ ? history_rows : list == &cracks_ ? crack_rows : event_rows;
+  for (auto* list : {&history_, &cracks_, &events_, &receivers_}) {
+    const std::int64_t rows = list == &history_   ? history_rows
+                              : list == &cracks_  ? crack_rows
+                              : list == &events_  ? event_rows
+                                                  : sim.receivers.rows(sim.step);
     for (Channel& ch : *list) {
       hsize_t dims[2] = {static_cast<hsize_t>(rows), static_cast<hsize_t>(ch.cols)};
       check(H5Dset_extent(ch.id, dims), "truncate " + ch.path);
@@ -301,6 +348,7 @@ void OutputFile::history_row(const Simulation& sim) {
     const EnergyLedger& e = sim.energy;
     put(e.boundary), put(e.body), put(e.kinetic), put(e.contact_strain), put(e.bond_strain), put(e.friction);
     put(e.damping), put(e.bond_break), put(e.lost_contact), put(e.residual());
+    if (sim.quiet.on()) put(e.quiet);
   }
   for (std::uint32_t bit : group_bits_) {  // mean position and distance from the z axis
     Vec3 mean = Vec3::Zero();
@@ -310,6 +358,22 @@ void OutputFile::history_row(const Simulation& sim) {
       if (sim.balls.groups[i] & bit) mean += sim.balls.x[i], rho += sim.balls.x[i].head<2>().norm(), ++count;
     const double inv = count ? 1.0 / static_cast<double>(count) : 0.0;
     put3(mean * inv), put(rho * inv);
+  }
+}
+
+void OutputFile::receiver_row(const Simulation& sim) {
+  const double h = sim.dt_last, t = sim.time - 0.5 * h;  // the midpoint of the step just made
+  std::size_t k = 0;
+  receivers_[k++].buf.push_back(t);
+  for (const Receiver& r : sim.receivers.list) {
+    const Vec3& v = sim.balls.v[r.ball];
+    auto& b = receivers_[k++].buf;
+    b.insert(b.end(), {v.x(), v.y(), v.z()});
+    if (r.displacement) {
+      const Vec3 u = sim.balls.x[r.ball] - 0.5 * h * v - r.x0;  // x(t - dt/2) = x(t) - v dt/2
+      auto& d = receivers_[k++].buf;
+      d.insert(d.end(), {u.x(), u.y(), u.z()});
+    }
   }
 }
 
@@ -346,7 +410,7 @@ void OutputFile::collect_cracks(Simulation& sim) {
 
 void OutputFile::flush() {
   if (file_ < 0) return;
-  for (auto* list : {&history_, &cracks_, &events_})
+  for (auto* list : {&history_, &cracks_, &events_, &receivers_})
     for (Channel& ch : *list) {
       const hsize_t add = ch.buf.size() / ch.cols;
       if (add == 0) continue;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // HDF5 output (layout in README.md, "HDF5 layout"): provenance, time histories, the crack
-// catalogue and ball snapshots. Rows are buffered and appended to chunked, compressed, extendable datasets;
+// catalogue, receiver records and ball snapshots. Rows are buffered and appended to chunked, compressed, extendable datasets;
 // flush() writes them and calls H5Fflush, so a killed run leaves a file h5py opens, holding
 // everything up to its last flush.
 #pragma once
@@ -40,6 +40,8 @@ class OutputFile {
               std::int64_t crack_rows, std::int64_t event_rows, std::int64_t snapshots);
 
   void history_row(const Simulation& sim);
+  /// A sample of every receiver (velocity, displacement where asked) at the midpoint of the last step.
+  void receiver_row(const Simulation& sim);
   /// Queue the cracks sim has logged since the last call, and the acoustic-emission events closed.
   void collect_cracks(Simulation& sim);
   /// Write a ball snapshot group /snapshots/NNNNNN now (and return its index).
@@ -60,7 +62,7 @@ class OutputFile {
 
  private:
   hid_t file_ = -1;
-  std::vector<Channel> history_, cracks_, events_;
+  std::vector<Channel> history_, cracks_, events_, receivers_;
   std::int64_t snapshots_ = 0;
   std::size_t cracks_seen_ = 0;  ///< entries of sim.cracks already queued
   std::vector<std::uint32_t> group_bits_;  ///< groups with history channels

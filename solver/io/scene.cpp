@@ -10,30 +10,16 @@
 #include "core/text.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/scene_reader.hpp"
+#include "io/scene_waves.hpp"
 
 namespace bpm {
 
 namespace {
 
-Vec3 unit(SceneTable& t, const std::string& key, const Vec3& fallback) {
-  const Vec3 v = t.vec3(key, "-", fallback);
-  if (v.norm() == 0.0) t.fail(key, "= [0, 0, 0] is not allowed: a direction must be non-zero");
-  return v.normalized();
-}
-
 /// The upper end of a range given as two keys (rmin, rmax): refused below the lower end, with both values.
 void at_least(SceneTable& t, const char* key, double value, const char* lo_key, double lo, const char* unit) {
   if (value < lo)
     t.fail(key, "= " + number_text(value) + " is out of range: allowed >= " + lo_key + " = " + number_text(lo) + " [" + unit + "]");
-}
-
-/// A wall or ball group name names HDF5 objects of the output (/history/walls/NAME, /groups
-/// attributes): one or more letters, digits, _ and -.
-void check_name(SceneTable& t, const char* key, const std::string& name) {
-  const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
-  });
-  if (!ok) t.fail(key, "= " + quote(name) + " is not allowed: a name is one or more letters, digits, _ and - (it names HDF5 objects)");
 }
 
 /// A ball count of any size for messages, to three digits.
@@ -174,7 +160,7 @@ void read_walls(SceneTable& root, Scene& s) {
     if (type == "cylinder") {
       w.shape = WallShape::Cylinder;
       w.point = t.vec3("point", "m", Vec3::Zero());
-      w.normal = unit(t, "axis", Vec3::UnitZ());
+      w.normal = direction(t, "axis", Vec3::UnitZ());
       w.radius = t.number("radius", Range::positive("m"));
       w.radial_velocity = t.number("radial_velocity", Range::any("m/s"), 0.0);
       w.height = t.number("height", Range::non_negative("m"), 0.0);
@@ -185,11 +171,11 @@ void read_walls(SceneTable& root, Scene& s) {
     } else {
       w.shape = type == "plane" ? WallShape::Plane : type == "disc" ? WallShape::Disc : WallShape::Rectangle;
       w.point = t.vec3("point", "m");
-      w.normal = unit(t, "normal", Vec3::UnitZ());
+      w.normal = direction(t, "normal", Vec3::UnitZ());
       w.velocity = t.vec3("velocity", "m/s", Vec3::Zero());
       if (w.shape == WallShape::Disc) w.radius = t.number("radius", Range::positive("m"));
       if (w.shape == WallShape::Rectangle) {
-        w.u_axis = unit(t, "u_axis", Vec3::UnitX());
+        w.u_axis = direction(t, "u_axis", Vec3::UnitX());
         w.u_axis = (w.u_axis - w.u_axis.dot(w.normal) * w.normal);
         if (w.u_axis.norm() < 1e-9) t.fail("u_axis", "must not be parallel to the normal");
         w.u_axis.normalize();
@@ -294,6 +280,7 @@ void read_output(SceneTable& root, Scene& s) {
   out.progress_seconds = o.number("progress_seconds", Range::positive("s"), 2.0);
   out.sample = o.string("sample", {}, "");
   out.history_groups = o.strings("history_groups");
+  out.receiver_interval = o.integer("receiver_interval", 1, INT64_MAX, 1);
   for (const auto& g : out.history_groups) {
     bool known = false;
     for (const GroupSpec& gs : s.groups) known = known || gs.name == g;
@@ -343,7 +330,7 @@ void read_joints(SceneTable& root, Scene& s) {
       const double dip = t.number("dip", Range::closed(0.0, 90.0, "deg")) * deg;
       j.plane.normal = joint_normal(dip, t.number("dip_direction", Range{0.0, 360.0, false, true, "deg"}) * deg);
     } else {
-      j.plane.normal = unit(t, "normal", Vec3::UnitZ());
+      j.plane.normal = direction(t, "normal", Vec3::UnitZ());
     }
     if (type == "disc") j.plane.radius = t.number("radius", Range::positive("m"));
     else if (t.has("radius")) t.fail("radius", "is not allowed with type = \"plane\" (unbounded): use type = \"disc\"");
@@ -431,7 +418,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
       } else {
         e.kind = shape == "slab" ? BondExclusion::Kind::Slab : BondExclusion::Kind::Cut;
         e.point = t.vec3("point", "m");
-        e.normal = unit(t, "normal", Vec3::UnitZ());
+        e.normal = direction(t, "normal", Vec3::UnitZ());
         if (shape == "slab") e.thickness = t.number("thickness", Range::positive("m"));
         e.radius = t.number("radius", Range::non_negative("m"), 0.0);
       }
@@ -447,6 +434,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   read_groups(root, s, groups);
   read_output(root, s);
   read_stops(root, s);
+  read_waves(root, s, groups);
   if (auto m = root.optional_table("monitors")) {
     s.energy = m->boolean("energy", false);
     if (auto a = m->optional_table("acoustic_emission")) {
@@ -589,6 +577,7 @@ PackingReport build_simulation(const Scene& scene, Simulation& sim, const Genesi
     sim.ae.sphere_cap = scene.ae_sphere_cap > 0.0 ? scene.ae_sphere_cap : 2.0 * scene.ae_p_wave_speed * sim.ae.event_duration;
     sim.ae.event_damping = scene.ae_event_damping;
   }
+  build_waves(scene, sim);
   return report;
 }
 

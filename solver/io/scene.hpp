@@ -2,6 +2,7 @@
 // Declarative scene: everything one solver run needs, read from TOML and validated before
 // anything runs (README.md, "Scene format").
 #pragma once
+#include <array>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,41 @@ struct StopRule {
   double peak = 0.0, h0 = 0.0;
 };
 
+/// One [[receivers]] entry: a ball by id, the ball nearest a position, or an array of such positions.
+struct ReceiverSpec {
+  enum class Kind { Ball, Position, Line, Ring, Grid } kind = Kind::Position;
+  std::string name;
+  std::int64_t ball = -1;
+  Vec3 position = Vec3::Zero();               ///< position
+  Vec3 from = Vec3::Zero(), to = Vec3::Zero(); ///< line ends
+  Vec3 centre = Vec3::Zero(), axis = Vec3::UnitZ(), start = Vec3::UnitX();  ///< ring; start: direction of its first receiver
+  double radius = 0.0;                        ///< ring
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  ///< grid corners
+  std::array<std::int64_t, 3> counts{1, 1, 1};  ///< line and ring: counts[0]; grid: per axis
+  bool displacement = false;
+};
+
+/// One [[sources]] entry: the balls of a group, a ball by id or the ball nearest a position, driven by a pulse.
+struct SourceSpec {
+  WaveSource pulse;    ///< name, wavelet, frequency, delay, amplitude, direction (balls filled at build)
+  std::string group;   ///< a group's balls, or
+  std::int64_t ball = -1;
+  bool by_position = false;
+  Vec3 position = Vec3::Zero();
+};
+
+/// One [[quiet_boundaries]] entry: dashpots on a group's balls (one normal, a given area), or on the
+/// outer shell of the sample's box or cylinder faces.
+struct QuietSpec {
+  std::string group;
+  Vec3 normal = Vec3::UnitZ();
+  double area = 0.0;                 ///< the group's boundary area [m^2]
+  std::string shape;                 ///< "box" | "cylinder" (shell mode)
+  std::vector<std::string> faces;    ///< box: x-, x+, y-, y+, z-, z+; cylinder: side, bottom, top
+  double thickness = 0.0;            ///< shell: a ball is on a face when its surface is this close [m]
+  double density = 0.0, vp = 0.0, vs = 0.0;  ///< rho [kg/m^3], V_P, V_S [m/s]
+};
+
 struct OutputSpec {
   std::string file;                         ///< HDF5 output
   std::int64_t history_interval = 100;      ///< steps between history rows
@@ -63,6 +99,7 @@ struct OutputSpec {
   double progress_seconds = 2.0;            ///< wall-clock seconds between progress lines
   std::string sample;                       ///< optional sample file written at the end
   std::vector<std::string> history_groups;  ///< groups whose mean position and radial distance go to the history
+  std::int64_t receiver_interval = 1;       ///< steps between receiver samples
 };
 
 struct Scene {
@@ -85,6 +122,9 @@ struct Scene {
   std::vector<GroupSpec> groups;
   OutputSpec output;
   std::vector<StopRule> stops;
+  std::vector<ReceiverSpec> receivers;
+  std::vector<SourceSpec> sources;
+  std::vector<QuietSpec> quiet;
   bool energy = false;                 ///< [monitors] energy: the energy ledger
   double ae_shear_wave_speed = 0.0;    ///< [monitors.acoustic_emission]: V_S [m/s]; 0: off
   double ae_mw_constant = 6.0;

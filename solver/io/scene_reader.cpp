@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "io/scene_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -233,6 +234,19 @@ void SceneTable::finish() const {
     for (const auto& r : read_) allowed += (allowed.empty() ? "" : ", ") + r;
     fail(printable(key), "is not a known key (allowed here: " + (allowed.empty() ? std::string("none") : allowed) + ")");
   }
+}
+
+Vec3 direction(SceneTable& t, const std::string& key, const Vec3& fallback) {
+  const Vec3 v = t.vec3(key, "-", fallback);
+  if (v.norm() == 0.0) t.fail(key, "= [0, 0, 0] is not allowed: a direction must be non-zero");
+  return v.normalized();
+}
+
+void check_name(SceneTable& t, const char* key, const std::string& name) {
+  const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  });
+  if (!ok) t.fail(key, "= " + quote(name) + " is not allowed: a name is one or more letters, digits, _ and - (it names HDF5 objects)");
 }
 
 }  // namespace bpm

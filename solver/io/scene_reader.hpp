@@ -72,6 +72,12 @@ class SceneTable {
   std::set<std::string> read_;
 };
 
+/// A non-zero vector at `key` (or `fallback` when absent), normalised.
+Vec3 direction(SceneTable& t, const std::string& key, const Vec3& fallback);
+/// A wall, group or receiver name names HDF5 objects of the output (/history/walls/NAME, /groups
+/// attributes, /receivers/NAME): one or more letters, digits, _ and -.
+void check_name(SceneTable& t, const char* key, const std::string& name);
+
 /// Text of a TOML node for messages, escaped and shortened (core/text.hpp).
 std::string node_text(const toml::node& n);
 /// "a string", "an integer", "an array of 2", ...: what a node is, for messages.

@@ -13,7 +13,8 @@
 //   bond break     E_bb += strain energy of each bond (parallel or joint) as it breaks
 //   lost contact   E_lc += 1/2 |F_s|^2 / K_s of each contact as it separates (a joint contact as
 //                         it opens; all its strain energy if it leaves the range 2 min R)
-// Closure: residual = E_w + E_b + E_0 - (E_k + E_c + E_pb + E_mu + E_d + E_bb + E_lc), with E_0
+//   quiet boundary E_q  += v_mean . C v_mean dt of the absorbing dashpots (docs/physics.md 18.3)
+// Closure: residual = E_w + E_b + E_0 - (E_k + E_c + E_pb + E_mu + E_d + E_bb + E_lc + E_q), with E_0
 // the kinetic and strain energy present when the ledger started.
 #pragma once
 
@@ -22,12 +23,12 @@ namespace bpm {
 struct EnergyLedger {
   bool on = false;
   bool started = false;
-  double boundary = 0.0, body = 0.0, friction = 0.0, damping = 0.0, bond_break = 0.0, lost_contact = 0.0;
+  double boundary = 0.0, body = 0.0, friction = 0.0, damping = 0.0, bond_break = 0.0, lost_contact = 0.0, quiet = 0.0;
   double kinetic = 0.0, contact_strain = 0.0, bond_strain = 0.0;
   double initial = 0.0;
 
   double stored() const { return kinetic + contact_strain + bond_strain; }
-  double dissipated() const { return friction + damping + bond_break + lost_contact; }
+  double dissipated() const { return friction + damping + bond_break + lost_contact + quiet; }
   double residual() const { return boundary + body + initial - stored() - dissipated(); }
 };
 

@@ -27,12 +27,21 @@ namespace bpm {
 
 namespace {
 
-// Checkpoint formats: version 5 ends with a checksum of all that precedes it; version 4, the same
-// body without it, is still read. Genesis checkpoints: version 2 with the checksum, 1 without.
-constexpr char kMagic[8] = {'B', 'P', 'M', 'C', 'K', 'P', 'T', '5'};
-constexpr char kMagicUnsummed[8] = {'B', 'P', 'M', 'C', 'K', 'P', 'T', '4'};
-constexpr char kGenesisMagic[8] = {'B', 'P', 'M', 'G', 'E', 'N', 'C', '2'};
-constexpr char kGenesisMagicUnsummed[8] = {'B', 'P', 'M', 'G', 'E', 'N', 'C', '1'};
+// Checkpoint formats, newest first: version 6 holds the state with receivers, sources and the quiet
+// boundary (state layout 2) and ends with a checksum of all that precedes it; version 5 is the older
+// state (layout 1) with the checksum, version 4 the same without it. Genesis checkpoints: version 3,
+// 2 and 1 likewise. All are read.
+struct CheckpointFormat {
+  char magic[8];
+  bool summed;
+  int layout;  ///< Simulation::load_state's layout
+};
+constexpr CheckpointFormat kFormats[] = {{{'B', 'P', 'M', 'C', 'K', 'P', 'T', '6'}, true, 2},
+                                         {{'B', 'P', 'M', 'C', 'K', 'P', 'T', '5'}, true, 1},
+                                         {{'B', 'P', 'M', 'C', 'K', 'P', 'T', '4'}, false, 1}};
+constexpr CheckpointFormat kGenesisFormats[] = {{{'B', 'P', 'M', 'G', 'E', 'N', 'C', '3'}, true, 2},
+                                                {{'B', 'P', 'M', 'G', 'E', 'N', 'C', '2'}, true, 1},
+                                                {{'B', 'P', 'M', 'G', 'E', 'N', 'C', '1'}, false, 1}};
 
 /// A testing hook's way out of a genesis, as if the process were killed after a stage.
 struct GenesisAbandoned {};
@@ -123,18 +132,22 @@ void write_checkpoint_file(const std::string& path, const char (&magic)[8], std:
   std::filesystem::rename(tmp, path);
 }
 
-/// A checkpoint file's body after checking its magic (`magic`, or the older `unsummed` one without a
-/// checksum), its checksum and its scene hash; InputError otherwise.
-std::istringstream read_checkpoint_file(const std::string& path, const char (&magic)[8], const char (&unsummed)[8],
-                                        std::uint64_t hash, const std::string& kind) {
+/// A checkpoint file's body after checking its magic (one of `formats`; `layout` gets its state
+/// layout), its checksum where the format has one and its scene hash; InputError otherwise.
+template <std::size_t N>
+std::istringstream read_checkpoint_file(const std::string& path, const CheckpointFormat (&formats)[N], std::uint64_t hash,
+                                        const std::string& kind, int& layout) {
   std::ifstream in(path, std::ios::binary);
   const bool opened = static_cast<bool>(in);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string again = "; delete it or run with --fresh";
-  const bool summed = bytes.size() >= 8 && bytes.compare(0, 8, magic, 8) == 0;
-  if (!opened || bytes.size() < 16 || (!summed && bytes.compare(0, 8, unsummed, 8) != 0))
+  const CheckpointFormat* format = nullptr;
+  for (const CheckpointFormat& f : formats)
+    if (!format && bytes.size() >= 8 && bytes.compare(0, 8, f.magic, 8) == 0) format = &f;
+  if (!opened || bytes.size() < 16 || !format)
     throw InputError("restart error: " + quote(path) + " is not a " + kind + " of this bpm version" + again);
-  if (summed) {
+  layout = format->layout;
+  if (format->summed) {
     std::uint64_t sum = 0;
     if (bytes.size() >= 24) std::memcpy(&sum, bytes.data() + bytes.size() - sizeof sum, sizeof sum);
     bytes.resize(bytes.size() - sizeof sum);
@@ -157,7 +170,7 @@ double read_wall_time(std::istream& in) {
 
 void save_checkpoint(const std::string& path, std::uint64_t hash, const Simulation& sim, const OutputCounters& c,
                      const std::vector<StopRule>& stops, const RunClock& wall) {
-  write_checkpoint_file(path, kMagic, hash, "checkpoint", wall, [&](std::ostream& o) {
+  write_checkpoint_file(path, kFormats[0].magic, hash, "checkpoint", wall, [&](std::ostream& o) {
     o.write(reinterpret_cast<const char*>(&c), sizeof c);
     sim.save_state(o);
     for (const StopRule& r : stops) o.write(reinterpret_cast<const char*>(&r.peak), sizeof r.peak),
@@ -167,10 +180,11 @@ void save_checkpoint(const std::string& path, std::uint64_t hash, const Simulati
 
 OutputCounters load_checkpoint(const std::string& path, std::uint64_t hash, Simulation& sim,
                                std::vector<StopRule>& stops, RunClock& wall) {
-  std::istringstream in = read_checkpoint_file(path, kMagic, kMagicUnsummed, hash, "checkpoint");
+  int layout = 0;
+  std::istringstream in = read_checkpoint_file(path, kFormats, hash, "checkpoint", layout);
   OutputCounters c;
   in.read(reinterpret_cast<char*>(&c), sizeof c);
-  sim.load_state(in);
+  sim.load_state(in, layout);
   for (StopRule& r : stops) in.read(reinterpret_cast<char*>(&r.peak), sizeof r.peak), in.read(reinterpret_cast<char*>(&r.h0), sizeof r.h0);
   if (!in) throw InputError("restart error: checkpoint " + quote(path) + " is truncated");
   wall.earlier = read_wall_time(in);
@@ -183,7 +197,7 @@ GenesisCheckpoint genesis_checkpoint(const std::string& path, std::uint64_t hash
                                      RunClock& wall) {
   GenesisCheckpoint ck;
   ck.save = [=, &saves, &wall](const GenesisStage& st, const Simulation& sim) {
-    write_checkpoint_file(path, kGenesisMagic, hash, "genesis checkpoint", wall, [&](std::ostream& o) {
+    write_checkpoint_file(path, kGenesisFormats[0].magic, hash, "genesis checkpoint", wall, [&](std::ostream& o) {
       o.write(reinterpret_cast<const char*>(&st.stage), sizeof st.stage);
       o.write(reinterpret_cast<const char*>(&st.round), sizeof st.round);
       o.write(reinterpret_cast<const char*>(&st.rep), sizeof st.rep);
@@ -196,7 +210,8 @@ GenesisCheckpoint genesis_checkpoint(const std::string& path, std::uint64_t hash
   };
   ck.load = [=, &wall](GenesisStage& st, Simulation& sim) {
     if (!std::filesystem::exists(path)) return false;
-    std::istringstream in = read_checkpoint_file(path, kGenesisMagic, kGenesisMagicUnsummed, hash, "genesis checkpoint");
+    int layout = 0;
+    std::istringstream in = read_checkpoint_file(path, kGenesisFormats, hash, "genesis checkpoint", layout);
     std::uint64_t n = 0;
     in.read(reinterpret_cast<char*>(&st.stage), sizeof st.stage);
     in.read(reinterpret_cast<char*>(&st.round), sizeof st.round);
@@ -205,7 +220,7 @@ GenesisCheckpoint genesis_checkpoint(const std::string& path, std::uint64_t hash
     if (!in || n > (1ULL << 40)) throw InputError("restart error: genesis checkpoint " + quote(path) + " is truncated");
     st.floaters.resize(n);
     in.read(reinterpret_cast<char*>(st.floaters.data()), static_cast<std::streamsize>(n * sizeof(Index)));
-    sim.load_state(in);
+    sim.load_state(in, layout);
     if (!in) throw InputError("restart error: genesis checkpoint " + quote(path) + " is truncated");
     wall.earlier = read_wall_time(in);
     return true;
@@ -412,6 +427,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
       for (StopRule& r : stops) stopped = stop_reached(r, sim, stop_reason) || stopped;
       if (s % 100 == 0) sim.check_finite(), sim.check_walls_hold();
       if (s % scene.output.history_interval == 0) out.history_row(sim);
+      if (sim.receivers.due(s)) out.receiver_row(sim);
       out.collect_cracks(sim);
       bool snap = scene.output.snapshot_interval > 0 && s % scene.output.snapshot_interval == 0;
       for (double t : scene.output.snapshot_times) snap = snap || (t_before < t && t <= sim.time);

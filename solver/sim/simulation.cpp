@@ -264,6 +264,7 @@ void Simulation::cycle() {
     energy.started = true;
   }
   update_walls();
+  if (!sources.empty()) drive_sources();
   time += dt;
   ++step;
   dt_last = dt;
@@ -449,8 +450,10 @@ void Simulation::ball_loop() {
   const bool want_dt = need_dt_;
   if (want_dt) ball_dt_.assign(nb, std::numeric_limits<double>::infinity());
   const bool ledger = energy.on;
-  // Per block: wall-contact strain, damping work, kinetic energy, body work, work of fixed balls.
-  std::vector<std::array<double, 5>> block_energy(ledger ? nb : 0, {0.0, 0.0, 0.0, 0.0, 0.0});
+  // Per block: wall-contact strain, damping work, kinetic energy, body work, work of fixed balls,
+  // work of the quiet boundary's dashpots.
+  std::vector<std::array<double, 6>> block_energy(ledger ? nb : 0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
+  const bool quiet_on = quiet.on();
   // Variable-step central differences: v(t+dt/2) = v(t-dt/2) + a(t) (dt_last + dt)/2.
   const double h = dt, hv = 0.5 * (dt_last + dt), alpha_global = damping;
   const bool dynamic = ae.on && ae.dynamic_damping();  // Hazzard et al. (2000): lower alpha near events
@@ -459,7 +462,7 @@ void Simulation::ball_loop() {
   for (std::int64_t bk = 0; bk < nb; ++bk) {
     WallPartial* wp = partial.data() + bk * nw;  // no walls: partial is empty
     double block_dt = std::numeric_limits<double>::infinity();
-    double e_wall = 0.0, e_damp = 0.0, e_kin = 0.0, e_body = 0.0, e_fixed = 0.0;
+    double e_wall = 0.0, e_damp = 0.0, e_kin = 0.0, e_body = 0.0, e_fixed = 0.0, e_quiet = 0.0;
     for (std::int64_t i = bk * kBallBlock; i < std::min(n, (bk + 1) * kBallBlock); ++i) {
       Vec3 F = Vec3::Zero(), M = Vec3::Zero();
       double ktr = 0.0, krot = 0.0;
@@ -497,7 +500,7 @@ void Simulation::ball_loop() {
       balls.f[i] = F;
       balls.m[i] = M;
       if (balls.fixed[i]) {
-        balls.x[i] += balls.v[i] * h;
+        if (balls.fixed[i] != kSourceDriven) balls.x[i] += balls.v[i] * h;  // a source's balls move in drive_sources
         continue;
       }
       if (want_dt) {
@@ -516,8 +519,15 @@ void Simulation::ball_loop() {
           if (w[c] != 0.0) M[c] -= alpha * std::abs(M[c]) * (w[c] > 0.0 ? 1.0 : -1.0);
         }
       }
-      // Central differences (thesis eqs 3.9-3.11).
-      v += F * (hv / balls.mass[i]);
+      // Central differences (thesis eqs 3.9-3.11); a quiet-boundary ball adds its dashpot's force.
+      const std::int32_t q = quiet_on ? quiet.of_ball[i] : -1;
+      if (q >= 0) {
+        double work;
+        v = dashpot_velocity(quiet.dashpots[q], v, F, hv, balls.mass[i], work);
+        e_quiet += work;
+      } else {
+        v += F * (hv / balls.mass[i]);
+      }
       w += M * (hv / balls.inertia[i]);
       balls.x[i] += v * h;
       if (ledger) {  // work over the step with the mean of the two half-step velocities
@@ -528,13 +538,13 @@ void Simulation::ball_loop() {
       }
     }
     if (want_dt) ball_dt_[bk] = block_dt;
-    if (ledger) block_energy[bk] = {e_wall, e_damp, e_kin, e_body, e_fixed};
+    if (ledger) block_energy[bk] = {e_wall, e_damp, e_kin, e_body, e_fixed, e_quiet};
   }
   if (ledger) {
     energy.kinetic = 0.0;
     for (const auto& e : block_energy) {
       energy.contact_strain += e[0], energy.damping += e[1], energy.kinetic += e[2], energy.body += e[3];
-      energy.boundary += e[4];
+      energy.boundary += e[4], energy.quiet += e[5];
     }
   }
   for (std::int64_t bk = 0; bk < nb; ++bk)
@@ -589,6 +599,24 @@ void Simulation::update_walls() {
     w.point += w.v_now * dt;
     w.displacement += w.v_now * dt;
     if (w.shape == WallShape::Cylinder) w.radius += w.vr_now * dt;
+  }
+}
+
+void Simulation::drive_sources() {
+  const double t_mid = time + 0.5 * dt;  // the step t -> t + dt just integrated
+  for (const WaveSource& s : sources) {
+    const bool driving = t_mid < s.end_time();
+    const Vec3 v = s.speed(t_mid) * s.direction;
+    for (Index i : s.balls) {
+      if (balls.fixed[i] != kSourceDriven) continue;  // released
+      if (driving) {
+        balls.v[i] = v;
+        balls.x[i] += v * dt;
+      } else {  // the pulse is over: from now on the ball moves under its forces, from rest
+        balls.fixed[i] = 0;
+        balls.v[i].setZero();
+      }
+    }
   }
 }
 

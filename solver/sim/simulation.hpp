@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "bond/bond_exclusion.hpp"
+#include "boundary/quiet_boundary.hpp"
+#include "boundary/wave_source.hpp"
 #include "bond/parallel_bond.hpp"
 #include "contact/smooth_joint.hpp"
 #include "core/balls.hpp"
@@ -19,6 +21,7 @@
 #include "detect/neighbor_list.hpp"
 #include "monitor/acoustic_emission.hpp"
 #include "monitor/energy_ledger.hpp"
+#include "monitor/receivers.hpp"
 #include "walls/wall.hpp"
 
 namespace bpm {
@@ -53,6 +56,9 @@ class Simulation {
   NeighborList neighbors;
   EnergyLedger energy;         ///< on only when the scene asks for it
   AcousticEmission ae;         ///< on only when the scene asks for it
+  Receivers receivers;         ///< recorded balls, when the scene has [[receivers]]
+  std::vector<WaveSource> sources;  ///< balls driven by a pulse ([[sources]])
+  QuietBoundary quiet;         ///< absorbing dashpots ([[quiet_boundaries]])
   Rng bond_rng{1};             ///< stream for bond strengths (separate from the packing stream)
 
   std::int64_t step = 0;
@@ -99,9 +105,11 @@ class Simulation {
   /// Whole dynamic state (balls, pairs with shear history, bonds, joint contacts, walls and servo,
   /// time step control, counters, random stream) in a portable binary form, for checkpoints.
   void save_state(std::ostream& out) const;
+  /// Read what save_state wrote; `layout` 1 is the state of checkpoints before receivers, sources
+  /// and quiet boundaries (formats 4 and 5, genesis 1 and 2), 2 the present one.
   /// Force on ball B of each pair from the last cycle [N] (contact plus bond).
   const std::vector<Vec3>& pair_forces() const { return pair_force_; }
-  void load_state(std::istream& in);
+  void load_state(std::istream& in, int layout = 2);
 
  private:
   // Per-pair results of the force loop, gathered per ball through the CSR index.
@@ -119,6 +127,8 @@ class Simulation {
   void force_loop();
   void ball_loop();
   void update_walls();
+  /// Move the balls of the wave sources over the step just made and release them when their pulse ends.
+  void drive_sources();
 };
 
 /// Sum f(i) over i in [0, n) in fixed blocks, so the result does not depend on the thread count.

@@ -83,6 +83,33 @@ void wall_io(IO& io, W& w) {
   io.vec(w.force_prev), io.pod(w.normal_force_prev);
 }
 
+/// The energy ledger as checkpoints of layout 1 held it, a raw copy of the struct before the quiet term.
+struct LedgerLayout1 {
+  bool on = false, started = false;
+  double boundary, body, friction, damping, bond_break, lost_contact, kinetic, contact_strain, bond_strain, initial;
+};
+
+template <class IO, class L>
+void ledger_io(IO& io, L& e) {
+  io.pod(e.on), io.pod(e.started), io.pod(e.boundary), io.pod(e.body), io.pod(e.friction), io.pod(e.damping);
+  io.pod(e.bond_break), io.pod(e.lost_contact), io.pod(e.quiet), io.pod(e.kinetic), io.pod(e.contact_strain);
+  io.pod(e.bond_strain), io.pod(e.initial);
+}
+
+template <class IO, class R>
+void receiver_io(IO& io, R& r) {
+  io.str(r.name), io.str(r.array), io.pod(r.ball), io.vec(r.requested), io.vec(r.x0), io.pod(r.displacement);
+}
+
+template <class IO, class S>
+void source_io(IO& io, S& s) {
+  io.str(s.name), io.pod(s.wavelet), io.pod(s.frequency), io.pod(s.delay), io.pod(s.amplitude), io.vec(s.direction);
+  io.list(s.balls);
+}
+
+template <class IO, class D>
+void dashpot_io(IO& io, D& d) { io.pod(d.ball), io.vec(d.normal), io.pod(d.cn), io.pod(d.cs); }
+
 }  // namespace
 
 void Simulation::save_state(std::ostream& out) const {
@@ -104,11 +131,16 @@ void Simulation::save_state(std::ostream& out) const {
   for (auto s : bond_rng.s_) io.pod(s);
   io.pod(bond_rng.has_spare_), io.pod(bond_rng.spare_);
   io.pod(neighbors.skin), io.list(neighbors.x_ref), io.list(neighbors.R_ref), io.pod(neighbors.builds), io.pod(neighbors.force_rebuild);
-  io.pod(energy);
+  ledger_io(io, energy);
   ae.save(out);
+  std::uint64_t nr = receivers.list.size(), ns = sources.size(), nd = quiet.dashpots.size();
+  io.pod(receivers.interval), io.pod(nr), io.pod(ns), io.pod(nd);
+  for (const Receiver& r : receivers.list) receiver_io(io, r);
+  for (const WaveSource& s : sources) source_io(io, s);
+  for (const Dashpot& d : quiet.dashpots) dashpot_io(io, d);
 }
 
-void Simulation::load_state(std::istream& in) {
+void Simulation::load_state(std::istream& in, int layout) {
   Reader io{in};
   balls_io(io, balls);
   std::uint64_t n;
@@ -134,8 +166,31 @@ void Simulation::load_state(std::istream& in) {
   for (auto& s : bond_rng.s_) io.pod(s);
   io.pod(bond_rng.has_spare_), io.pod(bond_rng.spare_);
   io.pod(neighbors.skin), io.list(neighbors.x_ref), io.list(neighbors.R_ref), io.pod(neighbors.builds), io.pod(neighbors.force_rebuild);
-  io.pod(energy);
+  if (layout == 1) {
+    LedgerLayout1 e;
+    io.pod(e);
+    energy = EnergyLedger{e.on, e.started, e.boundary, e.body, e.friction, e.damping, e.bond_break, e.lost_contact, 0.0,
+                          e.kinetic, e.contact_strain, e.bond_strain, e.initial};
+  } else {
+    ledger_io(io, energy);
+  }
   ae.load(in);
+  if (layout >= 2) {
+    std::uint64_t nr = 0, ns = 0, nd = 0;
+    io.pod(receivers.interval), io.pod(nr), io.pod(ns), io.pod(nd);
+    if (nr + ns + nd > (1ULL << 36)) throw InputError("restart error: checkpoint file is corrupt");
+    receivers.list.resize(nr), sources.resize(ns), quiet.dashpots.resize(nd);
+    const auto check_ball = [&](Index i) {
+      if (i < 0 || static_cast<std::size_t>(i) >= balls.size()) throw InputError("restart error: checkpoint file is corrupt");
+    };
+    for (Receiver& r : receivers.list) receiver_io(io, r), check_ball(r.ball);
+    for (WaveSource& s : sources) {
+      source_io(io, s);
+      for (Index i : s.balls) check_ball(i);
+    }
+    for (Dashpot& d : quiet.dashpots) dashpot_io(io, d), check_ball(d.ball);
+  }
+  quiet.index(balls.size());
   neighbors.index(balls.size(), pairs);
 }
 

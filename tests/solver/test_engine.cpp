@@ -188,22 +188,6 @@ TEST_CASE("a run resumed from its checkpoint ends bit-identical to one never int
   const double earlier = r.wall_seconds - r.process_seconds;
   CHECK(earlier > 0.0);
   CHECK(earlier <= k.wall_seconds);
-
-  // A checkpoint of format 4 (no checksum), written before the wall-time trailer existed, still resumes,
-  // counting from zero: the same body without its checksum and wall time, magic "BPMCKPT4".
-  REQUIRE(!run_scene(b, kill).complete);
-  const std::string ck = checkpoint_path(b);
-  std::filesystem::resize_file(ck, std::filesystem::file_size(ck) - sizeof(std::uint64_t) - sizeof(double));
-  {
-    std::fstream f(ck, std::ios::in | std::ios::out | std::ios::binary);
-    f.seekp(7);
-    f.put('4');
-  }
-  const RunResult old = run_scene(b, RunOptions{});
-  CHECK(old.resumed);
-  REQUIRE(old.complete);
-  CHECK(old.wall_seconds == old.process_seconds);
-  same_as_uninterrupted();
 }
 
 TEST_CASE("hard cases stay stable at the automatic time step", "[stability]") {

@@ -1,0 +1,76 @@
+# SPDX-License-Identifier: MIT
+"""Checkpoints of earlier formats still resume, to the file an uninterrupted run of today's solver
+writes: format 5 and format 4 run checkpoints (state layout 1, before receivers, sources and quiet
+boundaries) and a format-2 genesis checkpoint, written by the solver of commit a9262c3
+(tests/data/README.md)."""
+import shutil
+import subprocess
+
+import h5py
+import numpy as np
+import pytest
+
+from bpm_run import ROOT, differences
+
+OLD = ROOT / "tests" / "data" / "checkpoint_v5"
+# attributes a resumed file keeps from the solver that created it
+CREATOR = {"git_commit", "solver_version"}
+
+
+def copy(folder):
+    shutil.copytree(OLD, folder)
+    return folder
+
+
+def run(bpm, folder):
+    return subprocess.run([str(bpm), "run", "s.toml"], cwd=folder, capture_output=True, text=True, timeout=300)
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(bpm, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("whole")
+    shutil.copy(OLD / "s.toml", folder / "s.toml")
+    assert run(bpm, folder).returncode == 0
+    return folder / "run.h5"
+
+
+def same_run(a_path, b_path, genesis_resumed=False):
+    with h5py.File(a_path, "r") as a, h5py.File(b_path, "r") as b:
+        diff = differences(a, b)
+        allowed = {"/provenance (attributes)"}
+        if genesis_resumed:
+            # A genesis resumed after its last stage has not cycled since its pair forces were lost (they
+            # are not in checkpoints), so its report's unbalanced ratio is NaN; every other value agrees.
+            ga, gb = a["genesis"].attrs, b["genesis"].attrs
+            assert np.isnan(gb["unbalanced_ratio"]) and all(ga[k] == gb[k] for k in ga if k != "unbalanced_ratio")
+            allowed.add("genesis (attributes)")
+        assert [d for d in diff if d not in allowed] == []
+        pa, pb = a["provenance"].attrs, b["provenance"].attrs
+        keep = set(pa) - CREATOR - {"created_utc", "wall_seconds"}
+        assert keep == set(pb) - CREATOR - {"created_utc", "wall_seconds"}
+        assert all(pa[k] == pb[k] for k in keep)
+
+
+@pytest.mark.parametrize("fmt", ["5", "4"])
+def test_a_run_checkpoint_of_an_earlier_format_resumes(bpm, tmp_path, uninterrupted, fmt):
+    folder = copy(tmp_path / "old")
+    ckpt = folder / "run.h5.ckpt"
+    assert ckpt.read_bytes()[:8] == b"BPMCKPT5"
+    if fmt == "4":  # the same body without the checksum and the wall time that format 5 added
+        body = bytearray(ckpt.read_bytes()[:-16])
+        body[7:8] = b"4"
+        ckpt.write_bytes(bytes(body))
+    r = run(bpm, folder)
+    assert r.returncode == 0 and "resuming" in r.stderr and "from step 1557" in r.stderr, r.stderr
+    same_run(uninterrupted, folder / "run.h5")
+
+
+def test_a_genesis_checkpoint_of_format_2_resumes(bpm, tmp_path, uninterrupted):
+    folder = copy(tmp_path / "old")
+    (folder / "run.h5.ckpt").unlink()
+    assert (folder / "run.h5.genesis.ckpt").read_bytes()[:8] == b"BPMGENC2"
+    r = run(bpm, folder)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(folder / "run.h5", "r") as f:
+        assert f.attrs["status"].decode() == "complete"
+    same_run(uninterrupted, folder / "run.h5", genesis_resumed=True)
