@@ -17,7 +17,7 @@ LAUNCH ?=
 BPM := $(BUILD)/solver/bpm
 
 APT_PACKAGES := build-essential cmake pkg-config git libeigen3-dev libhdf5-dev catch2 libtomlplusplus-dev
-PY_PACKAGES := numpy scipy matplotlib h5py obspy pytest tomli-w hypothesis
+PY_PACKAGES := numpy scipy matplotlib h5py obspy pyasdf pytest tomli-w hypothesis
 
 # $(call run_scene,CHAPTER,RUNDIR,NAME): run RUNDIR/NAME.toml into its output file (log NAME.log) with
 # experiments/common/run.py, the one run recipe: a run whose stamp NAME.done holds its scene data's sha256

@@ -13,6 +13,8 @@ lab         laboratory-test measurements (stress-strain curves, E, nu, peak, cra
 runs        run bookkeeping (a finished run, the same run) and run metadata (provenance,
             wall time, genesis attributes, loading start).
 tables      tables written as CSV and Markdown, with relative differences.
+seismo      receivers and acoustic-emission events as obspy objects and MiniSEED, StationXML,
+            QuakeML and ASDF files; arrival pickers and wave-speed fits.
 
 All quantities are SI (m, s, Pa, N, N*m, J) unless a docstring says otherwise; see
 shared/reference/physics.md sections 11, 14 and 15 for the formulas.

@@ -153,3 +153,28 @@ def test_a_killed_wave_run_resumes_to_the_same_file(bpm, sample, tmp_path):
     assert r.returncode == 0 and "resuming" in r.stderr, r.stderr
     with h5py.File(whole.parent / "run.h5", "r") as a, h5py.File(part.parent / "run.h5", "r") as b:
         assert differences(a, b) == []
+
+
+def test_obspy_reads_a_solver_run(wave_run, tmp_path):
+    """bpm_analysis.seismo on a file the solver wrote: a Stream of every receiver's three channels with
+    the HDF5 values, and files that obspy and pyasdf read back."""
+    import obspy
+    import pyasdf
+    from bpm_analysis import seismo
+
+    st = seismo.to_stream(wave_run)
+    with h5py.File(wave_run, "r") as f:
+        names = sorted(k for k in f["receivers"] if k != "time")
+        v = {n: f["receivers"][n]["velocity"][()] for n in names}
+        dt = f["receivers"].attrs["sample_interval"]
+    assert len(st) == 3 * len(names)
+    for tr in st:
+        assert tr.stats.sampling_rate == pytest.approx(1 / dt, rel=1e-12)
+        comp = "ENZ".index(tr.stats.channel[-1])
+        assert np.array_equal(tr.data, v[tr.stats.bpm.name][:, comp])
+    files = seismo.write_files(wave_run, tmp_path)
+    displaced = 3 * sum(n.startswith("axis_") for n in names)  # the line asked for displacement too
+    assert len(obspy.read(str(tmp_path / "*.mseed"))) == len(st) + displaced
+    with pyasdf.ASDFDataSet(str(next(tmp_path.glob("*.h5"))), mode="r") as ds:
+        assert len(ds.waveforms) == len(names)
+    assert files
