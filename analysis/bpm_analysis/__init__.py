@@ -17,7 +17,7 @@ seismo      receivers and acoustic-emission events as obspy objects and MiniSEED
             QuakeML and ASDF files; arrival pickers and wave-speed fits.
 
 All quantities are SI (m, s, Pa, N, N*m, J) unless a docstring says otherwise; see
-shared/reference/physics.md sections 11, 14 and 15 for the formulas.
+docs/physics.md sections 11, 14 and 15 for the formulas.
 """
 
 # plots (matplotlib) is not imported here; use `from bpm_analysis import plots`.

@@ -29,7 +29,7 @@ struct WaveSource {
   /// below 1e-8 of its peak from t0 + 1.5/f on (delay >= 1.5/f is required, so 2 t0 is past that).
   double end_time() const { return wavelet == Wavelet::Sine ? delay + 1.0 / frequency : 2.0 * delay; }
   /// Highest frequency the pulse carries with weight [Hz]: f for the sine; 2.5 f for the Ricker
-  /// wavelet, whose amplitude spectrum there is 1.2 % of its peak.
+  /// wavelet, whose amplitude spectrum there is 3.3 % of its peak.
   double top_frequency() const { return wavelet == Wavelet::Sine ? frequency : 2.5 * frequency; }
 
   /// Prescribed speed along `direction` at time t [m/s]:
