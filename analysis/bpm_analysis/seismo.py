@@ -357,11 +357,13 @@ class SpeedFit(NamedTuple):
 def fit_speed(distances, times) -> SpeedFit:
     """Wave speed from arrival `times` [s] at `distances` [m] from the source: the least-squares
     slope of distance against time (an intercept absorbs a common time offset), and as its spread
-    the standard deviation of the pairwise speeds (d_j - d_i) / (t_j - t_i) (0 for two receivers)."""
+    the standard deviation of the pairwise speeds (d_j - d_i) / (t_j - t_i) of the pairs with different
+    times (0 for fewer than two such pairs)."""
     d, t = np.asarray(distances, float), np.asarray(times, float)
     if d.size < 2 or d.shape != t.shape:
         raise ValueError("need at least two distances and as many times")
     speed = np.polyfit(t, d, 1)[0]
     i, j = np.triu_indices(d.size, 1)
+    i, j = i[t[j] != t[i]], j[t[j] != t[i]]  # two equal picks give no speed
     pairwise = (d[j] - d[i]) / (t[j] - t[i])
     return SpeedFit(float(speed), float(np.std(pairwise, ddof=1)) if pairwise.size > 1 else 0.0)

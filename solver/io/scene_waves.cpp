@@ -137,7 +137,7 @@ void read_sources(SceneTable& root, Scene& s, const std::vector<std::string>& gr
     }
     w.wavelet = t.string("wavelet", {"sine", "ricker"}) == "sine" ? WaveSource::Wavelet::Sine : WaveSource::Wavelet::Ricker;
     w.frequency = t.number("frequency", Range::positive("Hz"));
-    w.amplitude = t.number("amplitude", Range::positive("m/s"));
+    w.amplitude = t.number("amplitude", Range::non_negative("m/s"));  // 0: the balls held still (a reference run)
     w.direction = direction(t, "direction", Vec3::UnitZ());
     if (w.wavelet == WaveSource::Wavelet::Sine) {
       w.delay = t.number("delay", Range::non_negative("s"), 0.0);

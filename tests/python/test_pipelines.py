@@ -202,6 +202,16 @@ def test_chapter_6_makefile_runs_the_scenes_it_builds(size):
     assert sorted(out) == sorted(names) and len(out) == len(set(out))
 
 
+@pytest.mark.parametrize("size", ["small", "full"])
+def test_chapter_7_makefile_runs_the_scenes_it_builds(size):
+    # ch7.mk lists its runs for Make; they must be the runs of experiments/ch7/scenes.py at that size
+    from experiments.ch7 import scenes as ch7
+    out = subprocess.run(["make", "-s", "-C", str(ROOT), "--eval", "ch7-runs: ; @echo $(CH7_RUNS)", "ch7-runs", f"SIZE={size}"],
+                         capture_output=True, text=True, env=MAKE_ENV, check=True).stdout.split()
+    names = (["genesis_hrs1", "uniaxial_hrs1"] if size == "full" else []) + ch7.wave_names()
+    assert sorted(out) == sorted(names) and len(out) == len(set(out))
+
+
 def test_size_comparison_reads_each_number_with_its_thesis_value(tmp_path):
     """sizes.py on the committed SIZE=small tables, given as both sizes: every row found, the thesis
     value taken from the column after the number (after its standard error in the E-Mw fit), no change."""

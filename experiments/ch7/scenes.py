@@ -1,0 +1,166 @@
+"""The scenes of chapter 7 (thesis 7.1: P and S waves, the radiation of a single-particle dislocation) as data.
+
+Usage: python -m experiments.ch7.scenes SIZE RUNDIR [NAME ...] writes the named scene files (all by
+default; experiments/common/scene.py). Sizes: `small` (CI) and `full`.
+
+The sample (thesis HRS1: the Table 4.3 micro-parameters as chapter 4 calibrated them, damping 0.05236,
+on a cylinder; the thesis gives no dimensions):
+  small  chapter 4's own small sample (runs/ch4/small/sample.h5: 2,000 balls, r 2.87 mm, h 11.48 mm, the
+         Table 4.3 radii, mean diameter about 0.5 mm), so that CI makes no sample of its own; its density,
+         E and nu are those of chapter 4's last calibration test (the uniaxial test of the calibrated
+         micro-parameters on this sample, damping 0.7). The thesis' frequencies then give wavelengths of
+         about 5 mean diameters (the thesis: 10) and the receivers lie 1 to 3 P wavelengths from the source.
+  full   HRS1 itself: about 80,000 balls of mean diameter 0.247 mm (R_min 0.065 mm, R_max 0.182 mm,
+         R_max/R_min 2.8, thesis 7.1) in a cylinder r 3.5 mm, h 31 mm (the volume that holds 80,000 such
+         balls, long enough for six receivers from 14 mm on), with its own uniaxial test at damping 0.05236.
+
+Each wave run starts from rest on the unloaded sample, bonded where the balls touch, with one receiver set
+for all. Each has a reference run, the same scene with the source's amplitude 0 (its ball held still for
+the pulse's duration), to be subtracted from it: the unloaded sample moves as its locked-in genesis stress
+relaxes (thesis Fig 7.5's "existing kinetic energies"), and the difference is the source's wave alone.
+  axis_NNN  six receivers on the axis, at AXIS_DISTANCES from the P and S source (thesis Fig 7.4);
+  ring_NNN  eight receivers counter-clockwise about the axis in the mid-plane, the first along the force of
+            the radiation source (thesis Fig 7.6b);
+  source_axis, source_centre  the two source balls themselves.
+Sources (thesis 7.1): one period of a sine, velocity prescribed, after t0 = 0.015 ms; P at 1.8 MHz along the
+axis, S at 1.1 MHz across it, both from the ball nearest the axis point SOURCE_OFFSET above the bottom; the
+radiation source (the single-particle dislocation, Fig 7.6) at 1.8 MHz along y from the ball nearest the centre.
+Every run is made twice: free faces, and with a quiet boundary on the sample's side, bottom and top
+(docs/physics.md 18.3) of the sample's bulk density and its E, nu (eqs 2.33-2.34).
+"""
+import json
+import math
+import pathlib
+
+import h5py
+from bpm_analysis import lab, runs
+
+from experiments.ch4 import scenes as ch4
+from experiments.common import calibration, report, scene
+from experiments.common.scene import rounded
+
+NUMBERS = report.numbers("ch7")
+TABLE_4_3 = ch4.TABLE_4_3
+DAMPING = NUMBERS["HRS1_alpha"]
+T0 = NUMBERS["source_t0"] * 1e-3               # [s]
+F_P = NUMBERS["source_frequency_P"] * 1e6      # [Hz]
+F_S = NUMBERS["source_frequency_S"] * 1e6
+AMPLITUDE = 0.1   # source speed [m/s] (the thesis gives none): a strain of about 2e-5, elastic throughout
+SOURCE_OFFSET = 1.0e-3  # the P and S source's height above the sample's bottom [m]
+RUNS = report.EXPERIMENTS.parent / "runs"
+# HRS1 (thesis 7.1): mean diameter 0.247 mm = (R_min + R_max), R_max/R_min = 2.8
+HRS1_RMIN = NUMBERS["min_wavelength"] / 10 / (1 + 2.8)
+SIZES = {
+    "small": dict(radius=ch4.SIZES["small"]["radius"], height=ch4.SIZES["small"]["height"], ring=2.0e-3,
+                  axis=[3.0e-3 + 1.0e-3 * k for k in range(6)], sample="../../ch4/small/sample.h5"),
+    "full": dict(radius=3.5e-3, height=31.0e-3, ring=2.5e-3,
+                 axis=[NUMBERS["min_source_receiver_distance"] + 2.0e-3 * k for k in range(6)], sample="sample_hrs1.h5"),
+}
+KINDS = {  # run kind: (source ball, frequency, direction)
+    "p": ("axis", F_P, [0.0, 0.0, 1.0]),
+    "s": ("axis", F_S, [1.0, 0.0, 0.0]),
+    "radiation": ("centre", F_P, [0.0, 1.0, 0.0]),
+}
+BOUNDARIES = ["free", "quiet"]
+TRAVEL = 3.0  # each run lasts t0 + one period + the S travel to the farthest receiver, this many times over
+
+
+def wave_names():
+    return [f"{kind}_{b}{ref}" for kind in KINDS for b in BOUNDARIES for ref in ("", "_reference")]
+
+
+def source_point(g, where):
+    return [0.0, 0.0, -0.5 * g["height"] + SOURCE_OFFSET] if where == "axis" else [0.0, 0.0, 0.0]
+
+
+def radii(size):
+    """R_min, R_max of the sample [m]: Table 4.3's (chapter 4's sample) at small, HRS1's at full."""
+    return (TABLE_4_3["rmin"], TABLE_4_3["rmax"]) if size == "small" else (HRS1_RMIN, 2.8 * HRS1_RMIN)
+
+
+def calibrated(size):
+    """Table 4.3 with the micro-parameters chapter 4's calibration found at this size, damping 0.05236."""
+    return {**calibration.calibrated(RUNS / "ch4" / size, TABLE_4_3), "damping": DAMPING}
+
+
+def medium(size, rundir):
+    """The sample as the waves see it: bulk density [kg/m^3], E [Pa], nu, porosity, the fixed time step [s]
+    and the measuring run: at small chapter 4's last calibration test, at full the uniaxial test here."""
+    rundir = pathlib.Path(rundir)
+    if size == "small":
+        folder = RUNS / "ch4" / "small"
+        last = json.loads((folder / "calibration.json").read_text())["iterations"][-1]
+        test, genesis = folder / f"calibration_{last['iteration']}.h5", folder / "genesis.h5"
+    else:
+        test, genesis = rundir / "uniaxial_hrs1.h5", rundir / "genesis_hrs1.h5"
+    res = lab.analyse(lab.read_curve(test, gauge="gauge", specimen_radius=SIZES[size]["radius"]))
+    porosity = runs.genesis_attributes(genesis)["porosity"]
+    with h5py.File(test, "r") as f:
+        dt = float(f["history/dt"][0])  # the automatic step of the bonded sample, walls included
+    return dict(density=TABLE_4_3["density"] * (1 - porosity), E=res.E, nu=res.nu, porosity=porosity, dt=dt,
+                test=str(test))
+
+
+def speeds(m):
+    """V_P and V_S of eqs 2.33-2.34 [m/s] from medium m."""
+    E, nu, rho = m["E"], m["nu"], m["density"]
+    return math.sqrt(E * (1 - nu) / (rho * (1 + nu) * (1 - 2 * nu))), math.sqrt(E / (2 * rho * (1 + nu)))
+
+
+def receivers(g):
+    z0 = source_point(g, "axis")[2]
+    return [{"name": "axis", "line": {"from": [0.0, 0.0, z0 + g["axis"][0]], "to": [0.0, 0.0, z0 + g["axis"][-1]],
+                                      "count": len(g["axis"])}, "displacement": True},
+            {"name": "ring", "ring": {"centre": [0.0, 0.0, 0.0], "axis": [0.0, 0.0, 1.0], "radius": g["ring"],
+                                      "count": 8, "start": list(KINDS["radiation"][2])}},
+            {"name": "source_axis", "position": source_point(g, "axis")},
+            {"name": "source_centre", "position": source_point(g, "centre")}]
+
+
+def wave(name, size, kind, boundary, m, params, amplitude=AMPLITUDE):
+    """Wave run `name`: source `kind` (KINDS) with free or quiet faces on the sample of `size`."""
+    g = SIZES[size]
+    vp, vs = speeds(m)
+    duration = T0 + 1.0 / F_S + TRAVEL * g["axis"][-1] / vs
+    steps = math.ceil(duration / m["dt"])
+    data = ch4.tested_sample(g["sample"], steps, params)
+    data["timestep"] = {"mode": "fixed", "value": rounded(m["dt"], ".6g")}
+    data["output"] = {"file": f"{name}.h5", "history_interval": 100, "receiver_interval": 1, "progress_seconds": 30,
+                      "end_snapshots": False}
+    data["receivers"] = receivers(g)
+    where, f, direction = KINDS[kind]
+    data["sources"] = [{"name": kind, "position": source_point(g, where), "wavelet": "sine", "frequency": f,
+                        "delay": T0, "amplitude": amplitude, "direction": direction}]
+    if boundary == "quiet":  # one layer of balls: those whose surface is within a mean radius of a face
+        rmin, rmax = radii(size)
+        data["quiet_boundaries"] = [{"shape": "cylinder", "faces": ["side", "bottom", "top"],
+                                     "thickness": rounded(0.5 * (rmin + rmax), ".6g"),
+                                     "density": rounded(m["density"], ".6g"), "p_wave_speed": rounded(vp, ".6g"),
+                                     "s_wave_speed": rounded(vs, ".6g")}]
+    data["monitors"] = {"energy": True}
+    return data
+
+
+def scenes(size, rundir):
+    """Every scene of the chapter at `size`, keyed by run name (the wave runs once the medium is measured)."""
+    params = calibrated(size)
+    out = {}
+    if size == "full":
+        g = SIZES[size]
+        rmin, rmax = radii(size)
+        out["genesis_hrs1"] = ch4.genesis("genesis_hrs1", g["radius"], g["height"], rmin, rmax, ch4.SEED, g["sample"])
+        out["uniaxial_hrs1"] = ch4.uniaxial_on(g["sample"], g["radius"], g["height"], "uniaxial_hrs1",
+                                               {**params, "rmin": rmin, "rmax": rmax})
+    try:
+        m = medium(size, rundir)
+    except (OSError, KeyError):
+        return out  # the medium's runs have not run yet: the wave scenes follow them
+    for kind in KINDS:
+        for b in BOUNDARIES:
+            out[f"{kind}_{b}"] = wave(f"{kind}_{b}", size, kind, b, m, params)
+            out[f"{kind}_{b}_reference"] = wave(f"{kind}_{b}_reference", size, kind, b, m, params, amplitude=0.0)
+    return out
+
+
+if __name__ == "__main__":
+    scene.main("Chapter 7", SIZES, scenes)
