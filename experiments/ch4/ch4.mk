@@ -6,7 +6,10 @@ CH4_RUNDIR := runs/ch4/$(SIZE)
 CH4_FIGDIR := figures/ch4/$(SIZE)
 # Table 4.1 (as scenes.sweep_run): at full size the sweep's cylinder is the sample's, and its 2.8 row is genesis
 CH4_SWEEP := $(foreach r,$(if $(filter full,$(SIZE)),,2.8) 5 10 15,genesis_ratio_$(r))
-CH4_TESTS := uniaxial uniaxial_half_rate $(foreach s,10 20 30 50,triaxial_$(s))
+# The quasi-static check (the uniaxial test at half the loading rate): part of ch4 at full size, `make
+# ch4-quasistatic` below it (CI time: 15 CPU-minutes at SIZE=small)
+CH4_QUASISTATIC := uniaxial_half_rate
+CH4_TESTS := uniaxial $(if $(filter full,$(SIZE)),$(CH4_QUASISTATIC)) $(foreach s,10 20 30 50,triaxial_$(s))
 # Porosity reduction (Table 4.2, Fig 4.2): part of ch4 at full size, `make ch4-porosity` below it (CI time)
 CH4_POROSITY := genesis_reduced triaxial_10_reduced
 # (in critical-path order, which `make -j` follows: genesis, calibration, its tests; then the rest)
@@ -56,6 +59,12 @@ ch4-resolution: runs/ch4/small/calibration.json | build
 # triaxial test.
 $(CH4_RUNDIR)/triaxial_10_reduced.done: $(CH4_RUNDIR)/genesis_reduced.done
 $(CH4_RUNDIR)/triaxial_10_reduced.toml: $(CH4_RUNDIR)/calibration.json
+$(CH4_RUNDIR)/uniaxial_half_rate.done: $(CH4_RUNDIR)/genesis.done
+$(CH4_RUNDIR)/uniaxial_half_rate.toml: $(CH4_RUNDIR)/calibration.json
+.PHONY: ch4-quasistatic
+ch4-quasistatic: $(CH4_RUNDIR)/uniaxial_half_rate.done $(CH4_FIGDIR)/README.md
+	$(PY) -m experiments.ch4.figures $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)
+
 .PHONY: ch4-porosity
 ch4-porosity: $(CH4_RUNDIR)/triaxial_10_reduced.done $(CH4_FIGDIR)/README.md
 	$(PY) -m experiments.ch4.figures $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)

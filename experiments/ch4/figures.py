@@ -328,6 +328,9 @@ def uniaxial_line(u):
 
 
 def quasi_static_line(qs):
+    if not qs:
+        return ("- Quasi-static check (the uniaxial test at half the loading rate) is made by `make ch4-quasistatic`, "
+                "not run at this size (CI time).")
     return (f"- Quasi-static check: UCS, E and nu at the production loading rate differ from those at half of it by "
             f"{100 * qs[0][3]:+.1f} %, {100 * qs[1][3]:+.1f} % and {100 * qs[2][3]:+.1f} % (aim: 3 %); the production rate "
             f"runs in {qs[3][1]:.0f} s against {qs[3][2]:.0f} s.")
@@ -396,7 +399,8 @@ def main(size, rundir, figdir):
     reduced = (rundir / "triaxial_10_reduced.done").exists()  # `make ch4-porosity` has run
     t41 = table_4_1(sweep, figdir)
     table_4_3(cal, figdir)
-    qs = quasi_static(tests[0], h5("uniaxial_half_rate"), g["radius"], figdir)
+    half_rate = (rundir / "uniaxial_half_rate.done").exists()  # part of ch4 at full size, else `make ch4-quasistatic`
+    qs = quasi_static(tests[0], h5("uniaxial_half_rate"), g["radius"], figdir) if half_rate else None
     t42 = None
     if reduced:
         after = Compression(h5("triaxial_10_reduced"), g["radius"])
@@ -414,14 +418,15 @@ def main(size, rundir, figdir):
     T0, T224 = brazilian(h5("brazilian"), 2 * g["disc_radius"], g["disc_thickness"], figdir)
     cal_runs = report.calibration_runs(rundir, cal)
     inputs = {"table_4_1": list(sweep.values()), "table_4_3, table_4_3_calibration": list(cal_runs.values()),
-              "quasi_static": [h5("uniaxial"), h5("uniaxial_half_rate")],
               "table_4_5, mohr_coulomb, fig_envelope, fig_4_4": [h5(n) for n in names]}
+    if qs:
+        inputs["quasi_static"] = [h5("uniaxial"), h5("uniaxial_half_rate")]
     if t42:
         inputs["table_4_2, fig_4_2"] = [h5(n) for n in ("genesis", "genesis_reduced", "triaxial_10", "triaxial_10_reduced")]
     files = {n: h5(n) for n in ["genesis", "genesis_disc"] + [sweep_run(size, r) for r in RATIOS
                                                              if sweep_run(size, r) != "genesis"]}
     files.update(cal_runs)
-    files.update({n: h5(n) for n in ["uniaxial", "uniaxial_half_rate"] + names[1:] + ["brazilian"] +
+    files.update({n: h5(n) for n in ["uniaxial"] + (["uniaxial_half_rate"] if qs else []) + names[1:] + ["brazilian"] +
                   (["genesis_reduced", "triaxial_10_reduced"] if t42 else [])})
     gen = runs.genesis_attributes(h5("genesis"))
     lines = [partial_note(size, t41),
