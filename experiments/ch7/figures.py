@@ -312,6 +312,10 @@ def readme(size, rundir, figdir, m, vp, vs, rows, refl, rad_summary, exported):
               "| wave | picker | V free [m/s] | V quiet [m/s] | free vs quiet | coda energy, quiet / free |",
               "|---|---|---|---|---|---|"]
     lines += [f"| {r[0]} | {r[1]} | {r[2]:.0f} | {r[3]:.0f} | {100 * r[4]:+.1f} % | {r[5]:.3f} |" for r in refl]
+    for label in ("P", "S"):
+        by = sorted((r for r in refl if r[0] == label), key=lambda r: -abs(r[4]))
+        lines.append(f"- {label}: the reflections biased the {by[0][1]} picks most ({100 * by[0][4]:+.1f} % against the "
+                     f"quiet faces) and the {by[-1][1]} picks least ({100 * by[-1][4]:+.1f} %).")
     lines += ["", "The coda energy is the sum of v^2 at the nearest axis receiver from a period after its first peak "
               "to the end of the run.", "",
               "## Radiation of a single-particle dislocation (table_7_radiation, fig_7_7_radiation)", ""]

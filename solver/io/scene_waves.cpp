@@ -260,9 +260,9 @@ void build_sources(const Scene& scene, Simulation& sim, double r_max) {
   }
 }
 
-/// Dashpots on the outer shell of the sample's bounding box or its cylinder about z: a ball joins the
-/// nearest listed face its surface lies within `thickness` of; each face's area is shared among its
-/// balls in proportion to R^2 (docs/physics.md 18.3).
+/// Dashpots on the outer shell of the sample's bounding box or its cylinder about z: a free ball joins the
+/// nearest listed face its surface lies within `thickness` of (a velocity-controlled or source ball there
+/// gets none); each face's area is shared among its balls in proportion to R^2 (docs/physics.md 18.3).
 void build_shell(const QuietSpec& q, const std::string& key, const Balls& b, std::vector<Dashpot>& out) {
   Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
   for (std::size_t i = 0; i < b.size(); ++i)
@@ -283,6 +283,7 @@ void build_shell(const QuietSpec& q, const std::string& key, const Balls& b, std
     faces.push_back({f, area, {}});
   }
   for (std::size_t i = 0; i < b.size(); ++i) {
+    if (b.fixed[i]) continue;
     int best = -1;
     double gap_best = q.thickness;
     Vec3 n_best = Vec3::Zero();
