@@ -218,6 +218,7 @@ void OutputFile::define_channels(const Scene& scene, Simulation& sim) {
   for (const Wall& w : sim.walls) {
     const std::string b = "walls/" + w.name + "/";
     h(b + "point", 3), h(b + "force", 3), h(b + "stress"), h(b + "radius"), h(b + "contacts", 1, true);
+    if (w.slow.on) h(b + "speed_factor");
   }
   if (sim.energy.on) {
     for (const char* e : {"boundary_work", "body_work", "kinetic", "contact_strain", "bond_strain", "friction", "damping",
@@ -343,6 +344,7 @@ void OutputFile::history_row(const Simulation& sim) {
   put(static_cast<double>(sim.crack_offset + static_cast<std::int64_t>(sim.cracks.size())));
   for (const Wall& w : sim.walls) {
     put3(w.point), put3(w.force), put(w.stress), put(w.radius), put(static_cast<double>(w.n_contacts));
+    if (w.slow.on) put(w.slow.now);
   }
   if (sim.energy.on) {
     const EnergyLedger& e = sim.energy;

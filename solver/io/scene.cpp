@@ -201,6 +201,15 @@ void read_walls(SceneTable& root, Scene& s) {
       w.ramp_start = w.servo.steps;  // the prescribed motion, if any, ramps up after the servo phase
       sv->finish();
     }
+    if (auto sl = t.optional_table("slow")) {
+      if (type == "cylinder") sl->fail("cracks", "is not allowed on a cylinder: a slowdown acts on a plane's prescribed velocity");
+      w.slow.on = true;
+      w.slow.cracks = sl->integer("cracks", 1, INT64_MAX);
+      w.slow.window = sl->integer("window", 1, INT64_MAX);
+      w.slow.factor = sl->number("factor", Range{0.0, 1.0, true, true, "-"});
+      w.slow.recover = sl->integer("recover", 1, INT64_MAX, 10 * w.slow.window);
+      sl->finish();
+    }
     if (t.has("ramp_start")) {
       if (w.servo.on) t.fail("ramp_start", "is not allowed with a servo: the motion starts when servo.steps end");
       w.ramp_start = t.integer("ramp_start", 0, INT64_MAX, 0);

@@ -592,7 +592,13 @@ void Simulation::update_walls() {
       if (w.shape == WallShape::Cylinder) w.vr_now = u;
       else w.v_now = -u * w.normal;
     } else {
-      const double r = w.ramp(step);
+      if (w.slow.on && step % w.slow.window == 0) {  // a window ended: was the crack rate above the threshold?
+        const std::int64_t logged = crack_offset + static_cast<std::int64_t>(cracks.size());
+        const double recovered = std::min(1.0, w.slow.now + static_cast<double>(w.slow.window) / static_cast<double>(w.slow.recover));
+        w.slow.now = logged - w.slow.mark >= w.slow.cracks ? w.slow.factor : recovered;
+        w.slow.mark = logged;
+      }
+      const double r = w.ramp(step) * w.slow.now;
       w.v_now = r * w.velocity;
       w.vr_now = r * w.radial_velocity;
     }

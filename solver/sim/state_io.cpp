@@ -138,6 +138,7 @@ void Simulation::save_state(std::ostream& out) const {
   for (const Receiver& r : receivers.list) receiver_io(io, r);
   for (const WaveSource& s : sources) source_io(io, s);
   for (const Dashpot& d : quiet.dashpots) dashpot_io(io, d);
+  for (const Wall& w : walls) io.pod(w.slow.now), io.pod(w.slow.mark);
 }
 
 void Simulation::load_state(std::istream& in, int layout) {
@@ -189,6 +190,7 @@ void Simulation::load_state(std::istream& in, int layout) {
       for (Index i : s.balls) check_ball(i);
     }
     for (Dashpot& d : quiet.dashpots) dashpot_io(io, d), check_ball(d.ball);
+    for (Wall& w : walls) io.pod(w.slow.now), io.pod(w.slow.mark);
   }
   quiet.index(balls.size());
   neighbors.index(balls.size(), pairs);

@@ -20,6 +20,17 @@ struct Servo {
   std::int64_t steps = 0;  ///< servo only for the first `steps` steps, then the prescribed motion (0: always)
 };
 
+/// Platens that slow down while the sample fails abruptly (thesis 7.2): every `window` steps the cracks
+/// of that window are counted; at `cracks` or more the prescribed speed falls to `factor` of itself, else
+/// it recovers by window/recover of full speed (linearly over `recover` steps).
+struct Slowdown {
+  bool on = false;
+  std::int64_t cracks = 0, window = 0, recover = 0;
+  double factor = 1.0;
+  double now = 1.0;         ///< state: the speed factor of this step
+  std::int64_t mark = 0;    ///< state: cracks logged when the window began
+};
+
 struct Wall {
   std::string name;
   WallShape shape = WallShape::Plane;
@@ -36,6 +47,7 @@ struct Wall {
   std::int64_t ramp_steps = 0;
   std::int64_t ramp_start = 0;   ///< step at which the ramp begins
   Servo servo;
+  Slowdown slow;
   double area = 0.0;             ///< plane: loaded area for stress [m^2]; 0: from a named cylinder
   std::string area_from;         ///< plane: cylinder whose cross-section is the loaded area
   std::string overlap_from;      ///< plane: the loaded area shrinks by overlap_width x this wall's displacement

@@ -115,3 +115,26 @@ TEST_CASE("a wall servo-controlled for N steps then moves at its ramped velocity
   CHECK(s.walls[1].v_now.z() == Approx(-0.01).epsilon(1e-12));
   CHECK(s.walls[1].stress > 1.5e6);  // now loading past the servo target
 }
+
+TEST_CASE("a slowing platen falls to its factor after a window of many cracks and recovers linearly", "[wall]") {
+  Simulation s;
+  thesis_material(s);
+  add_ball(s, Vec3(0, 0, 0), 1e-4);
+  Wall w;
+  w.name = "top", w.point = Vec3(0, 0, 1e-3), w.normal = -Vec3::UnitZ(), w.velocity = Vec3(0, 0, -0.1);
+  w.slow.on = true, w.slow.cracks = 3, w.slow.window = 10, w.slow.factor = 0.05, w.slow.recover = 40;
+  s.walls.push_back(w);
+  s.timestep.fixed = true, s.timestep.value = 1e-8;
+  s.prepare();
+  auto speed = [&] { return -s.walls[0].v_now.z(); };
+  for (int k = 0; k < 15; ++k) s.cycle();
+  CHECK(speed() == Approx(0.1));
+  for (int k = 0; k < 3; ++k) s.cracks.push_back(Crack{});  // three bonds break in the window of steps 10-20
+  while (s.step < 21) s.cycle();
+  CHECK(speed() == Approx(0.005));  // from step 20: the factor
+  while (s.step < 31) s.cycle();     // a quiet window: a quarter of the way back (window / recover)
+  CHECK(speed() == Approx(0.1 * (0.05 + 0.25)));
+  for (int k = 0; k < 2; ++k) s.cracks.push_back(Crack{});  // two cracks: under the threshold
+  while (s.step < 61) s.cycle();
+  CHECK(speed() == Approx(0.1));  // 0.3, 0.55, 0.8, then capped at full speed
+}
