@@ -33,7 +33,8 @@ import numpy as np  # noqa: E402
 from bpm_analysis import seismo  # noqa: E402
 from bpm_analysis.tables import rel, write_table  # noqa: E402
 
-from experiments.ch7 import scenes  # noqa: E402
+from experiments.ch5 import scenes as ch5  # noqa: E402
+from experiments.ch7 import scenes, triaxial  # noqa: E402
 from experiments.ch7.scenes import BOUNDARIES, KINDS, SIZES, T0  # noqa: E402
 from experiments.common import report  # noqa: E402
 
@@ -286,7 +287,7 @@ def ledger_line(rundir):
             f"{abs(e['residual']) / (initial + e['boundary_work']):.1e} of the energy in the budget.")
 
 
-def readme(size, rundir, figdir, m, vp, vs, rows, refl, rad_summary, exported):
+def readme(size, rundir, figdir, m, vp, vs, rows, refl, rad_summary, exported, triaxial_lines):
     g = SIZES[size]
     peak = {(r[0], r[1]): r for r in rows if r[2] == "peak"}
     lines = [f"# Chapter 7 at SIZE={size}: wave speeds and radiation (thesis 7.1)", "",
@@ -322,11 +323,12 @@ def readme(size, rundir, figdir, m, vp, vs, rows, refl, rad_summary, exported):
     for b, (misfit, right, n) in rad_summary.items():
         lines.append(f"- {b} faces: first-motion polarity as cos(azimuth) at {right} of the {n} receivers with "
                      f"|cos| > 0.5; RMS misfit of the normalised amplitudes against cos {misfit:.3f}.")
-    lines += ["- Thesis (Fig 7.7): receivers 1 and 5 largest with opposite polarity, 3 and 7 near zero.", "",
-              "## Other", "", ledger_line(rundir),
+    lines += ["- Thesis (Fig 7.7): receivers 1 and 5 largest with opposite polarity, 3 and 7 near zero.", ""]
+    lines += triaxial_lines
+    lines += ["## Other", "", ledger_line(rundir),
               f"- `p_quiet` as seismological files (obspy reads them): {', '.join(exported)} in `{rundir}/obspy`.",
-              "- Not yet in this chapter (issue 15): the triaxial seismograms with platens that slow down on abrupt "
-              "failure (7.2), spectra and Brune fits, the moment-tensor inversion, the speed against wavelength.",
+              "- Not yet in this chapter (issue 15): the moment-tensor inversion, the speed against wavelength, H1 "
+              "of chapter 6 with a receiver array.",
               "", "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
     (figdir / "README.md").write_text("\n".join(lines) + "\n")
 
@@ -348,7 +350,9 @@ def main(size, rundir, figdir):
     written = seismo.write_files(rundir / "p_quiet.h5", rundir / "obspy")
     exported = [pathlib.Path(written[k]).name for k in ("asdf", "stationxml", "quakeml")] + \
                [f"{len(written['mseed'])} MiniSEED files"]
-    readme(size, rundir, figdir, m, vp, vs, rows, refl, summary, exported)
+    geo = ch5.geometry(size)
+    tri = triaxial.report(rundir, figdir, m["density"], vs, geo["radius"], geo["height"])
+    readme(size, rundir, figdir, m, vp, vs, rows, refl, summary, exported, tri)
 
 
 if __name__ == "__main__":

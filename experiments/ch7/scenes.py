@@ -27,6 +27,11 @@ axis, S at 1.1 MHz across it, both from the ball nearest the axis point SOURCE_O
 radiation source (the single-particle dislocation, Fig 7.6) at 1.8 MHz along y from the ball nearest the centre.
 Every run is made twice: free faces, and with a quiet boundary on the sample's side, bottom and top
 (docs/physics.md 18.3) of the sample's bulk density and its E, nu (eqs 2.33-2.34).
+
+Seismograms of a triaxial test (thesis Figs 7.1-7.3, 7.8): chapter 5's test TRIAXIAL_TEST (S7 at 20 MPa to
+1 % axial strain, energy ledger and acoustic emission) with a 3 x 3 x 3 array of receivers inside the sample,
+at a fixed time step (the smallest automatic step of chapter 5's run of it), once as chapter 5 loads it and
+once with platens that slow down on abrupt failure (SLOW, thesis 7.2), so that events can be told apart.
 """
 import json
 import math
@@ -36,8 +41,9 @@ import h5py
 from bpm_analysis import lab, runs
 
 from experiments.ch4 import scenes as ch4
+from experiments.ch5 import scenes as ch5
 from experiments.common import calibration, report, scene
-from experiments.common.scene import rounded
+from experiments.common.scene import override, rounded
 
 NUMBERS = report.numbers("ch7")
 TABLE_4_3 = ch4.TABLE_4_3
@@ -63,6 +69,33 @@ KINDS = {  # run kind: (source ball, frequency, direction)
 }
 BOUNDARIES = ["free", "quiet"]
 TRAVEL = 3.0  # each run lasts t0 + one period + the S travel to the farthest receiver, this many times over
+
+
+# Chapter 5's triaxial test and the slowdown of its platens: at a crack in a window of 100 steps (about 1.1 us)
+# the platens fall to 2 % of their speed, then recover over 5,000 steps (55 us; at SIZE=small the test breaks
+# about 600 bonds in 200,000 steps). At 3 cracks, 5 % and 2,000 steps the isolated events went from 12 to 11.
+TRIAXIAL_TEST = "s52_S7"
+SLOW = {"cracks": 1, "window": 100, "factor": 0.02, "recover": 5000}
+TRIAXIAL_RUNS = {"triaxial": False, "triaxial_slowed": True}
+
+
+def triaxial(name, size, slowed):
+    """Chapter 5's TRIAXIAL_TEST with a receiver array, at the fixed step; its platens slowed if `slowed`."""
+    ch5dir = RUNS / "ch5" / size
+    with h5py.File(ch5dir / f"{TRIAXIAL_TEST}.h5", "r") as f:
+        dt = float(f["history/dt"][()].min())
+    data = ch5.scenes(size, ch5dir)[TRIAXIAL_TEST]
+    sample = data["balls"]["file"]
+    r, h = ch5.geometry(size)["radius"], ch5.geometry(size)["height"]
+    data = override(data, {"balls": {"file": f"../../ch5/{size}/{sample}"}, "timestep": {"mode": "fixed", "value": rounded(dt, ".6g")},
+                           "output": {"file": f"{name}.h5", "receiver_interval": 4}})
+    data["receivers"] = [{"name": "array", "grid": {"lo": [-0.5 * r, -0.5 * r, -0.3 * h], "hi": [0.5 * r, 0.5 * r, 0.3 * h],
+                                                    "count": [3, 3, 3]}}]
+    if slowed:
+        for w in data["walls"]:
+            if w["name"] in ("top", "bottom"):
+                w["slow"] = dict(SLOW)
+    return data
 
 
 def wave_names():
@@ -151,6 +184,11 @@ def scenes(size, rundir):
         out["genesis_hrs1"] = ch4.genesis("genesis_hrs1", g["radius"], g["height"], rmin, rmax, ch4.SEED, g["sample"])
         out["uniaxial_hrs1"] = ch4.uniaxial_on(g["sample"], g["radius"], g["height"], "uniaxial_hrs1",
                                                {**params, "rmin": rmin, "rmax": rmax})
+    try:
+        for name, slowed in TRIAXIAL_RUNS.items():
+            out[name] = triaxial(name, size, slowed)
+    except OSError:
+        pass  # chapter 5's run of the test has not run yet: these scenes follow it
     try:
         m = medium(size, rundir)
     except (OSError, KeyError):

@@ -208,7 +208,7 @@ def test_chapter_7_makefile_runs_the_scenes_it_builds(size):
     from experiments.ch7 import scenes as ch7
     out = subprocess.run(["make", "-s", "-C", str(ROOT), "--eval", "ch7-runs: ; @echo $(CH7_RUNS)", "ch7-runs", f"SIZE={size}"],
                          capture_output=True, text=True, env=MAKE_ENV, check=True).stdout.split()
-    names = (["genesis_hrs1", "uniaxial_hrs1"] if size == "full" else []) + ch7.wave_names()
+    names = (["genesis_hrs1", "uniaxial_hrs1"] if size == "full" else []) + ch7.wave_names() + list(ch7.TRIAXIAL_RUNS)
     assert sorted(out) == sorted(names) and len(out) == len(set(out))
 
 

@@ -1,0 +1,271 @@
+"""Chapter 7's seismograms of a triaxial test (thesis 7.1-7.2, Figs 7.1-7.3 and 7.8), the platens that slow
+down on abrupt failure, and the spectra of isolated events (which the thesis could not compute): tables
+and figures written by experiments/ch7/figures.py.
+
+Events are isolated when no other event starts within ISOLATION of their start. The spectrum of an isolated
+event at a receiver is that of its 3-component displacement (the velocity record integrated) in the window
+[t_start - PRE, t_start + ISOLATION - PRE], Hann-tapered; a Brune omega-square model
+Omega(f) = Omega_0 / (1 + (f/f_c)^2) is fitted to it in log amplitude between 2 / window and F_MAX, and
+Omega_0 turned into a spectral moment M0 = 4 pi rho V^3 r Omega_0 / R (Brune 1970; Aki & Richards 2002),
+with the S speed and the S wave's mean radiation coefficient R = 0.63 (Boore & Boatwright 1984), since the
+S wave carries most of the displacement. Each event's M0 and f_c are the medians over the receivers.
+"""
+import h5py
+import matplotlib.pyplot as plt
+import matplotlib.ticker
+import numpy as np
+import scipy.optimize
+import scipy.signal
+from bpm_analysis import runs, seismo
+from bpm_analysis.tables import write_table
+
+from experiments.ch7.scenes import SLOW, TRIAXIAL_RUNS, TRIAXIAL_TEST
+
+ISOLATION = 10e-6   # [s]: about four S-wave crossings of chapter 5's small sample
+PRE = 0.5e-6        # [s] of the window before the event's start
+F_MAX = 5e6         # [Hz], a quarter of the sampling rate at four steps a sample
+R_S = 0.63
+CENTRE = 13         # array_013, the middle of the 3 x 3 x 3 array
+
+
+class Triaxial:
+    """One triaxial run with its receivers, cracks, events and platen speed."""
+
+    def __init__(self, path):
+        self.path = path
+        self.rec = seismo.read_receivers(path)
+        with h5py.File(path, "r") as f:
+            self.cracks = f["cracks/time"][()]
+            ev = f["events"]
+            self.events = {k: ev[k][()] for k in ("t_start", "t_end", "location", "M0", "Mw", "cracks")}
+            h = f["history"]
+            self.t_hist, self.stress = h["time"][()], h["walls/top/stress"][()]
+            self.speed = h["walls/top/speed_factor"][()] if "speed_factor" in h["walls/top"] else None
+            self.steps = int(h["step"][-1])
+        self.wall = runs.run_info(path).wall_seconds
+
+    def isolated(self):
+        t = np.sort(self.events["t_start"])
+        gaps = np.diff(t)
+        before = np.concatenate([[np.inf], gaps])
+        after = np.concatenate([gaps, [np.inf]])
+        order = np.argsort(self.events["t_start"])
+        iso = np.zeros(t.size, bool)
+        iso[order] = (before >= ISOLATION) & (after >= ISOLATION) & (t - PRE >= self.rec.time[0]) & \
+            (t + ISOLATION <= self.rec.time[-1])
+        return iso
+
+
+def table_triaxial(tri, figdir):
+    rows = []
+    for name, t in tri.items():
+        gaps = np.diff(np.sort(t.events["t_start"]))
+        rows.append([name, t.steps, 1e3 * t.rec.time[-1], t.wall, t.cracks.size, t.events["t_start"].size,
+                     int(t.isolated().sum()), 1e6 * float(np.median(gaps)) if gaps.size else np.nan])
+    write_table(figdir, "table_7_triaxial", ["run", "steps", "simulated time [ms]", "wall time [s]", "cracks", "events",
+                                             "isolated events", "median gap between events [us]"], rows,
+                f"Chapter 5's {TRIAXIAL_TEST} at 20 MPa with receivers: as chapter 5 loads it, and with slowing platens",
+                [f"Slowing platens: at {SLOW['cracks']} cracks or more in {SLOW['window']} steps the platens fall to "
+                 f"{SLOW['factor']:g} of their speed and recover over {SLOW['recover']} steps. An event is isolated when "
+                 f"no other starts within {ISOLATION * 1e6:g} us of it."])
+    return rows
+
+
+def fig_seismograms(t, figdir):
+    """Thesis Figs 7.1 and 7.2: the middle receiver's three components and the cracks over the test."""
+    r = t.rec.receivers[CENTRE]
+    time = 1e3 * t.rec.time
+    fig, axs = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True)
+    for c, label in enumerate("xyz"):
+        axs[0].plot(time, r.velocity[:, c] + 0.0, lw=0.5, label=f"$v_{label}$")
+    axs[0].set_ylabel("velocity [m/s]")
+    axs[0].legend(fontsize=8, ncol=3)
+    axs[0].set_title(f"Receiver {r.name} (the array's middle) through the 20 MPa triaxial test")
+    axs[1].plot(time, np.linalg.norm(r.velocity, axis=1), color="0.3", lw=0.5)
+    axs[1].set_ylabel("|v| [m/s]")
+    tw = axs[1].twinx()
+    tw.plot(1e3 * np.sort(t.cracks), np.arange(1, t.cracks.size + 1), color="tab:red")
+    tw.set_ylabel("cracks", color="tab:red")
+    axs[1].set_xlabel("time [ms]")
+    axs[1].set_title("Seismogram with the cumulative cracks")
+    fig.tight_layout()
+    fig.savefig(figdir / "fig_7_1_7_2_triaxial_seismogram.png", dpi=150)
+    plt.close(fig)
+
+
+def busiest(t, width):
+    """Start [s] of the window of `width` holding the most cracks."""
+    c = np.sort(t.cracks)
+    counts = np.searchsorted(c, c + width) - np.arange(c.size)
+    return float(c[int(np.argmax(counts))]), int(counts.max())
+
+
+def fig_burst(t, figdir):
+    """Thesis Fig 7.3: the largest burst of cracks and the seismogram just after it, with a spectrogram."""
+    t0, n = busiest(t, 2e-6)
+    lo, hi = t0 - 5e-6, t0 + 20e-6
+    fig, axs = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
+    c = np.sort(t.cracks)
+    axs[0].step(1e6 * c, np.arange(1, c.size + 1), where="post", color="tab:red")
+    axs[0].set_ylim(np.searchsorted(c, lo), np.searchsorted(c, hi) + 1)
+    axs[0].set_ylabel("cracks")
+    axs[0].set_title(f"The largest burst: {n} cracks within 2 $\\mu$s")
+    win = (t.rec.time >= lo) & (t.rec.time <= hi)
+    r = t.rec.receivers[CENTRE]
+    for k, label in enumerate("xyz"):
+        axs[1].plot(1e6 * t.rec.time[win], r.velocity[win, k], lw=0.8, label=f"$v_{label}$")
+    axs[1].set_ylabel("velocity [m/s]")
+    axs[1].legend(fontsize=8, ncol=3)
+    fs = 1.0 / t.rec.sample_interval
+    f, tt, S = scipy.signal.spectrogram(r.velocity[win, 2], fs=fs, nperseg=64, noverlap=56)
+    axs[2].pcolormesh(1e6 * (t.rec.time[win][0] + tt), f / 1e6, 10 * np.log10(S + S.max() * 1e-8), shading="auto",
+                      cmap="viridis")
+    axs[2].set_ylim(0, F_MAX / 1e6 * 2)
+    axs[2].set_ylabel("frequency [MHz]")
+    axs[2].set_xlabel("time [$\\mu$s]")
+    axs[2].set_title("Spectrogram of $v_z$ (dB)")
+    axs[2].set_xlim(1e6 * lo, 1e6 * hi)
+    fig.tight_layout()
+    fig.savefig(figdir / "fig_7_3_burst.png", dpi=150)
+    plt.close(fig)
+
+
+def fig_array(t, figdir, radius, height):
+    """Thesis Fig 7.8: the receiver array in the sample."""
+    fig = plt.figure(figsize=(5, 6))
+    ax = fig.add_subplot(projection="3d")
+    x = np.array([r.position for r in t.rec.receivers]) * 1e3
+    ax.scatter(x[:, 0], x[:, 1], x[:, 2], color="tab:blue", s=20)
+    phi = np.linspace(0, 2 * np.pi, 60)
+    for z in (-0.5 * height, 0.5 * height):
+        ax.plot(1e3 * radius * np.cos(phi), 1e3 * radius * np.sin(phi), 1e3 * z, color="0.5", lw=0.8)
+    ax.set_xlabel("x [mm]"), ax.set_ylabel("y [mm]"), ax.set_zlabel("z [mm]")
+    ax.set_box_aspect((1, 1, height / (2 * radius)))
+    ax.set_title("Receiver array (27 balls) in the sample")
+    fig.tight_layout()
+    fig.savefig(figdir / "fig_7_8_array.png", dpi=150)
+    plt.close(fig)
+
+
+def fig_slowing(tri, figdir):
+    fig, axs = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for k, (name, t) in enumerate(tri.items()):
+        iso = t.isolated()
+        ts = t.events["t_start"]
+        axs[0].plot(1e3 * t.t_hist, t.stress / 1e6, label=name)
+        axs[1].eventplot([1e3 * ts[~iso], 1e3 * ts[iso]], lineoffsets=[2 * k, 2 * k + 0.8], linelengths=0.7,
+                         colors=["0.6", "tab:red"])
+    axs[0].set_ylabel("axial stress [MPa]")
+    axs[0].legend(fontsize=8)
+    axs[1].set_yticks([0, 0.8, 2, 2.8], [f"{n}: events" for n in tri for _ in (0,)][:1] + ["isolated"] +
+                      [f"{list(tri)[1]}: events", "isolated"], fontsize=7)
+    axs[1].set_xlabel("time [ms]")
+    axs[1].set_title("Event starts (isolated in red)")
+    fig.tight_layout()
+    fig.savefig(figdir / "fig_7_slowing_platens.png", dpi=150)
+    plt.close(fig)
+
+
+def brune(f, omega0, fc):
+    return omega0 / (1 + (f / fc) ** 2)
+
+
+def event_spectrum(t, k, density, vs):
+    """M0 [N m] and f_c [Hz] of event k (medians over the receivers) and one receiver's spectrum and fit."""
+    t_s, loc = t.events["t_start"][k], t.events["location"][k]
+    dt = t.rec.sample_interval
+    win = (t.rec.time >= t_s - PRE) & (t.rec.time < t_s - PRE + ISOLATION)
+    n = int(win.sum())
+    f = np.fft.rfftfreq(n, dt)
+    band = (f >= 2.0 / ISOLATION) & (f <= F_MAX)
+    taper = np.hanning(n)[:, None]
+    m0, fc, example = [], [], None
+    for r in t.rec.receivers:
+        u = np.cumsum(r.velocity[win] - r.velocity[win].mean(axis=0), axis=0) * dt  # displacement in the window
+        spec = np.sqrt(np.sum(np.abs(np.fft.rfft((u - u.mean(axis=0)) * taper, axis=0)) ** 2, axis=1)) * dt
+        try:
+            p, _ = scipy.optimize.curve_fit(lambda x, a, b: np.log(brune(x, np.exp(a), np.exp(b))), f[band],
+                                            np.log(spec[band]), p0=(np.log(spec[band][0]), np.log(1e6)), maxfev=2000)
+        except RuntimeError:
+            continue
+        omega0, corner = np.exp(p)
+        dist = float(np.linalg.norm(r.position - loc))
+        m0.append(4 * np.pi * density * vs ** 3 * dist * omega0 / R_S)
+        fc.append(corner)
+        if r.name == t.rec.receivers[CENTRE].name:
+            example = (f[band], spec[band], omega0, corner, dist)
+    return (float(np.median(m0)), float(np.median(fc)), example) if m0 else (np.nan, np.nan, None)
+
+
+def spectra(t, density, vs, figdir):
+    """The isolated events of run t: spectral M0 and f_c against the Hazzard-Young M0."""
+    iso = np.flatnonzero(t.isolated())
+    rows, ex = [], None
+    for k in iso:
+        m0, fc, example = event_spectrum(t, k, density, vs)
+        rows.append([k, 1e6 * t.events["t_start"][k], int(t.events["cracks"][k]), t.events["M0"][k], m0, fc / 1e6,
+                     m0 / t.events["M0"][k]])
+        if example is not None and (ex is None or t.events["M0"][k] > ex[0]):
+            ex = (t.events["M0"][k], example)
+    ratio = np.array([r[6] for r in rows if np.isfinite(r[6])])
+    notes = [f"{ratio.size} isolated events; spectral over Hazzard-Young M0: median {np.median(ratio):.3g}, "
+             f"log10 spread (sd) {np.std(np.log10(ratio)):.2f}"] if ratio.size else ["no isolated event"]
+    write_table(figdir, "table_7_spectra", ["event", "t_start [us]", "cracks", "Hazzard-Young M0 [N m]",
+                                            "spectral M0 [N m]", "f_c [MHz]", "spectral / HY"], rows,
+                f"Spectra of the isolated events of {t.path.stem}: Brune fits, median over the 27 receivers", notes)
+    if rows:
+        fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
+        if ex:
+            fb, sb, o0, corner, dist = ex[1]
+            axs[0].loglog(fb / 1e6, sb, color="0.3", label="displacement spectrum")
+            axs[0].loglog(fb / 1e6, brune(fb, o0, corner), color="tab:red",
+                          label=f"Brune: $f_c$ = {corner / 1e6:.2f} MHz")
+            axs[0].set_xlabel("frequency [MHz]")
+            axs[0].set_ylabel("|U(f)| [m s]")
+            axs[0].set_title(f"Largest isolated event at the middle receiver ({1e3 * dist:.1f} mm)", fontsize=10)
+            axs[0].legend(fontsize=8)
+            axs[0].xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        hy = np.array([r[3] for r in rows])
+        sp = np.array([r[4] for r in rows])
+        axs[1].loglog(hy, sp, "o", color="tab:blue")
+        lim = [min(hy.min(), np.nanmin(sp)) / 2, max(hy.max(), np.nanmax(sp)) * 2]
+        axs[1].loglog(lim, lim, color="k", lw=0.8, label="1:1")
+        axs[1].set_xlabel("Hazzard-Young $M_0$ [N m]")
+        axs[1].set_ylabel("spectral $M_0$ [N m]")
+        axs[1].set_title("Isolated events of the slowed run", fontsize=10)
+        axs[1].legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(figdir / "fig_7_spectra.png", dpi=150)
+        plt.close(fig)
+    return rows, ratio
+
+
+def report(rundir, figdir, density, vs, radius, height):
+    """Every table and figure of the triaxial seismograms; the README's lines."""
+    tri = {name: Triaxial(rundir / f"{name}.h5") for name in TRIAXIAL_RUNS}
+    rows = table_triaxial(tri, figdir)
+    fig_seismograms(tri["triaxial"], figdir)
+    fig_burst(tri["triaxial"], figdir)
+    fig_array(tri["triaxial"], figdir, radius, height)
+    fig_slowing(tri, figdir)
+    spec, ratio = spectra(tri["triaxial_slowed"], density, vs, figdir)
+    fc = np.array([r[5] * 1e6 for r in spec if np.isfinite(r[5])])
+    (a, b) = rows
+    lines = ["## Seismograms of a triaxial test (table_7_triaxial, fig_7_1_7_2_triaxial_seismogram, fig_7_3_burst, "
+             "fig_7_8_array, fig_7_slowing_platens)", "",
+             f"- Chapter 5's {TRIAXIAL_TEST} (20 MPa, to 1 % axial strain) with 27 receivers: {a[4]} cracks, {a[5]} events, "
+             f"{a[6]} isolated; {a[1]} steps in {a[3]:.0f} s.",
+             f"- With slowing platens: {b[4]} cracks, {b[5]} events, {b[6]} isolated (median gap {b[7]:.1f} us against "
+             f"{a[7]:.1f}); {b[1]} steps in {b[3]:.0f} s, {b[3] / a[3]:.2f} times the wall time. Slowing the platens "
+             "separates the bursts but not the events within one: once a cascade starts, the sample's stored strain "
+             "energy drives it, not the platens.", "",
+             "## Spectra of isolated events (table_7_spectra, fig_7_spectra)", ""]
+    if ratio.size:
+        lines.append(f"- {ratio.size} isolated events of the slowed run: spectral M0 (Brune fit, S waves) over the "
+                     f"Hazzard-Young M0, median {np.median(ratio):.3g}, log10 spread {np.std(np.log10(ratio)):.2f}. The "
+                     "receivers lie within a few wavelengths of the events and hear the sample's faces, and the corner "
+                     f"frequencies (median {np.median(fc) / 1e6:.2f} MHz) lie near the window's lowest fitted frequency, "
+                     f"{2e-6 / ISOLATION:.1f} MHz, so the plateau is poorly resolved: a rough measure at this size.")
+    else:
+        lines.append("- No isolated event in the slowed run.")
+    return lines + [""]
