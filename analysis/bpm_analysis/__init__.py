@@ -13,6 +13,7 @@ lab         laboratory-test measurements (stress-strain curves, E, nu, peak, cra
 runs        run bookkeeping (a finished run, the same run) and run metadata (provenance,
             wall time, genesis attributes, loading start).
 tables      tables written as CSV and Markdown, with relative differences.
+moment_tensor  far-field P moment-tensor inversion, ISO/DC/CLVD split, Kagan angle.
 seismo      receivers and acoustic-emission events as obspy objects and MiniSEED, StationXML,
             QuakeML and ASDF files; arrival pickers and wave-speed fits.
 

@@ -327,8 +327,7 @@ def readme(size, rundir, figdir, m, vp, vs, rows, refl, rad_summary, exported, t
     lines += triaxial_lines
     lines += ["## Other", "", ledger_line(rundir),
               f"- `p_quiet` as seismological files (obspy reads them): {', '.join(exported)} in `{rundir}/obspy`.",
-              "- Not yet in this chapter (issue 15): the moment-tensor inversion, the speed against wavelength, H1 "
-              "of chapter 6 with a receiver array.",
+              "- Not yet in this chapter (issue 15): the speed against wavelength, H1 of chapter 6 with a receiver array.",
               "", "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
     (figdir / "README.md").write_text("\n".join(lines) + "\n")
 
@@ -351,7 +350,7 @@ def main(size, rundir, figdir):
     exported = [pathlib.Path(written[k]).name for k in ("asdf", "stationxml", "quakeml")] + \
                [f"{len(written['mseed'])} MiniSEED files"]
     geo = ch5.geometry(size)
-    tri = triaxial.report(rundir, figdir, m["density"], vs, geo["radius"], geo["height"])
+    tri = triaxial.report(rundir, figdir, m["density"], vs, geo["radius"], geo["height"], vp)
     readme(size, rundir, figdir, m, vp, vs, rows, refl, summary, exported, tri)
 
 

@@ -1,6 +1,7 @@
 """Chapter 7's seismograms of a triaxial test (thesis 7.1-7.2, Figs 7.1-7.3 and 7.8), the platens that slow
 down on abrupt failure, and the spectra of isolated events (which the thesis could not compute): tables
-and figures written by experiments/ch7/figures.py.
+and figures written by experiments/ch7/figures.py, and the moment tensors of the isolated events inverted
+from their far-field P pulse areas (bpm_analysis.moment_tensor), against Hazzard and Young's.
 
 Events are isolated when no other event starts within ISOLATION of their start. The spectrum of an isolated
 event at a receiver is that of its 3-component displacement (the velocity record integrated) in the window
@@ -16,7 +17,7 @@ import matplotlib.ticker
 import numpy as np
 import scipy.optimize
 import scipy.signal
-from bpm_analysis import runs, seismo
+from bpm_analysis import moment_tensor, runs, seismo
 from bpm_analysis.tables import write_table
 
 from experiments.ch7.scenes import SLOW, TRIAXIAL_RUNS, TRIAXIAL_TEST
@@ -37,7 +38,7 @@ class Triaxial:
         with h5py.File(path, "r") as f:
             self.cracks = f["cracks/time"][()]
             ev = f["events"]
-            self.events = {k: ev[k][()] for k in ("t_start", "t_end", "location", "M0", "Mw", "cracks")}
+            self.events = {k: ev[k][()] for k in ("t_start", "t_end", "location", "M0", "Mw", "cracks", "tensor")}
             h = f["history"]
             self.t_hist, self.stress = h["time"][()], h["walls/top/stress"][()]
             self.speed = h["walls/top/speed_factor"][()] if "speed_factor" in h["walls/top"] else None
@@ -240,7 +241,42 @@ def spectra(t, density, vs, figdir):
     return rows, ratio
 
 
-def report(rundir, figdir, density, vs, radius, height):
+def p_areas(t, k, vp, vs):
+    """Far-field P pulse areas [m s] of event k at every receiver: the radial displacement (from the P
+    arrival on) integrated from the P arrival to the S arrival."""
+    t_s, loc = t.events["t_start"][k], t.events["location"][k]
+    dt, out = t.rec.sample_interval, []
+    for r in t.rec.receivers:
+        d = r.position - loc
+        dist = np.linalg.norm(d)
+        win = (t.rec.time >= t_s + dist / vp) & (t.rec.time < t_s + dist / vs)
+        u = np.cumsum(r.velocity[win] @ (d / dist)) * dt
+        out.append(float(np.sum(u) * dt))
+    return np.array(out)
+
+
+def inversions(t, density, vp, vs, figdir):
+    """Moment tensors of the isolated events of run t from their P pulse areas, against Hazzard-Young's."""
+    rows = []
+    positions = np.array([r.position for r in t.rec.receivers])
+    for k in np.flatnonzero(t.isolated()):
+        G = moment_tensor.kernel(positions, t.events["location"][k], density, vp)
+        m, res = moment_tensor.invert(p_areas(t, k, vp, vs), G)
+        hy = t.events["tensor"][k]
+        rows.append([k, int(t.events["cracks"][k]), moment_tensor.scalar_moment(hy), moment_tensor.scalar_moment(m),
+                     moment_tensor.scalar_moment(m) / moment_tensor.scalar_moment(hy), moment_tensor.kagan(hy, m),
+                     *moment_tensor.decompose(hy), *moment_tensor.decompose(m), res])
+    kag = np.array([r[5] for r in rows])
+    write_table(figdir, "table_7_moment_tensors",
+                ["event", "cracks", "HY M0 [N m]", "inverted M0 [N m]", "inverted / HY", "Kagan angle [deg]",
+                 "HY ISO [%]", "HY DC [%]", "HY CLVD [%]", "inv ISO [%]", "inv DC [%]", "inv CLVD [%]", "residual"], rows,
+                f"Moment tensors of the isolated events of {t.path.stem}: far-field P inversion against Hazzard-Young",
+                [f"Kagan angle median {np.median(kag):.0f} deg; {int(np.sum(kag < 30))} of {kag.size} under 30 deg "
+                 "(a random pair of double couples averages about 90)."] if kag.size else [])
+    return rows
+
+
+def report(rundir, figdir, density, vs, radius, height, vp):
     """Every table and figure of the triaxial seismograms; the README's lines."""
     tri = {name: Triaxial(rundir / f"{name}.h5") for name in TRIAXIAL_RUNS}
     rows = table_triaxial(tri, figdir)
@@ -249,6 +285,7 @@ def report(rundir, figdir, density, vs, radius, height):
     fig_array(tri["triaxial"], figdir, radius, height)
     fig_slowing(tri, figdir)
     spec, ratio = spectra(tri["triaxial_slowed"], density, vs, figdir)
+    inv = inversions(tri["triaxial_slowed"], density, vp, vs, figdir)
     fc = np.array([r[5] * 1e6 for r in spec if np.isfinite(r[5])])
     (a, b) = rows
     lines = ["## Seismograms of a triaxial test (table_7_triaxial, fig_7_1_7_2_triaxial_seismogram, fig_7_3_burst, "
@@ -268,4 +305,16 @@ def report(rundir, figdir, density, vs, radius, height):
                      f"{2e-6 / ISOLATION:.1f} MHz, so the plateau is poorly resolved: a rough measure at this size.")
     else:
         lines.append("- No isolated event in the slowed run.")
+    if inv:
+        kag = np.array([r[5] for r in inv])
+        mr = np.array([r[4] for r in inv])
+        dc_hy, dc_inv = np.median([r[7] for r in inv]), np.median([r[10] for r in inv])
+        lines += ["", "## Moment-tensor inversion (table_7_moment_tensors)", "",
+                  f"- Far-field P inversion of the {len(inv)} isolated events' pulse areas at 27 receivers (Aki & Richards "
+                  f"eq 4.29, verified on synthetic areas in analysis/tests/test_moment_tensor.py): Kagan angle to the "
+                  f"Hazzard-Young tensor median {np.median(kag):.0f} deg ({int(np.sum(kag < 30))} under 30 deg); scalar "
+                  f"moment inverted / HY median {np.median(mr):.3g}; DC share median {dc_inv:.0f} % inverted against "
+                  f"{dc_hy:.0f} % HY. The receivers lie 1-3 mm from the events, inside a wavelength, where the far "
+                  "field does not hold, and the faces reflect: what does not agree says more about the set-up than "
+                  "about the tensors."]
     return lines + [""]
