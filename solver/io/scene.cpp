@@ -402,7 +402,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   if (auto t = root.optional_table("timestep")) {
     const std::string mode = t->string("mode", {"auto", "fixed"}, "auto");
     s.timestep.fixed = mode == "fixed";
-    s.timestep.safety = t->number("safety", Range{0.0, 2.0, true, false, "-"}, 0.8);
+    s.timestep.safety = t->number("safety", Range{0.0, kMaxSafety, true, false, "-"}, 0.8);
     s.timestep.interval = t->integer("interval", 1, INT64_MAX, 100);
     if (s.timestep.fixed) s.timestep.value = t->number("value", Range::positive("s"));
     t->finish();
@@ -586,7 +586,12 @@ PackingReport build_simulation(const Scene& scene, Simulation& sim, const Genesi
     sim.ae.sphere_cap = scene.ae_sphere_cap > 0.0 ? scene.ae_sphere_cap : 2.0 * scene.ae_p_wave_speed * sim.ae.event_duration;
     sim.ae.event_damping = scene.ae_event_damping;
   }
+  if (sim.timestep.fixed && sim.dt_critical > 0.0 && sim.dt > kMaxSafety * sim.dt_critical)
+    throw InputError("scene error: timestep.value = " + number_text(sim.dt) + " s is out of range: allowed at most " +
+                     number_text(kMaxSafety * sim.dt_critical) + " s, sqrt(2) x this scene's critical step estimate " +
+                     number_text(sim.dt_critical) + " s (beyond it central differences need not be stable: docs/physics.md 6)");
   build_waves(scene, sim);
+  sim.guard_start = -1.0, sim.guard_work = 0.0;  // the blow-up guard watches the run, not genesis (which grows balls)
   return report;
 }
 

@@ -425,7 +425,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
       sim.cycle();
       const std::int64_t s = sim.step;
       for (StopRule& r : stops) stopped = stop_reached(r, sim, stop_reason) || stopped;
-      if (s % 100 == 0) sim.check_finite(), sim.check_walls_hold();
+      if (s % 100 == 0) sim.check_finite(), sim.check_walls_hold(), sim.check_energy();
       if (s % scene.output.history_interval == 0) out.history_row(sim);
       if (sim.receivers.due(s)) out.receiver_row(sim);
       out.collect_cracks(sim);
@@ -475,7 +475,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
         return result;  // as if killed: no final rows, checkpoint kept
       }
     }
-    sim.check_finite(), sim.check_walls_hold();  // the last steps, since the last check
+    sim.check_finite(), sim.check_walls_hold(), sim.check_energy();  // the last steps, since the last check
   } catch (const InstabilityError& e) {
     out.collect_cracks(sim);
     out.flush();

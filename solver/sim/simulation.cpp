@@ -254,7 +254,12 @@ void Simulation::cycle() {
     need_dt_ = true;
   }
   if (timestep.interval > 0 && step % timestep.interval == 0) need_dt_ = true;
-  const double kinetic_before = (energy.on && !energy.started) ? kinetic_energy() : 0.0;
+  // The first cycle of a run (or of its resumption from a checkpoint without it) measures the energy it
+  // starts with, for the blow-up guard: with the ledger off, its sums run for this one cycle (bookkeeping
+  // only) and are cleared after.
+  const bool measure = guard_start < 0.0, probe = measure && !energy.on;
+  if (probe) energy = EnergyLedger{}, energy.on = true;
+  const double kinetic_before = (energy.on && (!energy.started || measure)) ? kinetic_energy() : 0.0;
   const std::size_t cracks_before = cracks.size();
   force_loop();
   if (ae.on) ae.after_cycle(*this, cracks_before);  // forces and positions of this step
@@ -263,6 +268,8 @@ void Simulation::cycle() {
     energy.initial = kinetic_before + energy.contact_strain + energy.bond_strain;
     energy.started = true;
   }
+  if (measure) guard_start = kinetic_before + energy.contact_strain + energy.bond_strain;
+  if (probe) energy = EnergyLedger{};
   update_walls();
   if (!sources.empty()) drive_sources();
   time += dt;
@@ -453,7 +460,8 @@ void Simulation::ball_loop() {
   // Per block: wall-contact strain, damping work, kinetic energy, body work, work of fixed balls,
   // work of the quiet boundary's dashpots.
   std::vector<std::array<double, 6>> block_energy(ledger ? nb : 0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0});
-  const bool quiet_on = quiet.on();
+  std::vector<double> block_guard(nb, 0.0);  // |work| of driven balls and gravity, for the blow-up guard
+  const bool quiet_on = quiet.on(), gravity_on = gravity.squaredNorm() > 0.0;
   // Variable-step central differences: v(t+dt/2) = v(t-dt/2) + a(t) (dt_last + dt)/2.
   const double h = dt, hv = 0.5 * (dt_last + dt), alpha_global = damping;
   const bool dynamic = ae.on && ae.dynamic_damping();  // Hazzard et al. (2000): lower alpha near events
@@ -462,7 +470,7 @@ void Simulation::ball_loop() {
   for (std::int64_t bk = 0; bk < nb; ++bk) {
     WallPartial* wp = partial.data() + bk * nw;  // no walls: partial is empty
     double block_dt = std::numeric_limits<double>::infinity();
-    double e_wall = 0.0, e_damp = 0.0, e_kin = 0.0, e_body = 0.0, e_fixed = 0.0, e_quiet = 0.0;
+    double e_wall = 0.0, e_damp = 0.0, e_kin = 0.0, e_body = 0.0, e_fixed = 0.0, e_quiet = 0.0, guard = 0.0;
     for (std::int64_t i = bk * kBallBlock; i < std::min(n, (bk + 1) * kBallBlock); ++i) {
       Vec3 F = Vec3::Zero(), M = Vec3::Zero();
       double ktr = 0.0, krot = 0.0;
@@ -496,6 +504,8 @@ void Simulation::ball_loop() {
       }
       // Work done by a driven ball over the last step, mean of its forces at both ends.
       if (ledger && balls.fixed[i]) e_fixed -= 0.5 * (F + balls.f[i] - balls.mass[i] * gravity).dot(balls.v[i]) * dt_last;
+      if (balls.fixed[i]) guard += std::abs(F.dot(balls.v[i])) * dt_last;
+      else if (gravity_on) guard += balls.mass[i] * std::abs(gravity.dot(balls.v[i])) * dt_last;
       F += balls.mass[i] * gravity;
       balls.f[i] = F;
       balls.m[i] = M;
@@ -539,6 +549,7 @@ void Simulation::ball_loop() {
     }
     if (want_dt) ball_dt_[bk] = block_dt;
     if (ledger) block_energy[bk] = {e_wall, e_damp, e_kin, e_body, e_fixed, e_quiet};
+    block_guard[bk] = guard;
   }
   if (ledger) {
     energy.kinetic = 0.0;
@@ -547,6 +558,7 @@ void Simulation::ball_loop() {
       energy.boundary += e[4], energy.quiet += e[5];
     }
   }
+  for (double g : block_guard) guard_work += g;
   for (std::int64_t bk = 0; bk < nb; ++bk)
     for (std::size_t k = 0; k < nw; ++k) {
       const WallPartial& p = partial[bk * nw + k];
@@ -578,6 +590,8 @@ void Simulation::update_walls() {
       energy.boundary -= (f.dot(w.v_now) + (w.shape == WallShape::Cylinder ? w.vr_now * fn : 0.0)) * dt_last;
     }
   }
+  for (const Wall& w : walls)  // the blow-up guard's bound on the work the walls did over the last step
+    guard_work += (std::abs(w.force.dot(w.v_now)) + (w.shape == WallShape::Cylinder ? std::abs(w.vr_now * w.normal_force) : 0.0)) * dt_last;
   for (Wall& w : walls) {
     w.force_prev = w.force, w.normal_force_prev = w.normal_force;
     double u;  // outward speed: positive moves the wall away from the balls
@@ -665,6 +679,26 @@ void Simulation::check_walls_hold() const {
       throw InstabilityError(s.str());
     }
   }
+}
+
+void Simulation::check_energy() const {
+  if (guard_start < 0.0) return;
+  std::ostringstream s;
+  s << "numerical instability at step " << step << " (t = " << time << " s): ";
+  const double bound = kEnergyGuard * (guard_start + guard_work), ke = kinetic_energy();
+  if (ke > bound && ke > 0.0) {
+    s << "the kinetic energy " << ke << " J exceeds " << kEnergyGuard
+      << " x the energy the run started with and could have been given since, " << bound << " J";
+  } else if (energy.on && energy.started) {  // with the ledger: energy created is its closure residual
+    const double budget = energy.initial + std::abs(energy.boundary) + std::abs(energy.body);
+    if (!(std::abs(energy.residual()) > kLedgerGuard * budget)) return;
+    s << "the energy ledger's residual " << energy.residual() << " J exceeds " << kLedgerGuard << " x its budget "
+      << budget << " J (energy at the start and work put in)";
+  } else {
+    return;
+  }
+  s << ": the integration created energy; time step " << dt << " s, critical estimate " << dt_critical << " s.";
+  throw InstabilityError(s.str());
 }
 
 void Simulation::check_finite() const {

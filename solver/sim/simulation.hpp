@@ -28,6 +28,15 @@ namespace bpm {
 
 /// Ball groups a simulation can tell apart: one bit each of a ball's 32-bit group mask.
 constexpr std::size_t kMaxGroups = 32;
+/// The blow-up guard's margins (check_energy): on the kinetic energy a run could hold, and on the ledger's
+/// closure residual as a fraction of its budget (chapter runs close to under 1 %; a bonded pair ringing
+/// at its own highest frequency at 0.8 of the critical step, to 28 %).
+constexpr double kEnergyGuard = 1.5;
+constexpr double kLedgerGuard = 0.5;
+
+/// The largest time-step safety factor: sqrt(m/k) is sqrt 2 below the step central differences are sure
+/// to be stable at (Gershgorin's bound, docs/physics.md 6), so a factor up to sqrt 2 keeps that guarantee.
+constexpr double kMaxSafety = 1.4142135623730951;
 
 struct TimestepControl {
   bool fixed = false;       ///< true: dt stays at `value`
@@ -101,6 +110,13 @@ class Simulation {
   void check_finite() const;
   /// Throw InstabilityError if a ball centre lies behind a plane or cylinder wall (it passed through).
   void check_walls_hold() const;
+  /// Throw InstabilityError if the integration created energy (docs/physics.md 6): the kinetic energy exceeds
+  /// kEnergyGuard times what the run started with (kinetic and strain energy of its first cycle) plus all
+  /// that its walls, driven balls and gravity could have put in since (their work summed in magnitude), or,
+  /// with the energy ledger on, its residual exceeds kLedgerGuard times the energy at the start and put in.
+  void check_energy() const;
+  double guard_start = -1.0;  ///< kinetic and strain energy at the first cycle [J]; < 0 before it
+  double guard_work = 0.0;    ///< sum of |work| of walls, driven balls and gravity since [J]
 
   /// Whole dynamic state (balls, pairs with shear history, bonds, joint contacts, walls and servo,
   /// time step control, counters, random stream) in a portable binary form, for checkpoints.

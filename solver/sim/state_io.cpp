@@ -139,6 +139,7 @@ void Simulation::save_state(std::ostream& out) const {
   for (const WaveSource& s : sources) source_io(io, s);
   for (const Dashpot& d : quiet.dashpots) dashpot_io(io, d);
   for (const Wall& w : walls) io.pod(w.slow.now), io.pod(w.slow.mark);
+  io.pod(guard_start), io.pod(guard_work);
 }
 
 void Simulation::load_state(std::istream& in, int layout) {
@@ -191,6 +192,7 @@ void Simulation::load_state(std::istream& in, int layout) {
     }
     for (Dashpot& d : quiet.dashpots) dashpot_io(io, d), check_ball(d.ball);
     for (Wall& w : walls) io.pod(w.slow.now), io.pod(w.slow.mark);
+    io.pod(guard_start), io.pod(guard_work);
   }
   quiet.index(balls.size());
   neighbors.index(balls.size(), pairs);

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 """Runs that blow up end with exit 3 and status "failed: ...", never "complete": the reliability
-probe's cases where balls went through the walls (a platen far too fast, a time step far too large, a
-ball shot at 1e9 m/s, gravity of 1e15 m/s^2) ended "complete" with exit 0."""
+probe's cases where balls went through the walls (a platen far too fast, a ball shot at 1e9 m/s,
+gravity of 1e15 m/s^2) ended "complete" with exit 0; time steps too long to be stable are refused."""
 import h5py
 import pytest
 
@@ -21,15 +21,12 @@ def blown(bpm, tmp_path, sample, edit, steps=2000):
 
 
 # edit of the test block's scene, and what the failure names: the platen at 1e7 m/s jumps past every
-# ball in one step, so no contact ever forms (at 1e4 m/s the overlap check already stopped it); a fixed
-# time step 100 times the critical one makes the balls overlap more than their radius at once.
+# ball in one step, so no contact ever forms (at 1e4 m/s the overlap check already stopped it).
 CASES = {
     "platen at 1e7 m/s": (lambda t: t.replace("velocity = [0.0, 0.0, -0.05]", "velocity = [0.0, 0.0, -1e7]"),
                           'passed through wall "top"'),
     "gravity 1e15": (lambda t: t.replace("steps = 2000\n", "steps = 2000\ngravity = [0.0, 0.0, -1e15]\n"),
                      'passed through wall "bottom"'),
-    "fixed dt 100 x critical": (lambda t: t.replace("[material]", '[timestep]\nmode = "fixed"\nvalue = 2e-6\n[material]'),
-                                "overlap by more than the smaller radius"),
 }
 
 
@@ -39,6 +36,26 @@ def test_a_run_whose_balls_go_through_a_wall_fails_with_exit_3(bpm, tmp_path, sa
     r, status = blown(bpm, tmp_path, sample, edit)
     assert r.returncode == 3, (r.returncode, r.stderr[-500:])
     assert status.startswith("failed: numerical instability at step") and names in status, status
+
+
+# A time step beyond sqrt 2 of the critical estimate, where central differences need not be stable
+# (docs/physics.md 6): the probe's safety factors 1.9 and 2.0 (the kinetic energy from 1e-9 to 0.2 J, every
+# bond broken, "complete") and fixed steps of 1.5 and 100 times the estimate are refused before the run.
+TOO_LONG = {
+    "safety 1.9": ("[timestep]\nsafety = 1.9\n", "timestep.safety = 1.9 is out of range: allowed (0, 1.41421"),
+    "safety 2.0": ("[timestep]\nsafety = 2.0\n", "timestep.safety = 2 is out of range"),
+    "fixed dt 100 x critical": ('[timestep]\nmode = "fixed"\nvalue = 2e-6\n', "timestep.value = 2e-06 s is out of range"),
+}
+
+
+@pytest.mark.parametrize("case", list(TOO_LONG))
+def test_a_time_step_too_long_to_be_stable_is_refused(bpm, tmp_path, sample, case):
+    table, names = TOO_LONG[case]
+    out = tmp_path / "run.h5"
+    scene = write_scene(tmp_path / "s.toml", out, steps=100, balls=f'source = "file"\nfile = "{sample}"')
+    scene.write_text(scene.read_text().replace("[material]", table + "[material]"))
+    r = run(bpm, scene, timeout=60)
+    assert r.returncode == 2 and names in r.stderr and not out.exists(), (r.returncode, r.stderr[-500:])
 
 
 def test_a_ball_shot_through_a_wall_fails_with_exit_3(bpm, tmp_path):
@@ -60,10 +77,10 @@ def gate_scene(path, out, x, v):
     """A free ball at x with velocity v beside the rectangle "gate" at x = 1 mm (normal -x, |y|, |z| <= 0.5 mm)."""
     path.write_text(f"""[run]
 seed = 1
-steps = 2500
+steps = 50000
 [timestep]
 mode = "fixed"
-value = 1e-6
+value = 5e-8
 [material]
 density = 3400.0
 Ec = 37.9e9

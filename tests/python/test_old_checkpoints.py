@@ -37,7 +37,7 @@ def uninterrupted(bpm, tmp_path_factory):
 def same_run(a_path, b_path, genesis_resumed=False):
     with h5py.File(a_path, "r") as a, h5py.File(b_path, "r") as b:
         diff = differences(a, b)
-        allowed = {"/provenance (attributes)"}
+        allowed = {"provenance (attributes)"}  # checked below, but for the attributes of the solver that made it
         if genesis_resumed:
             # A genesis resumed after its last stage has not cycled since its pair forces were lost (they
             # are not in checkpoints), so its report's unbalanced ratio is NaN; every other value agrees.

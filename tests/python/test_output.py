@@ -151,16 +151,16 @@ def test_sample_written_then_loaded(bpm, tmp_path):
     assert not (tmp_path / "c.h5").exists()
 
 
-def test_unstable_time_step_stops_with_a_message(bpm, tmp_path):
+def test_a_fixed_time_step_too_long_to_be_stable_is_refused_with_a_message(bpm, tmp_path):
+    # 2e-7 s is about 20 times the critical estimate: refused before the run (the blow-ups that happen
+    # during a run: tests/python/test_blowup_guard.py and the Catch2 case "the blow-up guard ...")
     out = tmp_path / "u.h5"
     scene = write_scene(tmp_path / "u.toml", out, steps=3000)
     text = scene.read_text().replace("[material]", '[timestep]\nmode = "fixed"\nvalue = 2.0e-7\n[material]')
     scene.write_text(text)
     r = run(bpm, scene)
-    assert r.returncode == 3
-    assert "numerical instability at step" in r.stderr and "time step" in r.stderr
-    with h5py.File(out, "r") as f:
-        assert f.attrs["status"].decode().startswith("failed: numerical instability at step")
+    assert r.returncode == 2 and "timestep.value = 2e-07 s is out of range: allowed at most" in r.stderr, r.stderr
+    assert not out.exists()
 
 
 def test_example_scenes_are_valid(bpm):

@@ -29,13 +29,13 @@ R = 1.0e-4
 A0, W, V, DT, STEPS, START = 1.0e-4, 1.0e-2, 1.0, 1.0e-6, 2000, 500
 
 
-def scene(path, out, balls, walls, extra="", steps=STEPS):
+def scene(path, out, balls, walls, extra="", steps=STEPS, dt=DT):
     path.write_text(f"""[run]
 seed = 1
 steps = {steps}
 [timestep]
 mode = "fixed"
-value = {DT}
+value = {dt}
 {MATERIAL}
 [balls]
 source = "list"
@@ -113,7 +113,7 @@ def test_a_rectangle_covers_only_its_extent(bpm, tmp_path):
     walls = ('[[walls]]\nname = "lid"\ntype = "rectangle"\npoint = [1.0e-3, 0.0, 0.5e-4]\nnormal = [0.0, 0.0, -1.0]\n'
              'half_u = 1.0e-4\nhalf_v = 1.0e-4\n')
     out = tmp_path / "o.h5"
-    r = run(bpm, scene(tmp_path / "s.toml", out, PAIR, walls, steps=10), timeout=60)
+    r = run(bpm, scene(tmp_path / "s.toml", out, PAIR, walls, steps=10, dt=2e-8), timeout=60)  # free balls: a stable step
     assert r.returncode == 0, r.stderr
 
 

@@ -219,3 +219,33 @@ TEST_CASE("hard cases stay stable at the automatic time step", "[stability]") {
     CHECK(s.kinetic_energy() < stored);
   }
 }
+
+TEST_CASE("the blow-up guard stops a run whose integration creates energy", "[stability]") {
+  auto pair = [](bool ledger) {
+    Simulation s;
+    bpm::test::thesis_material(s, 0.0);
+    bpm::test::add_ball(s, Vec3(0, 0, 0), 1e-4);
+    bpm::test::add_ball(s, Vec3(2e-4, 0, 0), 1e-4);
+    s.timestep.fixed = true, s.timestep.value = 2e-9;  // a small step: the ledger closes to O(dt^2)
+    s.prepare();
+    s.install_bonds(1e-6);
+    s.energy.on = ledger;
+    s.balls.v[1] = Vec3(1e-3, 0, 0);  // a bonded pair ringing: energy kept, none created
+    for (int k = 0; k < 200; ++k) s.cycle();
+    s.check_energy();
+    CHECK(s.guard_start > 0.0);
+    return s;
+  };
+  SECTION("kinetic energy from nowhere, ledger off") {
+    Simulation s = pair(false);
+    s.balls.v[0] = Vec3(0, 0, 1.0);  // far more than the pair started with
+    s.cycle();
+    CHECK_THROWS_WITH(s.check_energy(), Catch::Contains("the kinetic energy") && Catch::Contains("created energy"));
+  }
+  SECTION("strain energy from nowhere, ledger on: its residual") {
+    Simulation s = pair(true);
+    s.balls.x[1] += Vec3(-2e-10, 0, 0);  // a bond compressed by nobody: 1e-13 J of strain, 10 times the budget
+    s.cycle();
+    CHECK_THROWS_WITH(s.check_energy(), Catch::Contains("the energy ledger's residual"));
+  }
+}
