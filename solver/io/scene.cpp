@@ -553,6 +553,12 @@ PackingReport build_simulation(const Scene& scene, Simulation& sim, const Genesi
       if (g.fixed) b.fixed[i] = 1, b.v[i] = g.velocity, b.w[i].setZero();
     }
   }
+  if (b.size() == 0)
+    throw InputError("scene error: [balls] makes no ball (a packing region too small for one ball of radius rmin?); "
+                     "a run needs at least one");
+  if (!scene.timestep.fixed && std::all_of(b.fixed.begin(), b.fixed.end(), [](std::uint8_t f) { return f != 0; }))
+    throw InputError("scene error: timestep.mode = \"auto\" needs a free ball: every ball's velocity is prescribed, so "
+                     "there is no critical step to estimate (give timestep.mode = \"fixed\" with a value)");
   check_enclosed(sim);
   sim.neighbors.skin = scene.skin;
   sim.prepare();

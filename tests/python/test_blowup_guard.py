@@ -129,3 +129,18 @@ def test_a_ball_that_comes_round_a_rectangles_edge_from_behind_meets_no_force(bp
         v = f["snapshots/000001/velocity"][0]
         contacts = f["history/walls/gate/contacts"][:]
     assert list(v) == [0.0, -1.0, 0.0] and contacts.max() == 0
+
+
+@pytest.mark.parametrize("balls, names", [
+    # a packing region too small for one ball of radius rmin
+    ('source = "packing"\n[balls.packing]\nregion = "box"\nlo = [0.0, 0.0, 0.0]\nhi = [1.0e-5, 1.0e-5, 1.0e-5]\n'
+     'rmin = 1.0e-4\nrmax = 1.2e-4\nporosity = 0.38\n', "makes no ball"),
+    # every ball velocity-controlled under the automatic step (the probe: dt became 0.8 s, a bond broke at 124 GPa)
+    ('source = "list"\n[[balls.list]]\nx = [1.0e-3, 1.0e-3, 1.0e-3]\nradius = 1.0e-4\nfixed = true\n'
+     '[[balls.list]]\nx = [1.0e-3, 1.0e-3, 1.2e-3]\nradius = 1.0e-4\nfixed = true\nv = [0.0, 0.0, 1.0]\n',
+     'timestep.mode = "auto" needs a free ball'),
+])
+def test_a_run_without_balls_or_free_balls_under_the_automatic_step_is_refused(bpm, tmp_path, balls, names):
+    out = tmp_path / "run.h5"
+    r = run(bpm, write_scene(tmp_path / "s.toml", out, steps=10, balls=balls), timeout=60)
+    assert r.returncode == 2 and names in r.stderr and not out.exists(), (r.returncode, r.stderr[-400:])
