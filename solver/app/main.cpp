@@ -37,8 +37,10 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[k], "--fresh") == 0) opt.fresh = true;
     else return usage();
   }
+  std::string output;  // the run's output file, for messages
   try {
     const bpm::Scene scene = bpm::load_scene(argv[2]);
+    output = scene.output.file;
     if (cmd == "check") {
       // Balls from a sample file or a list are built as a run would build them, so the checks on
       // the balls, walls, joints and exclusions apply; a packing is the genesis run itself.
@@ -74,6 +76,13 @@ int main(int argc, char** argv) {
   } catch (const bpm::InstabilityError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 3;
+  } catch (const bpm::OutputError& e) {
+    // The output keeps what its last successful flush wrote and the checkpoint stays, so the same command
+    // resumes once the file can be written. Exit at once: HDF5's exit handler would close the file whose
+    // write failed and crash (libhdf5 1.10).
+    std::fprintf(stderr, "output error (output.file = \"%s\"): %s\n", output.c_str(), e.what());
+    std::fflush(nullptr);
+    std::_Exit(4);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

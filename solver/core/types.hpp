@@ -21,6 +21,12 @@ struct InputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Error raised when an output or checkpoint cannot be written; the message names the file and the
+/// system's reason (exit code 4).
+struct OutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 /// Error raised when the integration becomes unstable; the message names the step.
 struct InstabilityError : std::runtime_error {
   using std::runtime_error::runtime_error;

@@ -2,8 +2,13 @@
 #include "io/hdf5_file.hpp"
 
 #include <algorithm>
+#include <sys/resource.h>
+#include <sys/statvfs.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <stdexcept>
@@ -15,9 +20,16 @@ namespace bpm {
 
 namespace {
 
+/// An HDF5 call's result: a failure is an OutputError naming the operation and, where the system gave
+/// one, its reason (errno is cleared before each flush and snapshot, so it is the failing write's).
 void check(herr_t e, const std::string& what) {
-  if (e < 0) throw std::runtime_error("HDF5 error: " + what);
+  if (e >= 0) return;
+  const int err = errno;
+  throw OutputError("cannot " + what + (err ? std::string(": ") + std::strerror(err) : std::string()));
 }
+
+/// HDF5 reports through the exceptions above, not by printing its error stack.
+void quiet_hdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
 // Creation properties of every object: no modification times, so two runs of one scene write
 // identical objects; datasets of at least kCompressBytes are chunked with shuffle + deflate.
@@ -275,6 +287,7 @@ namespace {
 /// A new HDF5 file in the 1.8 format, whose attributes may exceed 64 KiB (a long scene_text);
 /// `what` names it in the error.
 hid_t create_hdf5(const std::string& path, const std::string& what) {
+  quiet_hdf5();
   hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST);
   const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
@@ -286,6 +299,7 @@ hid_t create_hdf5(const std::string& path, const std::string& what) {
 
 void OutputFile::create(const std::string& path, const Scene& scene, Simulation& sim) {
   close();
+  path_ = path;
   file_ = create_hdf5(path, quote(path));
   write_provenance(file_, scene);
   attr_string(file_, "status", "running");
@@ -304,6 +318,8 @@ void OutputFile::create(const std::string& path, const Scene& scene, Simulation&
 void OutputFile::reopen(const std::string& path, const Scene& scene, Simulation& sim, std::int64_t history_rows,
                         std::int64_t crack_rows, std::int64_t event_rows, std::int64_t snapshots) {
   close();
+  quiet_hdf5();
+  path_ = path;
   file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   if (file_ < 0) throw InputError("restart error: cannot open output " + quote(path) + " for appending");
   define_channels(scene, sim);
@@ -410,8 +426,30 @@ void OutputFile::collect_cracks(Simulation& sim) {
   }
 }
 
+void OutputFile::ensure_room(std::uint64_t bytes) const {
+  // twice the raw bytes (compression can expand random data) and 256 KiB for the metadata rewritten
+  const std::uint64_t need = 2 * bytes + (1u << 18);
+  struct statvfs fs;
+  const std::string dir = std::filesystem::absolute(path_).parent_path().string();
+  if (statvfs(dir.c_str(), &fs) == 0 && static_cast<std::uint64_t>(fs.f_bavail) * fs.f_frsize < need)
+    throw OutputError("cannot write " + quote(path_) + ": " + std::strerror(ENOSPC) + " (" +
+                      std::to_string(static_cast<std::uint64_t>(fs.f_bavail) * fs.f_frsize) + " bytes free, " +
+                      std::to_string(need) + " wanted); it keeps everything up to its last flush");
+  struct rlimit lim;
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(path_, ec);
+  if (getrlimit(RLIMIT_FSIZE, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY && (ec || size + need > lim.rlim_cur))
+    throw OutputError("cannot write " + quote(path_) + ": " + std::strerror(EFBIG) + " (the file-size limit is " +
+                      std::to_string(lim.rlim_cur) + " bytes); it keeps everything up to its last flush");
+}
+
 void OutputFile::flush() {
   if (file_ < 0) return;
+  std::uint64_t bytes = 0;
+  for (auto* list : {&history_, &cracks_, &events_, &receivers_})
+    for (const Channel& ch : *list) bytes += 8 * ch.buf.size();
+  ensure_room(bytes);
+  errno = 0;
   for (auto* list : {&history_, &cracks_, &events_, &receivers_})
     for (Channel& ch : *list) {
       const hsize_t add = ch.buf.size() / ch.cols;
@@ -441,6 +479,8 @@ std::int64_t OutputFile::crack_rows() const { return cracks_.empty() ? 0 : crack
 std::int64_t OutputFile::event_rows() const { return events_.empty() ? 0 : events_[0].rows; }
 
 std::int64_t OutputFile::snapshot(const Simulation& sim) {
+  ensure_room(8 * (15 * sim.balls.size() + 4 * sim.bonds.size()));  // the ball and bond arrays of a snapshot
+  errno = 0;
   char name[64];
   std::snprintf(name, sizeof name, "/snapshots/%06lld", static_cast<long long>(snapshots_));
   ensure_groups(file_, std::string(name) + "/x");

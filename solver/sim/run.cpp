@@ -108,7 +108,7 @@ void write_durably(const std::string& path, const std::string& bytes, const char
   if (fd >= 0) ::close(fd);
   if (err != 0 || done < bytes.size()) {
     std::filesystem::remove(path);
-    throw std::runtime_error(std::string("cannot write ") + kind + " " + quote(path) + ": " + std::strerror(err ? err : EIO));
+    throw OutputError(std::string("cannot write ") + kind + " " + quote(path) + ": " + std::strerror(err ? err : EIO));
   }
 }
 

@@ -168,3 +168,41 @@ def test_a_corrupt_checkpoint_is_refused_and_the_intact_one_resumes(bpm, tmp_pat
     ckpt.write_bytes(good)
     r = subprocess.run([str(bpm), "run", "s.toml"], cwd=ckpt.parent, capture_output=True, text=True, timeout=300)
     assert r.returncode == 0 and "resuming" in r.stderr, r.stderr
+
+
+def limited(size):
+    """preexec_fn of a process whose files may not grow beyond `size` bytes (ulimit -f), with SIGXFSZ
+    ignored so that a write past it fails with EFBIG instead of killing the process."""
+    import resource
+
+    def apply():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (size, size))
+    return apply
+
+
+def test_a_full_file_stops_with_exit_4_a_readable_output_and_the_same_command_resumes(bpm, tmp_path, balls):
+    """The output may not grow past a file-size limit (as on a full disk): the run stops before the write
+    with exit 4 and a message naming the file and the reason, the output opens with everything up to its
+    last flush, and once the limit is gone the same command resumes from the last checkpoint to the file
+    an uninterrupted run writes."""
+    def scene(folder):
+        folder.mkdir()
+        return write_scene(folder / "s.toml", "run.h5", steps=3000, balls=balls,
+                           output="checkpoint_interval = 500\nsnapshot_interval = 200\nflush_seconds = 0.05\n"
+                                  "progress = false")
+    whole = scene(tmp_path / "whole")
+    assert subprocess.run([str(bpm), "run", "s.toml"], cwd=whole.parent, capture_output=True).returncode == 0
+    part = scene(tmp_path / "part")
+    r = subprocess.run([str(bpm), "run", "s.toml"], cwd=part.parent, capture_output=True, text=True,
+                       preexec_fn=limited(1_000_000), timeout=300)
+    assert r.returncode == 4, (r.returncode, r.stderr[-800:])
+    assert 'output error (output.file = "run.h5"): cannot write "run.h5": File too large' in r.stderr, r.stderr[-800:]
+    assert "HDF5-DIAG" not in r.stderr  # no raw HDF5 error stack
+    with h5py.File(part.parent / "run.h5", "r") as f:
+        assert f.attrs["status"].decode() == "running" and 0 < int(f["history/step"][-1]) < 3000
+    assert (part.parent / "run.h5.ckpt").exists()
+    r = subprocess.run([str(bpm), "run", "s.toml"], cwd=part.parent, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0 and "(resumed:" in r.stderr, r.stderr[-800:]
+    with h5py.File(whole.parent / "run.h5", "r") as a, h5py.File(part.parent / "run.h5", "r") as b:
+        assert differences(a, b) == []
