@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   try {
     const bpm::Scene scene = bpm::load_scene(argv[2]);
     output = scene.output.file;
+    for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     if (cmd == "check") {
       // Balls from a sample file or a list are built as a run would build them, so the checks on
       // the balls, walls, joints and exclusions apply; a packing is the genesis run itself.
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
         bpm::Simulation sim;
         bpm::build_simulation(scene, sim);
       }
+      bpm::check_output_folders(scene);
       std::printf("%s: valid scene\n", argv[2]);
       return 0;
     }

@@ -137,6 +137,9 @@ void read_balls(SceneTable& root, Scene& s, std::vector<std::string>& groups) {
       if (e.has("group")) check_name(e, "group", bs.group);
       count_group(e, "group", bs.group, groups);
       e.finish();
+      if (bs.v.norm() > kSuspiciousSpeed)
+        s.warnings.push_back("balls.list[" + std::to_string(s.balls.list.size()) + "].v = " + number_text(bs.v.norm()) +
+                             " m/s is faster than " + number_text(kSuspiciousSpeed) + " m/s, far beyond a rock test's speeds");
       s.balls.list.push_back(bs);
     }
     if (s.balls.list.empty()) b.fail("list", "is missing: source = \"list\" needs at least one [[balls.list]] entry");
@@ -319,6 +322,9 @@ void read_stops(SceneTable& root, Scene& s) {
       r.kind = StopRule::Kind::AxialStrain;
       r.wall_a = wall_named(t, "wall_a");
       r.wall_b = wall_named(t, "wall_b");
+      if (r.wall_b == r.wall_a)
+        t.fail("wall_b", "= " + quote(r.wall_b) + " is wall_a: the strain between a wall and itself is 0/0, so the rule "
+                         "would never fire (give the other platen)");
       r.strain = t.number("strain", Range{0.0, 1.0, true, true, "-"});
     }
     t.finish();

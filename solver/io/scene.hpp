@@ -132,7 +132,11 @@ struct Scene {
   double ae_sphere_cap = 0.0;          ///< r_cap [m]; 0: 2 V_P T_ev
   double ae_event_damping = -1.0;      ///< dynamic damping alpha near events; < 0: off
   double skin = 0.0;                   ///< Verlet skin [m]; 0: 0.4 x mean radius
+  std::vector<std::string> warnings;   ///< what looks unintended but is allowed (bpm prints them)
 };
+
+/// A listed ball faster than this is warned of: rock tests move balls at well under 100 m/s [m/s].
+constexpr double kSuspiciousSpeed = 100.0;
 
 /// Parse and validate a scene file; throws InputError naming the key, value and allowed range.
 Scene load_scene(const std::string& path);

@@ -359,6 +359,19 @@ void set_threads(int threads) {
 
 }  // namespace
 
+void check_output_folders(const Scene& scene) {
+  for (const auto& [key, path] : {std::pair<std::string, std::string>{"output.file", scene.output.file},
+                                  {"output.sample", scene.output.sample}}) {
+    if (path.empty()) continue;
+    const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
+    if (!std::filesystem::is_directory(dir))
+      throw InputError("output error: " + key + " = " + quote(path) + ": its folder " + quote(dir.string()) + " does not exist");
+    if (::access(dir.c_str(), W_OK) != 0)
+      throw InputError("output error: " + key + " = " + quote(path) + ": its folder " + quote(dir.string()) +
+                       " may not be written (" + std::strerror(errno) + ")");
+  }
+}
+
 std::string checkpoint_path(const Scene& scene) { return scene.output.file + ".ckpt"; }
 std::string genesis_checkpoint_path(const Scene& scene) { return scene.output.file + ".genesis.ckpt"; }
 
@@ -369,6 +382,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   const std::string ckpt = checkpoint_path(scene);
   const std::uint64_t hash = text_hash(scene.text);
   RunResult result;
+  check_output_folders(scene);
   const OutputLock lock(scene.output.file);
   check_output_paths(scene, options);
   if (!options.fresh && !std::filesystem::exists(ckpt) && !std::filesystem::exists(genesis_checkpoint_path(scene)) &&

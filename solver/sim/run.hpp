@@ -30,6 +30,9 @@ std::string checkpoint_path(const Scene& scene);
 /// the run completes): the output file name with ".genesis.ckpt" appended.
 std::string genesis_checkpoint_path(const Scene& scene);
 
+/// InputError unless the folder of output.file (and of output.sample) exists and may be written.
+void check_output_folders(const Scene& scene);
+
 /// Run a scene to its end. An output that is an input, or an existing file that is not a bpm output
 /// of this scene, is refused unless options.fresh; a completed output of this scene is kept as it is
 /// (already_complete). If the scene's checkpoint exists (and options.fresh is false), the

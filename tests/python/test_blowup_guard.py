@@ -66,6 +66,7 @@ def test_a_ball_shot_through_a_wall_fails_with_exit_3(bpm, tmp_path):
     with h5py.File(out, "r") as f:
         status = f.attrs["status"].decode()
     assert r.returncode == 3 and 'ball 0 passed through wall "top"' in status, (r.returncode, status)
+    assert "warning: balls.list[0].v = 1e+09 m/s is faster than 100 m/s" in r.stderr  # said before it ran
 
 
 def test_the_block_scene_itself_runs_to_complete(bpm, tmp_path, sample):

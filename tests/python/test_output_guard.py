@@ -70,8 +70,17 @@ def test_a_finished_run_is_kept_and_another_scenes_run_is_not_replaced(bpm, tmp_
 def test_an_output_in_a_missing_folder_is_refused_before_anything_runs(bpm, tmp_path):
     scene = write_scene(tmp_path / "s.toml", tmp_path / "nowhere" / "run.h5", steps=10)
     r = bpm_run(bpm, scene)
-    assert r.returncode == 2 and "nowhere/run.h5.lock" in r.stderr and "folder must exist" in r.stderr
+    assert r.returncode == 2 and f'its folder "{tmp_path / "nowhere"}" does not exist' in r.stderr, r.stderr
     assert list(tmp_path.iterdir()) == [scene]
+    r = subprocess.run([str(bpm), "check", str(scene)], capture_output=True, text=True)  # `bpm check` says so too
+    assert r.returncode == 2 and "does not exist" in r.stderr
+
+
+def test_a_stop_rule_between_a_wall_and_itself_is_refused(bpm, tmp_path):
+    scene = write_scene(tmp_path / "s.toml", tmp_path / "run.h5", steps=10,
+                        output='[[stop]]\ntype = "axial_strain"\nwall_a = "top"\nwall_b = "top"\nstrain = 0.01')
+    r = subprocess.run([str(bpm), "check", str(scene)], capture_output=True, text=True)
+    assert r.returncode == 2 and 'stop[0].wall_b = "top" is wall_a' in r.stderr, r.stderr
 
 
 def test_a_second_writer_of_one_output_is_refused_at_once(bpm, tmp_path, balls):
