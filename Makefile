@@ -2,6 +2,7 @@
 #   make deps    install what is missing (Debian packages, Python venv); quick when nothing is
 #   make test      build everything and run the fast tier: Catch2 cases not tagged [slow], pytest -m "not slow"
 #   make test-all  build everything and run the whole suite, slow cases included (tests/README.md)
+#   make reliability  the fault cases of docs/reliability.md, run, and that table written
 #   make test-sanitize  the fast tier against an ASan + UBSan build in build-sanitize/ (tests/README.md)
 #   make bench   throughput and memory benchmark (JSON under bench/out/)
 #   make chN     regenerate chapter N's tables and figures under figures/chN (SIZE=small|full)
@@ -72,6 +73,14 @@ test: build
 test-all: build
 	$(BUILD)/tests/bpm_tests
 	$(PY) -m pytest -q analysis tests/python
+	$(PY) tests/reliability.py
+
+# The reliability table (docs/reliability.md): every fault case of the reliability probe, the test that
+# covers it and its outcome, run now (about 11 s).
+.PHONY: reliability
+reliability: export OMP_WAIT_POLICY := passive
+reliability: build
+	$(PY) tests/reliability.py --write docs/reliability.md
 
 # The fast tier once more against a build with AddressSanitizer and UndefinedBehaviorSanitizer
 # (CMake option BPM_SANITIZE) in build-sanitize/: a memory error, a leak or undefined behaviour
