@@ -54,6 +54,8 @@ CASES = [
      PY + "test_output_guard.py::test_a_file_that_is_not_a_bpm_output_is_left_alone"),
     ("old checkpoint formats after a format change", "formats 4 and 5, genesis 2, resume",
      PY + "test_old_checkpoints.py"),
+    ("a genesis killed after its last stage resumes with unbalanced_ratio NaN", "the same report as uninterrupted",
+     "catch2:a genesis interrupted after a stage or a floater round resumes to the same sample, bit for bit"),
     ("degenerate catalogues: b of equal magnitudes, dm = 0", "ValueError saying why",
      "analysis/tests/test_statistics.py::test_b_value_of_a_degenerate_catalogue_is_refused"),
     ("curve readers analyse a killed run", "refused: the run is not complete",
@@ -61,9 +63,8 @@ CASES = [
     ("run_complete on a non-HDF5 file raises OSError", "returns False",
      "analysis/tests/test_runs.py::test_run_complete_only_for_a_finished_run"),
 ]
-OPEN = ["After a kill between genesis and the first checkpoint, the resumed run's /genesis attribute "
-        "unbalanced_ratio is NaN (the pair forces are not in checkpoints; tests/python/test_old_checkpoints.py "
-        "shows it)."]
+OPEN = ["A genesis checkpoint of format 2 (written before this table) resumed after its last stage reports the "
+        "unbalanced ratio of an earlier stage (tests/python/test_old_checkpoints.py); today's checkpoints carry it."]
 
 
 def pytest_outcomes(nodes):

@@ -476,6 +476,9 @@ PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress
   Balls& b = sim.balls;
   GenesisConditions genesis(sim);  // walls still, damping 0.7, automatic time step; friction off below
   auto save = [&] {
+    // the report's unbalanced ratio as it stands, kept in the checkpoint: a genesis resumed after its last
+    // stage has not cycled since, and its pair forces (which the ratio needs) are not in checkpoints
+    rep.unbalanced_ratio = sim.unbalanced_ratio();
     if (ck.save) ck.save(st, sim);
   };
   if (ck.load && ck.load(st, sim)) {
@@ -550,7 +553,7 @@ PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress
     rep.floaters_final = static_cast<std::int64_t>(floaters(sim, spec.floater_contacts).size());
   }
   rep.porosity = 1.0 - solid_volume(b) / spec.region.volume();
-  rep.unbalanced_ratio = sim.unbalanced_ratio();
+  if (const double u = sim.unbalanced_ratio(); !std::isnan(u)) rep.unbalanced_ratio = u;
   if (progress)
     std::fprintf(stderr, "genesis: %lld balls, porosity %.4f, mean stress %.4g Pa, %lld floaters\n",
                  static_cast<long long>(rep.balls), rep.porosity, rep.mean_stress, static_cast<long long>(rep.floaters_final));

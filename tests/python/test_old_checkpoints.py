@@ -39,10 +39,12 @@ def same_run(a_path, b_path, genesis_resumed=False):
         diff = differences(a, b)
         allowed = {"provenance (attributes)"}  # checked below, but for the attributes of the solver that made it
         if genesis_resumed:
-            # A genesis resumed after its last stage has not cycled since its pair forces were lost (they
-            # are not in checkpoints), so its report's unbalanced ratio is NaN; every other value agrees.
+            # A genesis resumed after its last stage has not cycled since, and its pair forces (which the
+            # unbalanced ratio needs) are not in checkpoints; today's checkpoints carry the ratio, format 2's
+            # carried the value of an earlier stage. Every other value agrees.
             ga, gb = a["genesis"].attrs, b["genesis"].attrs
-            assert np.isnan(gb["unbalanced_ratio"]) and all(ga[k] == gb[k] for k in ga if k != "unbalanced_ratio")
+            assert gb["unbalanced_ratio"] != ga["unbalanced_ratio"] and np.isfinite(gb["unbalanced_ratio"])
+            assert all(ga[k] == gb[k] for k in ga if k != "unbalanced_ratio")
             allowed.add("genesis (attributes)")
         assert [d for d in diff if d not in allowed] == []
         pa, pb = a["provenance"].attrs, b["provenance"].attrs

@@ -79,6 +79,17 @@ inline std::string block_scene(const std::string& out, double rmin, double rmax,
   return text.replace(text.find(v), v.size(), "velocity = [0.0, 0.0, " + num(-platen_speed) + "]");
 }
 
+/// A numeric attribute of an object of an HDF5 file, as a double.
+inline double read_attribute(const std::string& file, const std::string& object, const std::string& name) {
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) throw std::runtime_error("cannot open " + file);
+  double v = 0.0;
+  const herr_t e = H5Aread(H5Aopen_by_name(f, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5T_NATIVE_DOUBLE, &v);
+  H5Fclose(f);
+  if (e < 0) throw std::runtime_error("no attribute " + object + "/" + name + " in " + file);
+  return v;
+}
+
 /// Every value of a dataset of an HDF5 file, as doubles.
 inline std::vector<double> read_dataset(const std::string& file, const std::string& name) {
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);

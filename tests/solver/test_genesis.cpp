@@ -188,6 +188,27 @@ TEST_CASE("a genesis interrupted after a stage or a floater round resumes to the
     CHECK(bpm::test::read_dataset(bpm::test::scratch(name + "_sample.h5"), "/balls/position") == x);
     CHECK(bpm::test::read_dataset(bpm::test::scratch(name + "_sample.h5"), "/balls/radius") == r);
   }
+  // Killed after its last stage, a genesis resumes without cycling again: its report is the same too,
+  // the unbalanced ratio included (kept in the checkpoint, since the pair forces are not).
+  const double ratio = bpm::test::read_attribute(bpm::test::scratch("gck_whole.h5"), "/genesis", "unbalanced_ratio");
+  int last = 0;
+  for (int stages = 4;; ++stages) {  // the saves: stages 1 and 2, then one per floater round
+    const Scene part = scene("gck_last");
+    RunOptions kill = fresh;
+    kill.abandon_genesis_at = stages;
+    if (run_scene(part, kill).complete) break;  // fewer saves than that: the previous kill was after the last
+    last = stages;
+  }
+  REQUIRE(last >= 4);
+  {
+    const Scene part = scene("gck_last");
+    RunOptions kill = fresh;
+    kill.abandon_genesis_at = last;
+    REQUIRE(!run_scene(part, kill).complete);
+    REQUIRE(run_scene(part, RunOptions{}).complete);
+    CHECK(std::isfinite(ratio));
+    CHECK(bpm::test::read_attribute(bpm::test::scratch("gck_last.h5"), "/genesis", "unbalanced_ratio") == ratio);
+  }
   // A checkpoint of another scene text is refused with a clear message, not used.
   const Scene part = scene("gck_other");
   RunOptions kill = fresh;
