@@ -313,10 +313,17 @@ def readme(size, rundir, figdir, m, vp, vs, rows, refl, rad_summary, exported, t
               "| wave | picker | V free [m/s] | V quiet [m/s] | free vs quiet | coda energy, quiet / free |",
               "|---|---|---|---|---|---|"]
     lines += [f"| {r[0]} | {r[1]} | {r[2]:.0f} | {r[3]:.0f} | {100 * r[4]:+.1f} % | {r[5]:.3f} |" for r in refl]
+    lines.append("")
     for label in ("P", "S"):
         by = sorted((r for r in refl if r[0] == label), key=lambda r: -abs(r[4]))
         lines.append(f"- {label}: the reflections biased the {by[0][1]} picks most ({100 * by[0][4]:+.1f} % against the "
                      f"quiet faces) and the {by[-1][1]} picks least ({100 * by[-1][4]:+.1f} %).")
+    onset = {r[0]: r[3] for r in rows if r[1] == "quiet" and r[2] == "sta_lta"}
+    lines += [f"- The onset pickers (STA/LTA, AIC) pick the first energy, which comes early and emergent: STA/LTA gives "
+              f"{onset['P']:.0f} m/s on the P records and {onset['S']:.0f} m/s on the S records with quiet faces, both "
+              f"above V_P = {vp:.0f} m/s. The receivers lie 1 to 3 wavelengths from the source, in its near field; what "
+              "sets the early onset is not measured here (full size, 5.7 wavelengths away as the thesis, will tell). "
+              "At this size the peak picks are the measure to set beside the thesis'."]
     lines += ["", "The coda energy is the sum of v^2 at the nearest axis receiver from a period after its first peak "
               "to the end of the run.", "",
               "## Radiation of a single-particle dislocation (table_7_radiation, fig_7_7_radiation)", ""]
