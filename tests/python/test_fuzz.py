@@ -254,7 +254,7 @@ CORPUS = {
                                     walls=[], groups=[], output={"file": "out.h5", "progress": False}), None, {0}, "done"),
     "inf in a sample": ("run", SAMPLE_SCENE, {"position": [[0, 0, 0], [np.inf, 0, 0]]}, {2}, "not finite"),
     "dt 1e300": ("run", with_(COMMON, timestep={"mode": "fixed", "value": 1e300}, run={"seed": 1, "steps": 200}), None,
-                 {0, 3}, ""),
+                 {2}, "timestep.value = 1e+300 s is out of range: allowed at most"),
     "kn_ks 1e-300": ("run", with_(COMMON, material={**COMMON["material"], "kn_ks": 1e-300}, run={"seed": 1, "steps": 200}),
                      None, {0, 3}, ""),
     "scene text over 64 KiB with a sample": ("run", tomli_w.dumps(with_(COMMON, output={**COMMON["output"], "sample": "smp.h5"}))
