@@ -81,7 +81,7 @@ def picks(w, kind):
         tr = w.v[name][:, c]
         dist.append(float(np.linalg.norm(w.x[name] - x_src)))
         t_peak = seismo.pick_peak(tr, w.dt)
-        out["peak"].append(w.time[0] + t_peak - (w.time[0] + t_src_peak))
+        out["peak"].append(t_peak - t_src_peak)  # both from the trace start
         n = noisy(tr, k)
         out["sta_lta"].append(w.time[0] + seismo.pick_sta_lta(n, w.dt, nsta=max(2, round(per / 4)),
                                                               nlta=round(4 * per), threshold=4.0) - T0)

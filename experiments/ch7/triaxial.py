@@ -158,8 +158,8 @@ def fig_slowing(tri, figdir):
                          colors=["0.6", "tab:red"])
     axs[0].set_ylabel("axial stress [MPa]")
     axs[0].legend(fontsize=8)
-    axs[1].set_yticks([0, 0.8, 2, 2.8], [f"{n}: events" for n in tri for _ in (0,)][:1] + ["isolated"] +
-                      [f"{list(tri)[1]}: events", "isolated"], fontsize=7)
+    axs[1].set_yticks([2 * k + d for k in range(len(tri)) for d in (0, 0.8)],
+                      [label for name in tri for label in (f"{name}: events", "isolated")], fontsize=7)
     axs[1].set_xlabel("time [ms]")
     axs[1].set_title("Event starts (isolated in red)")
     fig.tight_layout()
