@@ -6,6 +6,12 @@
 
 namespace bpm {
 
+namespace {
+/// Balls below which the list's loops run on one thread, as the simulation's loops do below two blocks:
+/// on fewer, opening a parallel region costs more than it saves.
+constexpr std::int64_t kParallelItems = 2048;
+}  // namespace
+
 double cells_along(double length, double h) {
   const double c = std::floor(length / h) + 1.0;
   return std::isfinite(c) ? c : 1.0;
@@ -22,7 +28,7 @@ bool NeighborList::needs_rebuild(const Balls& balls) const {
   const double half = 0.5 * skin;
   const std::int64_t n = static_cast<std::int64_t>(balls.size());
   int moved = 0;
-#pragma omp parallel for schedule(static) reduction(max : moved)
+#pragma omp parallel for schedule(static) reduction(max : moved) if (n > kParallelItems)
   for (std::int64_t i = 0; i < n; ++i) {
     const double grow = std::max(0.0, balls.R[i] - R_ref[i]);
     const double d2 = (balls.x[i] - x_ref[i]).squaredNorm();
@@ -73,7 +79,7 @@ void NeighborList::rebuild(const Balls& balls, std::vector<Pair>& pairs,
     const std::int64_t block = 256;
     const std::int64_t nblocks = (n + block - 1) / block;
     neigh_of_block.resize(nblocks);
-#pragma omp parallel for schedule(dynamic, 4)
+#pragma omp parallel for schedule(dynamic, 4) if (n > kParallelItems)
     for (std::int64_t bk = 0; bk < nblocks; ++bk) {
       std::vector<Index>& out = neigh_of_block[bk];
       std::vector<Index> mine;

@@ -302,7 +302,7 @@ void Simulation::force_loop() {
   constexpr std::int64_t kPairBlock = 4096;
   const std::int64_t nblocks = (np + kPairBlock - 1) / kPairBlock;
   std::vector<std::array<double, 4>> block_energy(ledger ? nblocks : 0, {0.0, 0.0, 0.0, 0.0});
-#pragma omp parallel reduction(+ : touching, intact) reduction(max : bad_pair)
+#pragma omp parallel reduction(+ : touching, intact) reduction(max : bad_pair) if (nblocks > 1)
   {
     std::vector<std::pair<std::int64_t, Crack>> mine;
 #pragma omp for schedule(static) nowait
@@ -466,7 +466,7 @@ void Simulation::ball_loop() {
   const double h = dt, hv = 0.5 * (dt_last + dt), alpha_global = damping;
   const bool dynamic = ae.on && ae.dynamic_damping();  // Hazzard et al. (2000): lower alpha near events
   for (Wall& w : walls) w.force.setZero(), w.normal_force = 0.0, w.k_sum = 0.0, w.n_contacts = 0;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb > 1)
   for (std::int64_t bk = 0; bk < nb; ++bk) {
     WallPartial* wp = partial.data() + bk * nw;  // no walls: partial is empty
     double block_dt = std::numeric_limits<double>::infinity();

@@ -153,7 +153,7 @@ double deterministic_sum(std::int64_t n, F f) {
   constexpr std::int64_t block = 4096;
   const std::int64_t nb = (n + block - 1) / block;
   std::vector<double> part(nb, 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb > 1)
   for (std::int64_t b = 0; b < nb; ++b) {
     double s = 0.0;
     for (std::int64_t i = b * block; i < std::min(n, (b + 1) * block); ++i) s += f(i);

@@ -142,15 +142,19 @@ TEST_CASE("contact and bond forces conserve linear and angular momentum exactly"
 
 TEST_CASE("results are bit-identical across repeated runs and thread counts", "[determinism]") {
   const int threads = omp_get_max_threads();
+  // Balls small enough for several blocks of balls and of pairs: below two blocks the loops run on one
+  // thread whatever the thread count, and this test could not fail.
   auto run = [](int nthreads) {
     omp_set_num_threads(nthreads);
     Simulation s;
-    build(block_scene(bpm::test::scratch("det.h5"), 0.09e-3, 0.15e-3, 0.7, 10), s);
-    for (int k = 0; k < 1500; ++k) s.cycle();
+    build(block_scene(bpm::test::scratch("det.h5"), 0.06e-3, 0.1e-3, 0.7, 10), s);
+    for (int k = 0; k < 400; ++k) s.cycle();
     return s;
   };
   const Simulation a = run(2), b = run(2), c = run(1);
   omp_set_num_threads(threads);
+  REQUIRE(a.balls.size() > 2048);  // two blocks of balls and at least two of pairs
+  REQUIRE(a.pairs.size() > 4096);
   CHECK(same_bits(a.balls.x, b.balls.x));
   CHECK(same_bits(a.balls.x, c.balls.x));
   CHECK(same_bits(a.balls.w, c.balls.w));
