@@ -9,6 +9,10 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# The instruction set the solver is compiled for (-march=...): x86-64-v2 runs on any x86-64 of the
+# last decade; "native" tunes for the build machine (its binaries may not run elsewhere).
+set(BPM_MARCH "x86-64-v2" CACHE STRING "argument of -march for the solver (empty: the compiler's default)")
+
 # -DBPM_SANITIZE=ON: AddressSanitizer and UndefinedBehaviorSanitizer on every target (make
 # test-sanitize builds so into build-sanitize/); any report ends the process with an error.
 option(BPM_SANITIZE "build with -fsanitize=address,undefined" OFF)
@@ -20,17 +24,30 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(OpenMP REQUIRED)
-find_package(Catch2 2 REQUIRED)
+find_package(CLI11 2 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 
-# Git commit for provenance (re-read at configure time).
+# Git commit for provenance (re-read at configure time, which `make build` runs each time).
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                 OUTPUT_VARIABLE BPM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT BPM_GIT_COMMIT)
   set(BPM_GIT_COMMIT "unknown")
 endif()
 
+# Warnings and the instruction set are the project's own choice, not its consumers': each target
+# takes them privately.
+set(BPM_PRIVATE_FLAGS -Wall -Wextra)
+if(BPM_MARCH)
+  list(APPEND BPM_PRIVATE_FLAGS -march=${BPM_MARCH})
+endif()
+
 add_subdirectory(solver)
-enable_testing()
-add_subdirectory(tests)
+
+# The tests (Catch2) only with BUILD_TESTING, on by default: -DBUILD_TESTING=OFF builds the solver alone.
+option(BUILD_TESTING "build the Catch2 tests" ON)
+if(BUILD_TESTING)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,11 +1,13 @@
 # bpm: bonded-particle model solver and the reproduction of Chorney (2014), chapters 4-7.
 #   make deps    install what is missing (Debian packages, Python venv); quick when nothing is
+#   make solver  the bpm command alone (the README's quickstart); make build: everything
 #   make test      build everything and run the fast tier: Catch2 cases not tagged [slow], pytest -m "not slow"
 #   make test-all  build everything and run the whole suite, slow cases included (tests/README.md)
 #   make reliability  the fault cases of docs/reliability.md, run, and that table written
 #   make test-sanitize  the fast tier against an ASan + UBSan build in build-sanitize/ (tests/README.md)
 #   make bench   throughput and memory benchmark (JSON under bench/out/)
 #   make chN     regenerate chapter N's tables and figures under figures/chN (SIZE=small|full)
+#   make run SCENE=path  run one scene (outputs beside it)
 
 SHELL := /bin/bash
 SIZE ?= small
@@ -17,8 +19,8 @@ JOBS ?= $(shell nproc)
 LAUNCH ?=
 BPM := $(BUILD)/solver/bpm
 
-APT_PACKAGES := build-essential cmake pkg-config git libeigen3-dev libhdf5-dev catch2 libtomlplusplus-dev
-PY_PACKAGES := numpy scipy matplotlib h5py obspy pyasdf pytest tomli-w hypothesis
+APT_PACKAGES := build-essential cmake pkg-config git libeigen3-dev libhdf5-dev catch2 libtomlplusplus-dev libcli11-dev
+PY_PACKAGES := numpy scipy matplotlib h5py obspy pyasdf pandas meshio pytest tomli-w hypothesis
 
 # $(call run_scene,CHAPTER,RUNDIR,NAME): run RUNDIR/NAME.toml into its output file (log NAME.log) with
 # experiments/common/run.py, the one run recipe: a run whose stamp NAME.done holds its scene data's sha256
@@ -60,6 +62,12 @@ $(VENV)/.stamp: Makefile analysis/pyproject.toml
 build: deps
 	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
+
+# The `bpm` command alone (no bench, no tests): the quickstart's build.
+.PHONY: solver
+solver: deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
+	@cmake --build $(BUILD) -j $(JOBS) --target bpm
 
 # OpenMP threads that wait sleep instead of spinning: on cores that other work shares, spinning
 # threads hold up the ones they wait for (a genesis of the 645-ball test block, 2 threads on 2 cores
@@ -113,11 +121,10 @@ bench: build
 	    --sample bench/out/sample_$$s.h5 --out bench/out/bench.jsonl || exit 1; done; done; done
 	@echo "results: bench/out/bench.jsonl"
 
-# Run one scene (default: the example bonded block); output lands in runs/.
-SCENE ?= tests/scenes/bonded_block_uniaxial.toml
-run: build
-	@mkdir -p runs
-	cd runs && $(LAUNCH) ../$(BPM) run ../$(SCENE)
+# Run one scene, any path (default: the genesis example); its outputs land beside it.
+SCENE ?= examples/genesis.toml
+run: solver
+	$(LAUNCH) $(BPM) run "$(SCENE)"
 
 clean:
 	rm -rf $(BUILD)

@@ -74,6 +74,9 @@ int main(int argc, char** argv) {
   cyl.name = "cylinder", cyl.shape = WallShape::Cylinder, cyl.radius = rc, cyl.normal = Vec3::UnitZ(), cyl.height = h;
   Wall top = plane("top", 0.5 * h, -1), bottom = plane("bottom", -0.5 * h, 1);
   top.area = bottom.area = M_PI * rc * rc;
+  // The sample: read from --sample when that file exists, else packed (and written there when given).
+  std::vector<Vec3> x;
+  std::vector<double> R;
   if (sample.empty() || !std::filesystem::exists(sample)) {
     s.walls = {cyl, top, bottom};
     PackingSpec ps;
@@ -84,19 +87,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "packed %zu balls in %.1f s\n", s.balls.size(),
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     if (!sample.empty()) write_sample(sample, scene, s);
+    x = s.balls.x, R = s.balls.R;
     s = Simulation();
     thesis_table_4_3(s);
-  }
-  {
-    std::vector<Vec3> x;
-    std::vector<double> R;
+  } else {
     read_sample(sample, x, R);
-    s.balls.resize(x.size());
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      s.balls.x[i] = x[i], s.balls.density[i] = s.contact.density;
-      s.balls.set_radius(i, R[i], s.contact.Ec, s.contact.kn_ks);
-      s.balls.mu[i] = s.contact.mu;
-    }
+  }
+  s.balls.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    s.balls.x[i] = x[i], s.balls.density[i] = s.contact.density;
+    s.balls.set_radius(i, R[i], s.contact.Ec, s.contact.kn_ks);
+    s.balls.mu[i] = s.contact.mu;
   }
   // Uniaxial compression: no cylinder, platens approach at 0.05 m/s each after a short ramp.
   top.velocity = Vec3(0, 0, -0.05), bottom.velocity = Vec3(0, 0, 0.05);

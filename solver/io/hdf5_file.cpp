@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "core/text.hpp"
+#include "core/version.hpp"
 #include "io/scene.hpp"
 
 namespace bpm {
@@ -162,8 +163,8 @@ void write_provenance(hid_t file, const Scene& scene) {
   attr_string(g, "scene_text", scene.text);
   attr_string(g, "scene_path", scene.path);
   attr_number(g, "seed", static_cast<std::int64_t>(scene.seed));
-  attr_string(g, "solver_version", BPM_VERSION);
-  attr_string(g, "git_commit", BPM_GIT_COMMIT);
+  attr_string(g, "solver_version", solver_version());
+  attr_string(g, "git_commit", git_commit());
   char when[64];
   const std::time_t now = std::time(nullptr);
   std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// HDF5 output (layout in README.md, "HDF5 layout"): provenance, time histories, the crack
+// HDF5 output (layout in docs/output.md): provenance, time histories, the crack
 // catalogue, receiver records and ball snapshots. Rows are buffered and appended to chunked, compressed, extendable datasets;
 // flush() writes them and calls H5Fflush, so a killed run leaves a file h5py opens, holding
 // everything up to its last flush.

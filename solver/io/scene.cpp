@@ -2,7 +2,9 @@
 #include "io/scene.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -285,7 +287,9 @@ void read_output(SceneTable& root, Scene& s) {
   out.snapshot_interval = o.integer("snapshot_interval", 0, INT64_MAX, 0);
   out.snapshot_times = o.numbers("snapshot_times", Range::positive("s"));
   out.end_snapshots = o.boolean("end_snapshots", true);
-  out.vtk = o.boolean("vtk", false);
+  if (o.has("vtk"))  // ParaView files come from the run file, with every snapshot's time
+    o.fail("vtk", "is not written by the solver: `python -m bpm_analysis.paraview OUTPUT.h5` writes ParaView "
+                  "files (.vtu snapshots, a .pvd time series, cracks and events) from the run's snapshots");
   out.checkpoint_interval = o.integer("checkpoint_interval", 0, INT64_MAX, 0);
   out.flush_seconds = o.number("flush_seconds", Range::positive("s"), 5.0);
   out.progress = o.boolean("progress", true);
@@ -468,12 +472,131 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   return s;
 }
 
-Scene load_scene(const std::string& path) {
+namespace {
+
+/// One step of a --set key path: a key, and an array index after it ("walls[1]"), or -1.
+struct KeyStep {
+  std::string key;
+  long index = -1;
+};
+
+/// "walls[1].velocity" -> {walls, 1}, {velocity}; refused (naming the whole setting) if malformed.
+std::vector<KeyStep> key_steps(const std::string& path, const std::string& setting) {
+  std::vector<KeyStep> steps;
+  std::size_t k = 0;
+  const auto bad = [&](const std::string& why) {
+    return InputError("scene error: --set " + quote(setting) + ": " + why +
+                      " (a key path such as material.mu or walls[1].velocity, then = and a TOML value)");
+  };
+  while (k <= path.size()) {
+    KeyStep st;
+    while (k < path.size() && (std::isalnum(static_cast<unsigned char>(path[k])) || path[k] == '_' || path[k] == '-'))
+      st.key += path[k++];
+    if (st.key.empty()) throw bad("an empty or malformed key");
+    if (k < path.size() && path[k] == '[') {
+      const std::size_t close = path.find(']', k);
+      const std::string digits = close == std::string::npos ? "" : path.substr(k + 1, close - k - 1);
+      if (digits.empty() || digits.size() > 6 || !std::all_of(digits.begin(), digits.end(), ::isdigit))
+        throw bad("an array index must be a number in brackets");
+      st.index = std::stol(digits);
+      k = close + 1;
+    }
+    steps.push_back(st);
+    if (k == path.size()) break;
+    if (path[k] != '.') throw bad("keys are separated by dots");
+    ++k;
+  }
+  return steps;
+}
+
+/// The TOML value of a --set: the text read as a TOML value, or else as a string (--set timestep.mode=fixed).
+toml::node_view<toml::node> set_value(toml::table& holder, const std::string& text) {
+  try {
+    holder = toml::parse("v = " + text);
+  } catch (const toml::parse_error&) {
+    holder = toml::table{};
+    holder.insert("v", text);
+  }
+  return holder["v"];
+}
+
+/// Apply `key.path=value` settings to a parsed scene, creating tables that are missing.
+void apply_settings(toml::table& doc, const std::vector<std::string>& settings) {
+  for (const std::string& setting : settings) {
+    const std::size_t eq = setting.find('=');
+    if (eq == std::string::npos)
+      throw InputError("scene error: --set " + quote(setting) + " has no '=': give key.path=value");
+    const std::vector<KeyStep> steps = key_steps(setting.substr(0, eq), setting);
+    toml::table holder;
+    toml::node_view<toml::node> value = set_value(holder, setting.substr(eq + 1));
+    toml::table* t = &doc;
+    std::string at;  // the key path so far, for messages
+    for (std::size_t s = 0; s < steps.size(); ++s) {
+      const KeyStep& st = steps[s];
+      at += (at.empty() ? "" : ".") + st.key;
+      const bool last = s + 1 == steps.size();
+      if (st.index < 0 && last) {
+        t->insert_or_assign(st.key, *value.node());
+        break;
+      }
+      if (st.index < 0) {
+        if (!t->contains(st.key)) t->insert(st.key, toml::table{});
+        t = (*t)[st.key].as_table();
+        if (!t) throw InputError("scene error: --set " + quote(setting) + ": " + at + " is not a table");
+        continue;
+      }
+      toml::array* a = (*t)[st.key].as_array();
+      const long n = a ? static_cast<long>(a->size()) : 0;
+      if (!a || st.index >= n)
+        throw InputError("scene error: --set " + quote(setting) + ": " + at + "[" + std::to_string(st.index) +
+                         "] does not exist: " + (a ? "allowed indices 0 to " + std::to_string(n - 1) : at + " is not an array"));
+      at += "[" + std::to_string(st.index) + "]";
+      if (last) {
+        a->replace(a->cbegin() + st.index, *value.node());
+        break;
+      }
+      t = (*a)[static_cast<std::size_t>(st.index)].as_table();
+      if (!t) throw InputError("scene error: --set " + quote(setting) + ": " + at + " is not a table");
+    }
+  }
+}
+
+/// A relative path of a scene file is relative to the scene's folder.
+void beside(std::string& file, const std::filesystem::path& folder) {
+  if (!file.empty() && std::filesystem::path(file).is_relative() && !folder.empty())
+    file = (folder / file).lexically_normal().string();
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& settings) {
   std::ifstream in(path);
   if (!in) throw InputError("scene error: cannot open scene file " + quote(path));
   std::stringstream buf;
   buf << in.rdbuf();
-  return parse_scene(buf.str(), path);
+  std::string text = buf.str();
+  if (!settings.empty()) {
+    // The run's scene text is the scene with the settings applied, so that its checkpoint, its output's
+    // identity and /provenance scene_text describe what ran.
+    toml::table doc;
+    try {
+      doc = toml::parse(text, path);
+    } catch (const toml::parse_error&) {
+      return parse_scene(text, path);  // the file's own error, with its line and column
+    }
+    apply_settings(doc, settings);
+    std::ostringstream out;
+    out << "# " << path << " with";
+    for (const std::string& s : settings) out << " --set " << s;
+    out << "\n" << doc << "\n";
+    text = out.str();
+  }
+  Scene scene = parse_scene(text, path);
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  beside(scene.balls.file, folder);
+  beside(scene.output.file, folder);
+  beside(scene.output.sample, folder);
+  return scene;
 }
 
 namespace {

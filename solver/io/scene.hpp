@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Declarative scene: everything one solver run needs, read from TOML and validated before
-// anything runs (README.md, "Scene format").
+// anything runs (docs/scenes.md).
 #pragma once
 #include <array>
 #include <string>
@@ -92,7 +92,6 @@ struct OutputSpec {
   std::int64_t snapshot_interval = 0;       ///< steps between ball snapshots (0: none besides first/last)
   std::vector<double> snapshot_times;       ///< also a snapshot at the first step reaching each of these times [s]
   bool end_snapshots = true;                ///< snapshots of the first and the last state
-  bool vtk = false;                         ///< also write each snapshot as legacy VTK
   std::int64_t checkpoint_interval = 0;     ///< steps between checkpoints (0: none)
   double flush_seconds = 5.0;               ///< wall-clock seconds between HDF5 flushes
   bool progress = true;                     ///< progress line on stderr
@@ -138,8 +137,10 @@ struct Scene {
 /// A listed ball faster than this is warned of: rock tests move balls at well under 100 m/s [m/s].
 constexpr double kSuspiciousSpeed = 100.0;
 
-/// Parse and validate a scene file; throws InputError naming the key, value and allowed range.
-Scene load_scene(const std::string& path);
+/// Parse and validate a scene file, with `settings` ("key.path=value", as `bpm run --set`) applied first;
+/// throws InputError naming the key, value and allowed range. Relative paths in it (balls.file,
+/// output.file, output.sample) are relative to the scene file's folder.
+Scene load_scene(const std::string& path, const std::vector<std::string>& settings = {});
 Scene parse_scene(const std::string& text, const std::string& path);
 
 /// Build the simulation (balls, groups, bonds, walls) described by a scene; returns what

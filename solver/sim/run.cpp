@@ -21,7 +21,6 @@
 
 #include "core/text.hpp"
 #include "io/hdf5_file.hpp"
-#include "io/vtk.hpp"
 
 namespace bpm {
 
@@ -228,14 +227,6 @@ GenesisCheckpoint genesis_checkpoint(const std::string& path, std::uint64_t hash
   return ck;
 }
 
-std::string vtk_path(const Scene& s, std::int64_t index) {
-  std::string stem = s.output.file;
-  if (stem.size() > 3 && stem.substr(stem.size() - 3) == ".h5") stem.resize(stem.size() - 3);
-  char suffix[32];
-  std::snprintf(suffix, sizeof suffix, "_%06lld.vtk", static_cast<long long>(index));
-  return stem + suffix;
-}
-
 std::string duration_text(double s) {
   char buf[64];
   if (!std::isfinite(s)) return "?";
@@ -306,7 +297,7 @@ volatile std::sig_atomic_t g_signal = 0;  ///< SIGINT or SIGTERM received while 
 extern "C" void note_signal(int sig) { g_signal = sig; }
 
 /// While it lives, SIGINT and SIGTERM only set g_signal: the cycle loop then finishes its step,
-/// flushes, checkpoints and stops (README.md, "The solver"). The former handlers come back after.
+/// flushes, checkpoints and stops (docs/output.md). The former handlers come back after.
 class StopOnSignal {
  public:
   StopOnSignal() {
@@ -421,10 +412,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
     for (StopRule& r : stops)
       if (r.kind == StopRule::Kind::AxialStrain) r.h0 = platen_gap(sim, r);
     out.history_row(sim);
-    if (scene.output.end_snapshots) {
-      const std::int64_t k = out.snapshot(sim);
-      if (scene.output.vtk) write_vtk(vtk_path(scene, k), sim);
-    }
+    if (scene.output.end_snapshots) out.snapshot(sim);
   }
   const bool tty = isatty(fileno(stderr));
   auto last_flush = clock::now(), last_progress = clock::now();
@@ -445,10 +433,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
       out.collect_cracks(sim);
       bool snap = scene.output.snapshot_interval > 0 && s % scene.output.snapshot_interval == 0;
       for (double t : scene.output.snapshot_times) snap = snap || (t_before < t && t <= sim.time);
-      if (snap) {
-        const std::int64_t k = out.snapshot(sim);
-        if (scene.output.vtk) write_vtk(vtk_path(scene, k), sim);
-      }
+      if (snap) out.snapshot(sim);
       const auto now = clock::now();
       if (std::chrono::duration<double>(now - last_flush).count() > scene.output.flush_seconds) {
         out.flush();
@@ -501,10 +486,8 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   sim.ae.close_all(sim);
   out.collect_cracks(sim);
   if (scene.output.end_snapshots &&
-      (scene.output.snapshot_interval == 0 || sim.step % scene.output.snapshot_interval != 0)) {
-    const std::int64_t k = out.snapshot(sim);  // the last state, unless the interval just wrote it
-    if (scene.output.vtk) write_vtk(vtk_path(scene, k), sim);
-  }
+      (scene.output.snapshot_interval == 0 || sim.step % scene.output.snapshot_interval != 0))
+    out.snapshot(sim);  // the last state, unless the interval just wrote it
   result.process_seconds = wall.process();
   result.wall_seconds = wall.earlier + result.process_seconds;
   out.set_status("complete");

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 """End-to-end checks of the solver's files: HDF5 layout read by h5py, flushing under SIGKILL,
-progress line, VTK snapshots, samples written and read back."""
+progress line, ParaView files, samples written and read back."""
+import re
 import signal
 import subprocess
 import time
@@ -86,25 +87,38 @@ def test_a_killed_run_leaves_a_readable_file(bpm, tmp_path):
         assert "000000" in f["snapshots"]
 
 
-def test_progress_line_and_vtk_snapshots(bpm, tmp_path):
+def test_progress_line_and_paraview_files(bpm, tmp_path):
     out = tmp_path / "v.h5"
-    scene = write_scene(tmp_path / "v.toml", out, steps=6000, output="vtk = true\nsnapshot_interval = 3000\nprogress_seconds = 0.2")
+    scene = write_scene(tmp_path / "v.toml", out, steps=6000, output="snapshot_interval = 3000\nprogress_seconds = 0.2")
     r = run(bpm, scene)
     assert r.returncode == 0, r.stderr
     lines = [ln for ln in r.stderr.splitlines() if ln.startswith("step ")]
     assert lines, r.stderr
     assert "steps/s" in lines[-1] and "ETA" in lines[-1] and "%" in lines[-1]
-    vtks = sorted(tmp_path.glob("v_*.vtk"))
-    assert [v.name for v in vtks] == ["v_000000.vtk", "v_000001.vtk", "v_000002.vtk"]
-    text = vtks[-1].read_text().splitlines()
-    assert text[0].startswith("# vtk DataFile")
-    n = int(next(ln for ln in text if ln.startswith("POINTS")).split()[1])
-    nb = int(next(ln for ln in text if ln.startswith("LINES")).split()[1])
+    # The run's snapshots as ParaView files (bpm_analysis.paraview), every one read back by meshio.
+    import meshio
+    from bpm_analysis import paraview
+    files = paraview.convert(out)
+    assert sorted(p.name for p in files) == ["cracks.vtu", "snapshot_000000.vtu", "snapshot_000001.vtu",
+                                             "snapshot_000002.vtu", "v.pvd"]
     with h5py.File(out, "r") as f:
-        assert n == f["snapshots/000002/radius"].shape[0]
-        assert nb == f["snapshots/000002/bonds/balls"].shape[0]
-    assert any(ln.startswith("SCALARS radius") for ln in text)
-    assert any(ln.startswith("SCALARS bond_intact") for ln in text)
+        cracks = meshio.read(tmp_path / "v_paraview" / "cracks.vtu")
+        assert np.array_equal(cracks.points, f["cracks/position"][:])
+        assert np.array_equal(np.squeeze(cracks.point_data["mode"]), f["cracks/mode"][:])
+        for k in range(3):
+            snap = f[f"snapshots/{k:06d}"]
+            m = meshio.read(tmp_path / "v_paraview" / f"snapshot_{k:06d}.vtu")
+            assert np.array_equal(m.points, snap["position"][:])
+            cells = {c.type: c.data for c in m.cells}
+            assert len(cells["vertex"]) == len(m.points)
+            assert np.array_equal(cells["line"], snap["bonds/balls"][:])
+            for key in ("radius", "velocity", "spin", "force", "group", "fixed"):
+                assert np.array_equal(np.squeeze(m.point_data[key]), np.squeeze(snap[key][:])), key
+            intact = np.concatenate([np.ravel(a) for a in m.cell_data["bond_intact"]])
+            assert np.array_equal(intact[len(m.points):], snap["bonds/intact"][:])
+        times = [float(f[f"snapshots/{k:06d}"].attrs["time"]) for k in range(3)]
+    pvd = (tmp_path / "v_paraview" / "v.pvd").read_text()
+    assert [float(t) for t in re.findall(r'timestep="([^"]+)"', pvd)] == times
 
 
 def test_progress_line_counts_the_axial_strain_stop_rule(bpm, tmp_path):
