@@ -1,7 +1,12 @@
 """bpm_analysis: post-processing for bonded-particle-model rock-mechanics runs.
 
+`Run(path)` opens one run file: its scene, status, histories, cracks and events (pandas), snapshots
+and receivers (obspy); bpm_analysis.run.
+
 Modules
 -------
+run         the Run class.
+paraview    a run file's snapshots, cracks and events as ParaView files (.vtu, .pvd).
 source      moment-tensor source parameters (M0, Mw, energy, decomposition, Hudson k-T).
 statistics  event statistics (Gutenberg-Richter b, completeness, correlation dimension,
             energy-magnitude fit).
@@ -23,7 +28,8 @@ docs/physics.md sections 11, 14 and 15 for the formulas.
 
 # plots (matplotlib) is not imported here; use `from bpm_analysis import plots`.
 from . import mohr, source, statistics
+from .run import Run
 
-__all__ = ["mohr", "source", "statistics"]
+__all__ = ["Run", "mohr", "source", "statistics"]
 __version__ = "0.1.0"
 
