@@ -11,6 +11,7 @@
 #include "core/version.hpp"
 #include "genesis/packing.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/output_layout.hpp"
 #include "io/scene.hpp"
 #include "sim/run.hpp"
 
@@ -140,6 +141,7 @@ int main(int argc, char** argv) {
   CLI::App* check_cmd = app.add_subcommand("check", "validate a scene and print what it would run");
   scene_options(check_cmd);
   CLI::App* version_cmd = app.add_subcommand("version", "print the version and the git commit");
+  CLI::App* layout_cmd = app.add_subcommand("layout", "print every dataset the solver writes, with its units (docs/output.md)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -148,6 +150,11 @@ int main(int argc, char** argv) {
   }
   if (version_cmd->parsed()) {
     std::printf("%s\n", version_text().c_str());
+    return 0;
+  }
+  if (layout_cmd->parsed()) {  // a Markdown table: docs/output.md holds it as printed here
+    std::printf("| dataset | units | description |\n|---|---|---|\n");
+    for (const bpm::DatasetDoc& d : bpm::dataset_docs()) std::printf("| `%s` | %s | %s |\n", d.path, d.units, d.description);
     return 0;
   }
   return run(scene, settings, check_cmd->parsed(), fresh);

@@ -15,6 +15,7 @@
 
 #include "core/text.hpp"
 #include "core/version.hpp"
+#include "io/output_layout.hpp"
 #include "io/scene.hpp"
 
 namespace bpm {
@@ -83,15 +84,28 @@ hid_t native_type() {
   if constexpr (std::is_same_v<T, std::int8_t>) return H5T_NATIVE_INT8;
 }
 
+/// A string attribute: variable-length UTF-8 (h5py reads it as str).
 void attr_string(hid_t loc, const char* name, const std::string& value) {
   hid_t type = H5Tcopy(H5T_C_S1);
-  H5Tset_size(type, value.size() + 1);
-  H5Tset_strpad(type, H5T_STR_NULLTERM);
+  H5Tset_size(type, H5T_VARIABLE);
+  H5Tset_cset(type, H5T_CSET_UTF8);
   hid_t space = H5Screate(H5S_SCALAR);
   if (H5Aexists(loc, name) > 0) H5Adelete(loc, name);
   hid_t a = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-  check(H5Awrite(a, type, value.c_str()), std::string("attribute ") + name);
+  const char* text = value.c_str();
+  check(H5Awrite(a, type, &text), std::string("attribute ") + name);
   H5Aclose(a), H5Sclose(space), H5Tclose(type);
+}
+
+/// The `units` and `description` attributes of a dataset just created (io/output_layout.cpp).
+void describe(hid_t dataset) {
+  char name[512];
+  const ssize_t n = H5Iget_name(dataset, name, sizeof name);
+  if (n <= 0 || n >= static_cast<ssize_t>(sizeof name)) return;
+  if (const DatasetDoc* doc = dataset_doc(name)) {
+    attr_string(dataset, "units", doc->units);
+    attr_string(dataset, "description", doc->description);
+  }
 }
 
 template <class T>
@@ -123,6 +137,7 @@ void write_array(hid_t loc, const std::string& name, const T* data, hsize_t rows
   hid_t d = H5Dcreate2(loc, name.c_str(), native_type<T>(), space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
   H5Pclose(dcpl);
   check(d, "create " + name);
+  describe(d);
   if (rows > 0) check(H5Dwrite(d, native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
   H5Dclose(d), H5Sclose(space);
 }
@@ -279,6 +294,8 @@ void OutputFile::open_channels() {
         hid_t plist = dataset_plist(rank, kChannelChunkRows, static_cast<hsize_t>(ch.cols));
         ch.id = H5Dcreate2(file_, ch.path.c_str(), type, space, H5P_DEFAULT, plist, H5P_DEFAULT);
         H5Pclose(plist), H5Sclose(space);
+        check(ch.id, "create " + ch.path);
+        describe(ch.id);
       }
       check(ch.id, "open " + ch.path);
     }
@@ -642,7 +659,15 @@ std::string read_string_attr(hid_t loc, const char* name) {
   hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
   hid_t type = H5Aget_type(a);
   std::string value;
-  if (H5Tget_class(type) == H5T_STRING && !H5Tis_variable_str(type)) {
+  if (H5Tget_class(type) == H5T_STRING && H5Tis_variable_str(type) > 0) {
+    char* text = nullptr;  // variable length: the present files
+    hid_t mem = H5Tcopy(H5T_C_S1);
+    H5Tset_size(mem, H5T_VARIABLE);
+    H5Tset_cset(mem, H5Tget_cset(type));
+    if (H5Aread(a, mem, &text) >= 0 && text) value = text;
+    if (text) H5free_memory(text);
+    H5Tclose(mem);
+  } else if (H5Tget_class(type) == H5T_STRING) {  // fixed length: files written before
     value.resize(H5Tget_size(type));
     if (H5Aread(a, type, value.data()) < 0) value.clear();
     value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));

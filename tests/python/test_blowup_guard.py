@@ -16,7 +16,7 @@ def blown(bpm, tmp_path, sample, edit, steps=2000):
     assert scene.read_text() != text
     r = run(bpm, scene, timeout=300)
     with h5py.File(out, "r") as f:
-        status = f.attrs["status"].decode()
+        status = f.attrs["status"]
     return r, status
 
 
@@ -64,7 +64,7 @@ def test_a_ball_shot_through_a_wall_fails_with_exit_3(bpm, tmp_path):
     scene = write_scene(tmp_path / "s.toml", out, steps=500, balls=balls)
     r = run(bpm, scene, timeout=60)
     with h5py.File(out, "r") as f:
-        status = f.attrs["status"].decode()
+        status = f.attrs["status"]
     assert r.returncode == 3 and 'ball 0 passed through wall "top"' in status, (r.returncode, status)
     assert "warning: balls.list[0].v = 1e+09 m/s is faster than 100 m/s" in r.stderr  # said before it ran
 

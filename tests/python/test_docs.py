@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 """The documentation against the code it describes: every key the scene reader reads is in
-docs/scenes.md, and every example scene passes `bpm check`."""
+docs/scenes.md, and docs/output.md holds the dataset table as `bpm layout` prints it."""
 import re
+import subprocess
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -26,3 +27,9 @@ def test_every_scene_key_is_documented():
     documented = {w for span in re.findall(r"`([^`]+)`", doc) for w in re.findall(r"[A-Za-z_0-9]+", span)}
     missing = sorted(keys - documented)
     assert not missing, f"scene keys the reader knows but docs/scenes.md does not name: {missing}"
+
+
+def test_the_dataset_table_is_the_solvers(bpm):
+    table = subprocess.run([str(bpm), "layout"], capture_output=True, text=True, check=True).stdout
+    assert table.count("\n") > 60
+    assert table in (ROOT / "docs" / "output.md").read_text(), "docs/output.md: paste `bpm layout` into its Datasets section"

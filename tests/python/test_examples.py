@@ -39,5 +39,5 @@ def test_example_runs(bpm, folder, name):
     assert r.returncode == 0, r.stderr
     out = folder / name.replace(".toml", ".h5")
     with h5py.File(out, "r") as f:
-        assert f.attrs["status"].decode() == "complete"
+        assert f.attrs["status"] == "complete"
         assert 0 < f["history/step"][-1] <= 200  # or less at a stop rule (the brief samples hold no stress)

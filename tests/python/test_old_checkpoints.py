@@ -74,5 +74,5 @@ def test_a_genesis_checkpoint_of_format_2_resumes(bpm, tmp_path, uninterrupted):
     r = run(bpm, folder)
     assert r.returncode == 0, r.stderr
     with h5py.File(folder / "run.h5", "r") as f:
-        assert f.attrs["status"].decode() == "complete"
+        assert f.attrs["status"] == "complete"
     same_run(uninterrupted, folder / "run.h5", genesis_resumed=True)

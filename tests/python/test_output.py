@@ -19,12 +19,20 @@ def test_completed_run_has_the_documented_layout(bpm, tmp_path):
     r = run(bpm, scene)
     assert r.returncode == 0, r.stderr
     with h5py.File(out, "r") as f:
-        assert f.attrs["status"].decode() == "complete"
+        assert f.attrs["status"] == "complete"
         assert 0.0 < f["provenance"].attrs["wall_seconds"] < 600.0
         prov = f["provenance"].attrs
-        assert prov["scene_text"].decode() == scene.read_text()
+        assert prov["scene_text"] == scene.read_text()
         assert prov["seed"] == 5
         assert prov["solver_version"] and prov["git_commit"]
+        # every dataset says what it holds (io/output_layout.cpp)
+        datasets = []
+        f.visititems(lambda name, item: datasets.append(item) if isinstance(item, h5py.Dataset) else None)
+        assert len(datasets) > 20
+        for d in datasets:
+            assert d.attrs["units"] and d.attrs["description"], d.name
+        assert f["history/walls/top/stress"].attrs["units"] == "Pa"
+        assert f["snapshots/000000/spin"].attrs["units"] == "rad/s"
         h = f["history"]
         steps = h["step"][:]
         assert steps[0] == 0 and steps[-1] == 400 and np.all(np.diff(steps) == 20)
@@ -79,7 +87,7 @@ def test_a_killed_run_leaves_a_readable_file(bpm, tmp_path):
     p.send_signal(signal.SIGKILL)
     p.wait()
     with h5py.File(out, "r") as f:  # opens: everything up to the last flush is there
-        assert f.attrs["status"].decode() == "running"
+        assert f.attrs["status"] == "running"
         steps = f["history/step"][:]
         assert len(steps) > 5
         assert np.all(np.diff(steps) == 20)
@@ -135,7 +143,7 @@ def test_progress_line_counts_the_axial_strain_stop_rule(bpm, tmp_path):
     lines = [ln for ln in r.stderr.splitlines() if ln.startswith("step ")]
     assert len(lines) >= 2, r.stderr
     with h5py.File(out, "r") as f:
-        assert f.attrs["stop_reason"].decode().startswith("axial_strain")
+        assert f.attrs["stop_reason"].startswith("axial_strain")
         steps, z = f["history/step"][:], f["history/walls/top/point"][:, 2]
     for ln in lines:
         step, percent = int(ln.split()[1]), float(ln.split("%")[0].split()[-1])

@@ -49,7 +49,7 @@ def test_a_file_that_is_not_a_bpm_output_is_left_alone(bpm, tmp_path, balls):
         assert list(f) == ["x"]
     assert bpm_run(bpm, scene, "--fresh").returncode == 0  # asked for: replaced
     with h5py.File(out, "r") as f:
-        assert f.attrs["status"].decode() == "complete"
+        assert f.attrs["status"] == "complete"
 
 
 def test_a_finished_run_is_kept_and_another_scenes_run_is_not_replaced(bpm, tmp_path, balls):
@@ -102,7 +102,7 @@ def test_a_second_writer_of_one_output_is_refused_at_once(bpm, tmp_path, balls):
         first.kill()
         first.wait()
     with h5py.File(out, "r") as f:  # the first run's file is intact
-        assert f.attrs["status"].decode() == "running" and f["history/step"].shape[0] > 0
+        assert f.attrs["status"] == "running" and f["history/step"].shape[0] > 0
 
 
 def test_output_and_sample_may_not_be_one_file(bpm, tmp_path):
@@ -132,7 +132,7 @@ def test_a_signal_stops_after_a_step_and_the_same_command_resumes_bit_identicall
     assert "interrupted by" in err and "checkpoint written" in err
     out = part.parent / "run.h5"
     with h5py.File(out, "r") as f:
-        assert f.attrs["status"].decode() == "interrupted"
+        assert f.attrs["status"] == "interrupted"
         stopped_at = int(f["history/step"][-1])
     assert stopped_at < 3000 and (part.parent / "run.h5.ckpt").exists()
     r = subprocess.run([str(bpm), "run", "s.toml"], cwd=part.parent, capture_output=True, text=True)
@@ -209,7 +209,7 @@ def test_a_full_file_stops_with_exit_4_a_readable_output_and_the_same_command_re
     assert 'output error (output.file = "run.h5"): cannot write "run.h5": File too large' in r.stderr, r.stderr[-800:]
     assert "HDF5-DIAG" not in r.stderr  # no raw HDF5 error stack
     with h5py.File(part.parent / "run.h5", "r") as f:
-        assert f.attrs["status"].decode() == "running" and 0 < int(f["history/step"][-1]) < 3000
+        assert f.attrs["status"] == "running" and 0 < int(f["history/step"][-1]) < 3000
     assert (part.parent / "run.h5.ckpt").exists()
     r = subprocess.run([str(bpm), "run", "s.toml"], cwd=part.parent, capture_output=True, text=True, timeout=300)
     assert r.returncode == 0 and "(resumed:" in r.stderr, r.stderr[-800:]
