@@ -35,15 +35,16 @@ def links(f):
     return sorted(out)
 
 
-def differences(a, b):
-    """Every path whose value, shape, type or attributes differ between open files a and b."""
+def differences(a, b, ignore_attrs=()):
+    """Every path whose value, shape, type or attributes (but those named in `ignore_attrs`) differ between
+    open files a and b."""
     out = [] if links(a) == links(b) else ["object list"]
     for path in ["/"] + [p for p in links(a) if p in b]:
         x, y = a[path], b[path]
         if isinstance(x, h5py.Dataset):
             if x.dtype != y.dtype or x.shape != y.shape or not np.array_equal(x[()], y[()], equal_nan=x.dtype.kind == "f"):
                 out.append(path)
-        skip = RUN_DEPENDENT.get(x.name, set())
+        skip = RUN_DEPENDENT.get(x.name, set()) | set(ignore_attrs)
         names = set(x.attrs) - skip
         if names != set(y.attrs) - skip or any(not np.array_equal(x.attrs[n], y.attrs[n]) for n in names):
             out.append(path + " (attributes)")

@@ -36,7 +36,9 @@ def uninterrupted(bpm, tmp_path_factory):
 
 def same_run(a_path, b_path, genesis_resumed=False):
     with h5py.File(a_path, "r") as a, h5py.File(b_path, "r") as b:
-        diff = differences(a, b)
+        # The datasets written before the checkpoint come from a solver that did not yet give them units
+        # and descriptions; their values and every other attribute must agree.
+        diff = differences(a, b, ignore_attrs={"units", "description"})
         allowed = {"provenance (attributes)"}  # checked below, but for the attributes of the solver that made it
         if genesis_resumed:
             # A genesis resumed after its last stage has not cycled since, and its pair forces (which the
@@ -50,7 +52,9 @@ def same_run(a_path, b_path, genesis_resumed=False):
         pa, pb = a["provenance"].attrs, b["provenance"].attrs
         keep = set(pa) - CREATOR - {"created_utc", "wall_seconds"}
         assert keep == set(pb) - CREATOR - {"created_utc", "wall_seconds"}
-        assert all(pa[k] == pb[k] for k in keep)
+        # the earlier solver wrote fixed-length byte strings, today's variable-length UTF-8
+        as_text = lambda v: v.decode() if isinstance(v, bytes) else v  # noqa: E731
+        assert all(as_text(pa[k]) == as_text(pb[k]) for k in keep)
 
 
 @pytest.mark.parametrize("fmt", ["5", "4"])

@@ -84,7 +84,7 @@ def test_receivers_layout_and_uniform_time_base(wave_run):
         assert t[0] == pytest.approx(INTERVAL * DT - DT / 2, rel=1e-9)
         assert np.allclose(np.diff(t), INTERVAL * DT, rtol=1e-9, atol=0)
         for n in names:
-            assert g[n]["velocity"].shape == (t.size, 3) and g[n].attrs["units_velocity"] == b"m/s"
+            assert g[n]["velocity"].shape == (t.size, 3) and g[n].attrs["units_velocity"] == "m/s"
             assert np.array_equal(g[n]["time"][()], t)  # a link to /receivers/time
         assert g["axis_000/displacement"].shape == (t.size, 3) and "displacement" not in g["ring_000"]
 
