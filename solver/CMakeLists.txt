@@ -1,6 +1,6 @@
 file(GLOB_RECURSE BPM_LIB_SOURCES CONFIGURE_DEPENDS
      core/*.cpp contact/*.cpp bond/*.cpp walls/*.cpp detect/*.cpp
-     sim/*.cpp genesis/*.cpp io/*.cpp monitor/*.cpp)
+     sim/*.cpp genesis/*.cpp io/*.cpp monitor/*.cpp lab/*.cpp driver/*.cpp)
 # The version and git commit live in one generated file, so a new commit recompiles only it.
 configure_file(core/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 add_library(bpmcore STATIC ${BPM_LIB_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)

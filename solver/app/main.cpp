@@ -12,8 +12,9 @@
 #include "genesis/packing.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/output_layout.hpp"
+#include "driver/build.hpp"
+#include "driver/run.hpp"
 #include "io/scene.hpp"
-#include "sim/run.hpp"
 
 namespace {
 

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "contact/kinematics.hpp"
+#include "core/crack.hpp"
 #include "core/types.hpp"
 
 namespace bpm {
@@ -59,23 +60,6 @@ struct ParallelBond {
     Fn = 0.0, Mt = 0.0;
     Fs.setZero(), Mb.setZero();
   }
-};
-
-/// Breakage mode of a crack.
-enum class CrackMode : std::uint8_t { Tension = 0, Shear = 1 };
-
-/// One broken parallel bond (physics.md 4.3).
-struct Crack {
-  std::int64_t step;
-  double time;
-  Vec3 x;              ///< contact point at failure [m]
-  Vec3 n;              ///< contact normal at failure
-  double R;            ///< bond radius [m]
-  Index a, b;          ///< balls
-  CrackMode mode;
-  double sigma, tau;   ///< peak tensile and shear stress at failure [Pa]
-  double Fn, Fs, Mt, Mb;  ///< bond force and moment magnitudes before removal
-  double energy;       ///< strain energy the bond held [J]
 };
 
 }  // namespace bpm

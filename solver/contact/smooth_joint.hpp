@@ -19,7 +19,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "bond/parallel_bond.hpp"
+#include "core/crack.hpp"
 #include "core/cut_plane.hpp"
 #include "core/types.hpp"
 

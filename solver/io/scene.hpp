@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "genesis/packing.hpp"
+#include "lab/stop_rule.hpp"
 #include "sim/simulation.hpp"
 
 namespace bpm {
@@ -35,20 +36,6 @@ struct GroupSpec {  // named selection of balls, made after the balls exist
   std::vector<std::int64_t> ids;
   bool fixed = false;                         ///< make the group's balls velocity-controlled
   Vec3 velocity = Vec3::Zero();               ///< prescribed velocity when fixed [m/s]
-};
-
-/// A rule that ends the run early (lab tests): after the peak of a wall's stress, or at an axial
-/// strain between two platens. Its state (peak, initial height) lives in checkpoints.
-struct StopRule {
-  enum class Kind { PostPeak, AxialStrain } kind = Kind::PostPeak;
-  std::string wall;              ///< post_peak: the wall whose stress is watched
-  double fraction = 0.8;         ///< post_peak: stop once stress <= fraction x peak
-  double min_peak = 0.0;         ///< post_peak: a peak counts only above this stress [Pa]
-  std::int64_t min_cracks = 0;   ///< post_peak: stop only once this many bonds have broken
-  std::string wall_a, wall_b;    ///< axial_strain: the two platens
-  double strain = 0.0;           ///< axial_strain: stop at (h0 - h)/h0 >= strain
-  // state
-  double peak = 0.0, h0 = 0.0;
 };
 
 /// One [[receivers]] entry: a ball by id, the ball nearest a position, or an array of such positions.
@@ -142,11 +129,6 @@ constexpr double kSuspiciousSpeed = 100.0;
 /// output.file, output.sample) are relative to the scene file's folder.
 Scene load_scene(const std::string& path, const std::vector<std::string>& settings = {});
 Scene parse_scene(const std::string& text, const std::string& path);
-
-/// Build the simulation (balls, groups, bonds, walls) described by a scene; returns what
-/// genesis reached when the balls come from a packing (all zero otherwise), which saves and
-/// resumes through `ck`.
-PackingReport build_simulation(const Scene& scene, Simulation& sim, const GenesisCheckpoint& ck = {});
 
 /// 64-bit FNV-1a hash of a text (scene identity in checkpoints).
 std::uint64_t text_hash(const std::string& text);

@@ -7,7 +7,6 @@
 #include <limits>
 #include <ostream>
 
-#include "sim/simulation.hpp"
 
 namespace bpm {
 
@@ -19,9 +18,9 @@ double scalar_moment(const std::array<double, 6>& m) {
 
 namespace {
 /// Force ball p exerts on its neighbour through CSR entry `ent`, and the neighbour's id.
-inline Vec3 force_by(const Simulation& sim, Index ent, Index& neighbour) {
+inline Vec3 force_by(const CycleState& sim, Index ent, Index& neighbour) {
   const Pair& pr = sim.pairs[ent >> 1];
-  const Vec3& f = sim.pair_forces()[ent >> 1];  // force on B of the pair
+  const Vec3& f = sim.pair_forces[ent >> 1];  // force on B of the pair
   if (ent & 1) {
     neighbour = pr.a;
     return -f;
@@ -30,14 +29,14 @@ inline Vec3 force_by(const Simulation& sim, Index ent, Index& neighbour) {
   return f;
 }
 
-inline double ball_kinetic(const Simulation& sim, Index i) {
+inline double ball_kinetic(const CycleState& sim, Index i) {
   if (sim.balls.fixed[i]) return 0.0;
   return 0.5 * sim.balls.mass[i] * sim.balls.v[i].squaredNorm() + 0.5 * sim.balls.inertia[i] * sim.balls.w[i].squaredNorm();
 }
 
 /// Contact point of balls a and b, x_a + (R_a - U_n/2) n (symmetric in a, b); for a pair that has
 /// separated (U_n < 0), the middle of the gap.
-inline Vec3 contact_point(const Simulation& sim, Index a, Index b) {
+inline Vec3 contact_point(const CycleState& sim, Index a, Index b) {
   const Vec3 l = sim.balls.x[b] - sim.balls.x[a];
   const double d = l.norm();
   const double Un = sim.balls.R[a] + sim.balls.R[b] - d;
@@ -45,7 +44,7 @@ inline Vec3 contact_point(const Simulation& sim, Index a, Index b) {
 }
 }  // namespace
 
-void AcousticEmission::add_ball(Active& e, const Simulation& sim, Index p) {
+void AcousticEmission::add_ball(Active& e, const CycleState& sim, Index p) {
   if (owner_[p] == e.id) return;
   owner_[p] = e.id;
   e.balls.push_back(p);
@@ -60,7 +59,7 @@ void AcousticEmission::add_ball(Active& e, const Simulation& sim, Index p) {
   }
 }
 
-void AcousticEmission::gather(Active& e, const Simulation& sim, const Crack& c) {
+void AcousticEmission::gather(Active& e, const CycleState& sim, const Crack& c) {
   // Breadth-first through the contact graph from the crack's balls, keeping balls within r_cap.
   const auto& nl = sim.neighbors;
   const double cap2 = sphere_cap * sphere_cap;
@@ -79,7 +78,7 @@ void AcousticEmission::gather(Active& e, const Simulation& sim, const Crack& c) 
     }
 }
 
-double AcousticEmission::sphere_change(const Active& e, const Simulation& sim) const {
+double AcousticEmission::sphere_change(const Active& e, const CycleState& sim) const {
   const Vec3 xE = e.crack_sum / static_cast<double>(e.ev.cracks);
   const double rm = std::min(static_cast<double>(e.ev.cracks) * p_wave_speed * event_duration, sphere_cap);
   double change = 0.0;
@@ -88,7 +87,7 @@ double AcousticEmission::sphere_change(const Active& e, const Simulation& sim) c
   return change;
 }
 
-std::array<double, 6> AcousticEmission::tensor_now(const Active& e, const Simulation& sim) const {
+std::array<double, 6> AcousticEmission::tensor_now(const Active& e, const CycleState& sim) const {
   // Eq 3.18 with dF = F(t) - F(t0), split into two sums that need no look-up of a contact's
   // baseline: the forces now on the source's outer contacts, minus the baseline forces, each at
   // its contact point now (a contact that has left the list has F(t) = 0: only its baseline term).
@@ -154,7 +153,7 @@ void AcousticEmission::close(Active& e) {
   closed.push_back(e.ev);
 }
 
-void AcousticEmission::after_cycle(const Simulation& sim, std::size_t first) {
+void AcousticEmission::after_cycle(const CycleState& sim, std::size_t first) {
   if (owner_.size() != sim.balls.size()) {  // first call, or after a restart
     owner_.assign(sim.balls.size(), -1);
     gatherer_.assign(p_wave_speed > 0.0 ? sim.balls.size() : 0, -1);
@@ -167,7 +166,7 @@ void AcousticEmission::after_cycle(const Simulation& sim, std::size_t first) {
   }
   if (active_.empty() && first == sim.cracks.size()) return;
   // Kinetic energy of the velocities at t - dt/2: the motion before this cycle's cracks act.
-  const double ek_now = sim.energy.on && sim.energy.started ? sim.energy.kinetic : sim.kinetic_energy();
+  const double ek_now = sim.kinetic_energy();
   auto index_of = [&](int id) {
     for (std::size_t k = 0; k < active_.size(); ++k)
       if (active_[k].id == id) return k;
@@ -241,7 +240,7 @@ void AcousticEmission::after_cycle(const Simulation& sim, std::size_t first) {
   }
 }
 
-void AcousticEmission::close_all(const Simulation&) {
+void AcousticEmission::close_all() {
   for (Active& e : active_) close(e);
   active_.clear();
 }

@@ -24,15 +24,27 @@
 #pragma once
 #include <array>
 #include <cmath>
+#include <functional>
 #include <iosfwd>
 #include <vector>
 
-#include "bond/parallel_bond.hpp"
+#include "core/balls.hpp"
+#include "core/crack.hpp"
 #include "core/types.hpp"
+#include "detect/neighbor_list.hpp"
 
 namespace bpm {
 
-class Simulation;
+/// What the monitor reads of the simulation after a cycle (Simulation::cycle makes it).
+struct CycleState {
+  const Balls& balls;
+  const std::vector<Pair>& pairs;
+  const std::vector<Vec3>& pair_forces;    ///< force on B of each pair from this cycle [N]
+  const NeighborList& neighbors;           ///< its per-ball index of pairs
+  const std::vector<Crack>& cracks;        ///< cracks of this run segment
+  double time;
+  std::function<double()> kinetic_energy;  ///< of the velocities at t - dt/2 [J], asked at most once
+};
 
 /// A closed event of the catalogue.
 struct AEEvent {
@@ -65,9 +77,9 @@ class AcousticEmission {
 
   /// Take the cracks the last cycle logged (sim.cracks from index `first`) and update every
   /// active event's tensor; close events whose window has passed.
-  void after_cycle(const Simulation& sim, std::size_t first);
+  void after_cycle(const CycleState& sim, std::size_t first);
   /// Close all active events (end of run).
-  void close_all(const Simulation& sim);
+  void close_all();
 
   std::vector<AEEvent> closed;   ///< events closed and not yet written
   std::size_t active_count() const { return active_.size(); }
@@ -106,10 +118,10 @@ class AcousticEmission {
   std::vector<std::uint16_t> near_;  ///< per ball: number of `near` entries of active events
   int next_id_ = 0;
 
-  void add_ball(Active& e, const Simulation& sim, Index p);
-  void gather(Active& e, const Simulation& sim, const Crack& c);
-  double sphere_change(const Active& e, const Simulation& sim) const;
-  std::array<double, 6> tensor_now(const Active& e, const Simulation& sim) const;
+  void add_ball(Active& e, const CycleState& sim, Index p);
+  void gather(Active& e, const CycleState& sim, const Crack& c);
+  double sphere_change(const Active& e, const CycleState& sim) const;
+  std::array<double, 6> tensor_now(const Active& e, const CycleState& sim) const;
   void close(Active& e);
   void update_windows(Active& e, double t, double ek_now) const;
 };

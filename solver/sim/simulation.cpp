@@ -262,7 +262,7 @@ void Simulation::cycle() {
   const double kinetic_before = (energy.on && (!energy.started || measure)) ? kinetic_energy() : 0.0;
   const std::size_t cracks_before = cracks.size();
   force_loop();
-  if (ae.on) ae.after_cycle(*this, cracks_before);  // forces and positions of this step
+  if (ae.on) ae.after_cycle(cycle_state(), cracks_before);  // forces and positions of this step
   ball_loop();
   if (energy.on && !energy.started) {  // the energy present when the ledger starts
     energy.initial = kinetic_before + energy.contact_strain + energy.bond_strain;
@@ -638,6 +638,11 @@ void Simulation::drive_sources() {
       }
     }
   }
+}
+
+CycleState Simulation::cycle_state() const {
+  return {balls, pairs, pair_force_, neighbors, cracks, time,
+          [this] { return energy.on && energy.started ? energy.kinetic : kinetic_energy(); }};
 }
 
 double Simulation::kinetic_energy() const {

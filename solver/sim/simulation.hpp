@@ -97,6 +97,8 @@ class Simulation {
   double estimate_critical_dt();
 
   double kinetic_energy() const;  ///< translational + rotational of the free balls [J]
+  /// What the acoustic-emission monitor reads after a cycle: balls, pairs and their forces, cracks, time.
+  CycleState cycle_state() const;
   /// Ratio of mean unbalanced force to mean contact force (equilibrium measure); NaN when the
   /// contact list was rebuilt after the last cycle.
   double unbalanced_ratio() const;
@@ -123,9 +125,9 @@ class Simulation {
   void save_state(std::ostream& out) const;
   /// Read what save_state wrote; `layout` 1 is the state of checkpoints before receivers, sources
   /// and quiet boundaries (formats 4 and 5, genesis 1 and 2), 2 the present one.
+  void load_state(std::istream& in, int layout = 2);
   /// Force on ball B of each pair from the last cycle [N] (contact plus bond).
   const std::vector<Vec3>& pair_forces() const { return pair_force_; }
-  void load_state(std::istream& in, int layout = 2);
 
  private:
   // Per-pair results of the force loop, gathered per ball through the CSR index.

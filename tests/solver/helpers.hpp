@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "driver/build.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/scene.hpp"
 #include "sim/simulation.hpp"

@@ -34,7 +34,7 @@ TEST_CASE("cracks sharing a ball within the event duration form one event; other
     const std::size_t first = s.cracks.size();
     for (const Crack& c : cs) s.cracks.push_back(c);
     s.time = t;
-    s.ae.after_cycle(s, first);
+    s.ae.after_cycle(s.cycle_state(), first);
   };
   feed({crack(0, 1, 0.0)}, 0.0);
   feed({crack(1, 2, 0.5)}, 0.5);         // shares ball 1: joins, clock restarts
@@ -294,7 +294,7 @@ TEST_CASE("the per-breakage kinetic-energy sum counts overlapping windows twice;
     const std::size_t first = s.cracks.size();
     for (const Crack& c : cs) s.cracks.push_back(c);
     s.time = t;
-    s.ae.after_cycle(s, first);
+    s.ae.after_cycle(s.cycle_state(), first);
   };
   feed({crack(0, 1, 0.0)}, 0.0, 0.0);
   feed({crack(1, 2, 0.5)}, 0.5, 2.0);

@@ -12,7 +12,7 @@
 #include "genesis/packing.hpp"
 #include "helpers.hpp"
 #include "io/hdf5_file.hpp"
-#include "sim/run.hpp"
+#include "driver/run.hpp"
 
 using namespace bpm;
 using bpm::test::block_scene;

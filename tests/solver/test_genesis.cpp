@@ -8,7 +8,7 @@
 
 #include "genesis/packing.hpp"
 #include "helpers.hpp"
-#include "sim/run.hpp"
+#include "driver/run.hpp"
 
 using namespace bpm;
 using bpm::test::thesis_material;

@@ -12,7 +12,7 @@
 #include <filesystem>
 
 #include "helpers.hpp"
-#include "sim/run.hpp"
+#include "driver/run.hpp"
 
 using namespace bpm;
 using bpm::test::add_ball;

@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: MIT
-#include "sim/run.hpp"
+#include "driver/run.hpp"
+
+#include "driver/build.hpp"
+#include "lab/stop_rule.hpp"
 
 #include <omp.h>
 
@@ -58,40 +61,6 @@ struct RunClock {
   double process() const { return std::chrono::duration<double>(clock::now() - start).count(); }
   double total() const { return earlier + process(); }
 };
-
-double platen_gap(const Simulation& sim, const StopRule& r) {
-  const Wall& a = sim.walls[sim.wall_index(r.wall_a)];
-  const Wall& b = sim.walls[sim.wall_index(r.wall_b)];
-  return std::abs((a.point - b.point).dot(a.normal));
-}
-
-/// Axial strain (h0 - h)/h0 between an axial-strain rule's two planes.
-double axial_strain(const Simulation& sim, const StopRule& r) { return (r.h0 - platen_gap(sim, r)) / r.h0; }
-
-/// Whether a stop rule is met now; updates the rule's running peak.
-bool stop_reached(StopRule& r, const Simulation& sim, std::string& reason) {
-  char buf[160];
-  if (r.kind == StopRule::Kind::PostPeak) {
-    const double s = sim.walls[sim.wall_index(r.wall)].stress;
-    r.peak = std::max(r.peak, s);
-    const std::int64_t cracks = sim.crack_offset + static_cast<std::int64_t>(sim.cracks.size());
-    if (r.peak > r.min_peak && s <= r.fraction * r.peak && cracks >= r.min_cracks) {
-      std::snprintf(buf, sizeof buf, "post_peak: %s stress %.6g Pa <= %.3g x peak %.6g Pa, %lld cracks", r.wall.c_str(),
-                    s, r.fraction, r.peak, static_cast<long long>(cracks));
-      reason = buf;
-      return true;
-    }
-    return false;
-  }
-  const double strain = axial_strain(sim, r);
-  if (strain >= r.strain) {
-    std::snprintf(buf, sizeof buf, "axial_strain: %.6g >= %.6g between %s and %s", strain, r.strain, r.wall_a.c_str(),
-                  r.wall_b.c_str());
-    reason = buf;
-    return true;
-  }
-  return false;
-}
 
 /// Write `bytes` to `path` and fsync it; a failure names the file and the system's reason.
 void write_durably(const std::string& path, const std::string& bytes, const char* kind) {
@@ -246,22 +215,7 @@ double fraction_done(const Scene& s, const Simulation& sim, const std::vector<St
   double f = 0.0;
   if (s.steps > 0) f = std::max(f, static_cast<double>(sim.step) / static_cast<double>(s.steps));
   if (s.duration > 0.0) f = std::max(f, sim.time / s.duration);
-  for (const StopRule& r : stops)
-    if (r.kind == StopRule::Kind::AxialStrain && r.h0 > 0.0) f = std::max(f, axial_strain(sim, r) / r.strain);
-  return std::min(f, 1.0);
-}
-
-/// The progress line's note on each post-peak rule once its wall has a peak: "top at 93 % of its peak".
-std::string post_peak_notes(const std::vector<StopRule>& stops, const Simulation& sim) {
-  std::string notes;
-  char buf[160];
-  for (const StopRule& r : stops)
-    if (r.kind == StopRule::Kind::PostPeak && r.peak > r.min_peak && r.peak > 0.0) {
-      std::snprintf(buf, sizeof buf, "  %s at %.0f %% of its peak", r.wall.c_str(),
-                    100.0 * sim.walls[sim.wall_index(r.wall)].stress / r.peak);
-      notes += buf;
-    }
-  return notes;
+  return std::min(std::max(f, stop_fraction(stops, sim)), 1.0);
 }
 
 bool same_file(const std::string& a, const std::string& b) {
@@ -483,7 +437,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   }
   if (scene.output.progress && tty) std::fprintf(stderr, "\n");
   if (sim.step % scene.output.history_interval != 0) out.history_row(sim);
-  sim.ae.close_all(sim);
+  sim.ae.close_all();
   out.collect_cracks(sim);
   if (scene.output.end_snapshots &&
       (scene.output.snapshot_interval == 0 || sim.step % scene.output.snapshot_interval != 0))
