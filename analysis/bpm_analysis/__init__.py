@@ -6,6 +6,7 @@ and receivers (obspy); bpm_analysis.run.
 Modules
 -------
 run         the Run class.
+scene       scenes as dicts: load, override, write as TOML, check and run with the solver.
 paraview    a run file's snapshots, cracks and events as ParaView files (.vtu, .pvd).
 source      moment-tensor source parameters (M0, Mw, energy, decomposition, Hudson k-T).
 statistics  event statistics (Gutenberg-Richter b, completeness, correlation dimension,

@@ -4,53 +4,11 @@ A chapter that reuses another's scene imports the builder and overrides keys (`o
 change to one chapter's scene is a change of data that the run stamps see (experiments/common/run.py).
 """
 import argparse
-import copy
-import os
 import pathlib
-import tomllib
 
-import tomli_w
-
-
-def override(base, changes):
-    """A copy of scene `base` with the tables of `changes` merged in key by key (a value None deletes
-    the key); lists and other values are replaced whole."""
-    out = copy.deepcopy(base)
-    for key, value in changes.items():
-        if value is None:
-            out.pop(key, None)
-        elif isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = override(out[key], value)
-        else:
-            out[key] = copy.deepcopy(value)
-    return out
-
-
-def rounded(x, spec):
-    """x as a scene states it to the precision `spec` (a format spec: ".6e", ".1f", "g"): the number,
-    int or float, that TOML reads from f"{x:{spec}}"."""
-    return tomllib.loads(f"x = {x:{spec}}")["x"]
-
-
-def text(data, title=""):
-    """TOML text of scene `data`, headed by the comment `title` (one line or several)."""
-    head = "".join(f"# {line}\n" for line in title.splitlines())
-    return head + tomli_w.dumps(data)
-
-
-def replace_text(path, content):
-    """Write `content` to `path` atomically (make -j may write one file from two processes). The file
-    is always replaced, so Make sees it newer than what it was made from."""
-    path = pathlib.Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}")
-    tmp.write_text(content)
-    os.replace(tmp, path)
-
-
-def write(path, data, title=""):
-    """Write scene `data` as TOML to `path` (replace_text)."""
-    replace_text(path, text(data, title))
+# The scene functions are the analysis package's (bpm_analysis.scene), so that users and chapters build
+# scenes the same way; re-exported here for the chapters.
+from bpm_analysis.scene import override, replace_text, rounded, text, write  # noqa: F401
 
 
 def main(chapter, sizes, scenes):
