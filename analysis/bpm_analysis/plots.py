@@ -18,12 +18,27 @@ from matplotlib.patches import Circle, Rectangle
 from . import source, statistics
 
 __all__ = [
+    "PALETTE",
+    "use_style",
     "hudson_grid",
     "hudson_plot",
     "frequency_magnitude_plot",
     "event_locations_plot",
     "events_stress_plot",
 ]
+
+# Okabe & Ito (2008) colours, told apart with every common colour-vision deficiency.
+PALETTE = {"black": "#000000", "orange": "#E69F00", "sky": "#56B4E9", "green": "#009E73", "yellow": "#F0E442",
+           "blue": "#0072B2", "vermillion": "#D55E00", "purple": "#CC79A7"}
+
+
+def use_style():
+    """The project's figure style for pyplot figures: the Okabe-Ito colour cycle (PALETTE)."""
+    import matplotlib
+    from cycler import cycler
+    order = ("blue", "vermillion", "green", "orange", "purple", "sky", "black", "yellow")
+    matplotlib.rcParams["axes.prop_cycle"] = cycler(color=[PALETTE[k] for k in order])
+
 
 _LENGTH = {"m": 1.0, "mm": 1e3, "um": 1e6}
 _TIME = {"s": 1.0, "ms": 1e3, "us": 1e6}
@@ -159,13 +174,14 @@ def hudson_plot(tensors=None, *, uv=None, c=None, ax=None, c_label: str | None =
 def frequency_magnitude_plot(mags, *, dm: float = 0.1, fit: str | None = "lsq",
                              m_range=(-7.4, -6.3), mc: float | None = None, ax=None,
                              color: str = "k", label: str | None = None,
-                             incremental: bool = True, figsize=(6.0, 4.5)) -> Figure:
+                             incremental: bool = True, shade: bool = True, figsize=(6.0, 4.5)) -> Figure:
     """Frequency-magnitude distribution with a Gutenberg-Richter fit (thesis Fig 5.10).
 
     Filled circles: cumulative N(>= M); open squares: incremental counts per dm bin.
     ``fit``: "lsq" (least squares over ``m_range``, shaded), "mle" (Aki-Utsu above
     ``mc``; ``mc=None`` uses :func:`statistics.completeness_magnitude`), "both" or None.
-    The legend shows b with its standard error.
+    The legend shows b with its standard error; ``shade=False`` leaves the LSQ range unshaded (for a
+    second distribution on the same axes).
 
     Parameters
     ----------
@@ -184,16 +200,17 @@ def frequency_magnitude_plot(mags, *, dm: float = 0.1, fit: str | None = "lsq",
     if fit in ("lsq", "both"):
         r = statistics.b_value_lsq(mags, m_range[0], m_range[1], dm)
         x = np.linspace(m_range[0], m_range[1], 50)
-        ax.axvspan(m_range[0], m_range[1], fc="0.93", ec="0.8", zorder=0, lw=0.8,
-                   label=f"LSQ range {m_range[0]:g} to {m_range[1]:g}")
-        ax.semilogy(x, 10 ** (r.a - r.b * x), "-", color="C3", lw=1.6,
-                    label=f"LSQ b = {r.b:.2f} ± {r.b_err:.2f}")
+        if shade:
+            ax.axvspan(m_range[0], m_range[1], fc="0.93", ec="0.8", zorder=0, lw=0.8,
+                       label=f"LSQ range {m_range[0]:g} to {m_range[1]:g}")
+        ax.semilogy(x, 10 ** (r.a - r.b * x), "-", color=color, lw=1.6,
+                    label=f"{pre}LSQ b = {r.b:.2f} ± {r.b_err:.2f}")
     if fit in ("mle", "both"):
         mc_ = statistics.completeness_magnitude(mags, dm) if mc is None else mc
         r = statistics.b_value_mle(mags, mc_, dm)
         x = np.linspace(mc_, centres.max(), 50)
-        ax.semilogy(x, 10 ** (r.a - r.b * x), "--", color="C0", lw=1.6,
-                    label=f"MLE b = {r.b:.2f} ± {r.b_err:.2f} ($M_c$ = {mc_:.1f})")
+        ax.semilogy(x, 10 ** (r.a - r.b * x), "--", color=color, lw=1.6,
+                    label=f"{pre}MLE b = {r.b:.2f} ± {r.b_err:.2f} ($M_c$ = {mc_:.1f})")
     ax.set_xlabel("Moment magnitude $M_w$")
     ax.set_ylabel("Number of events")
     ax.set_ylim(bottom=0.7)

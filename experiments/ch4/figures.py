@@ -13,7 +13,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from bpm_analysis import lab, mohr, runs  # noqa: E402
+from bpm_analysis import lab, mohr, plots, runs  # noqa: E402
 from bpm_analysis.tables import rel, write_table  # noqa: E402
 
 from experiments.ch4.scenes import CONFINEMENTS_MPA, RATIOS, SIZES, STRAIN_RATE, TABLE_4_3, sweep_run  # noqa: E402
@@ -99,8 +99,8 @@ def fig_4_2(before, after, genesis_before, genesis_after, figdir):
         ax.plot(t.strain * 100, t.stress / 1e6)
         ax.set_title(f"{label} insertion: {int(g['balls'])} balls, porosity {g['porosity']:.3f}", fontsize=10)
         ax.set_xlabel("axial strain [%] (from the start of axial loading)")
-    axs[0].set_ylabel("axial stress sigma_1 [MPa]")
-    fig.suptitle(f"{reduction_confinement()} MPa triaxial test before and after porosity reduction (thesis Fig 4.2)")
+    axs[0].set_ylabel(r"axial stress $\sigma_1$ [MPa]")
+    fig.suptitle(f"{reduction_confinement()} MPa triaxial test before and after porosity reduction")
     fig.savefig(figdir / "fig_4_2_porosity_reduction.png", dpi=150)
     plt.close(fig)
 
@@ -171,11 +171,11 @@ def fig_envelope(fits, figdir):
     """The peaks and their Mohr-Coulomb lines, {data: (sigma3, peaks, fit)} from mohr_coulomb."""
     fig, ax = plt.subplots(figsize=(6, 4.5), constrained_layout=True)
     for (label, (x, y, f)), mk in zip(fits.items(), "osd"):
-        ax.plot(x, y, mk, label=f"{label}: C0 = {f.C0:.0f} MPa, phi = {np.degrees(f.phi):.1f} deg")
+        ax.plot(x, y, mk, label=f"{label}: $C_0$ = {f.C0:.0f} MPa, $\\varphi$ = {np.degrees(f.phi):.1f}$^\\circ$")
         xx = np.linspace(0, x.max() * 1.05, 50)
         ax.plot(xx, f.C0 + f.q * xx, "-", color=ax.lines[-1].get_color(), lw=1)
-    ax.set_xlabel("confining stress sigma_3 [MPa]")
-    ax.set_ylabel("peak axial stress sigma_1 [MPa]")
+    ax.set_xlabel(r"confining stress $\sigma_3$ [MPa]")
+    ax.set_ylabel(r"peak axial stress $\sigma_1$ [MPa]")
     ax.set_title("Failure envelope with Mohr-Coulomb fits")
     ax.legend(fontsize=8)
     fig.savefig(figdir / "fig_envelope.png", dpi=150)
@@ -207,8 +207,8 @@ def fig_4_3(uniaxial, figdir):
     ax.set_xlabel("strain [%]")
     ax.set_ylabel("axial stress [MPa]")
     ucs, E, nu = thesis_uniaxial()
-    ax.set_title(f"Uniaxial test: UCS {r.peak_stress / 1e6:.1f} MPa, E {r.E / 1e9:.1f} GPa, nu {r.nu:.3f}\n"
-                 f"(thesis Fig 4.3: {ucs} MPa, {E} GPa, {nu})", fontsize=10)
+    ax.set_title(f"Uniaxial test: UCS {r.peak_stress / 1e6:.1f} MPa, $E$ = {r.E / 1e9:.1f} GPa, $\\nu$ = {r.nu:.3f}\n"
+                 f"(thesis: {ucs} MPa, {E} GPa, {nu})", fontsize=10)
     ax.legend(fontsize=8)
     fig.savefig(figdir / "fig_4_3_uniaxial.png", dpi=150)
     plt.close(fig)
@@ -220,9 +220,9 @@ def fig_4_4(tests, figdir):
     for s3, t in sorted(tests.items()):
         ax.plot(t.strain * 100, t.stress / 1e6, label=f"{s3} MPa")
     ax.set_xlabel("axial strain [%] (from the start of axial loading)")
-    ax.set_ylabel("axial stress sigma_1 [MPa]")
-    ax.set_title("Stress against strain at different confinements (thesis Fig 4.4)")
-    ax.legend(title="sigma_3", fontsize=8)
+    ax.set_ylabel(r"axial stress $\sigma_1$ [MPa]")
+    ax.set_title("Stress against strain at different confinements")
+    ax.legend(title=r"$\sigma_3$", fontsize=8)
     ax.set_xlim(left=0)
     fig.savefig(figdir / "fig_4_4_triaxial.png", dpi=150)
     plt.close(fig)
@@ -240,7 +240,7 @@ def fig_sample(genesis, figdir):
                     c=r[front] * 1e3, cmap="viridis", depthshade=True, linewidths=0)
     ax.set_box_aspect(np.ptp(x, axis=0))
     ax.set_xlabel("x [mm]"), ax.set_ylabel("y [mm]"), ax.set_zlabel("z [mm]")
-    ax.set_title(f"Sample after genesis: {len(r)} balls (thesis Fig 4.1b)", fontsize=10)
+    ax.set_title(f"Sample after genesis: {len(r)} balls", fontsize=10)
     fig.colorbar(sc, ax=ax, shrink=0.5, label="radius [mm]")
     fig.savefig(figdir / "fig_4_1_sample.png", dpi=150)
     plt.close(fig)
@@ -254,7 +254,7 @@ def fig_cracks(uniaxial, figdir):
     fig, axs = plt.subplots(1, 2, figsize=(8, 6), constrained_layout=True, sharey=True)
     for ax, (i, lab_) in zip(axs, ((0, "x"), (1, "y"))):
         ax.scatter(x0[:, i] * 1e3, x0[:, 2] * 1e3, s=1, c="0.85")
-        for m, col, name in ((0, "tab:red", "tension"), (1, "tab:blue", "shear")):
+        for m, col, name in ((0, plots.PALETTE["vermillion"], "tension"), (1, plots.PALETTE["blue"], "shear")):
             sel = mode == m
             ax.scatter(p[sel, i] * 1e3, p[sel, 2] * 1e3, s=4, c=col, label=f"{name} ({sel.sum()})")
         ax.set_aspect("equal")
@@ -387,6 +387,7 @@ def readme(size, rundir, figdir, lines, inputs, files):
 
 
 def main(size, rundir, figdir):
+    plots.use_style()
     rundir, figdir = pathlib.Path(rundir), pathlib.Path(figdir)
     figdir.mkdir(parents=True, exist_ok=True)
     g = SIZES[size]

@@ -26,8 +26,8 @@ NUMBERS = report.numbers("ch5")
 THESIS_43 = report.micro_parameters("ch4", "table_4_3.csv")
 # Table 5.1 leaves out the radii and the calibration damping: chapter 4's (scenes.TABLE_5_1)
 THESIS_51 = {**{k: THESIS_43[k] for k in ("rmin", "rmax", "damping")}, **report.micro_parameters("ch5", "table_5_1.csv")}
-SEED_COLOURS = dict(zip(S.SEEDS, ("black", "tab:red", "tab:blue", "tab:green", "gold")))  # thesis Figs 5.7-5.13
-Q_COLOURS = {"Q2": "black", "Q30": "tab:red", "Q200": "tab:blue"}                       # thesis Fig 5.7 right
+SEED_COLOURS = dict(zip(S.SEEDS, [plots.PALETTE[c] for c in ("black", "vermillion", "blue", "green", "orange")]))  # thesis Figs 5.7-5.13
+Q_COLOURS = {"Q2": "black", "Q30": plots.PALETTE["vermillion"], "Q200": plots.PALETTE["blue"]}                       # thesis Fig 5.7 right
 B_RANGE = (NUMBERS["s52_GR_linear_range_Mw_min"], NUMBERS["s52_GR_linear_range_Mw_max"])  # 5.2.4: b by least squares
 N_WINDOWS = 4           # Figs 5.9, 5.12: windows of equal event counts (thesis: "the same number of events")
 
@@ -297,29 +297,33 @@ def fig_5_2(R, figdir):
     for s3, r in sorted(R.items()):
         ax.plot(100 * r.strain, (r.stress - r.curve.confinement[r.i0:]) / 1e6, label=f"{s3:g} MPa")
     ax.set_xlabel("axial strain [%] (from the start of axial loading)")
-    ax.set_ylabel("differential stress sigma_1 - sigma_3 [MPa]")
-    ax.set_title("Fig 5.2a: intact section-5.1 sandstone", fontsize=10)
-    ax.legend(title="sigma_3")
+    ax.set_ylabel(r"differential stress $\sigma_1 - \sigma_3$ [MPa]")
+    ax.set_title("Intact section-5.1 sandstone", fontsize=10)
+    ax.legend(title=r"$\sigma_3$")
     ax.set_xlim(left=0)
     fig.savefig(figdir / "fig_5_2a_stress_strain.png", dpi=150)
     plt.close(fig)
 
 
 def fig_5_2b(R, J, figdir, scale):
-    """Jointed samples (solid), the intact ones at the same confinement for reference (grey, dashed)."""
+    """Jointed samples (a line style per joint), the intact ones at the same confinement (thin, dotted):
+    one colour per confinement, so that one joint at two confinements is a pair of one style."""
     fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
-    for s3, ls in zip(sorted({s for _, s in J}), ("--", ":", "-.")):
+    confinements = sorted({s for _, s in J})
+    colour = dict(zip(confinements, [plots.PALETTE[c] for c in ("blue", "vermillion", "green", "orange")]))
+    style = dict(zip(sorted({j for j, _ in J}, reverse=True), ("-", "--", "-.", (0, (1, 1)))))
+    for s3 in confinements:
         if s3 in R:
             r = R[s3]
-            ax.plot(100 * r.strain, (r.stress - r.curve.confinement[r.i0:]) / 1e6, color="0.5", ls=ls, lw=1,
-                    label=f"{s3:g} MPa, no joint")
+            ax.plot(100 * r.strain, (r.stress - r.curve.confinement[r.i0:]) / 1e6, color=colour[s3], ls=":", lw=1,
+                    alpha=0.7, label=f"{s3:g} MPa, no joint")
     for (j, s3), r in sorted(J.items()):
-        ax.plot(100 * r.strain, (r.stress - r.curve.confinement[r.i0:]) / 1e6,
+        ax.plot(100 * r.strain, (r.stress - r.curve.confinement[r.i0:]) / 1e6, color=colour[s3], ls=style[j], lw=1.4,
                 label=f"{s3:g} MPa, joint {j} mm" + ("" if r.loaded else " (ended while confining: from step 0)"))
     ax.set_xlabel("axial strain [%] (from the start of axial loading)")
-    ax.set_ylabel("differential stress sigma_1 - sigma_3 [MPa]")
+    ax.set_ylabel(r"differential stress $\sigma_1 - \sigma_3$ [MPa]")
     angle, _, mu = joint_plane()
-    ax.set_title(f"Fig 5.2b: circular smooth joint, {angle:g} deg to the axis, mu_j {mu:g}\n(thesis radius; run with "
+    ax.set_title(f"Circular smooth joint, {angle:g}$^\\circ$ to the axis, $\\mu_j$ = {mu:g}\n(thesis radius; run with "
                  f"radius x {scale:.3f} = r_specimen / {S.THESIS_RADIUS_51 * 1e3:g} mm)", fontsize=10)
     ax.legend(fontsize=8)
     ax.set_xlim(left=0)
@@ -328,7 +332,7 @@ def fig_5_2b(R, J, figdir, scale):
 
 
 STAGES = ("stage I (< 80 % of peak)", "stage II (80 % to peak)", "stage III (post-peak)")
-STAGE_COLOURS = ("tab:blue", "tab:orange", "tab:red")
+STAGE_COLOURS = tuple(plots.PALETTE[c] for c in ("blue", "green", "vermillion"))
 
 
 def located_runs(R, jointed=None):
@@ -353,7 +357,7 @@ def fig_5_4(r, tag, what, g, figdir):
         plots.event_locations_plot(r.ev["location"][sel], radius=g["radius"], height=g["height"], axes=axs[i],
                                    color=STAGE_COLOURS[i], s=8)
         axs[i][0].set_title(f"{STAGES[i]}: {sel.sum()} events\nmap view", fontsize=9)
-    fig.suptitle(f"Fig 5.4: event locations, {what} (stage II from {1e3 * t80:.2f} ms, peak at "
+    fig.suptitle(f"Event locations, {what} (stage II from {1e3 * t80:.2f} ms, peak at "
                  f"{1e3 * tpk:.2f} ms)")
     fig.savefig(figdir / f"fig_5_4_locations_{tag}.png", dpi=110)
     plt.close(fig)
@@ -370,9 +374,8 @@ def fig_5_5(shown, figdir):
             sel = st == i
             ax.scatter(u[sel], v[sel], s=10, color=STAGE_COLOURS[i], alpha=0.7, lw=0, zorder=3,
                        label=f"{STAGES[i]} ({sel.sum()})")
-        ax.set_title(title, pad=14)
+        ax.set_title(f"Source types by stage: {title}", pad=14)
         ax.legend(fontsize=7, loc="upper right", frameon=False)
-    fig.suptitle("Fig 5.5: source types on Hudson plots by stage")
     fig.savefig(figdir / "fig_5_5_hudson.png", dpi=130)
     plt.close(fig)
 
@@ -610,22 +613,22 @@ def fig_5_13(mw, ek, sd, wk, fit, figdir):
     for s in S.SEEDS:
         for w, mk in ((False, "o"), (True, "^")):
             sel = keep & (sd == s) & (wk == w)
-            ax.scatter([] if many else mw[sel], [] if many else ek[sel], s=9, marker=mk, color=SEED_COLOURS[s],
-                       alpha=0.55, lw=0, label=f"S{s}{'w' if w else ''}")
-    if many:  # all points of each marker at once, in a random order, small
-        for w, mk in ((False, "o"), (True, "^")):
-            i = np.random.default_rng(0).permutation(np.flatnonzero(keep & (wk == w)))
-            ax.scatter(mw[i], ek[i], s=2, marker=mk, c=[SEED_COLOURS[s] for s in sd[i]], alpha=0.4, lw=0)
+            if not many:
+                ax.scatter(mw[sel], ek[sel], s=9, marker=mk, color=SEED_COLOURS[s], alpha=0.55, lw=0,
+                           label=f"S{s}{'w' if w else ''}")
+    if many:  # (full size) too many points to see one by one: their density, on log bins
+        hb = ax.hexbin(mw[keep], ek[keep], yscale="log", gridsize=50, bins="log", cmap="viridis", mincnt=1)
+        fig.colorbar(hb, ax=ax, label="events per bin")
     x = np.linspace(np.nanmin(mw[keep]), np.nanmax(mw[keep]), 20)
     ax.plot(x, 10 ** (fit.intercept + fit.slope * x), "--", color="0.4", lw=1.6,
             label=f"LSQ: log E = {fit.slope:.2f} Mw + {fit.intercept:.2f}")
-    ax.plot(x, source.energy_thesis_eq56(x, ts, ti), ":", color="tab:purple", lw=1.5,
+    ax.plot(x, source.energy_thesis_eq56(x, ts, ti), ":", color=plots.PALETTE["purple"], lw=1.5,
             label=f"thesis eq 5.6: {ts:g} Mw + {ti:g}")
-    ax.plot(x, source.radiated_energy_kanamori(x), "-.", color="tab:brown", lw=1.2, label="Kanamori: 1.5 Mw + 4.8")
+    ax.plot(x, source.radiated_energy_kanamori(x), "-.", color=plots.PALETTE["orange"], lw=1.2, label="Kanamori: 1.5 Mw + 4.8")
     ax.set_yscale("log")
-    ax.set_xlabel("moment magnitude Mw")
-    ax.set_ylabel("event kinetic energy E_K (measurement sphere) [J]")
-    ax.set_title("Fig 5.13: event energy against magnitude (circles intact, triangles weak)", fontsize=10)
+    ax.set_xlabel("moment magnitude $M_w$")
+    ax.set_ylabel("event kinetic energy $E_K$ (measurement sphere) [J]")
+    ax.set_title("Event energy against magnitude" + ("" if many else " (circles intact, triangles weak)"), fontsize=10)
     ax.legend(fontsize=7, ncol=2)
     fig.savefig(figdir / "fig_5_13_energy_magnitude.png", dpi=150)
     plt.close(fig)
@@ -662,7 +665,7 @@ def snapshot(path, which):
 
 def draw_cracks(ax, c, i):
     """All cracks projected on the view plane: tension red, shear black (thesis Figs 5.1c, 5.3b)."""
-    for m, col, name in ((0, "tab:red", "tension"), (1, "black", "shear")):
+    for m, col, name in ((0, plots.PALETTE["vermillion"], "tension"), (1, "black", "shear")):
         sel = c["mode"] == m
         ax.scatter(c["cracks"][sel, i] * 1e3, c["cracks"][sel, 2] * 1e3, s=6, c=col, lw=0, zorder=3,
                    label=f"{name} ({sel.sum()})")
@@ -679,7 +682,7 @@ def fig_5_1(path, figdir, g):
     fig, axs = plt.subplots(1, 3, figsize=(11, 6.5), constrained_layout=True, sharey=True)
     slice_balls(axs[0], x, rad, g, 0, [(np.ones(len(rad), bool), "0.75")])
     for sx in (-1, 1):  # the cylinder wall's trace and the platens
-        axs[0].axvline(sx * g["radius"] * 1e3, color="tab:blue", lw=2)
+        axs[0].axvline(sx * g["radius"] * 1e3, color=plots.PALETTE["blue"], lw=2)
         axs[0].axhline(sx * g["height"] * 0.5e3, color="0.2", lw=3)
     axs[0].set_title("a) sample, cylinder wall (blue)\nand platens", fontsize=9)
     pairs = cKDTree(x).query_pairs(2 * rad.max(), output_type="ndarray")
@@ -691,7 +694,7 @@ def fig_5_1(path, figdir, g):
     sel = (un > 0) & (np.abs(mid[:, 1]) < SLICE_HALF)
     slice_balls(axs[1], x, rad, g, 0, [(np.ones(len(rad), bool), "none")], edge="0.8")
     for (p, q), f in zip(pairs[sel], F[sel]):
-        axs[1].plot(x[[p, q], 0] * 1e3, x[[p, q], 2] * 1e3, color="tab:green", lw=0.3 + 3.0 * f / F[sel].max())
+        axs[1].plot(x[[p, q], 0] * 1e3, x[[p, q], 2] * 1e3, color=plots.PALETTE["green"], lw=0.3 + 3.0 * f / F[sel].max())
     axs[1].set_title(f"b) contact-force chains before loading\n({sel.sum()} contacts in the slice, width ~ F_n)",
                      fontsize=9)
     slice_balls(axs[2], c["x"], c["rad"], g, 0, [(np.ones(len(c["rad"]), bool), "0.9")], edge="0.75")
@@ -699,7 +702,7 @@ def fig_5_1(path, figdir, g):
     axs[2].set_title(f"c) cracks after the {S.CONFINEMENTS_51[-1]} MPa test\n(all, projected)", fontsize=9)
     axs[2].legend(fontsize=8, loc="lower left")
     axs[0].set_ylabel("z [mm]")
-    fig.suptitle(f"Fig 5.1: the section-5.1 sandstone sample ({len(rad)} balls)")
+    fig.suptitle(f"The section-5.1 sandstone sample ({len(rad)} balls)")
     fig.savefig(figdir / "fig_5_1_sample.png", dpi=150)
     plt.close(fig)
 
@@ -718,12 +721,12 @@ def fig_5_3(path, figdir, g):
         slice_balls(ax, s_["x"], s_["rad"], g, 0, [(side, "0.65" if s_ is a else "0.9"),
                                                    (~side, "0.85" if s_ is a else "0.97")], edge="0.6")
         ax.plot(np.array([-1, 1]) * jt["radius"] * t[0] * 1e3, np.array([-1, 1]) * jt["radius"] * t[2] * 1e3,
-                color="tab:blue", lw=2, label=f"joint (radius {jt['radius'] * 1e3:.2f} mm)")
+                color=plots.PALETTE["blue"], lw=2, label=f"joint (radius {jt['radius'] * 1e3:.2f} mm)")
         ax.set_title(title, fontsize=10)
     draw_cracks(axs[1], c, 0)
     axs[1].legend(fontsize=8, loc="lower left")
     axs[0].set_ylabel("z [mm]")
-    fig.suptitle(f"Fig 5.3: circular smooth joint at {90 - jt['dip']:g} deg to the axis, mu_j {jt['mu']:g} "
+    fig.suptitle(f"Circular smooth joint at {90 - jt['dip']:g}$^\\circ$ to the axis, $\\mu_j$ = {jt['mu']:g} "
                  f"\n(thesis: radius {monitor_joint():g} mm in a {S.THESIS_RADIUS_51 * 1e3:g} mm-radius sample; here "
                  f"{monitor_joint():g} mm x r_specimen / {S.THESIS_RADIUS_51 * 1e3:g} mm)", fontsize=10)
     fig.savefig(figdir / "fig_5_3_joint_sample.png", dpi=150)
@@ -742,9 +745,9 @@ def fig_5_6(path, figdir, g):
     weak = d <= rs  # ball centre inside the unbonded region
     fig, axs = plt.subplots(1, 2, figsize=(8, 7.5), constrained_layout=True, sharey=True)
     for ax, i in zip(axs, (0, 1)):
-        slice_balls(ax, x, rad, g, i, [(~weak, "0.8"), (weak, "tab:red")])
+        slice_balls(ax, x, rad, g, i, [(~weak, "0.8"), (weak, plots.PALETTE["vermillion"])])
     axs[0].set_ylabel("z [mm]")
-    fig.suptitle(f"Fig 5.6: sample S{S.SEEDS[0]}w, balls in the unbonded region in red ({weak.sum()} of {len(rad)}; "
+    fig.suptitle(f"Sample S{S.SEEDS[0]}w, balls in the unbonded region in red ({weak.sum()} of {len(rad)}; "
                  f"{int(np.sum(nb == 0))} balls have no bond)\nweak disc at {S.WEAK_DIP_DEG:g} deg to the axis, radius "
                  f"{S.WEAK_RADIUS_FRACTION:g} x specimen radius, {S.WEAK_THICKNESS * 1e3:g} mm thick", fontsize=9)
     fig.savefig(figdir / "fig_5_6_weak_sample.png", dpi=150)
@@ -766,8 +769,8 @@ def fig_5_7(R, figdir):
         ax.set_title(title, fontsize=10)
         ax.legend(fontsize=7, ncol=2)
         ax.set_xlim(left=0)
-    axs[0].set_ylabel(f"axial stress sigma_1 [MPa] (sigma_3 = {S.SIGMA3_52 / 1e6:g} MPa)")
-    fig.suptitle("Fig 5.7: stress-strain curves")
+    axs[0].set_ylabel(f"axial stress $\\sigma_1$ [MPa] ($\\sigma_3$ = {S.SIGMA3_52 / 1e6:g} MPa)")
+    fig.suptitle("Stress-strain curves")
     fig.savefig(figdir / "fig_5_7_stress_strain.png", dpi=150)
     plt.close(fig)
 
@@ -784,7 +787,7 @@ def fig_5_8(R, figdir):
     axs[1].set_ylabel("Cumulative number of events")
     axs[1].set_title(f"seed {S.DEFAULT_SEED} at three dampings", fontsize=10)
     axs[1].legend()
-    fig.suptitle("Fig 5.8: events against time")
+    fig.suptitle("Events against time")
     fig.savefig(figdir / "fig_5_8_events_time.png", dpi=150)
     plt.close(fig)
 
@@ -798,8 +801,8 @@ def fig_5_9(r, tag, label, g, figdir):
         idx = order[w]
         plots.event_locations_plot(r.ev["location"][idx], radius=g["radius"], height=g["height"], axes=axs[i], s=8)
         t = r.ev["t_start"][idx] * 1e3
-        axs[i][0].set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)\nmap view", fontsize=9, color="tab:red")
-    fig.suptitle(f"Fig 5.9{tag}: event locations of {label} in {N_WINDOWS} windows of equal event counts")
+        axs[i][0].set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)\nmap view", fontsize=9, color=plots.PALETTE["vermillion"])
+    fig.suptitle(f"Event locations of {label} in {N_WINDOWS} windows of equal event counts")
     fig.savefig(figdir / f"fig_5_9{tag}_locations_{label}.png", dpi=110)
     plt.close(fig)
 
@@ -814,8 +817,8 @@ def fig_5_12(r, label, figdir):
         idx = order[w]
         plots.hudson_plot(r.ev["tensor"][idx], ax=ax, s=10)
         t = r.ev["t_start"][idx] * 1e3
-        ax.set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)", color="tab:red", fontsize=10)
-    fig.suptitle(f"Fig 5.12: source types of {label} on Hudson plots, {N_WINDOWS} windows of equal event counts")
+        ax.set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)", color=plots.PALETTE["vermillion"], fontsize=10)
+    fig.suptitle(f"Source types of {label} on Hudson plots, {N_WINDOWS} windows of equal event counts")
     fig.savefig(figdir / f"fig_5_12_hudson_{label}.png", dpi=120)
     plt.close(fig)
 
@@ -828,15 +831,15 @@ def fig_5_10(R, figdir):
             plots.frequency_magnitude_plot(r.mw, fit=None, ax=axs[0], color=SEED_COLOURS[s], incremental=False)
             axs[0].lines[-1].set_marker(mk)
             axs[0].lines[-1].set_label(f"S{s}{w}")
-    for q, c in Q_COLOURS.items():
-        plots.frequency_magnitude_plot(R[f"s52_{q}"].mw, fit=None, ax=axs[1], color=c, incremental=False)
-        axs[1].lines[-1].set_label(q)
+    for k, (q, c) in enumerate(Q_COLOURS.items()):  # with each run's least-squares fit over the b-value range
+        plots.frequency_magnitude_plot(R[f"s52_{q}"].mw, fit="lsq", m_range=B_RANGE, ax=axs[1], color=c,
+                                       incremental=False, label=q, shade=k == 0)
+    axs[0].axvspan(*B_RANGE, fc="0.93", ec="0.8", zorder=0, lw=0.8)
     for ax in axs:
-        ax.axvspan(*B_RANGE, fc="0.93", ec="0.8", zorder=0, lw=0.8)
         ax.legend(fontsize=7, ncol=2, frameon=False)
     axs[0].set_title("10 runs (circles intact, triangles weak); shaded: b-value range", fontsize=10)
     axs[1].set_title(f"seed {S.DEFAULT_SEED} at three dampings", fontsize=10)
-    fig.suptitle("Fig 5.10: frequency-magnitude distributions (cumulative)")
+    fig.suptitle("Frequency-magnitude distributions (cumulative)")
     fig.savefig(figdir / "fig_5_10_frequency_magnitude.png", dpi=150)
     plt.close(fig)
 
@@ -863,7 +866,7 @@ def fig_5_11(R, figdir):
     ax.patch.set_visible(False)
     ax.set_xlabel("time [ms] (window mean)")
     ax.set_ylabel(f"b (LSQ, Mw {B_RANGE[0]} to {B_RANGE[1]})")
-    ax.set_title("Fig 5.11: temporal b-value, windows of max(50, N/5) events with 50 % overlap", fontsize=10)
+    ax.set_title("Temporal b-value, windows of max(50, N/5) events with 50 % overlap", fontsize=10)
     ax.legend(fontsize=7, ncol=2, loc="upper left")
     fig.savefig(figdir / "fig_5_11_temporal_b.png", dpi=150)
     plt.close(fig)
@@ -1159,6 +1162,7 @@ def readme(size, rundir, figdir, out, files, inputs):
 
 
 def main(size, rundir, figdir):
+    plots.use_style()
     rundir, figdir = pathlib.Path(rundir), pathlib.Path(figdir)
     figdir.mkdir(parents=True, exist_ok=True)
     out = {}

@@ -13,7 +13,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from bpm_analysis import mohr, runs, shear  # noqa: E402
+from bpm_analysis import mohr, plots, runs, shear  # noqa: E402
 from bpm_analysis.tables import rel, write_table  # noqa: E402
 
 from experiments.ch5 import scenes as ch5  # noqa: E402
@@ -23,13 +23,13 @@ from experiments.common import report  # noqa: E402
 from experiments.common.compression import Compression  # noqa: E402
 
 NUMBERS = report.numbers("ch6")
-JOINTS = {"cut": "bonds crossing the plane removed (thesis Fig 6.3, 6.6a)",
-          "slab": f"{SLAB_THICKNESS * 1e3:g} mm unbonded slab (thesis Fig 6.5, 6.6b)",
-          "smooth": f"smooth joint, mu_j = {SMOOTH_MU:g} (not in the thesis)"}
+JOINTS = {"cut": "bonds crossing the plane removed",
+          "slab": f"{SLAB_THICKNESS * 1e3:g} mm unbonded slab",
+          "smooth": f"smooth joint, μ_j = {SMOOTH_MU:g} (not in the thesis)"}
 THESIS_FIT = {"cut": (NUMBERS["shear_thin_mu_s"], NUMBERS["shear_thin_S0"] * 1e6),
               "slab": (NUMBERS["shear_thick_mu_s"], NUMBERS["shear_thick_S0"] * 1e6),
               "smooth": (SMOOTH_MU, 0.0)}
-COLOURS = {"cut": "tab:red", "slab": "tab:blue", "smooth": "tab:green"}
+COLOURS = {"cut": plots.PALETTE["vermillion"], "slab": plots.PALETTE["blue"], "smooth": plots.PALETTE["green"]}
 
 
 def results(h5, size):
@@ -141,7 +141,7 @@ def fig_curves(res, kind, stem, title, figdir):
         ax.plot(100 * c.wall_strain, c.shear_stress / 1e6, color=COLOURS[kind], lw=1)
         ax.axhline(r.plateau / 1e6, color="0.5", ls=":", lw=0.8)
         ax.plot(100 * r.peak_strain, r.peak / 1e6, "k.", ms=5)
-        ax.set_title(f"{letter}) sigma_n {s:g} MPa: {r.kind}", fontsize=9)
+        ax.set_title(f"{letter}) $\\sigma_n$ = {s:g} MPa: {r.kind}", fontsize=9)
         ax.set_ylim(bottom=0)
         ax2 = ax.twinx()
         ax2.plot(100 * c.wall_strain, c.dilation * 1e6, color="0.6", lw=0.8)
@@ -172,12 +172,12 @@ def fig_6_6(res, fits, figdir):
         c = COLOURS[kind]
         ax.plot(sn, pk, "o", color=c, label="peak")
         ax.plot(x, peak.S0 / 1e6 + peak.mu * x, "-", color=c, lw=1,
-                label=f"mu_s {peak.mu:.2f}, S0 {peak.S0 / 1e6:.2f} MPa")
+                label=f"$\\mu_s$ = {peak.mu:.2f}, $S_0$ = {peak.S0 / 1e6:.2f} MPa")
         ax.plot(sn, pl, "o", mfc="none", color=c, label="plateau")
-        ax.plot(x, dyn.S0 / 1e6 + dyn.mu * x, ":", color=c, lw=1, label=f"mu_d {dyn.mu:.2f}, S0 {dyn.S0 / 1e6:.2f} MPa")
+        ax.plot(x, dyn.S0 / 1e6 + dyn.mu * x, ":", color=c, lw=1, label=f"$\\mu_d$ = {dyn.mu:.2f}, $S_0$ = {dyn.S0 / 1e6:.2f} MPa")
         mu_t, S0_t = THESIS_FIT[kind]
         ax.plot(x, S0_t / 1e6 + mu_t * x, "k--", lw=1,
-                label=("input" if kind == "smooth" else "thesis") + f": mu {mu_t:g}, S0 {S0_t / 1e6:g} MPa")
+                label=("input" if kind == "smooth" else "thesis") + f": $\\mu$ = {mu_t:g}, $S_0$ = {S0_t / 1e6:g} MPa")
         ax.set_title(f"{letter}) {JOINTS[kind]}", fontsize=9)
         ax.set_xlabel("normal stress [MPa]")
         ax.legend(fontsize=7, loc="upper left")
@@ -207,11 +207,11 @@ def fig_joint_zone(h5, g, figdir):
     keep = np.abs(x[:, 1]) < g["W"] / 6
     sc = ax.scatter(1e3 * x[keep, 0], 1e3 * x[keep, 2], s=(radius[keep] / radius.max() * 9) ** 2,
                     c=-1e6 * u[keep, 0], cmap="viridis", edgecolors="none")
-    ax.axhspan(-0.5e3 * SLAB_THICKNESS, 0.5e3 * SLAB_THICKNESS, color="tab:red", alpha=0.12, lw=0)
+    ax.axhspan(-0.5e3 * SLAB_THICKNESS, 0.5e3 * SLAB_THICKNESS, color=plots.PALETTE["vermillion"], alpha=0.12, lw=0)
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm] (the panel pushes toward -x)")
     ax.set_ylabel("z [mm]")
-    ax.set_title(f"a) slab joint, sigma_n {SNAPSHOT_STRESS_MPA:g} MPa, at the end: slice |y| < W/6 "
+    ax.set_title(f"a) slab joint, $\\sigma_n$ = {SNAPSHOT_STRESS_MPA:g} MPa, at the end: slice |y| < W/6 "
                  "(red: the unbonded slab)", fontsize=9)
     fig.colorbar(sc, ax=ax, label="displacement along the shear [um]", shrink=0.8)
     edges = np.linspace(-g["H"] / 2, g["H"] / 2, 25)
@@ -220,10 +220,10 @@ def fig_joint_zone(h5, g, figdir):
         which = np.digitize(x[:, 2], edges) - 1
         prof = [np.mean(-u[which == k, 0]) if np.any(which == k) else np.nan for k in range(len(mid))]
         bx.plot(1e6 * np.array(prof), 1e3 * mid, "o-", ms=3, color=COLOURS[kind], label=kind)
-    bx.axhspan(-0.5e3 * SLAB_THICKNESS, 0.5e3 * SLAB_THICKNESS, color="tab:red", alpha=0.12, lw=0)
+    bx.axhspan(-0.5e3 * SLAB_THICKNESS, 0.5e3 * SLAB_THICKNESS, color=plots.PALETTE["vermillion"], alpha=0.12, lw=0)
     bx.set_xlabel("mean displacement along the shear [um]")
     bx.set_ylabel("z [mm]")
-    bx.set_title(f"b) profile across the joint, sigma_n {SNAPSHOT_STRESS_MPA:g} MPa", fontsize=9)
+    bx.set_title(f"b) profile across the joint, $\\sigma_n$ = {SNAPSHOT_STRESS_MPA:g} MPa", fontsize=9)
     bx.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(figdir / "fig_6_4_joint_zone.png", dpi=130)
@@ -285,14 +285,14 @@ def fig_6_7(tests, intact, E_m, figdir):
     ref = report.read_ref("ch6", "table_6_1.csv")
     fig, (ax, rx, bx) = plt.subplots(1, 3, figsize=(15, 4))
     b = np.linspace(0, 90, 181)
-    rx.plot(b, 100 * theory_E(b, 1.0), "b-", label="eq 2.27")
+    rx.plot(b, 100 * theory_E(b, 1.0), "-", color=plots.PALETTE["blue"], label="eq 2.27")
     rx.plot([float(r["beta_deg"]) for r in ref], [100 * float(r["E_GPa"]) / NUMBERS["theory_E_m"] for r in ref], "s",
-            color="tab:green", label="thesis, E / 39.0 GPa")
-    ax.plot(b, theory_E(b, E_m) / 1e9, "b-", label=f"eq 2.27, E_m {E_m / 1e9:.2f} GPa (ours)")
-    ax.plot(b, theory_E(b, NUMBERS["theory_E_m"] * 1e9) / 1e9, "b:", label="eq 2.27, E_m 39.0 GPa (thesis)")
-    ax.plot([float(r["beta_deg"]) for r in ref], [float(r["E_GPa"]) for r in ref], "s", color="tab:green",
+            color=plots.PALETTE["orange"], label="thesis, E / 39.0 GPa")
+    ax.plot(b, theory_E(b, E_m) / 1e9, "-", color=plots.PALETTE["blue"], label=f"eq 2.27, $E_m$ = {E_m / 1e9:.2f} GPa (ours)")
+    ax.plot(b, theory_E(b, NUMBERS["theory_E_m"] * 1e9) / 1e9, ":", color=plots.PALETTE["blue"], label="eq 2.27, $E_m$ = 39.0 GPa (thesis)")
+    ax.plot([float(r["beta_deg"]) for r in ref], [float(r["E_GPa"]) for r in ref], "s", color=plots.PALETTE["orange"],
             label="thesis (Table 6.1)")
-    bx.plot([float(r["beta_deg"]) for r in ref], [float(r["C0_MPa"]) for r in ref], "s", color="tab:green",
+    bx.plot([float(r["beta_deg"]) for r in ref], [float(r["C0_MPa"]) for r in ref], "s", color=plots.PALETTE["orange"],
             label="thesis (Table 6.1)")
     betas = sorted(tests)
     for k in range(len(tests[betas[0]])):
@@ -303,19 +303,19 @@ def fig_6_7(tests, intact, E_m, figdir):
     for k in range(len(intact)):
         rx.plot(betas, [ratios[x][k] for x in betas], ".", color="0.5", label="each packing" if k == 0 else None)
     rx.errorbar(betas, [ratios[x].mean() for x in betas], [ratios[x].std(ddof=1) for x in betas], fmt="o-", color="k",
-                capsize=3, label="mean +- sd (ours)")
+                capsize=3, label="mean ± sd (ours)")
     rx.set_ylabel("E / E of the same packing intact [%]")
     rx.set_title("b) E over the intact E, packing by packing", fontsize=9)
     ax.errorbar(betas, [np.mean([r.E for r in tests[x]]) / 1e9 for x in betas],
                 [np.std([r.E for r in tests[x]], ddof=1) / 1e9 for x in betas], fmt="o-", color="k", capsize=3,
-                label="mean +- sd (ours)")
+                label="mean ± sd (ours)")
     bx.errorbar(betas, [np.mean([r.peak_stress for r in tests[x]]) / 1e6 for x in betas],
                 [np.std([r.peak_stress for r in tests[x]], ddof=1) / 1e6 for x in betas], fmt="o-", color="k", capsize=3,
-                label="mean +- sd (ours)")
+                label="mean ± sd (ours)")
     ax.set_ylabel("Young's modulus [GPa]")
     bx.set_ylabel("UCS [MPa]")
     for a, where in ((ax, "upper right"), (rx, "lower left"), (bx, "lower left")):
-        a.set_xlabel("beta, axis to joint normal [deg]")
+        a.set_xlabel(r"$\beta$, axis to joint normal [$^\circ$]")
         a.set_xticks(range(0, 91, 15))
         a.legend(fontsize=7, loc=where)
     ax.set_title("a) E against the joint's angle", fontsize=9)
@@ -397,6 +397,7 @@ def block_line(size, gen, g):
 
 
 def main(size, rundir, figdir):
+    plots.use_style()
     rundir, figdir = pathlib.Path(rundir), pathlib.Path(figdir)
     figdir.mkdir(parents=True, exist_ok=True)
     g = SIZES[size]
@@ -406,8 +407,8 @@ def main(size, rundir, figdir):
     fits = coulomb(res, figdir)
     qs = quasi_static(h5, size, figdir)
     th = thickness(h5, size, res, figdir)
-    fig_curves(res, "cut", "fig_6_3_cut", "Fig 6.3: shear stress against wall strain, " + JOINTS["cut"], figdir)
-    fig_curves(res, "slab", "fig_6_5_slab", "Fig 6.5: shear stress against wall strain, " + JOINTS["slab"], figdir)
+    fig_curves(res, "cut", "fig_6_3_cut", "Shear stress against wall strain, " + JOINTS["cut"], figdir)
+    fig_curves(res, "slab", "fig_6_5_slab", "Shear stress against wall strain, " + JOINTS["slab"], figdir)
     fig_curves(res, "smooth", "fig_smooth_joint", "Shear stress against wall strain, " + JOINTS["smooth"], figdir)
     fig_6_6(res, fits, figdir)
     fig_joint_zone(h5, g, figdir)

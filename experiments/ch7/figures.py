@@ -30,7 +30,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from bpm_analysis import seismo  # noqa: E402
+from bpm_analysis import plots, seismo  # noqa: E402
 from bpm_analysis.tables import rel, write_table  # noqa: E402
 
 from experiments.ch5 import scenes as ch5  # noqa: E402
@@ -44,7 +44,7 @@ PICKERS = ["peak", "sta_lta", "aic", "xcorr"]
 THESIS_SPEED = {"P": (NUMBERS["measured_V_P_mean"], NUMBERS["measured_V_P_sd"], NUMBERS["theory_V_P"]),
                 "S": (NUMBERS["measured_V_S_mean"], NUMBERS["measured_V_S_sd"], NUMBERS["theory_V_S"])}
 NOISE = 1e-3
-COLOURS = {"free": "0.55", "quiet": "tab:blue"}
+COLOURS = {"free": "0.55", "quiet": plots.PALETTE["blue"]}
 
 
 class Waves:
@@ -208,7 +208,7 @@ def fig_source_receiver(data, figdir):
     styles = {"peak": ":", "sta_lta": "--", "aic": "-.", "xcorr": "-"}
     for name in PICKERS:
         ref = T0 if name in ("sta_lta", "aic") else T0 + 0.25 / KINDS["p"][1]  # onset, or the source's peak
-        axs[1].axvline(1e6 * (ref + p[name][0]), color="tab:red", ls=styles[name], lw=1, label=f"{name} pick (quiet)")
+        axs[1].axvline(1e6 * (ref + p[name][0]), color=plots.PALETTE["vermillion"], ls=styles[name], lw=1, label=f"{name} pick (quiet)")
     axs[1].set_xlabel("time [$\\mu$s]")
     axs[1].set_ylabel("receiver $v_z$ [m/s]")
     axs[1].set_title(f"Receiver 1 on the axis, {1e3 * d[0]:.2f} mm from the source (run minus its reference run)")
@@ -232,7 +232,7 @@ def fig_record_sections(data, vp, vs, figdir):
                 ax.plot(1e6 * w.time, 1e3 * d[k] + scale * w.v[n][:, c], color=COLOURS[b], lw=0.9,
                         label=f"{b} faces" if k == 0 else None)
         dd = np.linspace(0, d[-1] * 1.05, 10)
-        ax.plot(1e6 * (T0 + 0.25 / f + dd / v_theory), 1e3 * dd, color="tab:red", ls="--", lw=1,
+        ax.plot(1e6 * (T0 + 0.25 / f + dd / v_theory), 1e3 * dd, color=plots.PALETTE["vermillion"], ls="--", lw=1,
                 label=f"source peak + d / {v_theory:.0f} m/s (eqs 2.33-2.34)")
         ax.set_xlabel("time [$\\mu$s]")
         ax.set_title(f"{label} waves, {f / 1e6:g} MHz, component along the source")
@@ -263,7 +263,7 @@ def fig_radiation(rad, figdir):
     for b, (_, rows) in rad.items():
         a = np.radians([r["phi"] for r in rows])
         amp = np.array([r["normalised"] for r in rows])
-        pol.scatter(a, np.abs(amp), c=["tab:red" if x > 0 else "tab:blue" for x in amp],
+        pol.scatter(a, np.abs(amp), c=[plots.PALETTE["vermillion"] if x > 0 else plots.PALETTE["blue"] for x in amp],
                     marker="o" if b == "quiet" else "s", s=30, alpha=0.9 if b == "quiet" else 0.5,
                     label=f"{b} faces (red +, blue -)")
     pol.set_theta_zero_location("N")
@@ -340,6 +340,7 @@ def readme(size, rundir, figdir, m, vp, vs, rows, refl, rad_summary, exported, t
 
 
 def main(size, rundir, figdir):
+    plots.use_style()
     rundir, figdir = pathlib.Path(rundir), pathlib.Path(figdir)
     figdir.mkdir(parents=True, exist_ok=True)
     m = scenes.medium(size, rundir)

@@ -17,7 +17,7 @@ import matplotlib.ticker
 import numpy as np
 import scipy.optimize
 import scipy.signal
-from bpm_analysis import moment_tensor, runs, seismo
+from bpm_analysis import moment_tensor, plots, runs, seismo
 from bpm_analysis.tables import write_table
 
 from experiments.ch7.scenes import SLOW, TRIAXIAL_RUNS, TRIAXIAL_TEST
@@ -85,8 +85,8 @@ def fig_seismograms(t, figdir):
     axs[1].plot(time, np.linalg.norm(r.velocity, axis=1), color="0.3", lw=0.5)
     axs[1].set_ylabel("|v| [m/s]")
     tw = axs[1].twinx()
-    tw.plot(1e3 * np.sort(t.cracks), np.arange(1, t.cracks.size + 1), color="tab:red")
-    tw.set_ylabel("cracks", color="tab:red")
+    tw.plot(1e3 * np.sort(t.cracks), np.arange(1, t.cracks.size + 1), color=plots.PALETTE["vermillion"])
+    tw.set_ylabel("cracks", color=plots.PALETTE["vermillion"])
     axs[1].set_xlabel("time [ms]")
     axs[1].set_title("Seismogram with the cumulative cracks")
     fig.tight_layout()
@@ -107,7 +107,7 @@ def fig_burst(t, figdir):
     lo, hi = t0 - 5e-6, t0 + 20e-6
     fig, axs = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
     c = np.sort(t.cracks)
-    axs[0].step(1e6 * c, np.arange(1, c.size + 1), where="post", color="tab:red")
+    axs[0].step(1e6 * c, np.arange(1, c.size + 1), where="post", color=plots.PALETTE["vermillion"])
     axs[0].set_ylim(np.searchsorted(c, lo), np.searchsorted(c, hi) + 1)
     axs[0].set_ylabel("cracks")
     axs[0].set_title(f"The largest burst: {n} cracks within 2 $\\mu$s")
@@ -136,7 +136,7 @@ def fig_array(t, figdir, radius, height):
     fig = plt.figure(figsize=(5, 6))
     ax = fig.add_subplot(projection="3d")
     x = np.array([r.position for r in t.rec.receivers]) * 1e3
-    ax.scatter(x[:, 0], x[:, 1], x[:, 2], color="tab:blue", s=20)
+    ax.scatter(x[:, 0], x[:, 1], x[:, 2], color=plots.PALETTE["blue"], s=20)
     phi = np.linspace(0, 2 * np.pi, 60)
     for z in (-0.5 * height, 0.5 * height):
         ax.plot(1e3 * radius * np.cos(phi), 1e3 * radius * np.sin(phi), 1e3 * z, color="0.5", lw=0.8)
@@ -155,7 +155,7 @@ def fig_slowing(tri, figdir):
         ts = t.events["t_start"]
         axs[0].plot(1e3 * t.t_hist, t.stress / 1e6, label=name)
         axs[1].eventplot([1e3 * ts[~iso], 1e3 * ts[iso]], lineoffsets=[2 * k, 2 * k + 0.8], linelengths=0.7,
-                         colors=["0.6", "tab:red"])
+                         colors=["0.6", plots.PALETTE["vermillion"]])
     axs[0].set_ylabel("axial stress [MPa]")
     axs[0].legend(fontsize=8)
     axs[1].set_yticks([2 * k + d for k in range(len(tri)) for d in (0, 0.8)],
@@ -219,7 +219,7 @@ def spectra(t, density, vs, figdir):
         if ex:
             fb, sb, o0, corner, dist = ex[1]
             axs[0].loglog(fb / 1e6, sb, color="0.3", label="displacement spectrum")
-            axs[0].loglog(fb / 1e6, brune(fb, o0, corner), color="tab:red",
+            axs[0].loglog(fb / 1e6, brune(fb, o0, corner), color=plots.PALETTE["vermillion"],
                           label=f"Brune: $f_c$ = {corner / 1e6:.2f} MHz")
             axs[0].set_xlabel("frequency [MHz]")
             axs[0].set_ylabel("|U(f)| [m s]")
@@ -228,7 +228,7 @@ def spectra(t, density, vs, figdir):
             axs[0].xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         hy = np.array([r[3] for r in rows])
         sp = np.array([r[4] for r in rows])
-        axs[1].loglog(hy, sp, "o", color="tab:blue")
+        axs[1].loglog(hy, sp, "o", color=plots.PALETTE["blue"])
         lim = [min(hy.min(), np.nanmin(sp)) / 2, max(hy.max(), np.nanmax(sp)) * 2]
         axs[1].loglog(lim, lim, color="k", lw=0.8, label="1:1")
         axs[1].set_xlabel("Hazzard-Young $M_0$ [N m]")

@@ -128,7 +128,7 @@ def commits_note(inputs):
     """README lines naming the solver commits of each table or figure built from runs of more than one
     (inputs: {output: [run files]}); none where each comes from one commit."""
     lines = []
-    for output, files in inputs.items():
+    for output, files in sorted(inputs.items()):  # in a fixed order, however the chapter gathered them
         by = {}
         for p in files:
             if p.exists():
