@@ -100,7 +100,7 @@ test-sanitize: export ASAN_OPTIONS := detect_leaks=1:abort_on_error=0
 test-sanitize: export UBSAN_OPTIONS := print_stacktrace=1
 test-sanitize: deps
 	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Release -DBPM_SANITIZE=ON >/dev/null
-	@cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	@cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target bpm bpm_tests
 	$(SANITIZE_BUILD)/tests/bpm_tests "~[slow]"
 	BUILD=$(SANITIZE_BUILD) $(PY) -m pytest -q -m "not slow" tests/python
 
