@@ -16,8 +16,11 @@ BLOCK = (SCENES / "block.toml.in").read_text()
 PACKING = (SCENES / "block_packing.toml.in").read_text().format(rmin=0.09e-3, rmax=0.15e-3)
 
 
-def write_scene(path, out, steps=500, balls=PACKING, output=""):
-    path.write_text(BLOCK.format(steps=steps, out=out, balls=balls, output=output, damping=0.7))
+def write_scene(path, out, steps=500, balls=PACKING, output="", platen_speed=0.05):
+    """The test block scene at `path`, its top platen moving down at `platen_speed` [m/s] (as
+    tests/solver/helpers.hpp block_scene)."""
+    text = BLOCK.format(steps=steps, out=out, balls=balls, output=output, damping=0.7)
+    path.write_text(text.replace("velocity = [0.0, 0.0, -0.05]", f"velocity = [0.0, 0.0, {-platen_speed!r}]"))
     return path
 
 

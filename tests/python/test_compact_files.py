@@ -15,10 +15,9 @@ from bpm_run import differences, write_scene
 def monitored_run(bpm, folder, threads):
     """The monitors scene (energy ledger, acoustic emission), fast platen, snapshots every 500 steps."""
     folder.mkdir()
-    scene = write_scene(folder / "s.toml", "run.h5", steps=2000,
+    scene = write_scene(folder / "s.toml", "run.h5", steps=2000, platen_speed=0.5,
                         output="flush_seconds = 0.05\nsnapshot_interval = 500\n[monitors]\nenergy = true\n"
                                "[monitors.acoustic_emission]\nshear_wave_speed = 2660.0\np_wave_speed = 4500.0")
-    scene.write_text(scene.read_text().replace("velocity = [0.0, 0.0, -0.05]", "velocity = [0.0, 0.0, -0.5]"))
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     r = subprocess.run([str(bpm), "run", "s.toml"], cwd=folder, capture_output=True, text=True, env=env)
     assert r.returncode == 0, r.stderr

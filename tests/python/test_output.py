@@ -196,10 +196,9 @@ def test_example_scenes_are_valid(bpm):
 
 def test_monitors_write_energy_history_and_event_catalogue(bpm, tmp_path):
     out = tmp_path / "m.h5"
-    scene = write_scene(tmp_path / "m.toml", out, steps=6000,
+    scene = write_scene(tmp_path / "m.toml", out, steps=6000, platen_speed=0.5,
                         output="[monitors]\nenergy = true\n[monitors.acoustic_emission]\nshear_wave_speed = 2660.0\n"
                                "p_wave_speed = 4500.0")
-    scene.write_text(scene.read_text().replace("velocity = [0.0, 0.0, -0.05]", "velocity = [0.0, 0.0, -0.5]"))
     r = run(bpm, scene)
     assert r.returncode == 0, r.stderr
     with h5py.File(out, "r") as f:

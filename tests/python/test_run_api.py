@@ -15,10 +15,9 @@ def crushed(bpm, tmp_path_factory):
     """The test block crushed fast with the energy ledger, acoustic emission, a group history and snapshots."""
     folder = tmp_path_factory.mktemp("api")
     out = folder / "m.h5"
-    scene = write_scene(folder / "m.toml", out, steps=6000,
+    scene = write_scene(folder / "m.toml", out, steps=6000, platen_speed=0.5,
                         output='snapshot_interval = 3000\nhistory_groups = ["top_layer"]\n'
                                "[monitors]\nenergy = true\n[monitors.acoustic_emission]\nshear_wave_speed = 2660.0\n")
-    scene.write_text(scene.read_text().replace("velocity = [0.0, 0.0, -0.05]", "velocity = [0.0, 0.0, -0.5]"))
     r = run(bpm, scene)
     assert r.returncode == 0, r.stderr
     return out
