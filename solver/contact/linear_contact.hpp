@@ -13,6 +13,7 @@ struct LinearContactResult {
   double Fn;      ///< normal force, compression positive [N]
   bool slipped;   ///< Coulomb limit reached this step
   double slip_work;  ///< frictional work of this step, <F_s>.(F_s* - F_s)/K_s [J]
+  double slip;       ///< slip distance of this step, |F_s* - F_s|/K_s [m]
 };
 
 /// Update the stored shear force Fs (on B) of an existing or new contact; returns F_n.
@@ -30,11 +31,12 @@ struct LinearContactResult {
   r.slipped = t2 > limit * limit;
   if (!r.slipped) {
     Fs = trial;
-    r.slip_work = 0.0;
+    r.slip_work = r.slip = 0.0;
   } else {
     Fs = (t2 > 0.0 && limit > 0.0) ? Vec3(trial * (limit / std::sqrt(t2))) : Vec3::Zero();
     // physics.md section 12: E_mu += <F_s> . (F_s* - F_s)/K_s
     r.slip_work = Ks > 0.0 ? 0.5 * (F_old + Fs).dot(trial - Fs) / Ks : 0.0;
+    r.slip = Ks > 0.0 ? (trial - Fs).norm() / Ks : 0.0;
   }
   return r;
 }

@@ -49,6 +49,7 @@ inline bool joint_in_range(double d, double Ra, double Rb) { return d - Ra - Rb 
 struct SmoothJointStep {
   double slip_work = 0.0;  ///< <F_s>.(F_s* - F_s)/(k_s A), less the strain energy the dilation stores [J]
   double lost = 0.0;       ///< shear strain energy of an unbonded contact as it opens [J]
+  double slip = 0.0;       ///< slip distance along the joint, (|F_s*| - mu F_n)/(k_s A) [m]
   bool broke = false;      ///< the joint bond broke this step
   CrackMode mode = CrackMode::Tension;
   double sigma = 0.0, tau = 0.0;  ///< tensile and shear stress at the break [Pa]
@@ -115,6 +116,7 @@ struct JointContact {
       return r;
     }
     Fs = trial * (limit / t);
+    r.slip = (t - limit) / ksA;
     r.slip_work = 0.5 * (F_old + Fs).dot(trial - Fs) / ksA;  // physics.md 12, as the linear contact
     if (j.dilation > 0.0) {
       const double dUn = std::tan(j.dilation) * (t - limit) / ksA;

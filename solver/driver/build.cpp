@@ -120,6 +120,18 @@ PackingReport build_simulation(const Scene& scene, Simulation& sim, const Genesi
   sim.prepare();
   sim.energy = EnergyLedger{};
   sim.energy.on = scene.energy;  // the ledger covers the run, not genesis
+  if (scene.joint_zone) {
+    sim.energy.zone.on = true;
+    sim.energy.zone.region = *scene.joint_zone;
+    const bool any = std::any_of(sim.pairs.begin(), sim.pairs.end(), [&](const Pair& p) {
+      const Vec3 l = sim.balls.x[p.b] - sim.balls.x[p.a];
+      const double d = l.norm(), Ra = sim.balls.R[p.a];
+      const Vec3 xc = sim.balls.x[p.a] + (d > 0.0 ? (Ra - 0.5 * (Ra + sim.balls.R[p.b] - d)) / d : 0.0) * l;
+      return sim.energy.zone.region.contains(sim.balls.x[p.a], sim.balls.x[p.b], xc);
+    });
+    if (!any)
+      throw InputError("scene error: monitors.joint_zone misses the sample: no pair of neighbouring balls lies in it");
+  }
   if (scene.ae_shear_wave_speed > 0.0 && b.size() > 0) {
     double rmean = 0.0;
     for (double r : b.R) rmean += r / static_cast<double>(b.size());

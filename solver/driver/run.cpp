@@ -29,19 +29,21 @@ namespace bpm {
 
 namespace {
 
-// Checkpoint formats, newest first: version 6 holds the state with receivers, sources and the quiet
-// boundary (state layout 2) and ends with a checksum of all that precedes it; version 5 is the older
-// state (layout 1) with the checksum, version 4 the same without it. Genesis checkpoints: version 3,
-// 2 and 1 likewise. All are read.
+// Checkpoint formats, newest first: version 7 holds the state with the joint zone's sums (state layout 3)
+// and ends with a checksum of all that precedes it; version 6 the state with receivers, sources and the
+// quiet boundary (layout 2); version 5 the older state (layout 1) with the checksum, version 4 the same
+// without it. Genesis checkpoints: version 4, 3, 2 and 1 likewise. All are read.
 struct CheckpointFormat {
   char magic[8];
   bool summed;
   int layout;  ///< Simulation::load_state's layout
 };
-constexpr CheckpointFormat kFormats[] = {{{'B', 'P', 'M', 'C', 'K', 'P', 'T', '6'}, true, 2},
+constexpr CheckpointFormat kFormats[] = {{{'B', 'P', 'M', 'C', 'K', 'P', 'T', '7'}, true, 3},
+                                         {{'B', 'P', 'M', 'C', 'K', 'P', 'T', '6'}, true, 2},
                                          {{'B', 'P', 'M', 'C', 'K', 'P', 'T', '5'}, true, 1},
                                          {{'B', 'P', 'M', 'C', 'K', 'P', 'T', '4'}, false, 1}};
-constexpr CheckpointFormat kGenesisFormats[] = {{{'B', 'P', 'M', 'G', 'E', 'N', 'C', '3'}, true, 2},
+constexpr CheckpointFormat kGenesisFormats[] = {{{'B', 'P', 'M', 'G', 'E', 'N', 'C', '4'}, true, 3},
+                                                {{'B', 'P', 'M', 'G', 'E', 'N', 'C', '3'}, true, 2},
                                                 {{'B', 'P', 'M', 'G', 'E', 'N', 'C', '2'}, true, 1},
                                                 {{'B', 'P', 'M', 'G', 'E', 'N', 'C', '1'}, false, 1}};
 
@@ -345,6 +347,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
     sim.joints = scene.joints;
     sim.contact = scene.contact, sim.bond = scene.bond, sim.damping = scene.damping;
     sim.gravity = scene.gravity, sim.timestep = scene.timestep;
+    if (scene.joint_zone) sim.energy.zone.on = true, sim.energy.zone.region = *scene.joint_zone;  // its sums: the checkpoint's
     const OutputCounters c = load_checkpoint(ckpt, hash, sim, stops, wall);
     out.reopen(scene.output.file, scene, sim, c.history_rows, c.crack_rows, c.event_rows, c.snapshots);
     result.resumed = true;

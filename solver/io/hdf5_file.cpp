@@ -253,6 +253,10 @@ void OutputFile::define_channels(const Scene& scene, Simulation& sim) {
                           "bond_break", "lost_contact", "residual"})
       h(std::string("energy/") + e);
     if (sim.quiet.on()) h("energy/quiet_boundary");
+    if (sim.energy.zone.on) {
+      for (const char* z : {"friction", "slip", "rolling"}) h(std::string("energy/joint_zone/") + z);
+      h("energy/joint_zone/contacts", 1, true), h("energy/joint_zone/slipping", 1, true);
+    }
   }
   group_bits_.clear();
   for (const std::string& g : scene.output.history_groups) {
@@ -385,6 +389,10 @@ void OutputFile::history_row(const Simulation& sim) {
     put(e.boundary), put(e.body), put(e.kinetic), put(e.contact_strain), put(e.bond_strain), put(e.friction);
     put(e.damping), put(e.bond_break), put(e.lost_contact), put(e.residual());
     if (sim.quiet.on()) put(e.quiet);
+    if (e.zone.on) {
+      put(e.zone.friction), put(e.zone.slip), put(e.zone.rolling);
+      put(static_cast<double>(e.zone.contacts)), put(static_cast<double>(e.zone.slipping));
+    }
   }
   for (std::uint32_t bit : group_bits_) {  // mean position and distance from the z axis
     Vec3 mean = Vec3::Zero();

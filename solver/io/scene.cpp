@@ -41,6 +41,29 @@ void count_group(SceneTable& t, const char* key, const std::string& name, std::v
   names.push_back(name);
 }
 
+/// A region of ball pairs ([[bonds.exclude]], [monitors.joint_zone]): its shape and the keys of that shape.
+PairRegion read_pair_region(SceneTable& t) {
+  PairRegion e;
+  const std::string shape = t.string("shape", {"sphere", "box", "slab", "cut"});
+  if (shape == "sphere") {
+    e.kind = PairRegion::Kind::Sphere;
+    e.point = t.vec3("centre", "m");
+    e.radius = t.number("radius", Range::positive("m"));
+  } else if (shape == "box") {
+    e.kind = PairRegion::Kind::Box;
+    e.lo = t.vec3("lo", "m");
+    e.hi = t.vec3("hi", "m");
+  } else {
+    e.kind = shape == "slab" ? PairRegion::Kind::Slab : PairRegion::Kind::Cut;
+    e.point = t.vec3("point", "m");
+    e.normal = direction(t, "normal", Vec3::UnitZ());
+    if (shape == "slab") e.thickness = t.number("thickness", Range::positive("m"));
+    e.radius = t.number("radius", Range::non_negative("m"), 0.0);
+  }
+  t.finish();
+  return e;
+}
+
 void read_material(SceneTable& root, Scene& s) {
   SceneTable m = root.table("material");
   s.contact.density = m.number("density", Range::positive("kg/m^3"));
@@ -423,27 +446,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   if (auto b = root.optional_table("bonds")) {
     s.bonds_install = b->string("install", {"none", "touching"});
     s.bond_gap = b->number("gap", Range::non_negative("-"), 1e-6);
-    for (SceneTable t : b->tables("exclude")) {
-      BondExclusion e;
-      const std::string shape = t.string("shape", {"sphere", "box", "slab", "cut"});
-      if (shape == "sphere") {
-        e.kind = BondExclusion::Kind::Sphere;
-        e.point = t.vec3("centre", "m");
-        e.radius = t.number("radius", Range::positive("m"));
-      } else if (shape == "box") {
-        e.kind = BondExclusion::Kind::Box;
-        e.lo = t.vec3("lo", "m");
-        e.hi = t.vec3("hi", "m");
-      } else {
-        e.kind = shape == "slab" ? BondExclusion::Kind::Slab : BondExclusion::Kind::Cut;
-        e.point = t.vec3("point", "m");
-        e.normal = direction(t, "normal", Vec3::UnitZ());
-        if (shape == "slab") e.thickness = t.number("thickness", Range::positive("m"));
-        e.radius = t.number("radius", Range::non_negative("m"), 0.0);
-      }
-      t.finish();
-      s.bond_exclusions.push_back(e);
-    }
+    for (SceneTable t : b->tables("exclude")) s.bond_exclusions.push_back(read_pair_region(t));
     b->finish();
     if (s.bonds_install == "touching" && s.bond.Ec == 0.0)
       throw InputError("scene error: bonds.install = \"touching\" needs a [material.parallel_bond] table");
@@ -456,6 +459,10 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   read_waves(root, s, groups);
   if (auto m = root.optional_table("monitors")) {
     s.energy = m->boolean("energy", false);
+    if (auto z = m->optional_table("joint_zone")) {
+      if (!s.energy) m->fail("joint_zone", "needs energy = true: it splits the energy ledger's friction");
+      s.joint_zone = read_pair_region(*z);
+    }
     if (auto a = m->optional_table("acoustic_emission")) {
       s.ae_shear_wave_speed = a->number("shear_wave_speed", Range::positive("m/s"));
       s.ae_mw_constant = a->number("mw_constant", Range::closed(0.0, 20.0, "-"), 6.0);

@@ -3,6 +3,7 @@
 // anything runs (docs/scenes.md).
 #pragma once
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -102,7 +103,7 @@ struct Scene {
   BallSource balls;
   std::string bonds_install = "none";  ///< "none" | "touching"
   double bond_gap = 1e-6;              ///< relative gap tolerance for installing bonds
-  std::vector<BondExclusion> bond_exclusions;  ///< [[bonds.exclude]]: unbonded regions and cut planes
+  std::vector<PairRegion> bond_exclusions;  ///< [[bonds.exclude]]: unbonded regions and cut planes
   std::vector<SmoothJoint> joints;     ///< [[joints]]: smooth joints, installed after the bonds
   std::vector<Wall> walls;
   std::vector<GroupSpec> groups;
@@ -112,6 +113,7 @@ struct Scene {
   std::vector<SourceSpec> sources;
   std::vector<QuietSpec> quiet;
   bool energy = false;                 ///< [monitors] energy: the energy ledger
+  std::optional<PairRegion> joint_zone;  ///< [monitors.joint_zone]: the ledger's joint contacts
   double ae_shear_wave_speed = 0.0;    ///< [monitors.acoustic_emission]: V_S [m/s]; 0: off
   double ae_mw_constant = 6.0;
   double ae_p_wave_speed = 0.0;        ///< V_P [m/s]: measurement-sphere estimate; 0: off

@@ -16,9 +16,26 @@
 //   quiet boundary E_q  += v_mean . C v_mean dt of the absorbing dashpots (docs/physics.md 18.3)
 // Closure: residual = E_w + E_b + E_0 - (E_k + E_c + E_pb + E_mu + E_d + E_bb + E_lc + E_q), with E_0
 // the kinetic and strain energy present when the ledger started.
+// Joint zone ([monitors.joint_zone], thesis 6.3): the part of E_mu done at the touching contacts that lie
+// in a region (the joint's), and how those contacts move: slip distance |F_s* - F_s|/K_s summed at the
+// slipping ones, rolling R* |dtheta_t| summed at all of them, with R* = R_A R_B/(R_A + R_B) and dtheta_t
+// the relative rotation (w_B - w_A) dt less its part about the normal (Luding 2008's rolling velocity).
+// Friction does no work on rolling: a rolling contact moves without slip.
 #pragma once
+#include <cstdint>
+
+#include "core/pair_region.hpp"
 
 namespace bpm {
+
+struct JointZone {
+  bool on = false;
+  PairRegion region;
+  double friction = 0.0;  ///< E_mu of the zone's contacts [J]
+  double slip = 0.0;      ///< slip distance summed over its slipping contacts and steps [m]
+  double rolling = 0.0;   ///< rolling distance summed over its touching contacts and steps [m]
+  std::int64_t contacts = 0, slipping = 0;  ///< its touching and slipping contacts at the last step
+};
 
 struct EnergyLedger {
   bool on = false;
@@ -26,6 +43,7 @@ struct EnergyLedger {
   double boundary = 0.0, body = 0.0, friction = 0.0, damping = 0.0, bond_break = 0.0, lost_contact = 0.0, quiet = 0.0;
   double kinetic = 0.0, contact_strain = 0.0, bond_strain = 0.0;
   double initial = 0.0;
+  JointZone zone;
 
   double stored() const { return kinetic + contact_strain + bond_strain; }
   double dissipated() const { return friction + damping + bond_break + lost_contact + quiet; }

@@ -146,7 +146,7 @@ double Simulation::estimate_critical_dt() {
   return crit;
 }
 
-std::int64_t Simulation::install_bonds(double gap_ratio, const std::vector<BondExclusion>& exclusions,
+std::int64_t Simulation::install_bonds(double gap_ratio, const std::vector<PairRegion>& exclusions,
                                        std::vector<std::int64_t>* excluded) {
   if (neighbors.needs_rebuild(balls)) rebuild_list();
   if (excluded) excluded->assign(exclusions.size(), 0);
@@ -160,7 +160,7 @@ std::int64_t Simulation::install_bonds(double gap_ratio, const std::vector<BondE
     const Vec3 xc = balls.x[p.a] + (Ra - 0.5 * (Ra + Rb - d)) * (l / d);
     bool skip = false;
     for (std::size_t k = 0; k < exclusions.size(); ++k)
-      if (exclusions[k].excludes(balls.x[p.a], balls.x[p.b], xc)) {
+      if (exclusions[k].contains(balls.x[p.a], balls.x[p.b], xc)) {
         skip = true;
         if (excluded) ++(*excluded)[k];
       }
@@ -299,15 +299,29 @@ void Simulation::force_loop() {
   std::vector<std::pair<std::int64_t, Crack>> broken;
   // Energy sums per fixed block of pairs, added in block order: deterministic for any thread count.
   const bool ledger = energy.on;
+  const bool zone = ledger && energy.zone.on;
+  const PairRegion& zone_region = energy.zone.region;
   constexpr std::int64_t kPairBlock = 4096;
   const std::int64_t nblocks = (np + kPairBlock - 1) / kPairBlock;
-  std::vector<std::array<double, 4>> block_energy(ledger ? nblocks : 0, {0.0, 0.0, 0.0, 0.0});
+  // strain, bond strain, slip work, lost contact; the joint zone's slip work, slip, rolling, contacts, slipping
+  using BlockSums = std::array<double, 9>;
+  std::vector<BlockSums> block_energy(ledger ? nblocks : 0, BlockSums{});
 #pragma omp parallel reduction(+ : touching, intact) reduction(max : bad_pair) if (nblocks > 1)
   {
     std::vector<std::pair<std::int64_t, Crack>> mine;
 #pragma omp for schedule(static) nowait
     for (std::int64_t blk = 0; blk < nblocks; ++blk) {
      double e_strain = 0.0, e_bond = 0.0, e_slip = 0.0, e_lost = 0.0;
+     double z_work = 0.0, z_slip = 0.0, z_roll = 0.0, z_contacts = 0.0, z_slipping = 0.0;
+     // A touching contact in the joint zone: its slip work and slip, and its rolling R* |dtheta_t|
+     // (energy_ledger.hpp).
+     const auto in_zone = [&](Index a, Index b, const Vec3& xc, const Vec3& n, double work, double slip) {
+       if (!zone_region.contains(balls.x[a], balls.x[b], xc)) return;
+       Vec3 dtheta = (balls.w[b] - balls.w[a]) * dt_last;
+       dtheta -= dtheta.dot(n) * n;
+       z_work += work, z_slip += slip, z_contacts += 1.0, z_slipping += slip > 0.0;
+       z_roll += balls.R[a] * balls.R[b] / (balls.R[a] + balls.R[b]) * dtheta.norm();
+     };
      for (std::int64_t q = blk * kPairBlock; q < std::min(np, (blk + 1) * kPairBlock); ++q) {
       Pair& p = pairs[q];
       const Index a = p.a, b = p.b;
@@ -335,6 +349,7 @@ void Simulation::force_loop() {
           touching += p.touching;
           if (jc.Un > std::min(Ra, Rb)) bad_pair = std::max(bad_pair, q);
           if (ledger) e_strain += jc.strain_energy(), e_slip += r.slip_work, e_lost += r.lost;
+          if (zone && p.touching) in_zone(a, b, xc, jc.n, r.slip_work, r.slip);
           if (want_dt) {
             const double k = std::max(jc.kn, jc.ks) * jc.area();
             pair_ktr_[q] = k;
@@ -376,6 +391,7 @@ void Simulation::force_loop() {
         if (ledger) {
           e_slip += r.slip_work;
           e_strain += 0.5 * (r.Fn * r.Fn / Kn + (Ks > 0.0 ? p.Fs.squaredNorm() / Ks : 0.0));
+          if (zone) in_zone(a, b, k.xc, k.n, r.slip_work, r.slip);
         }
         p.touching = 1;
         ++touching;
@@ -421,7 +437,7 @@ void Simulation::force_loop() {
       pair_moment_a_[q] = -(k.xc - xa).cross(F) - Mbar;  // physics.md 2.6 (corrects eq 3.6)
       pair_moment_b_[q] = (k.xc - xb).cross(F) + Mbar;
      }
-     if (ledger) block_energy[blk] = {e_strain, e_bond, e_slip, e_lost};
+     if (ledger) block_energy[blk] = {e_strain, e_bond, e_slip, e_lost, z_work, z_slip, z_roll, z_contacts, z_slipping};
     }
     if (!mine.empty()) {
 #pragma omp critical
@@ -442,8 +458,12 @@ void Simulation::force_loop() {
   for (auto& c : broken) cracks.push_back(c.second);
   if (ledger) {
     energy.contact_strain = energy.bond_strain = 0.0;
+    JointZone& z = energy.zone;
+    z.contacts = z.slipping = 0;
     for (const auto& e : block_energy) {
       energy.contact_strain += e[0], energy.bond_strain += e[1], energy.friction += e[2], energy.lost_contact += e[3];
+      z.friction += e[4], z.slip += e[5], z.rolling += e[6];
+      z.contacts += static_cast<std::int64_t>(e[7]), z.slipping += static_cast<std::int64_t>(e[8]);
     }
     for (auto& c : broken) energy.bond_break += c.second.energy;
   }

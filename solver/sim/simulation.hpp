@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "bond/bond_exclusion.hpp"
+#include "core/pair_region.hpp"
 #include "boundary/quiet_boundary.hpp"
 #include "boundary/wave_source.hpp"
 #include "bond/parallel_bond.hpp"
@@ -86,7 +86,7 @@ class Simulation {
   /// gap_ratio * (R_A + R_B)/2, with strengths drawn from bond_rng (physics.md 4.4, 8 step 4),
   /// except where an exclusion (unbonded region, cut plane) applies; `excluded`, if given, gets the
   /// number of touching pairs each exclusion left unbonded.
-  std::int64_t install_bonds(double gap_ratio, const std::vector<BondExclusion>& exclusions = {},
+  std::int64_t install_bonds(double gap_ratio, const std::vector<PairRegion>& exclusions = {},
                              std::vector<std::int64_t>* excluded = nullptr);
   /// Make every listed pair across a joint a smooth-joint contact, deleting its parallel bond and
   /// linear contact (physics.md 9); it starts bonded where the joint is bonded and the pair held
@@ -124,8 +124,9 @@ class Simulation {
   /// time step control, counters, random stream) in a portable binary form, for checkpoints.
   void save_state(std::ostream& out) const;
   /// Read what save_state wrote; `layout` 1 is the state of checkpoints before receivers, sources
-  /// and quiet boundaries (formats 4 and 5, genesis 1 and 2), 2 the present one.
-  void load_state(std::istream& in, int layout = 2);
+  /// and quiet boundaries (formats 4 and 5, genesis 1 and 2), 2 that before the joint zone's sums
+  /// (format 6, genesis 3), 3 the present one.
+  void load_state(std::istream& in, int layout = 3);
   /// Force on ball B of each pair from the last cycle [N] (contact plus bond).
   const std::vector<Vec3>& pair_forces() const { return pair_force_; }
 

@@ -96,6 +96,12 @@ void ledger_io(IO& io, L& e) {
   io.pod(e.bond_strain), io.pod(e.initial);
 }
 
+/// The joint zone's sums (layout 3 on); its region is the scene's.
+template <class IO, class Z>
+void zone_io(IO& io, Z& z) {
+  io.pod(z.friction), io.pod(z.slip), io.pod(z.rolling), io.pod(z.contacts), io.pod(z.slipping);
+}
+
 template <class IO, class R>
 void receiver_io(IO& io, R& r) {
   io.str(r.name), io.str(r.array), io.pod(r.ball), io.vec(r.requested), io.vec(r.x0), io.pod(r.displacement);
@@ -140,6 +146,7 @@ void Simulation::save_state(std::ostream& out) const {
   for (const Dashpot& d : quiet.dashpots) dashpot_io(io, d);
   for (const Wall& w : walls) io.pod(w.slow.now), io.pod(w.slow.mark);
   io.pod(guard_start), io.pod(guard_work);
+  zone_io(io, energy.zone);
 }
 
 void Simulation::load_state(std::istream& in, int layout) {
@@ -171,8 +178,9 @@ void Simulation::load_state(std::istream& in, int layout) {
   if (layout == 1) {
     LedgerLayout1 e;
     io.pod(e);
+    const JointZone zone = energy.zone;  // the scene's, as layout 1 knew none
     energy = EnergyLedger{e.on, e.started, e.boundary, e.body, e.friction, e.damping, e.bond_break, e.lost_contact, 0.0,
-                          e.kinetic, e.contact_strain, e.bond_strain, e.initial};
+                          e.kinetic, e.contact_strain, e.bond_strain, e.initial, zone};
   } else {
     ledger_io(io, energy);
   }
@@ -194,6 +202,7 @@ void Simulation::load_state(std::istream& in, int layout) {
     for (Wall& w : walls) io.pod(w.slow.now), io.pod(w.slow.mark);
     io.pod(guard_start), io.pod(guard_work);
   }
+  if (layout >= 3) zone_io(io, energy.zone);
   quiet.index(balls.size());
   neighbors.index(balls.size(), pairs);
 }

@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: MIT
 """Checkpoints of earlier formats still resume, to the file an uninterrupted run of today's solver
 writes: format 5 and format 4 run checkpoints (state layout 1, before receivers, sources and quiet
-boundaries) and a format-2 genesis checkpoint, written by the solver of commit a9262c3
-(tests/data/README.md)."""
+boundaries) and a format-2 genesis checkpoint, written by the solver of commit a9262c3; a format-6 run
+checkpoint and a format-3 genesis checkpoint (state layout 2, before the joint zone's sums), written by
+the solver of commit c930bd6 (tests/data/README.md)."""
 import shutil
 import subprocess
 
@@ -12,13 +13,14 @@ import pytest
 
 from bpm_run import ROOT, differences
 
-OLD = ROOT / "tests" / "data" / "checkpoint_v5"
+DATA = ROOT / "tests" / "data"
+OLD = DATA / "checkpoint_v5"
 # attributes a resumed file keeps from the solver that created it
 CREATOR = {"git_commit", "solver_version"}
 
 
-def copy(folder):
-    shutil.copytree(OLD, folder)
+def copy(folder, old=OLD):
+    shutil.copytree(old, folder)
     return folder
 
 
@@ -80,3 +82,16 @@ def test_a_genesis_checkpoint_of_format_2_resumes(bpm, tmp_path, uninterrupted):
     with h5py.File(folder / "run.h5", "r") as f:
         assert f.attrs["status"] == "complete"
     same_run(uninterrupted, folder / "run.h5", genesis_resumed=True)
+
+
+def test_checkpoints_of_format_6_and_genesis_format_3_resume(bpm, tmp_path, uninterrupted):
+    folder = copy(tmp_path / "v6", DATA / "checkpoint_v6")
+    assert (folder / "run.h5.ckpt").read_bytes()[:8] == b"BPMCKPT6"
+    r = run(bpm, folder)
+    assert r.returncode == 0 and "from step 2484" in r.stderr, r.stderr
+    same_run(uninterrupted, folder / "run.h5")
+    folder = copy(tmp_path / "v6_genesis", DATA / "checkpoint_v6")
+    (folder / "run.h5.ckpt").unlink()
+    assert (folder / "run.h5.genesis.ckpt").read_bytes()[:8] == b"BPMGENC3"
+    assert run(bpm, folder).returncode == 0
+    same_run(uninterrupted, folder / "run.h5")  # format 3 carries the unbalanced ratio too

@@ -63,6 +63,36 @@ inline std::string fill(std::string text, const std::map<std::string, std::strin
   return text;
 }
 
+/// Two touching balls of Table 4.3 sandstone (ids 0 below, 1 above z = 0), bonded unless without_bonds,
+/// with `extra` (joints, monitors) after [output].
+inline std::string two_ball_scene(const std::string& extra, bool without_bonds = false) {
+  std::string text = R"(
+[run]
+seed = 3
+steps = 10
+[material]
+density = 3400.0
+Ec = 37.9e9
+kn_ks = 1.9
+mu = 0.6
+damping = 0.7
+[balls]
+source = "list"
+[[balls.list]]
+x = [0.0, 0.0, -2.5e-4]
+radius = 2.5e-4
+[[balls.list]]
+x = [0.0, 0.0, 2.5e-4]
+radius = 2.5e-4
+[output]
+file = "OUT"
+progress = false
+)";
+  if (!without_bonds)
+    text += "[material.parallel_bond]\nlambda = 1.0\nEc = 38.9e9\nkn_ks = 1.9\nsigma_c_mean = 156e6\ntau_c_mean = 156e6\n"
+            "[bonds]\ninstall = \"touching\"\n";
+  return text + extra;
+}
 /// The test block of tests/scenes/block.toml.in: a bonded packing (radii rmin..rmax) in six
 /// walls with the top platen moving down at platen_speed; `output` goes into [output].
 inline std::string block_scene(const std::string& out, double rmin, double rmax, double damping, std::int64_t steps,

@@ -145,7 +145,7 @@ TEST_CASE("bond strengths are drawn per bond from a seeded normal distribution, 
 
 TEST_CASE("bond exclusions: unbonded sphere, box and slab regions, and planes no bond crosses", "[bond]") {
   // A simple cubic lattice of 5 x 5 x 5 touching balls holds 3 n^2 (n - 1) = 300 bonds.
-  auto lattice_bonds = [](const std::vector<BondExclusion>& ex) {
+  auto lattice_bonds = [](const std::vector<PairRegion>& ex) {
     Simulation s;
     thesis_material(s);
     for (int i = 0; i < 5; ++i)
@@ -155,23 +155,23 @@ TEST_CASE("bond exclusions: unbonded sphere, box and slab regions, and planes no
     return s.install_bonds(1e-6, ex);
   };
   CHECK(lattice_bonds({}) == 300);
-  BondExclusion cut;
-  cut.kind = BondExclusion::Kind::Cut, cut.point = Vec3(0, 0, 3 * R), cut.normal = Vec3::UnitZ();
+  PairRegion cut;
+  cut.kind = PairRegion::Kind::Cut, cut.point = Vec3(0, 0, 3 * R), cut.normal = Vec3::UnitZ();
   CHECK(lattice_bonds({cut}) == 300 - 25);  // every vertical bond between layers 1 and 2
   cut.point = Vec3(4 * R, 4 * R, 3 * R), cut.radius = 2.5 * R;
   CHECK(lattice_bonds({cut}) == 300 - 5);   // only those within the disc
-  BondExclusion slab;
-  slab.kind = BondExclusion::Kind::Slab, slab.point = Vec3(0, 0, 4 * R), slab.normal = Vec3::UnitZ(), slab.thickness = R;
+  PairRegion slab;
+  slab.kind = PairRegion::Kind::Slab, slab.point = Vec3(0, 0, 4 * R), slab.normal = Vec3::UnitZ(), slab.thickness = R;
   CHECK(lattice_bonds({slab}) == 300 - 40);  // the horizontal bonds of layer 2
   slab.point = Vec3(4 * R, 4 * R, 4 * R), slab.radius = 1.1 * R;
   CHECK(lattice_bonds({slab}) == 300 - 4);   // a disc: the four bonds of layer 2's centre ball
   slab.radius = 2.5 * R;
   CHECK(lattice_bonds({slab}) == 300 - 12);  // the layer-2 bonds whose midpoints lie within 2.5 R of it
-  BondExclusion sphere;
-  sphere.kind = BondExclusion::Kind::Sphere, sphere.point = Vec3(4 * R, 4 * R, 4 * R), sphere.radius = 1.1 * R;
+  PairRegion sphere;
+  sphere.kind = PairRegion::Kind::Sphere, sphere.point = Vec3(4 * R, 4 * R, 4 * R), sphere.radius = 1.1 * R;
   CHECK(lattice_bonds({sphere}) == 300 - 6);  // the six bonds of the centre ball
-  BondExclusion box;
-  box.kind = BondExclusion::Kind::Box, box.lo = Vec3(-R, -R, -R), box.hi = Vec3(9 * R, 9 * R, 0.5 * R);
+  PairRegion box;
+  box.kind = PairRegion::Kind::Box, box.lo = Vec3(-R, -R, -R), box.hi = Vec3(9 * R, 9 * R, 0.5 * R);
   CHECK(lattice_bonds({box}) == 300 - 40);   // the horizontal bonds of layer 0
   CHECK(lattice_bonds({cut, sphere}) == 300 - 5 - 6 + 1);  // one bond is in both
 }

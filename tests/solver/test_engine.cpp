@@ -163,13 +163,19 @@ TEST_CASE("results are bit-identical across repeated runs and thread counts", "[
 }
 
 TEST_CASE("a run resumed from its checkpoint ends bit-identical to one never interrupted", "[checkpoint]") {
-  const std::string extra = "checkpoint_interval = 400\nsnapshot_interval = 500";
+  // with the energy ledger and its joint zone (a slab across the block's middle), whose sums the checkpoint carries
+  const std::string extra = "checkpoint_interval = 400\nsnapshot_interval = 500\n[monitors]\nenergy = true\n"
+                            "[monitors.joint_zone]\nshape = \"slab\"\npoint = [1.0e-3, 1.0e-3, 1.0e-3]\n"
+                            "normal = [1.0, 0.0, 1.0]\nthickness = 3.0e-4\n";
   const std::string fa = bpm::test::scratch("ck_a.h5"), fb = bpm::test::scratch("ck_b.h5");
   const Scene a = parse_scene(block_scene(fa, 0.09e-3, 0.15e-3, 0.7, 2000, extra), "a");
   const Scene b = parse_scene(block_scene(fb, 0.09e-3, 0.15e-3, 0.7, 2000, extra), "b");
   auto same_as_uninterrupted = [&] {
     for (const char* name : {"/history/time", "/history/kinetic_energy", "/history/walls/top/stress", "/history/cracks",
-                             "/snapshots/000004/position", "/snapshots/000004/velocity", "/cracks/time"}) {
+                             "/snapshots/000004/position", "/snapshots/000004/velocity", "/cracks/time",
+                             "/history/energy/friction", "/history/energy/joint_zone/friction",
+                             "/history/energy/joint_zone/slip", "/history/energy/joint_zone/rolling",
+                             "/history/energy/joint_zone/contacts", "/history/energy/joint_zone/slipping"}) {
       INFO(name);
       CHECK(read_dataset(fa, name) == read_dataset(fb, name));
     }
@@ -188,6 +194,15 @@ TEST_CASE("a run resumed from its checkpoint ends bit-identical to one never int
   CHECK(!std::filesystem::exists(checkpoint_path(b)));
   same_as_uninterrupted();
   CHECK(read_dataset(fa, "/history/time").size() == 2000 / 20 + 1);
+  // The zone's sums are not all zero: it saw friction (less than the whole ledger's) and rolling, before the
+  // checkpoint and after it.
+  const std::vector<double> zf = read_dataset(fa, "/history/energy/joint_zone/friction"),
+                            f = read_dataset(fa, "/history/energy/friction"),
+                            roll = read_dataset(fa, "/history/energy/joint_zone/rolling");
+  CHECK(zf.back() > 0.0);
+  CHECK(zf.back() < f.back());
+  CHECK(roll[60] > 0.0);
+  CHECK(roll.back() > roll[60]);
   // The wall time spans both processes: the first's up to its checkpoint at step 1200, then the second's.
   const double earlier = r.wall_seconds - r.process_seconds;
   CHECK(earlier > 0.0);

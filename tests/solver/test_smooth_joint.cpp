@@ -16,6 +16,7 @@
 
 using namespace bpm;
 using bpm::test::add_ball;
+using bpm::test::two_ball_scene;
 using bpm::test::thesis_material;
 
 namespace {
@@ -85,35 +86,6 @@ std::string error_of(const std::string& text) {
   return "";
 }
 
-/// A two-ball scene with `joints` as its [[joints]] entries; bonded unless without_bonds.
-std::string joint_scene(const std::string& joints, bool without_bonds = false) {
-  std::string text = R"(
-[run]
-seed = 3
-steps = 10
-[material]
-density = 3400.0
-Ec = 37.9e9
-kn_ks = 1.9
-mu = 0.6
-damping = 0.7
-[balls]
-source = "list"
-[[balls.list]]
-x = [0.0, 0.0, -2.5e-4]
-radius = 2.5e-4
-[[balls.list]]
-x = [0.0, 0.0, 2.5e-4]
-radius = 2.5e-4
-[output]
-file = "OUT"
-progress = false
-)";
-  if (!without_bonds)
-    text += "[material.parallel_bond]\nlambda = 1.0\nEc = 38.9e9\nkn_ks = 1.9\nsigma_c_mean = 156e6\ntau_c_mean = 156e6\n"
-            "[bonds]\ninstall = \"touching\"\n";
-  return text + joints;
-}
 }  // namespace
 
 TEST_CASE("a block on a joint dipping at theta sticks when tan theta < mu", "[smooth_joint]") {
@@ -184,7 +156,7 @@ TEST_CASE("joint normal from dip and dip direction; only pairs across the joint 
       CHECK(n.z() >= -1e-15);
     }
   // The scene keys give the same normal.
-  const Scene sc = parse_scene(joint_scene("[[joints]]\ntype = \"plane\"\ncentre = [0.0, 0.0, 0.0]\ndip = 63.0\n"
+  const Scene sc = parse_scene(two_ball_scene("[[joints]]\ntype = \"plane\"\ncentre = [0.0, 0.0, 0.0]\ndip = 63.0\n"
                                            "dip_direction = 130.0\nmu = 0.2\n"),
                                "scene.toml");
   REQUIRE(sc.joints.size() == 1);
@@ -365,6 +337,11 @@ TEST_CASE("energy ledger closes while a block slides on a joint; friction = mu N
   b.s.joints[0].mu = mu;
   b.s.damping = 0.0;
   b.s.energy.on = true;
+  // The joint zone: a slab R thick about the joint plane holds its 9 contacts, no other (at +-R from it).
+  JointZone& zone = b.s.energy.zone;
+  zone.on = true;
+  zone.region.kind = PairRegion::Kind::Slab;
+  zone.region.point = Vec3::Zero(), zone.region.normal = b.s.joints[0].plane.normal, zone.region.thickness = R;
   const Vec3 x0 = b.centroid();
   for (int k = 0; k < 8000; ++k) b.s.cycle();
   const EnergyLedger& e = b.s.energy;
@@ -378,6 +355,12 @@ TEST_CASE("energy ledger closes while a block slides on a joint; friction = mu N
   CHECK(e.boundary == 0.0);  // the base stands still
   CHECK(e.friction == Approx(friction).epsilon(0.01));
   CHECK(std::abs(e.residual()) < 1e-4 * e.body);
+  std::printf("sliding block's joint zone: friction %.5e J (%.2e of the ledger's less), slip %.5e m (9 x slid %.5e), rolling %.2e m, %lld contacts\n",
+              zone.friction, 1 - zone.friction / e.friction, zone.slip, 9 * slid, zone.rolling, static_cast<long long>(zone.contacts));
+  CHECK(zone.friction == Approx(e.friction).epsilon(1e-5));  // all but 2e-6 of it (inside the block) is on the joint
+  CHECK(zone.slip == Approx(9 * slid).epsilon(0.01));         // each of its contacts slips as far as the block
+  CHECK(zone.contacts == 9);
+  CHECK(zone.rolling < 1e-3 * zone.slip);                     // the bonded block slides without turning
 }
 
 TEST_CASE("a jointed run resumes from its checkpoint bit-identically and threads do not matter", "[smooth_joint][checkpoint][slow]") {
@@ -427,9 +410,9 @@ TEST_CASE("malformed [[joints]] entries are refused with the key, the value and 
     std::string s = ok;
     const auto p = s.find(from);
     REQUIRE(p != std::string::npos);
-    return joint_scene(s.replace(p, from.size(), to));
+    return two_ball_scene(s.replace(p, from.size(), to));
   };
-  CHECK(error_of(joint_scene(ok)).empty());
+  CHECK(error_of(two_ball_scene(ok)).empty());
   std::string e = error_of(with("mu = 0.2", "mu = -0.1"));
   CHECK_THAT(e, Contains("joints[0].mu") && Contains("-0.1") && Contains(">= 0"));
   e = error_of(with("mu = 0.2", "mu = 0.2\ndilation = 95.0"));
@@ -457,9 +440,9 @@ TEST_CASE("malformed [[joints]] entries are refused with the key, the value and 
   e = error_of(with("mu = 0.2", "mu = 0.2\nks = -1.0"));
   CHECK_THAT(e, Contains("joints[0].ks") && Contains("-1") && Contains("> 0 [Pa/m]"));
   // Without a parallel bond the stiffness has no default.
-  e = error_of(joint_scene(ok, true));
+  e = error_of(two_ball_scene(ok, true));
   CHECK_THAT(e, Contains("joints[0].kn") && Contains("missing"));
-  CHECK(error_of(joint_scene(ok + "kn = 1e14\nks = 5e13\n", true)).empty());
+  CHECK(error_of(two_ball_scene(ok + "kn = 1e14\nks = 5e13\n", true)).empty());
 }
 
 namespace {
@@ -471,7 +454,7 @@ struct SpinningPair {
   Simulation s;
 };
 SpinningPair spinning_pair(double safety) {
-  Scene sc = parse_scene(joint_scene("[[joints]]\ntype = \"plane\"\ncentre = [0.0, 0.0, 0.0]\n"
+  Scene sc = parse_scene(two_ball_scene("[[joints]]\ntype = \"plane\"\ncentre = [0.0, 0.0, 0.0]\n"
                                      "normal = [0.7071067811865476, 0.0, 0.7071067811865476]\nmu = 10.0\n"
                                      "[monitors]\nenergy = true\n"),
                          "spin");

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
-// Where no parallel bond is installed (thesis 5.2.2 Fig 5.6 weak region, 6.1 joints):
-//  - region: an unbonded sphere, box, or slab of a thickness about a plane (optionally a disc of a
-//    radius about its point: a thick joint of finite size), judged by the contact point of the pair;
-//  - cut: a plane (optionally a disc of a radius about its point) that no bond may cross,
-//    judged by the two ball centres lying on opposite sides.
+// A region of ball pairs, as the scene's [[bonds.exclude]] (where no parallel bond is installed: thesis
+// 5.2.2 Fig 5.6 weak region, 6.1 joints) and [monitors.joint_zone] (the contacts of a joint, 6.3) give it:
+//  - a sphere, box, or slab of a thickness about a plane (optionally a disc of a radius about its point:
+//    a thick joint of finite size), judged by the contact point of the pair;
+//  - cut: a plane (optionally a disc of a radius about its point), judged by the two ball centres
+//    lying on opposite sides.
 #pragma once
 #include <cmath>
 
@@ -12,7 +13,7 @@
 
 namespace bpm {
 
-struct BondExclusion {
+struct PairRegion {
   enum class Kind { Sphere, Box, Slab, Cut } kind = Kind::Sphere;
   Vec3 point = Vec3::Zero();   ///< sphere centre, slab or cut plane point [m]
   Vec3 normal = Vec3::UnitZ(); ///< slab / cut plane unit normal
@@ -20,8 +21,8 @@ struct BondExclusion {
   double radius = 0.0;         ///< sphere radius; slab, cut: disc radius (0: infinite plane) [m]
   double thickness = 0.0;      ///< slab thickness [m]
 
-  /// True if a bond between balls at xa and xb, touching at xc, is not to be installed.
-  bool excludes(const Vec3& xa, const Vec3& xb, const Vec3& xc) const {
+  /// True if the pair of balls at xa and xb, touching at xc, lies in the region.
+  bool contains(const Vec3& xa, const Vec3& xb, const Vec3& xc) const {
     switch (kind) {
       case Kind::Sphere: return (xc - point).norm() <= radius;
       case Kind::Box: return (xc.array() >= lo.array()).all() && (xc.array() <= hi.array()).all();
