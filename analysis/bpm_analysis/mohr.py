@@ -83,6 +83,17 @@ def coulomb_shear_strength(sigma_n, S0, mu):
     return S0 + mu * np.asarray(sigma_n, dtype=float)
 
 
+def joint_slip_sigma1(sigma3, S0, mu, theta):
+    """Axial stress sigma1 [Pa] at which a joint whose normal is at ``theta`` to sigma1 starts to slip under
+    confinement sigma3: |tau| = S0 + mu sigma with the 2D stresses of stress_on_plane_2d, solved for sigma1,
+    sigma1 = sigma3 + (S0 + mu sigma3) / (sin(theta) cos(theta) - mu cos(theta)^2) (inf where the joint never
+    slips). Test (thesis 6.3): sigma3 20 MPa, S0 0.90 MPa, mu 0.27, theta 45 deg -> 37.26 MPa.
+    """
+    c, s = np.cos(theta), np.sin(theta)
+    denom = abs(s * c) - mu * c * c
+    return sigma3 + (S0 + mu * sigma3) / denom if denom > 0 else np.inf
+
+
 def coulomb_q(mu):
     """Coulomb slope q = (sqrt(1 + mu^2) + mu)^2 = tan^2(pi/4 + phi/2) [-] (physics.md 11.2)."""
     mu = np.asarray(mu, dtype=float)

@@ -87,6 +87,12 @@ def run_info(path) -> RunInfo:
                    git_commit=prov.get("git_commit", ""), created_utc=prov.get("created_utc", ""))
 
 
+def ball_count(path) -> int:
+    """The number of balls of a sample file (/balls)."""
+    with h5py.File(path, "r") as f:
+        return int(f["balls/radius"].shape[0])
+
+
 def genesis_attributes(path) -> dict:
     """The /genesis attributes of a genesis run (balls, porosity_packed, porosity, floaters_final, ...)."""
     with h5py.File(path, "r") as f:

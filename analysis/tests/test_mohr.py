@@ -21,6 +21,16 @@ def test_stress_on_plane_thesis_6_3():
     assert s3 / MPa == pytest.approx(28.63) and t3 / MPa == pytest.approx(8.63)
 
 
+def test_joint_slip_sigma1_is_where_the_joint_stress_reaches_coulomb():
+    # thesis 6.3: sigma3 20 MPa, S0 0.90 MPa, mu 0.27, normal at 45 deg -> 37.26 MPa
+    assert mohr.joint_slip_sigma1(20 * MPa, 0.9 * MPa, 0.27, np.radians(45)) / MPa == pytest.approx(37.26, abs=0.005)
+    for theta in np.radians([30.0, 45.0, 60.0]):  # at that sigma1 the plane's stresses sit on the Coulomb line
+        s1 = mohr.joint_slip_sigma1(10 * MPa, 2 * MPa, 0.4, theta)
+        sigma, tau = mohr.stress_on_plane_2d(s1, 10 * MPa, theta)
+        assert tau == pytest.approx(mohr.coulomb_shear_strength(sigma, 2 * MPa, 0.4), rel=1e-12)
+    assert mohr.joint_slip_sigma1(10 * MPa, 0.0, 1.0, np.radians(45)) == np.inf  # mu tan(45) = 1: it never slips
+
+
 def test_stress_on_plane_tensor_matches_principal():
     rng = np.random.default_rng(3)
     q, _ = np.linalg.qr(rng.normal(size=(3, 3)))

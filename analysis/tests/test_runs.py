@@ -92,3 +92,9 @@ def test_an_unfinished_run_is_refused_by_the_curve_readers(tmp_path):
         with pytest.raises(ValueError, match="not complete \\(status 'interrupted'\\)"):
             read(p)
     runs.check_complete(tmp_path / "missing.h5")  # no status: not the solver's file, nothing to refuse
+
+
+def test_ball_count_of_a_sample_file(tmp_path):
+    with h5py.File(tmp_path / "s.h5", "w") as f:
+        f["balls/radius"] = np.full(7, 1e-4)
+    assert runs.ball_count(tmp_path / "s.h5") == 7

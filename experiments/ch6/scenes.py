@@ -1,4 +1,5 @@
-"""The scenes of chapter 6 (thesis 6.1, joint calibration by direct shear) as data.
+"""The scenes of chapter 6 (thesis 6.1 joint calibration by direct shear, 6.2 jointed uniaxial tests, 6.3
+triaxial tests of an intact and a jointed sample) as data.
 
 Usage: python -m experiments.ch6.scenes SIZE RUNDIR [NAME ...] writes the named scene files (all by
 default; experiments/common/scene.py). Sizes: `small` (CI) and `full` (the block below).
@@ -56,6 +57,27 @@ HALF_SPEED = [("slab", 20.0), ("cut", 20.0)]
 JOINTED_SEEDS = ch5.SEEDS[:3]
 BETAS_DEG = {"full": [0, 15, 30, 45, 60, 75, 90], "small": [0, 30, 45, 60, 90]}
 JOINT_RADIUS = NUMBERS["theory_c"]
+# 6.3, Figs 6.8 and 6.9: triaxial tests at SIGMA3_63 with damping ALPHA_63, the bottom platen fixed and the
+# top one moving at chapter 4's strain rate, to failure (chapter 4's post-peak rule), of
+#   H1   intact,
+#   J1   with the type-(b) joint: every bond inside a slab SLAB_THICKNESS thick about a disc of radius
+#        J1_RADIUS (the thesis' 2.5 mm at full size) through the centre at 45 deg to the axis,
+#   J1s  a smooth joint of mu SMOOTH_MU (no cohesion) on the same disc;
+# each with the energy ledger, whose joint zone is that slab in all three (in H1 the control: the same
+# contacts with their bonds). The thesis gives no dimensions for its "cylindrical sleeve of around 73,000
+# particles": at full size a cylinder of chapter 4's 1:4 shape with that many of Table 4.3's balls (r 9.5 mm,
+# h 38 mm: chapter 4's 5 x 20 mm holds 10,578); at small chapter 4's small sample (2,000 balls, r 2.87 mm). The
+# joint keeps the thesis' 2.5 mm radius at both sizes, as the balls keep theirs, so that it spans the same
+# ~9 mean ball diameters: scaled with the specimen (0.75 mm at small) it spanned under 3 and held 41 contacts,
+# and J1 peaked 2.4 % above H1 (258.3 against 252.3 MPa), within the scatter of a failure path.
+SIGMA3_63 = NUMBERS["H1_J1_confinement"] * 1e6
+ALPHA_63 = NUMBERS["H1_J1_alpha"]
+JOINT_ANGLE_63 = NUMBERS["J1_joint_angle_from_axial"]
+TRIAXIAL_63 = {"small": dict(radius=ch4.SIZES["small"]["radius"], height=ch4.SIZES["small"]["height"],
+                             sample="../../ch4/small/sample.h5", genesis=None),
+               "full": dict(radius=9.5e-3, height=38.0e-3, sample="sample_h1.h5", genesis="genesis_h1")}
+J1_RADIUS = NUMBERS["J1_joint_radius"]
+RUNS_63 = ["H1", "J1", "J1s"]
 RUNS = report.EXPERIMENTS.parent / "runs"
 CONSOLIDATE_STEPS = 10000
 # Normal-stress servo: gain factor as chapter 4's confining cylinder; speed limit 5 m/s, since the slips
@@ -184,6 +206,47 @@ def jointed_ucs(size, seed, beta, params):
                            "bonds": {"exclude": [joint]}, "output": {"end_snapshots": False}})
 
 
+def joint_63():
+    """Point, unit normal (45 deg from the axis, in the x-z plane) and radius of 6.3's joint disc."""
+    b = math.radians(JOINT_ANGLE_63)
+    return [0.0, 0.0, 0.0], [rounded(math.sin(b), ".12g"), 0.0, rounded(math.cos(b), ".12g")], J1_RADIUS
+
+
+def triaxial_63(name, size, params):
+    """Section 6.3's triaxial test `name` (one of RUNS_63) with chapter 4's calibrated `params`."""
+    g = TRIAXIAL_63[size]
+    r, h = g["radius"], g["height"]
+    v = ch4.STRAIN_RATE * h  # the top platen alone closes at chapter 4's strain rate
+    data = ch4.compression(f"triaxial_{name}", g["sample"], r, h, SIGMA3_63, v, MAX_STEPS, CHECKPOINT,
+                           {**params, "damping": ALPHA_63})
+    for w in data["walls"]:
+        if w["name"] == "bottom":
+            w["velocity"] = [0.0, 0.0, 0.0]
+    point, normal, c = joint_63()
+    zone = {"shape": "slab", "point": point, "normal": normal, "thickness": SLAB_THICKNESS, "radius": c}
+    changes = {"monitors": {"energy": True, "joint_zone": zone}, "output": {"end_snapshots": False}}
+    if name == "J1":
+        changes["bonds"] = {"exclude": [zone]}
+    elif name == "J1s":
+        changes["joints"] = [{"type": "disc", "centre": point, "normal": normal, "radius": c, "mu": SMOOTH_MU}]
+    return override(data, changes)
+
+
+def geneses(size):
+    """The genesis runs of a size: the direct-shear block, and 6.3's sample where it is the chapter's own."""
+    return ["genesis_block"] + ([TRIAXIAL_63[size]["genesis"]] if TRIAXIAL_63[size]["genesis"] else [])
+
+
+def triaxial_runs():
+    return [f"triaxial_{n}" for n in RUNS_63]
+
+
+def run_names(size):
+    """Every run of the chapter at a size, in the order the scenes are built."""
+    return (geneses(size) + [n for n, *_ in shear_runs(size)] + [n for n, *_ in jointed_runs(size)]
+            + triaxial_runs())
+
+
 def calibrated(size):
     """Table 4.3 with the micro-parameters chapter 4's calibration found at this size."""
     return calibration.calibrated(RUNS / "ch4" / size, TABLE_4_3)
@@ -193,6 +256,13 @@ def scenes(size, rundir):
     g = SIZES[size]
     params = calibrated(size)
     out = {"genesis_block": genesis("genesis_block", g["L"], g["W"], g["H"], "sample_block.h5")}
+    g63 = TRIAXIAL_63[size]
+    if g63["genesis"]:
+        m = TABLE_4_3
+        out[g63["genesis"]] = ch4.genesis(g63["genesis"], g63["radius"], g63["height"], m["rmin"], m["rmax"], SEED,
+                                          g63["sample"])
+    for name in RUNS_63:
+        out[f"triaxial_{name}"] = triaxial_63(name, size, params)
     for name, kind, s, half in shear_runs(size):
         speed = g["panel_speed"] * (0.5 if half else 1.0)
         out[name] = direct_shear(name, "sample_block.h5", g, kind, s * 1e6, speed, params,

@@ -198,8 +198,7 @@ def test_chapter_6_makefile_runs_the_scenes_it_builds(size):
     from experiments.ch6 import scenes as ch6
     out = subprocess.run(["make", "-s", "-C", str(ROOT), "--eval", "ch6-runs: ; @echo $(CH6_RUNS)", "ch6-runs", f"SIZE={size}"],
                          capture_output=True, text=True, env=MAKE_ENV, check=True).stdout.split()
-    names = ["genesis_block"] + [n for n, *_ in ch6.shear_runs(size)] + [n for n, *_ in ch6.jointed_runs(size)]
-    assert sorted(out) == sorted(names) and len(out) == len(set(out))
+    assert sorted(out) == sorted(ch6.run_names(size)) and len(out) == len(set(out))
 
 
 @pytest.mark.parametrize("size", ["small", "full"])
