@@ -112,6 +112,20 @@ def analyse(curve: Curve, lo=0.3, hi=0.6, f_ci=0.05, start=None) -> LabResult:
                      float(np.mean(s3[branch])))
 
 
+def secant(curve: Curve, start, at=0.5, deviatoric=True, from_loading=True):
+    """Secant E = sigma / eps_a and nu = -eps_r / eps_a (thesis eqs 2.21, 2.22) at the first row of the loading
+    branch (from row `start`) where the stress reaches `at` of its peak on that branch. The stress is
+    sigma1 - sigma3 (`deviatoric`) or sigma1; strains count from row `start` (`from_loading`) or from the first
+    row of the test, before any confinement. Returns (E [Pa], nu)."""
+    s = curve.axial_stress - (curve.confinement if deviatoric else 0.0)
+    ipk = start + int(np.argmax(s[start:]))
+    i = start + int(np.argmax(s[start:ipk + 1] >= at * s[ipk]))
+    o = start if from_loading else 0
+    ea = curve.axial_strain[i] - curve.axial_strain[o]
+    er = curve.radial_strain[i] - curve.radial_strain[o]
+    return float(s[i] / ea), float(-er / ea)
+
+
 def read_brazilian(path, a="xplus", b="xminus"):
     """Peak platen load [N] of a Brazilian test (mean of the two platens' normal forces)."""
     with h5py.File(path, "r") as f:

@@ -48,3 +48,25 @@ def test_too_sparse_history_is_refused(tmp_path):
     write_history(p, E=40e9, nu=0.25, sigma3=0.0, peak=150e6, n=6)
     with pytest.raises(ValueError, match="history"):
         lab.analyse(lab.read_curve(p, cylinder="cylinder"))
+
+
+def test_secant_moduli_by_each_reading_of_eqs_2_21_and_2_22():
+    # isotropic confinement to sigma3 over rows 0..99 (eps0 of compaction each way), then axial loading at
+    # E, nu to 0.5 % axial strain; radial strain is compression positive, extension negative (read_curve)
+    E, nu, s3, eps0 = 40e9, 0.25, 20e6, 2e-4
+    n = 300
+    conf = np.minimum(np.arange(n) / 99, 1.0)
+    load = np.maximum(np.arange(n) - 99, 0) / 200 * 5e-3
+    curve = lab.Curve(np.arange(n) * 1e-6, np.arange(n), s3 * conf + E * load, s3 * conf, eps0 * conf + load,
+                      eps0 * conf - nu * load, np.zeros(n))
+    dev = lab.secant(curve, 99)
+    assert dev[0] == pytest.approx(E, rel=1e-9) and dev[1] == pytest.approx(nu, rel=1e-9)
+    # total sigma1 from the start of loading: sigma1 / d(eps_a) at half sigma1's peak (rows 1/200 apart: 2 %)
+    peak = s3 + E * 5e-3
+    d_ea = (0.5 * peak - s3) / E
+    assert lab.secant(curve, 99, deviatoric=False)[0] == pytest.approx(0.5 * peak / d_ea, rel=0.02)
+    # strains from the test's start: the compaction of the confinement counts
+    d = 0.5 * 5e-3
+    E_w, nu_w = lab.secant(curve, 99, from_loading=False)
+    assert E_w == pytest.approx(E * d / (eps0 + d), rel=1e-9)
+    assert nu_w == pytest.approx((nu * d - eps0) / (eps0 + d), rel=1e-9)

@@ -151,6 +151,59 @@ def table_4_5(tests, figdir):
     return rows
 
 
+# The readings of eqs 2.21-2.22 that the thesis' words allow for its triaxial tests ("completely analogous
+# with the unconfined simulations"): (name, secant?, deviatoric stress?, strains from the start of loading?).
+# Ours, the first, is the headline: a tangent slope of sigma1 - sigma3 in the linear part measures the
+# elastic response to the axial load alone, whatever the confinement did before.
+READINGS = [("tangent 30-60 %, sigma1 - sigma3 (ours)", False, True, True),
+            ("secant at 50 %, sigma1 - sigma3, strain from loading", True, True, True),
+            ("secant at 50 %, sigma1, strain from loading", True, False, True),
+            ("secant at 50 %, sigma1 - sigma3, strain from the test's start", True, True, False),
+            ("secant at 50 %, sigma1, strain from the test's start", True, False, False)]
+MATCH = 0.05  # a reading matches a confinement when E and nu are both within 5 % of Table 4.5
+
+
+def table_4_5_readings(tests, figdir):
+    """E and nu of the triaxial tests by every reading of eqs 2.21-2.22, against Table 4.5; per reading the
+    mean and largest |relative difference| over 10-50 MPa."""
+    thesis = {int(float(r["confinement_MPa"])): r for r in read_ref("table_4_5.csv")}
+    rows, summary = [], []
+    for name, is_secant, deviatoric, from_loading in READINGS:
+        dE, dnu = [], []
+        for s3, c in tests.items():
+            if s3 == 0:
+                continue
+            if is_secant:
+                E, nu = lab.secant(c.curve, c.i0, deviatoric=deviatoric, from_loading=from_loading)
+            else:
+                E, nu = c.res.E, c.res.nu
+            tE, tnu = float(thesis[s3]["E_GPa"]), float(thesis[s3]["nu"])
+            dE.append(rel(E / 1e9, tE)), dnu.append(rel(nu, tnu))
+            rows.append([name, s3, E / 1e9, tE, dE[-1], nu, tnu, dnu[-1]])
+        worst = max(max(map(abs, dE)), max(map(abs, dnu)))
+        summary.append((name, float(np.mean(np.abs(dE))), float(np.mean(np.abs(dnu))), worst,
+                        sum(abs(a) <= MATCH and abs(b) <= MATCH for a, b in zip(dE, dnu))))
+    write_table(figdir, "table_4_5_readings", ["reading", "sigma3 [MPa]", "E [GPa]", "thesis E", "rel. diff", "nu",
+                                               "thesis nu", "rel. diff"], rows,
+                "E and nu of the triaxial tests by each reading of eqs 2.21-2.22 the thesis allows, against Table 4.5",
+                ["Radial strain from the servo cylinder's radius in every reading: the triaxial runs record no gauge balls.",
+                 "Secant values at the first row where the reading's stress reaches half its peak on the loading branch."])
+    return summary
+
+
+def readings_line(summary):
+    best = min(summary, key=lambda r: r[1] + r[2])
+    parts = [f"{n}: mean |diff| E {100 * e:.0f} %, nu {100 * v:.0f} %, {k} of 4 within {100 * MATCH:g} %"
+             for n, e, v, _, k in summary]
+    return ("- Triaxial E and nu by each reading of eqs 2.21-2.22 (`table_4_5_readings`; radial strain from the "
+            "cylinder): " + "; ".join(parts) + f". Closest to Table 4.5: {best[0]}. "
+            + ("No single reading matches all four confinements" if all(r[4] < 4 for r in summary) else
+               "A reading matches all four confinements") +
+            ". The headline stays the tangent of sigma1 - sigma3: it is the response to the axial load alone; a secant "
+            "through the test's start mixes in the confinement's compaction, and one of total sigma1 counts sigma3 "
+            "as if the axial load had made it.")
+
+
 def mohr_coulomb(tests, figdir):
     """Mohr-Coulomb fits of the peaks of the compression tests {sigma3: Compression}, the thesis' and the
     laboratory's; returns the table's rows and {data: (sigma3, peaks, fit)}."""
@@ -410,6 +463,7 @@ def main(size, rundir, figdir):
         fig_4_2(before, after, runs.genesis_attributes(h5("genesis")), runs.genesis_attributes(h5("genesis_reduced")),
                 figdir)
     t45 = table_4_5(tests, figdir)
+    t45r = table_4_5_readings(tests, figdir)
     mc, fits = mohr_coulomb(tests, figdir)
     fig_envelope(fits, figdir)
     fig_4_3(tests[0], figdir)
@@ -419,7 +473,7 @@ def main(size, rundir, figdir):
     T0, T224 = brazilian(h5("brazilian"), 2 * g["disc_radius"], g["disc_thickness"], figdir)
     cal_runs = report.calibration_runs(rundir, cal)
     inputs = {"table_4_1": list(sweep.values()), "table_4_3, table_4_3_calibration": list(cal_runs.values()),
-              "table_4_5, mohr_coulomb, fig_envelope, fig_4_4": [h5(n) for n in names]}
+              "table_4_5, table_4_5_readings, mohr_coulomb, fig_envelope, fig_4_4": [h5(n) for n in names]}
     if qs:
         inputs["quasi_static"] = [h5("uniaxial"), h5("uniaxial_half_rate")]
     if t42:
@@ -432,7 +486,7 @@ def main(size, rundir, figdir):
     gen = runs.genesis_attributes(h5("genesis"))
     lines = [partial_note(size, t41),
              [calibration_line(cal), sample_line(gen, g), uniaxial_line(tests[0].res), quasi_static_line(qs),
-              triaxial_line(t45), mohr_line(mc), brazilian_line(T0, T224), table_4_1_line(t41)],
+              triaxial_line(t45), readings_line(t45r), mohr_line(mc), brazilian_line(T0, T224), table_4_1_line(t41)],
              [porosity_line(size, t42),
               "- Also: `make ch4-timestep` (time-step safety against error) and `make ch4-resolution` (sample size "
               "against error) write their tables beside these; the time-step study predates the calibration (Table 4.3 "
