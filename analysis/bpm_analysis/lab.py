@@ -49,8 +49,9 @@ class LabResult:
 
 def read_curve(path, top="top", bottom="bottom", cylinder=None, gauge=None, specimen_radius=None,
                allow_incomplete=False) -> Curve:
-    """Read a compression test: platens `top`/`bottom`, optional confining `cylinder` wall and
-    `gauge` group (for the radial strain of uniaxial tests). A run that has not completed is refused
+    """Read a compression test: platens `top`/`bottom`, optional confining `cylinder` wall (sigma3, and the
+    radial strain) and `gauge` group (the radial strain instead, as uniaxial tests and the gauge variants of
+    the triaxial ones measure it). A run that has not completed is refused
     (runs.check_complete) unless `allow_incomplete`."""
     if not allow_incomplete:
         check_complete(path)
@@ -62,20 +63,16 @@ def read_curve(path, top="top", bottom="bottom", cylinder=None, gauge=None, spec
         zt, zb = w[top]["point"][:, 2], w[bottom]["point"][:, 2]
         gap = np.abs(zt - zb)
         axial_strain = (gap[0] - gap) / gap[0]
-        if cylinder is not None:
-            r = w[cylinder]["radius"][:]
-            radial = (r - r[0]) / r[0]
-            conf = w[cylinder]["stress"][:]
-        elif gauge is not None:
+        conf = w[cylinder]["stress"][:] if cylinder is not None else np.zeros_like(t)
+        if gauge is not None:  # gauge balls, also in a triaxial test that names both
             rho = h["groups"][gauge]["mean_radial_distance"][:]
             radius = specimen_radius if specimen_radius else rho[0]
             radial = -(rho - rho[0]) / radius  # extension (growing radius) negative
-            conf = np.zeros_like(t)
+        elif cylinder is not None:
+            r = w[cylinder]["radius"][:]
+            radial = -(r - r[0]) / r[0]
         else:
             radial = np.zeros_like(t)
-            conf = np.zeros_like(t)
-        if cylinder is not None:
-            radial = -radial
         mode = f["cracks/mode"][:] if "cracks/mode" in f else np.zeros(0)
         return Curve(t, h["step"][:], 0.5 * (st + sb), conf, axial_strain, radial, h["cracks"][:].astype(float),
                      int(np.sum(mode == 0)), int(np.sum(mode == 1)))

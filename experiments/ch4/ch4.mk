@@ -68,3 +68,13 @@ ch4-quasistatic: $(CH4_RUNDIR)/uniaxial_half_rate.done $(CH4_FIGDIR)/README.md
 .PHONY: ch4-porosity
 ch4-porosity: $(CH4_RUNDIR)/triaxial_10_reduced.done $(CH4_FIGDIR)/README.md
 	$(PY) -m experiments.ch4.figures $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)
+
+# Table 4.5 by every reading of eqs 2.21-2.22, with the radial strain of gauge balls as well as the
+# cylinder's (issue 22): the triaxial tests again with a gauge group (not part of ch4: the same runs
+# twice; about half an hour per core at SIZE=full).
+CH4_MODULI := $(foreach s,10 20 30 50,triaxial_$(s)_gauge)
+$(foreach t,$(CH4_MODULI),$(CH4_RUNDIR)/$(t).done): $(CH4_RUNDIR)/genesis.done
+$(foreach t,$(CH4_MODULI),$(CH4_RUNDIR)/$(t).toml): $(CH4_RUNDIR)/calibration.json
+.PHONY: ch4-moduli
+ch4-moduli: $(foreach t,$(CH4_MODULI),$(CH4_RUNDIR)/$(t).done) $(CH4_FIGDIR)/README.md
+	$(PY) -m experiments.ch4.figures $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)

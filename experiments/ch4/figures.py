@@ -163,16 +163,18 @@ READINGS = [("tangent 30-60 %, sigma1 - sigma3 (ours)", False, True, True),
 MATCH = 0.05  # a reading matches a confinement when E and nu are both within 5 % of Table 4.5
 
 
-def table_4_5_readings(tests, figdir):
-    """E and nu of the triaxial tests by every reading of eqs 2.21-2.22, against Table 4.5; per reading the
-    mean and largest |relative difference| over 10-50 MPa."""
+def table_4_5_readings(tests, gauge, figdir):
+    """E and nu of the triaxial tests by every reading of eqs 2.21-2.22, against Table 4.5, with the radial
+    strain of the cylinder (`tests`) and, where they ran (`make ch4-moduli`), of gauge balls (`gauge`, or
+    None); per reading the mean and largest |relative difference| over 10-50 MPa."""
     thesis = {int(float(r["confinement_MPa"])): r for r in read_ref("table_4_5.csv")}
     rows, summary = [], []
-    for name, is_secant, deviatoric, from_loading in READINGS:
+    sources = [("cylinder", {s3: c for s3, c in tests.items() if s3})] + ([("gauge balls", gauge)] if gauge else [])
+    for (reading, is_secant, deviatoric, from_loading), (radial, by_s3) in (
+            (r, src) for src in sources for r in READINGS):
+        name = f"{reading}; radial strain: {radial}"
         dE, dnu = [], []
-        for s3, c in tests.items():
-            if s3 == 0:
-                continue
+        for s3, c in by_s3.items():
             if is_secant:
                 E, nu = lab.secant(c.curve, c.i0, deviatoric=deviatoric, from_loading=from_loading)
             else:
@@ -186,7 +188,9 @@ def table_4_5_readings(tests, figdir):
     write_table(figdir, "table_4_5_readings", ["reading", "sigma3 [MPa]", "E [GPa]", "thesis E", "rel. diff", "nu",
                                                "thesis nu", "rel. diff"], rows,
                 "E and nu of the triaxial tests by each reading of eqs 2.21-2.22 the thesis allows, against Table 4.5",
-                ["Radial strain from the servo cylinder's radius in every reading: the triaxial runs record no gauge balls.",
+                ["Radial strain from the servo cylinder's radius, and from the gauge balls near the mid-height surface of the "
+                 "same tests run again with a gauge group (`make ch4-moduli`; the group changes nothing else)" +
+                 ("" if gauge else ": not run at this size") + ".",
                  "Secant values at the first row where the reading's stress reaches half its peak on the loading branch."])
     return summary
 
@@ -195,8 +199,7 @@ def readings_line(summary):
     best = min(summary, key=lambda r: r[1] + r[2])
     parts = [f"{n}: mean |diff| E {100 * e:.0f} %, nu {100 * v:.0f} %, {k} of 4 within {100 * MATCH:g} %"
              for n, e, v, _, k in summary]
-    return ("- Triaxial E and nu by each reading of eqs 2.21-2.22 (`table_4_5_readings`; radial strain from the "
-            "cylinder): " + "; ".join(parts) + f". Closest to Table 4.5: {best[0]}. "
+    return ("- Triaxial E and nu by each reading of eqs 2.21-2.22 (`table_4_5_readings`): " + "; ".join(parts) + f". Closest to Table 4.5: {best[0]}. "
             + ("No single reading matches all four confinements" if all(r[4] < 4 for r in summary) else
                "A reading matches all four confinements") +
             ". The headline stays the tangent of sigma1 - sigma3: it is the response to the axial load alone; a secant "
@@ -463,7 +466,10 @@ def main(size, rundir, figdir):
         fig_4_2(before, after, runs.genesis_attributes(h5("genesis")), runs.genesis_attributes(h5("genesis_reduced")),
                 figdir)
     t45 = table_4_5(tests, figdir)
-    t45r = table_4_5_readings(tests, figdir)
+    gauge_runs = {s3: h5(f"triaxial_{s3}_gauge") for s3 in CONFINEMENTS_MPA}
+    gauge = ({s3: Compression(p, g["radius"], radial="gauge") for s3, p in gauge_runs.items()}
+             if all(p.with_suffix(".done").exists() for p in gauge_runs.values()) else None)
+    t45r = table_4_5_readings(tests, gauge, figdir)
     mc, fits = mohr_coulomb(tests, figdir)
     fig_envelope(fits, figdir)
     fig_4_3(tests[0], figdir)
@@ -476,6 +482,8 @@ def main(size, rundir, figdir):
               "table_4_5, table_4_5_readings, mohr_coulomb, fig_envelope, fig_4_4": [h5(n) for n in names]}
     if qs:
         inputs["quasi_static"] = [h5("uniaxial"), h5("uniaxial_half_rate")]
+    if gauge:
+        inputs["table_4_5_readings (gauge balls)"] = list(gauge_runs.values())
     if t42:
         inputs["table_4_2, fig_4_2"] = [h5(n) for n in ("genesis", "genesis_reduced", "triaxial_10", "triaxial_10_reduced")]
     files = {n: h5(n) for n in ["genesis", "genesis_disc"] + [sweep_run(size, r) for r in RATIOS
@@ -483,6 +491,8 @@ def main(size, rundir, figdir):
     files.update(cal_runs)
     files.update({n: h5(n) for n in ["uniaxial"] + (["uniaxial_half_rate"] if qs else []) + names[1:] + ["brazilian"] +
                   (["genesis_reduced", "triaxial_10_reduced"] if t42 else [])})
+    if gauge:
+        files.update({p.stem: p for p in gauge_runs.values()})
     gen = runs.genesis_attributes(h5("genesis"))
     lines = [partial_note(size, t41),
              [calibration_line(cal), sample_line(gen, g), uniaxial_line(tests[0].res), quasi_static_line(qs),

@@ -96,8 +96,7 @@ def compression(name, sample, r, h, sigma3, v, steps, checkpoint, params=TABLE_4
         scene["walls"] = [platen("top", 0.5 * h, -1.0, **area, velocity=[0.0, 0.0, -v], ramp_steps=ramp),
                           platen("bottom", -0.5 * h, 1.0, **area, velocity=[0.0, 0.0, v], ramp_steps=ramp)]
         # Gauge balls near the mid-height surface (thesis 4.3; physics.md 17 #26).
-        scene["groups"] = [{"name": "gauge", "shape": "cylinder_shell", "inner": r - 2.5 * params["rmax"],
-                            "outer": r, "z_lo": -0.1 * h, "z_hi": 0.1 * h}]
+        scene["groups"] = [gauge_group(r, h, params)]
         output["history_groups"] = ["gauge"]
     else:
         servo = {"stress": sigma3, "vmax": 0.5, "steps": CONFINE_STEPS}
@@ -123,6 +122,20 @@ def brazilian(name, sample, r, t, v, steps, checkpoint, params=TABLE_4_3):
     scene["output"] = {"file": f"{name}.h5", "history_interval": 100, "checkpoint_interval": checkpoint,
                        "progress_seconds": 30}
     return scene
+
+
+def gauge_group(r, h, params):
+    """Gauge balls near the mid-height surface (thesis 4.3; physics.md 17 #26)."""
+    return {"name": "gauge", "shape": "cylinder_shell", "inner": r - 2.5 * params["rmax"], "outer": r,
+            "z_lo": -0.1 * h, "z_hi": 0.1 * h}
+
+
+def gauge_variant(scene, r, h, params):
+    """A triaxial test that also records the radial strain of its gauge balls (they change nothing else)."""
+    out = dict(scene, groups=[gauge_group(r, h, params)])
+    out["output"] = dict(scene["output"], file=scene["output"]["file"].replace(".h5", "_gauge.h5"),
+                         history_groups=["gauge"])
+    return out
 
 
 def calibrated(rundir):
@@ -173,6 +186,8 @@ def scenes(size, rundir):
     for s3 in CONFINEMENTS_MPA:
         out[f"triaxial_{s3}"] = compression(f"triaxial_{s3}", "sample.h5", r, h, s3 * 1e6, v, TEST_STEPS, CHECKPOINT,
                                             params)
+        # Table 4.5's readings with gauge-ball radial strain (`make ch4-moduli`)
+        out[f"triaxial_{s3}_gauge"] = gauge_variant(out[f"triaxial_{s3}"], r, h, params)
     # Table 4.2 / Fig 4.2: triaxial_10 on sample.h5 against the same test on the reduced sample.
     out["genesis_reduced"] = genesis("genesis_reduced", r, h, m["rmin"], m["rmax"], SEED, "sample_reduced.h5",
                                      REDUCTION)

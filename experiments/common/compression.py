@@ -7,11 +7,14 @@ from bpm_analysis import lab, runs
 class Compression:
     """Uniaxial (gauge balls) or triaxial (servo cylinder named "cylinder") test."""
 
-    def __init__(self, path, specimen_radius):
+    def __init__(self, path, specimen_radius, radial="cylinder"):
+        """`radial`: where a triaxial test's radial strain comes from, "cylinder" (its wall) or "gauge" (its gauge
+        balls, where the scene has them); a uniaxial test's always from its gauge balls."""
         self.path = path
         scene = runs.run_info(path).scene
         if any(w.get("name") == "cylinder" for w in scene.get("walls", [])):
-            self.curve = lab.read_curve(path, cylinder="cylinder")
+            gauge = "gauge" if radial == "gauge" else None
+            self.curve = lab.read_curve(path, cylinder="cylinder", gauge=gauge, specimen_radius=specimen_radius)
         else:
             self.curve = lab.read_curve(path, gauge="gauge", specimen_radius=specimen_radius)
         c = self.curve
