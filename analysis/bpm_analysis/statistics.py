@@ -97,7 +97,7 @@ class BValue(NamedTuple):
     n : number of events used (MLE) or number of cumulative points fitted (LSQ).
     mc : lower magnitude limit of the fit (Mc or the range start) [-].
     mmax : upper limit (LSQ range end or truncation magnitude; NaN for plain MLE) [-].
-    method : "lsq", "mle-utsu", "mle-bender" or "mle-page".
+    method : "lsq", "mle-utsu", "mle-bender" or "mle-truncated".
     """
 
     b: float
@@ -111,6 +111,12 @@ class BValue(NamedTuple):
 
 def _tol(dm: float) -> float:
     return 1e-6 * dm
+
+
+def _binned(mags, dm: float):
+    """Magnitudes rounded to the dm grid (the module's rule; unchanged for dm = 0)."""
+    m = np.asarray(mags, dtype=float).ravel()
+    return np.round(m / dm) * dm if dm > 0 else m
 
 
 def _bin_width(dm: float):
@@ -143,38 +149,75 @@ def magnitude_histogram(mags, dm: float = 0.1):
     return centres, inc, cum
 
 
-def b_value_lsq(mags, m_lo: float = -7.4, m_hi: float = -6.3, dm: float = 0.1) -> BValue:
+def _grid_classes(m, mk, dm):
+    """For each magnitude, the highest grid point M_k it reaches (M >= M_k, within dm * 1e-6); -1 below M_0."""
+    return np.searchsorted(mk - _tol(dm), m, side="right") - 1
+
+
+def _cumulative_counts(class_counts):
+    """N(M >= M_k) for every grid point from the counts of the classes -1, 0, .., nk - 1."""
+    return np.cumsum(class_counts[::-1])[::-1][1:]
+
+
+def _lsq_slope(mk, N):
+    keep = N > 0
+    return linear_fit(mk[keep], np.log10(N[keep]))
+
+
+def b_value_lsq(mags, m_lo: float | None = -7.4, m_hi: float = -6.3, dm: float = 0.1, bootstrap: int = 200,
+                seed: int = 0) -> BValue:
     """Least-squares b-value on cumulative counts (thesis method; physics.md 15.1).
 
     Fits log10 N_k = a - b M_k (OLS) with N_k = number of events with M >= M_k at the
     grid magnitudes M_k = m_lo, m_lo + dm, ..., m_hi; points with N_k = 0 are dropped.
-    Default range -7.4..-6.3 is the thesis' (section 5.2.4).
+    Default range -7.4..-6.3 is the thesis' (section 5.2.4); m_lo=None starts it at the completeness
+    magnitude (:func:`completeness_magnitude`).
 
-    b_err = sqrt(sum r_k^2/(n-2) / sum (M_k - Mbar)^2); it understates the true error
-    because cumulative counts are correlated.
+    b_err is the standard deviation of b over ``bootstrap`` resamples of the catalogue (drawn with a
+    fixed ``seed``, so the same catalogue gives the same error): the OLS error of the line understates
+    the true one about 3.5-fold, since cumulative counts are correlated (on synthetic catalogues of 2,000
+    events it covered the true b in 20 % of them; the bootstrap error in about 68 %,
+    analysis/tests/test_statistics.py). A catalogue whose counts in the range do not fall (one event,
+    or one magnitude) is refused.
     """
     _bin_width(dm)
     m = np.asarray(mags, dtype=float).ravel()
     m = m[np.isfinite(m)]
+    if m_lo is None:
+        m_lo = completeness_magnitude(m, dm)
     nk = int(np.floor((m_hi - m_lo) / dm + 0.5)) + 1
     mk = m_lo + dm * np.arange(nk)
-    N = np.array([np.count_nonzero(m >= x - _tol(dm)) for x in mk])
+    counts = np.bincount(_grid_classes(m, mk, dm) + 1, minlength=nk + 1)
+    N = _cumulative_counts(counts)
     keep = N > 0
     if keep.sum() < 3:
         raise ValueError("fewer than three non-empty cumulative points in the range")
-    fit = linear_fit(mk[keep], np.log10(N[keep]))
-    return BValue(-fit.slope, fit.slope_err, fit.intercept, int(keep.sum()), m_lo, m_hi, "lsq")
+    if np.unique(N[keep]).size < 2:
+        raise ValueError(f"the cumulative counts in [{m_lo:g}, {m_hi:g}] do not fall ({N[keep][0]} events at every "
+                         "magnitude): a catalogue of one event or one magnitude there has no b")
+    fit = _lsq_slope(mk, N)
+    b_err = np.nan
+    if bootstrap:
+        # A resample of the events is a multinomial redraw of how many reach each grid point.
+        draws = np.random.default_rng(seed).multinomial(m.size, counts / m.size, size=bootstrap)
+        bs = []
+        for d in draws:
+            Nb = _cumulative_counts(d)
+            if (Nb > 0).sum() >= 3 and np.unique(Nb[Nb > 0]).size >= 2:
+                bs.append(-_lsq_slope(mk, Nb).slope)
+        b_err = float(np.std(bs, ddof=1)) if len(bs) > 1 else np.nan
+    return BValue(-fit.slope, b_err, fit.intercept, int(keep.sum()), float(m_lo), m_hi, "lsq")
 
 
-def b_value_mle(mags, mc: float, dm: float = 0.1, estimator: str = "utsu") -> BValue:
+def b_value_mle(mags, mc: float, dm: float = 0.1, estimator: str = "bender") -> BValue:
     """Maximum-likelihood b-value above a completeness magnitude Mc (physics.md 15.1).
 
-    estimator="utsu" (default): Aki (1965) with Utsu's binning correction,
-        b = log10(e) / (Mbar - (Mc - dm/2)).
-    estimator="bender": exact MLE for magnitudes rounded to dm (Bender 1983),
-        b = ln(1 + dm/(Mbar - Mc)) / (dm ln 10); removes the small downward bias of
-        the Utsu form when b*dm is large (about -0.015 for b = 1.5, dm = 0.1).
-        Use dm = 0 only with "utsu" for unbinned magnitudes.
+    estimator="bender" (default): exact MLE for magnitudes rounded to dm (Bender 1983),
+        b = ln(1 + dm/(Mbar - Mc)) / (dm ln 10).
+    estimator="utsu": Aki (1965) with Utsu's binning correction,
+        b = log10(e) / (Mbar - (Mc - dm/2)), exact only for unbinned magnitudes (dm = 0): on catalogues
+        of 2,000 events binned at 0.1 it gave 0.996 for b = 1 and 1.965 for b = 2 (-1.7 %, so that its
+        error covered the truth in 53 % of them; Bender's in 71 %). Kept for comparison.
 
     Uncertainty (Shi & Bolt 1982): b_err = ln(10) b^2 sqrt(sum (M_i - Mbar)^2 / (N(N-1)))
     (~ b/sqrt(N)). a is chosen so that 10**(a - b Mc) = N.
@@ -182,13 +225,13 @@ def b_value_mle(mags, mc: float, dm: float = 0.1, estimator: str = "utsu") -> BV
     Parameters
     ----------
     mags : array_like
-        Magnitudes; only M >= Mc (within dm*1e-6) are used.
+        Magnitudes, rounded to the dm grid here (dm > 0); only M >= Mc are used.
     mc : float
         Completeness magnitude, on the dm grid.
     """
     if dm < 0:
         raise ValueError(f"dm = {dm!r}: the magnitude bin width must be >= 0")
-    m = np.asarray(mags, dtype=float).ravel()
+    m = _binned(mags, dm)
     m = m[np.isfinite(m) & (m >= mc - _tol(dm))]
     n = m.size
     if n < 2:
@@ -199,7 +242,7 @@ def b_value_mle(mags, mc: float, dm: float = 0.1, estimator: str = "utsu") -> BV
     if mbar - (mc - dm / 2.0) <= 0:
         raise ValueError(f"the mean magnitude {mbar:g} does not exceed Mc - dm/2 = {mc - dm / 2:g}: b is not defined")
     if estimator == "utsu":
-        b = LOG10_E / (mbar - (mc - dm / 2.0))
+        b = LOG10_E / (mbar - (mc - dm / 2.0))  # (mbar - Mc + dm/2 > 0 checked above)
     elif estimator == "bender":
         if dm <= 0:
             raise ValueError("bender estimator needs dm > 0")
@@ -212,33 +255,42 @@ def b_value_mle(mags, mc: float, dm: float = 0.1, estimator: str = "utsu") -> BV
 
 
 def b_value_mle_truncated(mags, mc: float, mmax: float, dm: float = 0.1) -> BValue:
-    """Doubly truncated MLE b-value (Page 1968; physics.md 15.1).
+    """Doubly truncated MLE b-value for magnitudes binned at dm (physics.md 15.1).
 
-    Solves Mbar - m1 = 1/beta - (m2 - m1)/(exp(beta (m2 - m1)) - 1) for beta with
-    m1 = Mc - dm/2, m2 = Mmax + dm/2 (bin edges), b = beta/ln 10. Uses events with
-    Mc <= M <= Mmax. The error is the Shi & Bolt form as in :func:`b_value_mle`.
+    The magnitudes Mc, Mc + dm, ..., Mmax are K bins k = 0 .. K-1, and Gutenberg-Richter truncated there
+    gives them P(k) = q^k (1 - q)/(1 - q^K) with q = 10^(-b dm): a truncated geometric law. Its MLE matches
+    the mean bin, kbar = q/(1 - q) - K q^K/(1 - q^K), solved for q; b = -log10(q)/dm. The error is the
+    Cramer-Rao bound of that law, sigma_b = 1/(dm ln 10 sqrt(N Var(k))). (Page's 1968 form for continuous
+    magnitudes, which this replaces, was biased low by 0.8 % at b = 1 and 2.1 % at b = 2 on catalogues of
+    2,000 binned events; analysis/tests/test_statistics.py.) Uses events with Mc <= M <= Mmax.
     """
-    m = np.asarray(mags, dtype=float).ravel()
+    _bin_width(dm)
+    m = _binned(mags, dm)
     t = _tol(dm)
     m = m[np.isfinite(m) & (m >= mc - t) & (m <= mmax + t)]
     n = m.size
     if n < 2:
         raise ValueError("fewer than two events in [Mc, Mmax]")
-    m1, m2 = mc - dm / 2.0, mmax + dm / 2.0
-    L = m2 - m1
-    d = m.mean() - m1
-    if not 0 < d < L / 2:
-        raise ValueError("mean magnitude not in (m1, (m1+m2)/2): no positive b")
+    K = int(np.round((mmax - mc) / dm)) + 1
+    if K < 2:
+        raise ValueError(f"Mmax = {mmax:g} leaves one bin above Mc = {mc:g}: a truncated law of one bin has no b")
+    k = np.round((m - mc) / dm)
+    kbar = k.mean()
+    if not 0 < kbar < (K - 1) / 2:
+        raise ValueError(f"mean bin {kbar:g} not in (0, {(K - 1) / 2:g}): no positive b")
+    bins = np.arange(K)
 
-    def g(beta):
-        with np.errstate(over="ignore"):  # expm1 -> inf for large beta*L is harmless
-            return 1.0 / beta - L / np.expm1(beta * L) - d
+    def mean_bin(q):
+        w = q ** bins
+        return np.dot(bins, w) / w.sum()
 
-    beta = brentq(g, 1e-9 / L, 1e3 / L, xtol=1e-12)
-    b = beta / LN10
-    b_err = LN10 * b**2 * np.sqrt(np.sum((m - m.mean()) ** 2) / (n * (n - 1)))
-    a = np.log10(n) + b * mc  # counts of the untruncated law at Mc
-    return BValue(float(b), float(b_err), float(a), n, float(mc), float(mmax), "mle-page")
+    q = brentq(lambda q: mean_bin(q) - kbar, 1e-12, 1 - 1e-12, xtol=1e-15)
+    w = q ** bins / np.sum(q ** bins)
+    var = np.dot(bins ** 2, w) - np.dot(bins, w) ** 2
+    b = -np.log10(q) / dm
+    b_err = 1.0 / (dm * LN10 * np.sqrt(n * var))
+    a = np.log10(n) + b * mc - np.log10(1 - q ** K)  # counts of the untruncated law at Mc
+    return BValue(float(b), float(b_err), float(a), n, float(mc), float(mmax), "mle-truncated")
 
 
 def completeness_magnitude(mags, dm: float = 0.1, correction: float = 0.2) -> float:

@@ -176,3 +176,48 @@ def test_a_zero_bin_width_is_refused_where_bins_are_counted():
         st.magnitude_histogram([-7.0, -6.9], dm=0.0)
     with pytest.raises(ValueError, match="bin width must be > 0"):
         st.b_value_lsq([-7.0, -6.9, -6.8], dm=0.0)
+
+
+@pytest.mark.parametrize("b", [1.0, 2.0])
+def test_estimators_are_unbiased_and_their_errors_cover_the_truth_in_about_68_percent(b):
+    # 200 synthetic catalogues of 2,000 events binned at 0.1 (issue 16): before, the Utsu form read 1.965 for
+    # b = 2, the continuous truncated form 0.986 / 1.955, and the least-squares error covered b in 20 %
+    rng = np.random.default_rng(1)
+    fits = {"bender": [], "truncated": [], "lsq": []}
+    for _ in range(200):
+        m = gr_catalogue(rng, b, 2000)
+        fits["bender"].append(st.b_value_mle(m, -7.4))
+        fits["truncated"].append(st.b_value_mle_truncated(m, -7.4, float(m.max())))
+        fits["lsq"].append(st.b_value_lsq(m, -7.4, -7.4 + 1.1 / b))  # the thesis' width of range, scaled with 1/b
+    for name, rs in fits.items():
+        bs = np.array([r.b for r in rs])
+        covered = np.mean([abs(r.b - b) <= r.b_err for r in rs])
+        assert abs(bs.mean() / b - 1) < (0.01 if name != "lsq" else 0.02), name
+        assert 0.60 <= covered <= 0.76, (name, covered)
+
+
+def test_the_utsu_form_reads_low_on_binned_magnitudes():
+    # kept for comparison only: -1.7 % at b = 2 on catalogues of 2,000 events binned at 0.1
+    rng = np.random.default_rng(1)
+    utsu = np.mean([st.b_value_mle(gr_catalogue(rng, 2.0, 2000), -7.4, estimator="utsu").b for _ in range(50)])
+    assert utsu < 1.98
+
+
+def test_lsq_refuses_a_catalogue_whose_counts_do_not_fall():
+    with pytest.raises(ValueError, match="do not fall"):
+        st.b_value_lsq([-6.3])
+    with pytest.raises(ValueError, match="do not fall"):
+        st.b_value_lsq([-6.5] * 50, -7.4, -6.5)
+    r = st.b_value_lsq(gr_catalogue(np.random.default_rng(3), 1.5, 3000), m_lo=None)
+    assert r.mc == st.completeness_magnitude(gr_catalogue(np.random.default_rng(3), 1.5, 3000))
+
+
+def test_mle_rounds_continuous_magnitudes_to_the_grid_first():
+    # The solver's magnitudes are continuous. Taken as they are above Mc while the formula assumes the bin
+    # edge Mc - dm/2, the estimate read b 2.21 where it is 2.78 (S7 of chapter 5 at full size).
+    m = gr_catalogue(np.random.default_rng(9), 2.0, 3000)
+    jitter = np.random.default_rng(10).uniform(-0.0499, 0.0499, m.size)
+    for estimator in ("bender", "utsu"):
+        assert st.b_value_mle(m + jitter, -7.4, estimator=estimator).b == pytest.approx(
+            st.b_value_mle(m, -7.4, estimator=estimator).b, rel=1e-12)
+    assert st.b_value_mle_truncated(m + jitter, -7.4, -6.5).b == pytest.approx(st.b_value_mle_truncated(m, -7.4, -6.5).b)

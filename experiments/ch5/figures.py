@@ -86,6 +86,10 @@ class Run(Compression):
     def b_lsq(self):
         return safe(statistics.b_value_lsq, self.mw, *B_RANGE)
 
+    def b_lsq_mc(self):
+        """Least squares over [Mc, the thesis' upper end]: the fit window starts where the catalogue is complete."""
+        return safe(statistics.b_value_lsq, self.mw, None, B_RANGE[1]) if self.n_events >= 10 else None
+
     def b_mle(self):
         if self.n_events < 10:
             return None
@@ -533,22 +537,28 @@ def table_5_8(R, figdir):
     rows, bs, mles = [], {"intact": [], "weak": []}, {"intact": [], "weak": []}
     for lab_ in [f"S{s}" for s in S.SEEDS] + [f"S{s}w" for s in S.SEEDS]:
         r = R[f"s52_{lab_}"]
-        b, m = r.b_lsq(), r.b_mle()
+        b, m, bc = r.b_lsq(), r.b_mle(), r.b_lsq_mc()
         t = ref[lab_]
         bs["weak" if lab_.endswith("w") else "intact"].append(b.b if b else np.nan)
         mles["weak" if lab_.endswith("w") else "intact"].append(m.b if m else np.nan)
         rows.append([lab_, r.n_events, pct(r.single_fraction), b.b if b else np.nan, b.b_err if b else np.nan,
                      float(t["b_value"]), float(t["b_err"]), rel(b.b if b else np.nan, float(t["b_value"])),
-                     m.b if m else np.nan, m.b_err if m else np.nan, m.mc if m else np.nan])
+                     m.b if m else np.nan, m.b_err if m else np.nan, m.mc if m else np.nan,
+                     bc.b if bc else np.nan, bc.b_err if bc else np.nan])
     th = {"intact": mean_sd([float(ref[f"S{s}"]["b_value"]) for s in S.SEEDS]),
           "weak": mean_sd([float(ref[f"S{s}w"]["b_value"]) for s in S.SEEDS])}
     for grp in ("intact", "weak"):
         m = mean_sd(bs[grp])
-        rows.append([f"{grp} mean (sd)", "", "", m[0], m[1], th[grp][0], th[grp][1], rel(m[0], th[grp][0]), "", "", ""])
+        rows.append([f"{grp} mean (sd)", "", "", m[0], m[1], th[grp][0], th[grp][1], rel(m[0], th[grp][0]), "", "", "",
+                     "", ""])
     write_table(figdir, "table_5_8", ["simulation", "events", "single-bond [%]", "b (LSQ)", "b err", "thesis b",
-                                      "thesis err", "rel. diff", "b (MLE)", "MLE err", "Mc"], rows,
+                                      "thesis err", "rel. diff", "b (MLE)", "MLE err", "Mc", "b (LSQ from Mc)",
+                                      "its err"], rows,
                 f"Table 5.8: b-values, least squares on cumulative counts over Mw {B_RANGE[0]} to {B_RANGE[1]} "
-                "(thesis 5.2.4), and Aki-Utsu maximum likelihood above Mc (max curvature + 0.2) as a check")
+                "(thesis 5.2.4), Bender's maximum likelihood for binned magnitudes above Mc (max curvature + 0.2), and "
+                f"least squares from Mc to {B_RANGE[1]}",
+                ["Least-squares errors: the standard deviation over 200 bootstrap resamples of the catalogue (the line's "
+                 "own error is about 3.5 times too small, physics.md 15.1)."])
     return bs, th, mles
 
 
