@@ -131,10 +131,11 @@ def gauge_group(r, h, params):
 
 
 def gauge_variant(scene, r, h, params):
-    """A triaxial test that also records the radial strain of its gauge balls (they change nothing else)."""
+    """A triaxial test that also records the radial strain of its gauge balls (they change nothing else), its
+    history alone."""
     out = dict(scene, groups=[gauge_group(r, h, params)])
     out["output"] = dict(scene["output"], file=scene["output"]["file"].replace(".h5", "_gauge.h5"),
-                         history_groups=["gauge"])
+                         history_groups=["gauge"], end_snapshots=False)
     return out
 
 
