@@ -1,5 +1,6 @@
 """The energy ledger of a run (docs/physics.md 12) and its joint zone (12.1), read from the run file's
-history: values at a given boundary work, and when a zone's contacts start to slip.
+history: values at a given boundary work, when a zone's contacts start to slip, and the work of single
+walls (the ledger sums all of them).
 
     from bpm_analysis import ledger
     e = ledger.read("runs/ch6/small/triaxial_J1.h5")
@@ -13,7 +14,7 @@ from dataclasses import dataclass
 import h5py
 import numpy as np
 
-from bpm_analysis.runs import check_complete
+from bpm_analysis.runs import check_complete, run_info
 
 
 @dataclass
@@ -92,3 +93,21 @@ def departure(strain, stress, strain_ref, stress_ref, base, drop, end=None):
     above = np.nonzero(~(ratio[:end] < r0 - drop))[0]  # NaN counts as not departed
     row = int(above[-1]) + 1 if above.size else 0
     return (row if row < end else None), r0
+
+
+def wall_work(path, wall, height_from=("top", "bottom")):
+    """Work a wall did on the balls since the first history row [J], per row, integrated from the history by
+    the trapezoidal rule: -F . dx for a plane or rectangle (F the balls' force on it); for a cylinder, its
+    normal force stress x 2 pi r h (h between the walls `height_from`) times the inward change of its radius.
+    The ledger sums the work of all walls step by step (tests/python/test_wall_work.py compares the two)."""
+    kind = next(w["type"] for w in run_info(path).scene["walls"] if w["name"] == wall)
+    with h5py.File(path, "r") as f:
+        w = f["history/walls"]
+        g = w[wall]
+        if kind == "cylinder":
+            r, stress = g["radius"][()], g["stress"][()]
+            h = np.abs(w[height_from[0]]["point"][()][:, 2] - w[height_from[1]]["point"][()][:, 2])
+            fn = stress * 2 * np.pi * r * h
+            return np.concatenate([[0.0], np.cumsum(-0.5 * (fn[1:] + fn[:-1]) * np.diff(r))])
+        F, x = g["force"][()], g["point"][()]
+        return np.concatenate([[0.0], np.cumsum(-0.5 * np.sum((F[1:] + F[:-1]) * np.diff(x, axis=0), axis=1))])

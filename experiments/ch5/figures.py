@@ -15,7 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import EllipseCollection  # noqa: E402
 import numpy as np  # noqa: E402
-from bpm_analysis import lab, plots, runs, source, statistics  # noqa: E402
+from bpm_analysis import ledger, lab, plots, runs, source, statistics  # noqa: E402
 from bpm_analysis.tables import rel, write_table  # noqa: E402
 
 from experiments.ch5 import scenes as S  # noqa: E402
@@ -69,6 +69,18 @@ class Run(Compression):
             if "history/energy" in f:
                 self.en = {k: float(f["history/energy"][k][-1]) for k in f["history/energy"]}
             self.n_cracks = len(f["cracks/mode"]) if "cracks/mode" in f else 0
+
+    @property
+    def platen_work(self):
+        """Work of the two platens alone [J]: the ledger's boundary work less the confining cylinder's."""
+        if not hasattr(self, "_platen_work"):
+            self._platen_work = float(sum(ledger.wall_work(self.path, w)[-1] for w in ("top", "bottom")))
+        return self._platen_work
+
+    def platen_fractions(self):
+        """Friction, whole-sample KE and E_K over the platen work."""
+        pw = self.platen_work
+        return [self.en["friction"] / pw, self.total("kinetic_energy") / pw, self.total("kinetic_energy_sphere") / pw]
 
     # event statistics
     @property
@@ -211,6 +223,11 @@ def monitor_joint():
     return NUMBERS["s51_joint_radius"] * 1e3
 
 
+PLATEN_NOTE = ("Boundary work (BW) is the ledger's, net of the work the confining cylinder takes back as the sample "
+               "dilates; platen work is the two platens' alone, integrated from the history (bpm_analysis.ledger."
+               "wall_work; with the cylinder's it sums to the ledger's within 1e-3).")
+
+
 def table_5_4(tests, figdir):
     """Table 5.4 from monitored(R, J)."""
     t54 = {(float(r["confinement_MPa"]), r["jointed"]): r for r in read_ref("table_5_4.csv")}
@@ -221,16 +238,19 @@ def table_5_4(tests, figdir):
         rows.append([r.t.label, ke, float(a["kinetic_energy_bond_breakages_J"]), bw, float(a["boundary_work_J"]),
                      pct(ke / bw), float(a["brittle_failure_pct"]), rel(pct(ke / bw), float(a["brittle_failure_pct"])),
                      r.total("kinetic_energy_sphere"), r.en["friction"], r.en["damping"], r.en["residual"],
-                     r.total("kinetic_energy_per_crack")])
+                     r.total("kinetic_energy_per_crack"), r.platen_work, pct(ke / r.platen_work),
+                     pct(r.en["friction"] / bw), pct(r.en["friction"] / r.platen_work)])
     write_table(figdir, "table_5_4", ["experiment", "KE from bond breakages [J]", "thesis", "boundary work [J]", "thesis",
                                       "brittle [%]", "thesis", "rel. diff", "measurement-sphere KE [J]", "friction [J]",
-                                      "damping [J]", "closure residual [J]", "KE per breakage [J]"], rows,
+                                      "damping [J]", "closure residual [J]", "KE per breakage [J]", "platen work [J]",
+                                      "brittle, of platen work [%]", "friction / BW [%]", "friction / platen work [%]"],
+                rows,
                 f"Table 5.4: energy content at the end of the simulations (stop at "
                 f"{100 * NUMBERS['s51_stop_post_peak_fraction']:g} % of the peak after it; jointed: {monitor_joint():g} mm "
                 "joint, scaled to the specimen)",
                 ["KE from bond breakages: sum over events of the whole-sample kinetic-energy rise (physics.md 13.4a); "
                  "brittle % = that / boundary work. Absolute energies scale with the sample volume: compare the "
-                 "percentages at SIZE=small."] + open_ledgers(tests))
+                 "percentages at SIZE=small.", PLATEN_NOTE] + open_ledgers(tests))
     return rows
 
 
@@ -480,7 +500,7 @@ def table_5_7(R, figdir):
                            r.en["residual"] / bw, ke_pc])
         frac_rows.append([lab_] + sum(([a / bw, b / t[1], rel(a / bw, b / t[1])] for a, b in zip(v[2:], t[2:])), []) +
                          [r.en["damping"] / bw, (r.en["contact_strain"] + r.en["bond_strain"]) / bw, r.en["residual"] / bw,
-                          ke_pc / bw])
+                          ke_pc / bw, r.platen_work] + r.platen_fractions())
     for grp, keys in (("intact", [f"S{s}" for s in S.SEEDS]), ("weak", [f"S{s}w" for s in S.SEEDS])):
         for stat in (0, 1):
             name = f"{grp} {'mean' if stat == 0 else 'sd'}"
@@ -507,6 +527,8 @@ def table_5_7(R, figdir):
             fr += [mean_sd([R[f"s52_{k}"].en["residual"] / R[f"s52_{k}"].en["boundary_work"] for k in keys])[stat]]
             fr += [mean_sd([R[f"s52_{k}"].total("kinetic_energy_per_crack") / R[f"s52_{k}"].en["boundary_work"]
                             for k in keys])[stat]]
+            fr += [mean_sd([R[f"s52_{k}"].platen_work for k in keys])[stat]]
+            fr += [mean_sd([R[f"s52_{k}"].platen_fractions()[j] for k in keys])[stat] for j in range(3)]
             frac_rows.append(fr)
     head = ["sample"]
     for name, _ in cols:
@@ -526,8 +548,11 @@ def table_5_7(R, figdir):
     for name, _ in cols[2:]:
         head += [name.split(" [")[0] + " / BW", "thesis", "rel. diff"]
     write_table(figdir, "table_5_7_fractions", head + ["damping / BW", "strain energy / BW", "residual / BW",
-                                                       "total KE per breakage / BW"], frac_rows,
-                "Table 5.7 as fractions of the boundary work (BW), the comparison that holds at any sample size")
+                                                       "total KE per breakage / BW", "platen work [J]",
+                                                       "friction / platen work", "total KE / platen work",
+                                                       "E_K / platen work"], frac_rows,
+                "Table 5.7 as fractions of the boundary work (BW), the comparison that holds at any sample size, and of "
+                "the platen work", [PLATEN_NOTE])
     return rows, frac_rows
 
 
@@ -1045,7 +1070,9 @@ def table_5_7_lines(t57, f57, g):
             f"({pct(fi[11]):.3f} %); damping {pct(fi[13]):.1f} %, strain energy left {pct(fi[14]):.1f} %, closure "
             f"residual {fi[15]:.1e} of the boundary work (the thesis did not track damping). E_K / E_R = "
             f"{fi[7] / fi[10]:.1f} (thesis {fi[8] / fi[11]:.1f}). Boundary work {i[4]:.3g} J against the thesis' "
-            f"{i[5]:.3g} J (sample volume ratio {volume:.3f})."]
+            f"{i[5]:.3g} J (sample volume ratio {volume:.3f}). Of the platen work alone ({fi[17]:.3g} J; the boundary "
+            f"work is net of what the cylinder takes back): friction {pct(fi[18]):.1f} % (thesis {pct(fi[2]):.1f} % of its "
+            f"boundary work), whole-sample KE {pct(fi[19]):.2f} %, E_K {pct(fi[20]):.2f} %."]
 
 
 def table_5_8_line(mb, bth):
