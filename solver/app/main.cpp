@@ -57,7 +57,8 @@ void print_summary(const std::string& path, const bpm::Scene& scene, const bpm::
   }
   std::printf("  output     %s%s%s\n", scene.output.file.c_str(), scene.output.sample.empty() ? "" : ", sample ",
               scene.output.sample.c_str());
-  std::printf("  monitors   energy ledger %s, acoustic emission %s, %zu receiver sets%s\n", scene.energy ? "on" : "off",
+  std::printf("  monitors   energy ledger %s, acoustic emission %s, %zu receiver sets%s\n",
+              scene.energy ? (scene.joint_zone ? "on (with a joint zone)" : "on") : "off",
               scene.ae_shear_wave_speed > 0.0 ? "on" : "off", scene.receivers.size(),
               sim_built && !sim_built->receivers.list.empty()
                   ? (" (" + std::to_string(sim_built->receivers.list.size()) + " balls)").c_str() : "");
