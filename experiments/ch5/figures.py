@@ -300,6 +300,7 @@ def section_51(rundir, figdir, size, out):
     for r, _, tag, what in shown:
         fig_5_4(r, tag, what, g, figdir)
     fig_5_5([(r, title) for r, title, _, _ in shown], figdir)
+    out["tstat"] = thesis_statistics(out["r52"], R, figdir)
     fig_5_1(rundir / "s51_triax_40.h5", figdir, g)
     if jm is not None:
         fig_5_3(jm.path, figdir, g)
@@ -585,6 +586,48 @@ def table_5_8(R, figdir):
                 ["Least-squares errors: the standard deviation over 200 bootstrap resamples of the catalogue (the line's "
                  "own error is about 3.5 times too small, physics.md 15.1)."])
     return bs, th, mles
+
+
+def thesis_statistics(R52, R51, figdir):
+    """Four statistics the thesis states in 5.2.3-5.2.4 and 5.1.2, measured: eq 5.6 applied back to each
+    catalogue, the zero-E_K events and their single-bond share, the single-bond share against damping, and
+    the crack-initiation stress against confinement."""
+    n = NUMBERS
+    rows = []
+    intact = [R52[f"s52_S{s}"] for s in S.SEEDS]
+    eq56 = [np.sum(10 ** (n["eq5.6_slope"] * r.mw + n["eq5.6_intercept"])) / r.en["boundary_work"] for r in intact]
+    rows.append(["eq 5.6 energy summed over events / boundary work [%] (intact S runs)", pct(np.mean(eq56)),
+                 pct(np.std(eq56, ddof=1)), n["s52_E_K_over_boundary_work"]])
+    zero = [np.mean(r.ev["kinetic_energy_sphere"] <= 0) for r in intact]
+    rows.append(["events with E_K = 0 [%]", pct(np.mean(zero)), pct(np.std(zero, ddof=1)), n["s52_zero_KE_event_fraction"]])
+    single0 = [np.mean(r.ev["cracks"][r.ev["kinetic_energy_sphere"] <= 0] == 1) for r in intact]
+    rows.append(["of them, single-bond [%]", pct(np.mean(single0)), pct(np.std(single0, ddof=1)),
+                 n["s52_zero_KE_events_single_bond_fraction"]])
+    for q, thesis in (("Q2", n["s52_single_bond_fraction_high_damping"]), ("Q30", n["s52_single_bond_fraction_low_damping"]),
+                      ("Q200", np.nan)):
+        rows.append([f"single-bond events, {q} (20 MPa triaxial) [%]", pct(R52[f"s52_{q}"].single_fraction), np.nan,
+                     thesis])
+    for s3, r in sorted(R51.items()):
+        rows.append([f"crack-initiation stress, 5.1 intact at {s3:g} MPa [MPa]", r.res.crack_initiation / 1e6, np.nan,
+                     np.nan])
+    write_table(figdir, "table_5_thesis_statistics", ["statistic", "ours", "sd over seeds", "thesis"], rows,
+                "Statistics the thesis states in 5.1.2 and 5.2.3-5.2.4, measured",
+                ["eq 5.6: log10 E_K = 1.86 Mw + 8.36 applied to each event's Mw. Single-bond share against damping: the "
+                 "thesis states it for the uniaxial calibration tests (75 % at alpha 0.7, 65 % at 0.05236), whose runs here "
+                 f"have no acoustic-emission monitor; the damping runs Q2 (alpha {S.ALPHA_Q2:g}), Q30 ({S.ALPHA_RUN:g}) and "
+                 f"Q200 ({S.ALPHA_Q200:g}) of the 20 MPa test stand in. Crack initiation: sigma1 when the cracks reach "
+                 f"{100 * n['s51_crack_initiation_fraction']:g} % of those at the peak."])
+    return rows
+
+
+def thesis_statistics_line(rows):
+    r = {row[0]: row for row in rows}
+    e, z, s0 = (r[k] for k in list(r)[:3])
+    ci = [row for row in rows if row[0].startswith("crack-initiation")]
+    return (f"- Thesis statistics (`table_5_thesis_statistics`): eq 5.6 applied back to our catalogues gives "
+            f"{e[1]:.2f} +/- {e[2]:.2f} % of the boundary work (thesis {e[3]:g} %); {z[1]:.1f} % of the events have E_K = 0 "
+            f"(thesis {z[3]:g} %), {s0[1]:.0f} % of them single-bond (thesis {s0[3]:g} %); crack initiation of the 5.1 "
+            "tests: " + ", ".join(f"{row[0].split(' at ')[1].split(' [')[0]} {row[1]:.1f} MPa" for row in ci) + ".")
 
 
 def table_damping(R, figdir):
@@ -1186,7 +1229,8 @@ def readme(size, rundir, figdir, out, files, inputs):
          *table_5_6_lines(*out["t56"], out["t56low"]),
          *table_5_7_lines({r[0]: r for r in out["t57"]}, {r[0]: r for r in out["t57f"]}, g),
          table_5_8_line(mb, bth), energy_magnitude_line(*out["emw"]), damping_line(q),
-         section_51_line(out["t52"], out["t53"], out["r51j"], out["t54"], out["t55"]), "",
+         section_51_line(out["t52"], out["t53"], out["r51j"], out["t54"], out["t55"]),
+         thesis_statistics_line(out["tstat"]), "",
          "## Where it differs and why (likely)", "",
          size_line(size, out["r52"], gens, mb, bth, mles), kinetic_energy_line(size, out["r52"], q, w["cap52"], g),
          *readings_lines(out["cal51"], out["cal52"]), "",
@@ -1229,6 +1273,7 @@ def inputs(out, cal):
             "table_5_7, table_5_7_fractions, table_5_8, table_energy_magnitude, fig_5_7 (left), fig_5_10 (left), "
             "fig_5_11, fig_5_13": paths(seeds),
             "table_5_damping, fig_5_7 (right), fig_5_8 (right), fig_5_10 (right)": paths(q),
+            "table_5_thesis_statistics": paths(seeds[::2] + q) + [r.path for r in R51.values()],
             "fig_5_9, fig_5_12": paths([f"s52_S{S.SEEDS[0]}", f"s52_S{S.SEEDS[0]}w"])}
 
 
