@@ -97,7 +97,8 @@ def test_a_killed_run_leaves_a_readable_file(bpm, tmp_path):
 
 def test_progress_line_and_paraview_files(bpm, tmp_path):
     out = tmp_path / "v.h5"
-    scene = write_scene(tmp_path / "v.toml", out, steps=6000, output="snapshot_interval = 3000\nprogress_seconds = 0.2")
+    scene = write_scene(tmp_path / "v.toml", out, steps=6000, output="snapshot_interval = 3000\nprogress_seconds = 0.2\n"
+                        "[monitors.acoustic_emission]\nshear_wave_speed = 2660.0")
     r = run(bpm, scene)
     assert r.returncode == 0, r.stderr
     lines = [ln for ln in r.stderr.splitlines() if ln.startswith("step ")]
@@ -107,12 +108,20 @@ def test_progress_line_and_paraview_files(bpm, tmp_path):
     import meshio
     from bpm_analysis import paraview
     files = paraview.convert(out)
-    assert sorted(p.name for p in files) == ["cracks.vtu", "snapshot_000000.vtu", "snapshot_000001.vtu",
+    assert sorted(p.name for p in files) == ["cracks.vtu", "events.vtu", "snapshot_000000.vtu", "snapshot_000001.vtu",
                                              "snapshot_000002.vtu", "v.pvd"]
     with h5py.File(out, "r") as f:
         cracks = meshio.read(tmp_path / "v_paraview" / "cracks.vtu")
         assert np.array_equal(cracks.points, f["cracks/position"][:])
         assert np.array_equal(np.squeeze(cracks.point_data["mode"]), f["cracks/mode"][:])
+        events = meshio.read(tmp_path / "v_paraview" / "events.vtu")
+        assert len(events.points) == len(f["events/M0"]) > 0
+        assert np.array_equal(events.points, f["events/location"][:])
+        for key in ("M0", "Mw", "cracks", "t_start"):
+            assert np.array_equal(np.squeeze(events.point_data[key]), f[f"events/{key}"][:]), key
+        t = np.squeeze(events.point_data["tensor"]).reshape(-1, 3, 3)
+        m = f["events/tensor"][:]  # M_xx, M_yy, M_zz, M_xy, M_xz, M_yz
+        assert np.array_equal(t[:, 0, 0], m[:, 0]) and np.array_equal(t[:, 1, 2], m[:, 5]) and np.array_equal(t[:, 2, 1], m[:, 5])
         for k in range(3):
             snap = f[f"snapshots/{k:06d}"]
             m = meshio.read(tmp_path / "v_paraview" / f"snapshot_{k:06d}.vtu")
