@@ -52,8 +52,9 @@ void print_summary(const std::string& path, const bpm::Scene& scene, const bpm::
     std::printf("  run        %.0f steps, %.4g s simulated%s\n", steps, steps * sim.dt,
                 scene.stops.empty() ? "" : ", or less at a stop rule");
     const double pairs = static_cast<double>(std::max<std::size_t>(sim.pairs.size(), 1));
-    std::printf("  wall time  roughly %.2g s on %d thread%s (%.0f ns per listed pair and step)\n",
-                steps * pairs * kNsPerPair * 1e-9 / threads, threads, threads == 1 ? "" : "s", kNsPerPair);
+    std::printf("  wall time  %s %.2g s on %d thread%s (%.0f ns per listed pair and step)\n",
+                scene.stops.empty() ? "roughly" : "at most about", steps * pairs * kNsPerPair * 1e-9 / threads, threads,
+                threads == 1 ? "" : "s", kNsPerPair);
   }
   std::printf("  output     %s%s%s\n", scene.output.file.c_str(), scene.output.sample.empty() ? "" : ", sample ",
               scene.output.sample.c_str());
