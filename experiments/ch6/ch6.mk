@@ -21,16 +21,18 @@ endif
 # 6.3: triaxial tests of H1 (intact), J1 (slab joint) and J1s (smooth joint), as scenes.RUNS_63; at full size on
 # their own ~73,000-ball sample (genesis_h1), below on chapter 4's sample
 CH6_TRIAXIAL := $(foreach n,H1 J1 J1s,triaxial_$(n))
+# (the full-size sample's genesis, hours long, listed after the direct-shear and jointed runs, so that
+# Make, which follows the list, runs those first)
 ifeq ($(SIZE),full)
 CH6_H1_SAMPLE := $(CH6_RUNDIR)/genesis_h1.done
-CH6_GENESIS := genesis_block genesis_h1
+CH6_H1_GENESIS := genesis_h1
 else
 CH6_H1_SAMPLE := runs/ch4/$(SIZE)/genesis.done
-CH6_GENESIS := genesis_block
+CH6_H1_GENESIS :=
 endif
 CH6_SEEDS := 7 8 9
 CH6_JOINTED := $(foreach s,$(CH6_SEEDS),$(foreach b,$(CH6_BETAS),jointed_$(s)_b$(b)))
-CH6_RUNS := $(CH6_GENESIS) $(CH6_SHEAR) $(CH6_JOINTED) $(CH6_TRIAXIAL)
+CH6_RUNS := genesis_block $(CH6_SHEAR) $(CH6_JOINTED) $(CH6_H1_GENESIS) $(CH6_TRIAXIAL)
 # chapter 5's runs that 6.2 uses: the packings, their calibration, and their intact uniaxial tests (E_m)
 CH6_CH5 := runs/ch5/$(SIZE)
 CH6_INTACT := $(foreach s,$(CH6_SEEDS),$(CH6_CH5)/s52_ucs_$(s)_a0.7.done)
