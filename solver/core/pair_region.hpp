@@ -21,6 +21,14 @@ struct PairRegion {
   double radius = 0.0;         ///< sphere radius; slab, cut: disc radius (0: infinite plane) [m]
   double thickness = 0.0;      ///< slab thickness [m]
 
+  /// True if the pair of balls at xa and xb, of radii Ra and Rb, lies in the region, judged at its contact
+  /// point x_A + (R_A - U_n/2) n (physics.md 2.1; for coincident centres, x_A).
+  bool contains_pair(const Vec3& xa, const Vec3& xb, double Ra, double Rb) const {
+    const Vec3 l = xb - xa;
+    const double d = l.norm();
+    return contains(xa, xb, d > 0.0 ? Vec3(xa + (Ra - 0.5 * (Ra + Rb - d)) * (l / d)) : xa);
+  }
+
   /// True if the pair of balls at xa and xb, touching at xc, lies in the region.
   bool contains(const Vec3& xa, const Vec3& xb, const Vec3& xc) const {
     switch (kind) {

@@ -124,10 +124,7 @@ PackingReport build_simulation(const Scene& scene, Simulation& sim, const Genesi
     sim.energy.zone.on = true;
     sim.energy.zone.region = *scene.joint_zone;
     const bool any = std::any_of(sim.pairs.begin(), sim.pairs.end(), [&](const Pair& p) {
-      const Vec3 l = sim.balls.x[p.b] - sim.balls.x[p.a];
-      const double d = l.norm(), Ra = sim.balls.R[p.a];
-      const Vec3 xc = sim.balls.x[p.a] + (d > 0.0 ? (Ra - 0.5 * (Ra + sim.balls.R[p.b] - d)) / d : 0.0) * l;
-      return sim.energy.zone.region.contains(sim.balls.x[p.a], sim.balls.x[p.b], xc);
+      return sim.energy.zone.region.contains_pair(sim.balls.x[p.a], sim.balls.x[p.b], sim.balls.R[p.a], sim.balls.R[p.b]);
     });
     if (!any)
       throw InputError("scene error: monitors.joint_zone misses the sample: no pair of neighbouring balls lies in it");

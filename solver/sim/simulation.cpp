@@ -157,10 +157,9 @@ std::int64_t Simulation::install_bonds(double gap_ratio, const std::vector<PairR
     const Vec3 l = balls.x[p.b] - balls.x[p.a];
     const double d = l.norm();
     if (d - Ra - Rb > gap_ratio * 0.5 * (Ra + Rb)) continue;
-    const Vec3 xc = balls.x[p.a] + (Ra - 0.5 * (Ra + Rb - d)) * (l / d);
     bool skip = false;
     for (std::size_t k = 0; k < exclusions.size(); ++k)
-      if (exclusions[k].contains(balls.x[p.a], balls.x[p.b], xc)) {
+      if (exclusions[k].contains_pair(balls.x[p.a], balls.x[p.b], Ra, Rb)) {
         skip = true;
         if (excluded) ++(*excluded)[k];
       }
