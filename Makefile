@@ -3,6 +3,7 @@
 #   make solver  the bpm command alone (the README's quickstart); make build: everything
 #   make test      build everything and run the fast tier: Catch2 cases not tagged [slow], pytest -m "not slow"
 #   make test-all  build everything and run the whole suite, slow cases included (tests/README.md)
+#   make docs    docs/scenes.md's key table, written from the validator (`bpm schema`)
 #   make reliability  the fault cases of docs/reliability.md, run, and that table written
 #   make test-sanitize  the fast tier against an ASan + UBSan build in build-sanitize/ (tests/README.md)
 #   make test-sanitize-solver  its part CI runs: the sanitized solver through the input and resume tests
@@ -83,6 +84,11 @@ test-all: build
 	$(BUILD)/tests/bpm_tests
 	$(PY) -m pytest -q analysis tests/python
 	$(PY) tests/reliability.py
+
+# docs/scenes.md's key table, from `bpm schema` over the examples and tests/scenes (docs/scene_table.py).
+.PHONY: docs
+docs: solver
+	$(PY) docs/scene_table.py $(BPM)
 
 # The reliability table (docs/reliability.md): every fault case of the reliability probe, the test that
 # covers it and its outcome, run now (about 11 s).

@@ -15,6 +15,7 @@
 #include "driver/build.hpp"
 #include "driver/run.hpp"
 #include "io/scene.hpp"
+#include "io/scene_reader.hpp"
 
 namespace {
 
@@ -145,6 +146,10 @@ int main(int argc, char** argv) {
   scene_options(check_cmd);
   CLI::App* version_cmd = app.add_subcommand("version", "print the version and the git commit");
   CLI::App* layout_cmd = app.add_subcommand("layout", "print every dataset the solver writes, with its units (docs/output.md)");
+  std::vector<std::string> schema_scenes;
+  CLI::App* schema_cmd = app.add_subcommand(
+      "schema", "print the table of scene keys the validation reads for these scenes: type, default, allowed values (docs/scenes.md)");
+  schema_cmd->add_option("scenes", schema_scenes, "valid scene files")->required();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -158,6 +163,17 @@ int main(int argc, char** argv) {
   if (layout_cmd->parsed()) {  // a Markdown table: docs/output.md holds it as printed here
     std::printf("| dataset | units | description |\n|---|---|---|\n");
     for (const bpm::DatasetDoc& d : bpm::dataset_docs()) std::printf("| `%s` | %s | %s |\n", d.path, d.units, d.description);
+    return 0;
+  }
+  if (schema_cmd->parsed()) {  // a Markdown table: docs/scenes.md holds it as printed over its corpus
+    bpm::KeySchema schema;
+    try {
+      for (const std::string& path : schema_scenes) bpm::load_scene(path, {}, &schema);
+    } catch (const bpm::InputError& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 2;
+    }
+    std::printf("%s", schema.markdown().c_str());
     return 0;
   }
   return run(scene, settings, check_cmd->parsed(), fresh);

@@ -56,7 +56,7 @@ PairRegion read_pair_region(SceneTable& t) {
   } else {
     e.kind = shape == "slab" ? PairRegion::Kind::Slab : PairRegion::Kind::Cut;
     e.point = t.vec3("point", "m");
-    e.normal = direction(t, "normal", Vec3::UnitZ());
+    e.normal = direction(t, "normal");
     if (shape == "slab") e.thickness = t.number("thickness", Range::positive("m"));
     e.radius = t.number("radius", Range::non_negative("m"), 0.0);
   }
@@ -107,8 +107,9 @@ void read_balls(SceneTable& root, Scene& s, std::vector<std::string>& groups) {
     ps.rmin = p.number("rmin", Range::positive("m"));
     ps.rmax = p.number("rmax", Range::positive("m"));
     at_least(p, "rmax", ps.rmax, "rmin", ps.rmin, "m");
-    ps.count = p.integer("count", 0, kMaxBalls, 0);
-    ps.porosity = p.number("porosity", Range{0.0, 1.0, true, true, "-"}, ps.count > 0 ? 0.36 : -1.0);
+    ps.count = p.integer("count", 0, kMaxBalls, 0, "0: from the porosity");
+    ps.porosity = p.number("porosity", Range{0.0, 1.0, true, true, "-"}, ps.count > 0 ? 0.36 : -1.0,
+                            "0.36 with a count; else required");
     if (ps.porosity < 0.0) p.fail("porosity", "is missing: give porosity in (0, 1) or a ball count");
     if (ps.count == 0) {  // the count from the porosity is bounded as count itself is
       const double n = ball_count_exact(ps.region.volume(), ps.porosity, ps.rmin, ps.rmax);
@@ -118,7 +119,7 @@ void read_balls(SceneTable& root, Scene& s, std::vector<std::string>& groups) {
                                " m^3 gives " + count_text(n) + " balls (corrected eq 4.1): allowed at most " +
                                std::to_string(kMaxBalls) + " (larger radii, a higher porosity or a smaller region)");
     }
-    ps.seed = static_cast<std::uint64_t>(p.integer("seed", 0, INT64_MAX, static_cast<std::int64_t>(s.seed)));
+    ps.seed = static_cast<std::uint64_t>(p.integer("seed", 0, INT64_MAX, static_cast<std::int64_t>(s.seed), "run.seed"));
     ps.stages = static_cast<int>(p.integer("stages", 1, 1000, 8));
     ps.steps_per_stage = p.integer("steps_per_stage", 1, 100'000'000, 400);
     ps.tolerance = p.number("tolerance", Range::positive("-"), 1e-3);
@@ -136,8 +137,8 @@ void read_balls(SceneTable& root, Scene& s, std::vector<std::string>& groups) {
         msg << "= " << ps.sigma0 << " is out of range: allowed > 0 [Pa] with [balls.packing.porosity_reduction], which restores it";
         p.fail("isotropic_stress", msg.str());
       }
-      pr.target_porosity = t->number("target_porosity", Range{0.0, 1.0, true, true, "-"}, 0.0);
-      pr.count = t->integer("count", 1, kMaxBalls, 0);
+      pr.target_porosity = t->number("target_porosity", Range{0.0, 1.0, true, true, "-"}, 0.0, "none: give it or count");
+      pr.count = t->integer("count", 1, kMaxBalls, 0, "none: give it or target_porosity");
       if (pr.target_porosity == 0.0 && pr.count == 0)
         t->fail("target_porosity", "is missing: give target_porosity in (0, 1) or a count of balls to insert");
       pr.angle = t->number("angle", Range{0.0, 180.0, false, true, "deg"}, 60.0) * M_PI / 180.0;
@@ -145,7 +146,7 @@ void read_balls(SceneTable& root, Scene& s, std::vector<std::string>& groups) {
       pr.r_max = t->number("r_insert_max", Range::positive("m"));
       at_least(*t, "r_insert_max", pr.r_max, "r_insert_min", pr.r_min, "m");
       pr.max_attempts = t->integer("max_attempts", 1, INT64_MAX, 1'000'000);
-      pr.max_iterations = static_cast<int>(t->integer("max_iterations", 1, 10000, ps.max_iterations));
+      pr.max_iterations = static_cast<int>(t->integer("max_iterations", 1, 10000, ps.max_iterations, "balls.packing.max_iterations"));
       t->finish();
     }
     p.finish();
@@ -191,7 +192,7 @@ void read_walls(SceneTable& root, Scene& s) {
       w.normal = direction(t, "axis", Vec3::UnitZ());
       w.radius = t.number("radius", Range::positive("m"));
       w.radial_velocity = t.number("radial_velocity", Range::any("m/s"), 0.0);
-      w.height = t.number("height", Range::non_negative("m"), 0.0);
+      w.height = t.number("height", Range::non_negative("m"), 0.0, "none: give it or height_from_a and _b");
       const std::string h0 = t.string("height_from_a", {}, ""), h1 = t.string("height_from_b", {}, "");
       if (w.height == 0.0 && (h0.empty() || h1.empty()))
         t.fail("height", "is missing: give height > 0 [m] or both height_from_a and height_from_b (plane names)");
@@ -199,7 +200,7 @@ void read_walls(SceneTable& root, Scene& s) {
     } else {
       w.shape = type == "plane" ? WallShape::Plane : type == "disc" ? WallShape::Disc : WallShape::Rectangle;
       w.point = t.vec3("point", "m");
-      w.normal = direction(t, "normal", Vec3::UnitZ());
+      w.normal = direction(t, "normal");
       w.velocity = t.vec3("velocity", "m/s", Vec3::Zero());
       if (w.shape == WallShape::Disc) w.radius = t.number("radius", Range::positive("m"));
       if (w.shape == WallShape::Rectangle) {
@@ -235,7 +236,7 @@ void read_walls(SceneTable& root, Scene& s) {
       w.slow.cracks = sl->integer("cracks", 1, INT64_MAX);
       w.slow.window = sl->integer("window", 1, INT64_MAX);
       w.slow.factor = sl->number("factor", Range{0.0, 1.0, true, true, "-"});
-      w.slow.recover = sl->integer("recover", 1, INT64_MAX, 10 * w.slow.window);
+      w.slow.recover = sl->integer("recover", 1, INT64_MAX, 10 * w.slow.window, "10 × window");
       sl->finish();
     }
     if (t.has("ramp_start")) {
@@ -365,19 +366,20 @@ void read_joints(SceneTable& root, Scene& s) {
     SmoothJoint j;
     const std::string type = t.string("type", {"disc", "plane"});
     j.plane.point = t.vec3("centre", "m");
-    const bool by_dip = t.has("dip") || t.has("dip_direction");
+    const bool given_dip = t.has("dip"), given_direction = t.has("dip_direction");
+    const bool by_dip = given_dip || given_direction;
     if (t.has("normal") && by_dip) t.fail("normal", "is not allowed with dip and dip_direction: give one of the two");
     if (!t.has("normal") && !by_dip) t.fail("normal", "is missing: give normal = [x, y, z] or dip and dip_direction [deg]");
     if (by_dip) {
       const double dip = t.number("dip", Range::closed(0.0, 90.0, "deg")) * deg;
       j.plane.normal = joint_normal(dip, t.number("dip_direction", Range{0.0, 360.0, false, true, "deg"}) * deg);
     } else {
-      j.plane.normal = direction(t, "normal", Vec3::UnitZ());
+      j.plane.normal = direction(t, "normal");
     }
     if (type == "disc") j.plane.radius = t.number("radius", Range::positive("m"));
     else if (t.has("radius")) t.fail("radius", "is not allowed with type = \"plane\" (unbounded): use type = \"disc\"");
-    j.kn = t.number("kn", Range::positive("Pa/m"), 0.0);
-    j.ks = t.number("ks", Range::positive("Pa/m"), 0.0);
+    j.kn = t.number("kn", Range::positive("Pa/m"), 0.0, "the pair's parallel-bond k̄_n");
+    j.ks = t.number("ks", Range::positive("Pa/m"), 0.0, "the pair's parallel-bond k̄_s");
     if ((j.kn == 0.0 || j.ks == 0.0) && s.bond.Ec == 0.0)
       t.fail(j.kn == 0.0 ? "kn" : "ks", "is missing: give kn and ks > 0 [Pa/m], or a [material.parallel_bond] table "
                                         "(default: the pair's bond stiffness)");
@@ -407,7 +409,7 @@ std::uint64_t text_hash(const std::string& text) {
   return h;
 }
 
-Scene parse_scene(const std::string& text, const std::string& path) {
+Scene parse_scene(const std::string& text, const std::string& path, KeySchema* schema) {
   toml::table doc;
   try {
     doc = toml::parse(text, path);
@@ -420,7 +422,7 @@ Scene parse_scene(const std::string& text, const std::string& path) {
   Scene s;
   s.path = path;
   s.text = text;
-  SceneTable root(&doc, "");
+  SceneTable root(&doc, "", schema);
   {
     SceneTable r = root.table("run");
     s.seed = static_cast<std::uint64_t>(r.integer("seed", 0, INT64_MAX));
@@ -466,11 +468,11 @@ Scene parse_scene(const std::string& text, const std::string& path) {
     if (auto a = m->optional_table("acoustic_emission")) {
       s.ae_shear_wave_speed = a->number("shear_wave_speed", Range::positive("m/s"));
       s.ae_mw_constant = a->number("mw_constant", Range::closed(0.0, 20.0, "-"), 6.0);
-      s.ae_p_wave_speed = a->number("p_wave_speed", Range::positive("m/s"), 0.0);
+      s.ae_p_wave_speed = a->number("p_wave_speed", Range::positive("m/s"), 0.0, "none: no measurement sphere");
       if (a->has("sphere_cap") && s.ae_p_wave_speed == 0.0)
         a->fail("sphere_cap", "needs p_wave_speed, which switches the measurement sphere on");
-      s.ae_sphere_cap = a->number("sphere_cap", Range::positive("m"), 0.0);
-      s.ae_event_damping = a->number("event_damping", Range{0.0, 1.0, false, true, "-"}, -1.0);
+      s.ae_sphere_cap = a->number("sphere_cap", Range::positive("m"), 0.0, "2 V_P T_ev");
+      s.ae_event_damping = a->number("event_damping", Range{0.0, 1.0, false, true, "-"}, -1.0, "none: off");
       a->finish();
     }
     m->finish();
@@ -576,7 +578,7 @@ void beside(std::string& file, const std::filesystem::path& folder) {
 
 }  // namespace
 
-Scene load_scene(const std::string& path, const std::vector<std::string>& settings) {
+Scene load_scene(const std::string& path, const std::vector<std::string>& settings, KeySchema* schema) {
   std::ifstream in(path);
   if (!in) throw InputError("scene error: cannot open scene file " + quote(path));
   std::stringstream buf;
@@ -598,7 +600,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& settin
     out << "\n" << doc << "\n";
     text = out.str();
   }
-  Scene scene = parse_scene(text, path);
+  Scene scene = parse_scene(text, path, schema);
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
   beside(scene.balls.file, folder);
   beside(scene.output.file, folder);

@@ -13,6 +13,8 @@
 
 namespace bpm {
 
+class KeySchema;  // io/scene_reader.hpp
+
 struct BallSpec {  // one explicitly listed ball
   Vec3 x = Vec3::Zero(), v = Vec3::Zero(), w = Vec3::Zero();
   double R = 0.0;
@@ -128,9 +130,10 @@ constexpr double kSuspiciousSpeed = 100.0;
 
 /// Parse and validate a scene file, with `settings` ("key.path=value", as `bpm run --set`) applied first;
 /// throws InputError naming the key, value and allowed range. Relative paths in it (balls.file,
-/// output.file, output.sample) are relative to the scene file's folder.
-Scene load_scene(const std::string& path, const std::vector<std::string>& settings = {});
-Scene parse_scene(const std::string& text, const std::string& path);
+/// output.file, output.sample) are relative to the scene file's folder. A `schema` gathers every key
+/// the validation reads (`bpm schema`).
+Scene load_scene(const std::string& path, const std::vector<std::string>& settings = {}, KeySchema* schema = nullptr);
+Scene parse_scene(const std::string& text, const std::string& path, KeySchema* schema = nullptr);
 
 /// 64-bit FNV-1a hash of a text (scene identity in checkpoints).
 std::uint64_t text_hash(const std::string& text);

@@ -3,11 +3,94 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <sstream>
 
 #include "core/text.hpp"
 
 namespace bpm {
+
+namespace {
+/// "walls[3].slow" -> "walls[].slow": one row for every entry of an array of tables.
+std::string table_pattern(std::string_view path) {
+  std::string table;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    table += path[i];
+    if (path[i] == '[')
+      while (i + 1 < path.size() && path[i + 1] != ']') ++i;
+  }
+  return table;
+}
+
+template <class T, class Eq>
+void add_once(std::vector<T>& list, const T& item, Eq eq) {
+  if (std::none_of(list.begin(), list.end(), [&](const T& e) { return eq(e, item); })) list.push_back(item);
+}
+}  // namespace
+
+void KeySchema::note(std::string_view table_path, const std::string& key, const char* type, const std::string& allowed,
+                     const std::string* fallback, bool probed, const Choice& when) {
+  const std::string table = table_pattern(table_path);
+  auto k = std::find_if(keys_.begin(), keys_.end(), [&](const Key& e) { return e.table == table && e.key == key; });
+  if (k == keys_.end()) k = keys_.insert(keys_.end(), Key{table, key, type, {}, {}});
+  else if (k->type.find(type) == std::string::npos) k->type += std::string(" or ") + type;
+  if (!allowed.empty()) add_once(k->allowed, allowed, std::equal_to<>());
+  const Choice ctx = when.key == key ? Choice{} : when;
+  const Use use{ctx, fallback ? *fallback : probed ? "optional" : "required"};
+  add_once(k->uses, use, [](const Use& a, const Use& b) { return a.need == b.need && a.when.key == b.when.key && a.when.value == b.when.value; });
+}
+
+void KeySchema::note_choice(std::string_view table_path, const std::string& key, const std::vector<std::string>& values) {
+  const std::string name = table_pattern(table_path) + "." + key;
+  if (std::none_of(choices_.begin(), choices_.end(), [&](const auto& c) { return c.first == name; })) choices_.emplace_back(name, values);
+}
+
+std::string KeySchema::markdown() const {
+  auto cell = [](std::string text) {  // a table cell: | escaped
+    for (std::size_t i = 0; (i = text.find('|', i)) != std::string::npos; i += 2) text.replace(i, 1, "\\|");
+    return text;
+  };
+  std::vector<std::string> tables;
+  for (const Key& k : keys_)
+    if (std::find(tables.begin(), tables.end(), k.table) == tables.end()) tables.push_back(k.table);
+  std::string out = "| table | key | type | required or default | allowed |\n|---|---|---|---|---|\n";
+  for (const std::string& t : tables) {
+    bool first = true;
+    for (const Key& k : keys_) {
+      if (k.table != t) continue;
+      // Each distinct need, with the choices it was read under; none named where it was read under no
+      // choice, or under every value of its choice.
+      std::vector<std::string> needs;
+      for (const Use& u : k.uses) add_once(needs, u.need, std::equal_to<>());
+      std::string need;
+      for (const std::string& n : needs) {
+        std::vector<Choice> when;
+        bool always = false;
+        for (const Use& u : k.uses)
+          if (u.need == n) {
+            if (u.when.key.empty()) always = true;
+            else add_once(when, u.when, [](const Choice& a, const Choice& b) { return a.key == b.key && a.value == b.value; });
+          }
+        std::string values;
+        if (!always && !when.empty()) {
+          const auto c = std::find_if(choices_.begin(), choices_.end(), [&](const auto& e) { return e.first == t + "." + when[0].key; });
+          const bool every = c != choices_.end() && c->second.size() == when.size();
+          if (!every) {
+            for (const Choice& w : when) values += (values.empty() ? "" : ", ") + quote(w.value);
+            values = " (" + when[0].key + " " + values + ")";
+          }
+        }
+        need += (need.empty() ? "" : "; ") + n + values;
+      }
+      std::string allowed;
+      for (const auto& a : k.allowed) allowed += (allowed.empty() ? "" : "; or ") + a;
+      out += "| " + (first ? "`" + (t.empty() ? std::string("(top)") : t) + "`" : std::string()) + " | `" + k.key + "` | " +
+             k.type + " | " + cell(need) + " | " + cell(allowed) + " |\n";
+      first = false;
+    }
+  }
+  return out;
+}
 
 bool Range::contains(double v) const {
   if (!std::isfinite(v)) return false;
@@ -61,7 +144,14 @@ void SceneTable::fail(const std::string& key, const std::string& what) const {
   throw InputError("scene error: " + key_path(key) + " " + what);
 }
 
-bool SceneTable::has(const std::string& key) const { return t_ && t_->contains(key); }
+void SceneTable::require(const std::string& key, const std::string& why) const {
+  if (!(t_ && t_->contains(key))) fail(key, "is missing: " + why);
+}
+
+bool SceneTable::has(const std::string& key) const {
+  probed_.insert(key);
+  return t_ && t_->contains(key);
+}
 
 const toml::node* SceneTable::get(const std::string& key) {
   read_.insert(key);
@@ -69,6 +159,11 @@ const toml::node* SceneTable::get(const std::string& key) {
 }
 
 double SceneTable::number(const std::string& key, const Range& r) {
+  note(key, "number", r.describe(), nullptr);
+  return number_value(key, r);
+}
+
+double SceneTable::number_value(const std::string& key, const Range& r) {
   const toml::node* n = get(key);
   if (!n) fail(key, "is missing: " + r.wanted() + " is required");
   std::optional<double> v = n->is_integer() ? std::optional<double>(static_cast<double>(*n->value<std::int64_t>()))
@@ -78,13 +173,30 @@ double SceneTable::number(const std::string& key, const Range& r) {
   return *v;
 }
 
-double SceneTable::number(const std::string& key, const Range& r, double fallback) {
-  return has(key) ? number(key, r) : (read_.insert(key), fallback);
+double SceneTable::number(const std::string& key, const Range& r, double fallback, const char* shown) {
+  const std::string text = shown ? shown : number_text(fallback);
+  note(key, "number", r.describe(), &text);
+  return has(key) ? number_value(key, r) : (read_.insert(key), fallback);
 }
 
+namespace {
+std::string integer_range(std::int64_t lo, std::int64_t hi) {
+  return "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+}
+/// The same for the schema: ">= lo" when only the type bounds it above.
+std::string integer_allowed(std::int64_t lo, std::int64_t hi) {
+  return hi == INT64_MAX ? ">= " + std::to_string(lo) : integer_range(lo, hi);
+}
+}  // namespace
+
 std::int64_t SceneTable::integer(const std::string& key, std::int64_t lo, std::int64_t hi) {
+  note(key, "integer", integer_allowed(lo, hi), nullptr);
+  return integer_value(key, lo, hi);
+}
+
+std::int64_t SceneTable::integer_value(const std::string& key, std::int64_t lo, std::int64_t hi) {
   const toml::node* n = get(key);
-  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  const std::string range = integer_range(lo, hi);
   if (!n) fail(key, "is missing: an integer in " + range + " is required");
   if (!n->is_integer()) wrong_type(key, *n, "an integer in " + range);
   const std::int64_t v = *n->value<std::int64_t>();
@@ -92,22 +204,43 @@ std::int64_t SceneTable::integer(const std::string& key, std::int64_t lo, std::i
   return v;
 }
 
-std::int64_t SceneTable::integer(const std::string& key, std::int64_t lo, std::int64_t hi, std::int64_t fallback) {
-  return has(key) ? integer(key, lo, hi) : (read_.insert(key), fallback);
+std::int64_t SceneTable::integer(const std::string& key, std::int64_t lo, std::int64_t hi, std::int64_t fallback,
+                                 const char* shown) {
+  const std::string text = shown ? shown : std::to_string(fallback);
+  note(key, "integer", integer_allowed(lo, hi), &text);
+  return has(key) ? integer_value(key, lo, hi) : (read_.insert(key), fallback);
 }
 
 bool SceneTable::boolean(const std::string& key, bool fallback) {
+  const std::string text = fallback ? "true" : "false";
+  note(key, "boolean", "true or false", &text);
   const toml::node* n = get(key);
   if (!n) return fallback;
   if (!n->is_boolean()) wrong_type(key, *n, "true or false");
   return *n->value<bool>();
 }
 
-std::string SceneTable::string(const std::string& key, const std::vector<std::string>& allowed) {
-  const toml::node* n = get(key);
+namespace {
+std::string one_of(const std::vector<std::string>& allowed) {
   std::string list;
   for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + quote(a);
-  const std::string want = allowed.empty() ? "a string" : "one of " + list;
+  return allowed.empty() ? "a string" : "one of " + list;
+}
+}  // namespace
+
+std::string SceneTable::string(const std::string& key, const std::vector<std::string>& allowed) {
+  note(key, "string", one_of(allowed), nullptr);
+  std::string v = string_value(key, allowed);
+  if (!allowed.empty()) {  // the keys read after it belong to this alternative (for the schema)
+    choice_ = {key, v};
+    if (schema_) schema_->note_choice(path_, key, allowed);
+  }
+  return v;
+}
+
+std::string SceneTable::string_value(const std::string& key, const std::vector<std::string>& allowed) {
+  const toml::node* n = get(key);
+  const std::string want = one_of(allowed);
   if (!n) fail(key, "is missing: " + want + " is required");
   if (!n->is_string()) wrong_type(key, *n, want);
   const std::string v = *n->value<std::string>();
@@ -121,10 +254,21 @@ std::string SceneTable::string(const std::string& key, const std::vector<std::st
 
 std::string SceneTable::string(const std::string& key, const std::vector<std::string>& allowed,
                                const std::string& fallback) {
-  return has(key) ? string(key, allowed) : (read_.insert(key), fallback);
+  const std::string text = quote(fallback);
+  note(key, "string", one_of(allowed), &text);
+  return has(key) ? string_value(key, allowed) : (read_.insert(key), fallback);
 }
 
+namespace {
+std::string unit_text(const char* unit) { return *unit ? std::string(" [") + unit + "]" : std::string(); }
+}  // namespace
+
 Vec3 SceneTable::vec3(const std::string& key, const char* unit) {
+  note(key, "vector", "three finite numbers" + unit_text(unit), nullptr);
+  return vec3_value(key, unit);
+}
+
+Vec3 SceneTable::vec3_value(const std::string& key, const char* unit) {
   const toml::node* n = get(key);
   const std::string want = std::string("an array of three numbers [") + unit + "]";
   if (!n) fail(key, "is missing: " + want + " is required");
@@ -144,11 +288,18 @@ Vec3 SceneTable::vec3(const std::string& key, const char* unit) {
   return v;
 }
 
-Vec3 SceneTable::vec3(const std::string& key, const char* unit, const Vec3& fallback) {
-  return has(key) ? vec3(key, unit) : (read_.insert(key), fallback);
+Vec3 SceneTable::vec3(const std::string& key, const char* unit, const Vec3& fallback, const char* shown) {
+  const std::string text = shown ? shown : "[" + number_text(fallback[0]) + ", " + number_text(fallback[1]) + ", " + number_text(fallback[2]) + "]";
+  note(key, "vector", "three finite numbers" + unit_text(unit), &text);
+  return has(key) ? vec3_value(key, unit) : (read_.insert(key), fallback);
 }
 
+namespace {
+const std::string kEmptyList = "[]";
+}  // namespace
+
 std::vector<double> SceneTable::numbers(const std::string& key, const Range& r) {
+  note(key, "array of numbers", "each " + r.describe(), &kEmptyList);
   const toml::node* n = get(key);
   std::vector<double> out;
   if (!n) return out;
@@ -166,6 +317,7 @@ std::vector<double> SceneTable::numbers(const std::string& key, const Range& r) 
 }
 
 std::vector<std::string> SceneTable::strings(const std::string& key) {
+  note(key, "array of strings", "", &kEmptyList);
   const toml::node* n = get(key);
   std::vector<std::string> out;
   if (!n) return out;
@@ -180,11 +332,12 @@ std::vector<std::string> SceneTable::strings(const std::string& key) {
 }
 
 std::vector<std::int64_t> SceneTable::integers(const std::string& key, std::int64_t lo, std::int64_t hi) {
+  const std::string range = integer_range(lo, hi);
+  note(key, "array of integers", "each " + integer_allowed(lo, hi), &kEmptyList);
   const toml::node* n = get(key);
   std::vector<std::int64_t> out;
   if (!n) return out;
   const toml::array* a = n->as_array();
-  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   if (!a) wrong_type(key, *n, "an array of integers in " + range);
   for (std::size_t k = 0; k < a->size(); ++k) {
     const toml::node& e = *a->get(k);
@@ -196,22 +349,33 @@ std::vector<std::int64_t> SceneTable::integers(const std::string& key, std::int6
   return out;
 }
 
+namespace {
+const std::string kAbsent = "absent";
+}  // namespace
+
 SceneTable SceneTable::table(const std::string& key) {
+  note(key, "table", "", nullptr);
+  return table_value(key);
+}
+
+SceneTable SceneTable::table_value(const std::string& key) {
   const toml::node* n = get(key);
   if (!n) fail(key, "is missing: a table is required");
   if (!n->is_table()) wrong_type(key, *n, "a table");
-  return SceneTable(n->as_table(), key_path(key));
+  return SceneTable(n->as_table(), key_path(key), schema_);
 }
 
 std::optional<SceneTable> SceneTable::optional_table(const std::string& key) {
+  note(key, "table", "", &kAbsent);
   if (!has(key)) {
     read_.insert(key);
     return std::nullopt;
   }
-  return table(key);
+  return table_value(key);
 }
 
 std::vector<SceneTable> SceneTable::tables(const std::string& key) {
+  note(key, "array of tables", "", &kAbsent);
   const toml::node* n = get(key);
   std::vector<SceneTable> out;
   if (!n) return out;
@@ -220,7 +384,7 @@ std::vector<SceneTable> SceneTable::tables(const std::string& key) {
   for (std::size_t k = 0; k < a->size(); ++k) {
     const toml::table* t = a->get(k)->as_table();
     if (!t) wrong_type(key + "[" + std::to_string(k) + "]", *a->get(k), "a table");
-    out.emplace_back(t, key_path(key) + "[" + std::to_string(k) + "]");
+    out.emplace_back(t, key_path(key) + "[" + std::to_string(k) + "]", schema_);
   }
   return out;
 }
@@ -236,8 +400,14 @@ void SceneTable::finish() const {
   }
 }
 
-Vec3 direction(SceneTable& t, const std::string& key, const Vec3& fallback) {
-  const Vec3 v = t.vec3(key, "-", fallback);
+Vec3 direction(SceneTable& t, const std::string& key, const Vec3& fallback, const char* shown) {
+  const Vec3 v = t.vec3(key, "-", fallback, shown);
+  if (v.norm() == 0.0) t.fail(key, "= [0, 0, 0] is not allowed: a direction must be non-zero");
+  return v.normalized();
+}
+
+Vec3 direction(SceneTable& t, const std::string& key) {
+  const Vec3 v = t.vec3(key, "-");
   if (v.norm() == 0.0) t.fail(key, "= [0, 0, 0] is not allowed: a direction must be non-zero");
   return v.normalized();
 }

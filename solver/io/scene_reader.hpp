@@ -5,6 +5,7 @@
 #include <limits>
 #include <optional>
 #include <set>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -31,22 +32,59 @@ struct Range {
   std::string wanted() const;
 };
 
+/// The validator's table of keys, as its accessors state them while they read scenes: for each
+/// key, its table ("walls[]" for every [[walls]] entry), type, allowed values with their unit, and
+/// whether it is required or what it defaults to, under the choice (`type = "disc"`) it was read
+/// for. `bpm schema` prints it over a set of scenes; docs/scenes.md holds that print
+/// (tests/python/test_docs.py).
+class KeySchema {
+ public:
+  /// A table's choice among named alternatives: a string key with a list of allowed values.
+  struct Choice {
+    std::string key, value;
+  };
+  struct Use {
+    Choice when;       ///< the table's choice made before the key was read (empty key: none)
+    std::string need;  ///< "required", "optional" (read only where given) or the default
+  };
+  struct Key {
+    std::string table, key, type;
+    std::vector<std::string> allowed;  ///< as the refusal states it, each context's once
+    std::vector<Use> uses;
+  };
+  /// One accessor call; `fallback` null for a required key, `probed` for one read only where given.
+  void note(std::string_view table_path, const std::string& key, const char* type, const std::string& allowed,
+            const std::string* fallback, bool probed, const Choice& when);
+  /// A choice key of a table and its allowed values.
+  void note_choice(std::string_view table_path, const std::string& key, const std::vector<std::string>& values);
+  const std::vector<Key>& keys() const { return keys_; }
+  /// A Markdown table of every key, a row each, grouped by table in the order first read.
+  std::string markdown() const;
+
+ private:
+  std::vector<Key> keys_;
+  std::vector<std::pair<std::string, std::vector<std::string>>> choices_;  ///< "table.key" -> its values
+};
+
+/// The optional accessors take `shown`, the default as docs/scenes.md states it, where the fallback
+/// is worked out from other keys ("run.seed") or is a marker for "not given".
 class SceneTable {
  public:
-  SceneTable(const toml::table* table, std::string path) : t_(table), path_(std::move(path)) {}
+  SceneTable(const toml::table* table, std::string path, KeySchema* schema = nullptr)
+      : t_(table), path_(std::move(path)), schema_(schema) {}
 
   const std::string& path() const { return path_; }
   bool has(const std::string& key) const;
 
   double number(const std::string& key, const Range& r);                 // required
-  double number(const std::string& key, const Range& r, double fallback);  // optional
+  double number(const std::string& key, const Range& r, double fallback, const char* shown = nullptr);  // optional
   std::int64_t integer(const std::string& key, std::int64_t lo, std::int64_t hi);
-  std::int64_t integer(const std::string& key, std::int64_t lo, std::int64_t hi, std::int64_t fallback);
+  std::int64_t integer(const std::string& key, std::int64_t lo, std::int64_t hi, std::int64_t fallback, const char* shown = nullptr);
   bool boolean(const std::string& key, bool fallback);
   std::string string(const std::string& key, const std::vector<std::string>& allowed);  // required, one of allowed (empty: any)
   std::string string(const std::string& key, const std::vector<std::string>& allowed, const std::string& fallback);
   Vec3 vec3(const std::string& key, const char* unit);
-  Vec3 vec3(const std::string& key, const char* unit, const Vec3& fallback);
+  Vec3 vec3(const std::string& key, const char* unit, const Vec3& fallback, const char* shown = nullptr);
   std::vector<double> numbers(const std::string& key, const Range& r);  // optional list, empty if absent
   std::vector<std::string> strings(const std::string& key);  // optional list, empty if absent
   std::vector<std::int64_t> integers(const std::string& key, std::int64_t lo, std::int64_t hi);
@@ -57,6 +95,10 @@ class SceneTable {
   /// Array of tables ([[key]]), empty when absent.
   std::vector<SceneTable> tables(const std::string& key);
 
+  /// Refuses the table unless it holds `key`: "KEY is missing: " + why. (Not a probe: a key read after
+  /// it is required.)
+  void require(const std::string& key, const std::string& why) const;
+
   /// Throws if the table holds a key that no accessor asked for.
   void finish() const;
 
@@ -66,14 +108,28 @@ class SceneTable {
 
  private:
   const toml::node* get(const std::string& key);
+  // the accessors' reading and checking, without a note to the schema
+  double number_value(const std::string& key, const Range& r);
+  std::int64_t integer_value(const std::string& key, std::int64_t lo, std::int64_t hi);
+  std::string string_value(const std::string& key, const std::vector<std::string>& allowed);
+  Vec3 vec3_value(const std::string& key, const char* unit);
+  SceneTable table_value(const std::string& key);
   std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  void note(const std::string& key, const char* type, const std::string& allowed, const std::string* fallback) const {
+    if (schema_) schema_->note(path_, key, type, allowed, fallback, probed_.count(key) > 0, choice_);
+  }
   const toml::table* t_;
   std::string path_;
   std::set<std::string> read_;
+  KeySchema* schema_;
+  mutable std::set<std::string> probed_;  ///< keys asked for by has(): for the schema
+  KeySchema::Choice choice_;              ///< the last string read with a list of allowed values: for the schema
 };
 
 /// A non-zero vector at `key` (or `fallback` when absent), normalised.
-Vec3 direction(SceneTable& t, const std::string& key, const Vec3& fallback);
+Vec3 direction(SceneTable& t, const std::string& key, const Vec3& fallback, const char* shown = nullptr);
+/// A required non-zero vector at `key`, normalised.
+Vec3 direction(SceneTable& t, const std::string& key);
 /// A wall, group or receiver name names HDF5 objects of the output (/history/walls/NAME, /groups
 /// attributes, /receivers/NAME): one or more letters, digits, _ and -.
 void check_name(SceneTable& t, const char* key, const std::string& name);

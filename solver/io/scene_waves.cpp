@@ -84,7 +84,7 @@ void read_receivers(SceneTable& root, Scene& s) {
       SceneTable a = t.table("ring");
       r.centre = a.vec3("centre", "m");
       r.axis = direction(a, "axis", Vec3::UnitZ());
-      r.start = direction(a, "start", std::abs(r.axis.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY());
+      r.start = direction(a, "start", std::abs(r.axis.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY(), "x, or y for an axis near x");
       if (r.start.cross(r.axis).norm() < 1e-6) a.fail("start", "= " + vec_text(r.start) + " is along the axis: it must point away from it");
       r.radius = a.number("radius", Range::positive("m"));
       r.counts[0] = a.integer("count", 1, 100000);
@@ -142,7 +142,7 @@ void read_sources(SceneTable& root, Scene& s, const std::vector<std::string>& gr
     if (w.wavelet == WaveSource::Wavelet::Sine) {
       w.delay = t.number("delay", Range::non_negative("s"), 0.0);
     } else {  // the wavelet must start from rest: |v(0)| < 1e-8 A needs t0 >= 1.5/f
-      w.delay = t.number("delay", Range::positive("s"), 1.5 / w.frequency);
+      w.delay = t.number("delay", Range::positive("s"), 1.5 / w.frequency, "1.5 / frequency");
       if (w.delay * w.frequency < 1.5 - 1e-12)
         t.fail("delay", "= " + number_text(w.delay) + " s is too short for a Ricker wavelet of frequency " + number_text(w.frequency) +
                             " Hz: allowed >= 1.5/frequency = " + number_text(1.5 / w.frequency) + " s (the pulse must start from rest)");
@@ -161,8 +161,8 @@ void read_quiet(SceneTable& root, Scene& s, const std::vector<std::string>& grou
     if (t.has("group")) {
       q.group = t.string("group", {});
       if (!known_group(s, groups, q.group)) t.fail("group", "= " + quote(q.group) + " is not a group of this scene");
-      q.normal = direction(t, "normal", Vec3::UnitZ());
-      if (!t.has("normal")) t.fail("normal", "is missing: give the boundary's outward normal [x, y, z]");
+      t.require("normal", "give the boundary's outward normal [x, y, z]");
+      q.normal = direction(t, "normal");
       q.area = t.number("area", Range::positive("m^2"));
     } else {
       q.shape = t.string("shape", {"box", "cylinder"});
