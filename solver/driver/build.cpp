@@ -139,6 +139,8 @@ PackingReport build_simulation(const Scene& scene, Simulation& sim, const Genesi
     // r_cap: the thesis gives none; default two single-crack radii V_P T_ev (physics.md 13.4)
     sim.ae.sphere_cap = scene.ae_sphere_cap > 0.0 ? scene.ae_sphere_cap : 2.0 * scene.ae_p_wave_speed * sim.ae.event_duration;
     sim.ae.event_damping = scene.ae_event_damping;
+    sim.ae.clustering = scene.ae_source_area ? AcousticEmission::Clustering::SourceArea : AcousticEmission::Clustering::SharedBall;
+    sim.ae.shear_wave_speed = scene.ae_shear_wave_speed;
   }
   if (sim.timestep.fixed && sim.dt_critical > 0.0 && sim.dt > kMaxSafety * sim.dt_critical)
     throw InputError("scene error: timestep.value = " + number_text(sim.dt) + " s is out of range: allowed at most " +

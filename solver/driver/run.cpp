@@ -29,20 +29,24 @@ namespace bpm {
 
 namespace {
 
-// Checkpoint formats, newest first: version 7 holds the state with the joint zone's sums (state layout 3)
-// and ends with a checksum of all that precedes it; version 6 the state with receivers, sources and the
-// quiet boundary (layout 2); version 5 the older state (layout 1) with the checksum, version 4 the same
-// without it. Genesis checkpoints: version 4, 3, 2 and 1 likewise. All are read.
+// Checkpoint formats, newest first: version 8 holds the state with the acoustic-emission clustering rule
+// and its open events' source radii and durations (state layout 4) and ends with a checksum of all that
+// precedes it; version 7 the state with the joint zone's sums (layout 3); version 6 the state with
+// receivers, sources and the quiet boundary (layout 2); version 5 the older state (layout 1) with the
+// checksum, version 4 the same without it. Genesis checkpoints: version 5, 4, 3, 2 and 1 likewise. All
+// are read.
 struct CheckpointFormat {
   char magic[8];
   bool summed;
   int layout;  ///< Simulation::load_state's layout
 };
-constexpr CheckpointFormat kFormats[] = {{{'B', 'P', 'M', 'C', 'K', 'P', 'T', '7'}, true, 3},
+constexpr CheckpointFormat kFormats[] = {{{'B', 'P', 'M', 'C', 'K', 'P', 'T', '8'}, true, 4},
+                                         {{'B', 'P', 'M', 'C', 'K', 'P', 'T', '7'}, true, 3},
                                          {{'B', 'P', 'M', 'C', 'K', 'P', 'T', '6'}, true, 2},
                                          {{'B', 'P', 'M', 'C', 'K', 'P', 'T', '5'}, true, 1},
                                          {{'B', 'P', 'M', 'C', 'K', 'P', 'T', '4'}, false, 1}};
-constexpr CheckpointFormat kGenesisFormats[] = {{{'B', 'P', 'M', 'G', 'E', 'N', 'C', '4'}, true, 3},
+constexpr CheckpointFormat kGenesisFormats[] = {{{'B', 'P', 'M', 'G', 'E', 'N', 'C', '5'}, true, 4},
+                                                {{'B', 'P', 'M', 'G', 'E', 'N', 'C', '4'}, true, 3},
                                                 {{'B', 'P', 'M', 'G', 'E', 'N', 'C', '3'}, true, 2},
                                                 {{'B', 'P', 'M', 'G', 'E', 'N', 'C', '2'}, true, 1},
                                                 {{'B', 'P', 'M', 'G', 'E', 'N', 'C', '1'}, false, 1}};

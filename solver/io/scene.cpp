@@ -473,6 +473,7 @@ Scene parse_scene(const std::string& text, const std::string& path, KeySchema* s
         a->fail("sphere_cap", "needs p_wave_speed, which switches the measurement sphere on");
       s.ae_sphere_cap = a->number("sphere_cap", Range::positive("m"), 0.0, "2 V_P T_ev");
       s.ae_event_damping = a->number("event_damping", Range{0.0, 1.0, false, true, "-"}, -1.0, "none: off");
+      s.ae_source_area = a->string("clustering", {"shared_ball", "source_area"}, "shared_ball") == "source_area";
       a->finish();
     }
     m->finish();

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <istream>
 #include <limits>
 #include <ostream>
@@ -126,6 +127,31 @@ std::array<double, 6> AcousticEmission::tensor_now(const Active& e, const CycleS
   return {M(0, 0), M(1, 1), M(2, 2), M(0, 1), M(0, 2), M(1, 2)};
 }
 
+void AcousticEmission::merge(Active& e, Active& o) {
+  for (Index p : o.balls) owner_[p] = e.id, e.balls.push_back(p);
+  e.baseline.insert(e.baseline.end(), o.baseline.begin(), o.baseline.end());
+  e.crack_sum += o.crack_sum;
+  e.ev.cracks += o.ev.cracks, e.ev.tension += o.ev.tension, e.ev.shear += o.ev.shear;
+  if (o.ev.t_start < e.ev.t_start) e.ek_before = o.ek_before;  // the earlier event's baseline
+  e.ev.t_start = std::min(e.ev.t_start, o.ev.t_start), e.ev.step_start = std::min(e.ev.step_start, o.ev.step_start);
+  e.ev.kinetic_whole = std::max(e.ev.kinetic_whole, o.ev.kinetic_whole);
+  e.ev.kinetic_per_crack += o.ev.kinetic_per_crack;
+  e.windows.insert(e.windows.end(), o.windows.begin(), o.windows.end());
+  e.ev.kinetic_sphere = std::max(e.ev.kinetic_sphere, o.ev.kinetic_sphere);
+  for (const auto& g : o.gathered)
+    if (gatherer_[g.first] != e.id) gatherer_[g.first] = e.id, e.gathered.push_back(g);
+  e.near.insert(e.near.end(), o.near.begin(), o.near.end());
+  if (scalar_moment(o.tensor) > scalar_moment(e.tensor)) e.tensor = o.tensor;
+}
+
+void AcousticEmission::redraw_source(Active& e, const CycleState& sim) const {
+  const Vec3 xE = e.crack_sum / static_cast<double>(e.ev.cracks);
+  double r = 0.0;
+  for (Index p : e.balls) r = std::max(r, (sim.balls.x[p] - xE).norm() + sim.balls.R[p]);
+  e.source_radius = r;
+  e.duration = 2.0 * r / shear_wave_speed;  // twice a shear wave's travel to the edge (rupture at V_S / 2)
+}
+
 void AcousticEmission::update_windows(Active& e, double t, double ek_now) const {
   // A window past t_c + T_ev (or every window, at t = +inf) adds its rise and is dropped.
   auto closed_now = [&](Active::CrackWindow& w) {
@@ -167,44 +193,35 @@ void AcousticEmission::after_cycle(const CycleState& sim, std::size_t first) {
   if (active_.empty() && first == sim.cracks.size()) return;
   // Kinetic energy of the velocities at t - dt/2: the motion before this cycle's cracks act.
   const double ek_now = sim.kinetic_energy();
-  auto index_of = [&](int id) {
-    for (std::size_t k = 0; k < active_.size(); ++k)
-      if (active_[k].id == id) return k;
-    return active_.size();
-  };
+  std::vector<std::size_t> joined;  // the active events a crack joins
   for (std::size_t c = first; c < sim.cracks.size(); ++c) {
     const Crack& cr = sim.cracks[c];
-    const int ia = owner_[cr.a], ib = owner_[cr.b];
+    joined.clear();
+    for (std::size_t k = 0; k < active_.size(); ++k) {
+      const Active& e = active_[k];
+      const bool holds_ball = owner_[cr.a] == e.id || owner_[cr.b] == e.id;
+      const bool in_source = clustering == Clustering::SourceArea &&
+                             (cr.x - e.crack_sum / static_cast<double>(e.ev.cracks)).norm() <= e.source_radius;
+      if (holds_ball || in_source) joined.push_back(k);
+    }
     std::size_t k;
-    if (ia < 0 && ib < 0) {  // a new event
+    if (joined.empty()) {  // a new event
       active_.emplace_back();
       Active& e = active_.back();
       e.id = next_id_++;
       e.ev.t_start = cr.time, e.ev.step_start = cr.step;
       e.ek_before = ek_now;
+      e.duration = event_duration;
       k = active_.size() - 1;
-    } else {
-      k = index_of(ia >= 0 ? ia : ib);
-      if (ia >= 0 && ib >= 0 && ia != ib) {  // the crack bridges two events: merge the second
-        const std::size_t o_k = index_of(ib);
-        Active& e = active_[k];
-        Active& o = active_[o_k];
-        for (Index p : o.balls) owner_[p] = e.id, e.balls.push_back(p);
-        e.baseline.insert(e.baseline.end(), o.baseline.begin(), o.baseline.end());
-        e.crack_sum += o.crack_sum;
-        e.ev.cracks += o.ev.cracks, e.ev.tension += o.ev.tension, e.ev.shear += o.ev.shear;
-        if (o.ev.t_start < e.ev.t_start) e.ek_before = o.ek_before;  // the earlier event's baseline
-        e.ev.t_start = std::min(e.ev.t_start, o.ev.t_start), e.ev.step_start = std::min(e.ev.step_start, o.ev.step_start);
-        e.ev.kinetic_whole = std::max(e.ev.kinetic_whole, o.ev.kinetic_whole);
-        e.ev.kinetic_per_crack += o.ev.kinetic_per_crack;
-        e.windows.insert(e.windows.end(), o.windows.begin(), o.windows.end());
-        e.ev.kinetic_sphere = std::max(e.ev.kinetic_sphere, o.ev.kinetic_sphere);
-        for (const auto& g : o.gathered)
-          if (gatherer_[g.first] != e.id) gatherer_[g.first] = e.id, e.gathered.push_back(g);
-        e.near.insert(e.near.end(), o.near.begin(), o.near.end());
-        if (scalar_moment(o.tensor) > scalar_moment(e.tensor)) e.tensor = o.tensor;
-        active_.erase(active_.begin() + static_cast<std::ptrdiff_t>(o_k));
-        if (o_k < k) --k;
+    } else {  // the event of ball a (else the first) takes the others, erased from the last back
+      const auto of_a = std::find_if(joined.begin(), joined.end(), [&](std::size_t j) { return active_[j].id == owner_[cr.a]; });
+      if (of_a != joined.end()) std::iter_swap(joined.begin(), of_a);
+      k = joined.front();
+      std::sort(joined.begin() + 1, joined.end(), std::greater<>());
+      for (auto o = joined.begin() + 1; o != joined.end(); ++o) {
+        merge(active_[k], active_[*o]);
+        active_.erase(active_.begin() + static_cast<std::ptrdiff_t>(*o));
+        if (*o < k) --k;
       }
     }
     Active& e = active_[k];
@@ -216,6 +233,7 @@ void AcousticEmission::after_cycle(const CycleState& sim, std::size_t first) {
     ++e.ev.cracks;
     (cr.mode == CrackMode::Tension ? e.ev.tension : e.ev.shear) += 1;
     e.t_last = cr.time;
+    if (clustering == Clustering::SourceArea) redraw_source(e, sim);
   }
   for (Active& e : active_)  // the balls that joined this cycle merged into the sorted list: O(balls)
     if (e.balls_sorted < e.balls.size()) {
@@ -231,7 +249,7 @@ void AcousticEmission::after_cycle(const CycleState& sim, std::size_t first) {
     e.ev.kinetic_whole = std::max(e.ev.kinetic_whole, ek_now - e.ek_before);
     update_windows(e, sim.time, ek_now);
     if (p_wave_speed > 0.0) e.ev.kinetic_sphere = std::max(e.ev.kinetic_sphere, sphere_change(e, sim));
-    if (sim.time - e.t_last > event_duration) {
+    if (sim.time - e.t_last > e.duration) {
       close(e);
       active_.erase(active_.begin() + static_cast<std::ptrdiff_t>(k));
     } else {
@@ -275,6 +293,18 @@ void AcousticEmission::save(std::ostream& o) const {
   }
 }
 
+void AcousticEmission::save_clustering(std::ostream& o) const {
+  put(o, clustering), put(o, shear_wave_speed);
+  for (const Active& e : active_) put(o, e.duration), put(o, e.source_radius);
+}
+
+void AcousticEmission::load_clustering(std::istream& i) {
+  get(i, clustering), get(i, shear_wave_speed);
+  if (clustering != Clustering::SharedBall && clustering != Clustering::SourceArea)
+    throw InputError("restart error: checkpoint file is corrupt (acoustic emission)");
+  for (Active& e : active_) get(i, e.duration), get(i, e.source_radius);
+}
+
 void AcousticEmission::load(std::istream& i) {
   get(i, on), get(i, event_duration), get(i, mw_constant), get(i, p_wave_speed), get(i, sphere_cap);
   get(i, event_damping), get(i, next_id_);
@@ -302,6 +332,7 @@ void AcousticEmission::load(std::istream& i) {
     get(i, m);
     e.windows.resize(m);
     for (auto& w : e.windows) get(i, w);
+    e.duration = event_duration;  // the shared-ball rule's, which older checkpoints knew alone
   }
   closed.clear();
 }

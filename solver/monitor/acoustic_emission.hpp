@@ -1,10 +1,16 @@
 // SPDX-License-Identifier: MIT
 // Acoustic emission: broken bonds clustered into events with Hazzard & Young (2004) moment
 // tensors (physics.md 13-14; thesis 3.2.4, 5.1.3). Switched on per scene.
-//  - Event duration T_ev = 4 r_mean / V_S (thesis eq 3.17): a rupture crossing one mean ball
-//    diameter at half the shear-wave speed.
-//  - A crack joins every active event (t - t_last <= T_ev) that holds one of its two balls and
-//    restarts its clock; several such events merge; otherwise it opens a new event.
+//  - Clustering, one of two rules (physics.md 13.2):
+//    shared ball: T_ev = 4 r_mean / V_S (thesis eq 3.17), a rupture crossing one mean ball diameter
+//    at half the shear-wave speed; a crack joins every active event (t - t_last <= T_ev) that holds
+//    one of its two balls and restarts its clock; several such events merge; otherwise it opens a
+//    new event.
+//    source area (Hazzard & Young, thesis 5.1.3): an event's source area is the sphere about its
+//    centroid that encloses all its source balls, radius r_S; a crack whose contact point lies in
+//    it (or that shares a ball with it) joins, the sphere is redrawn, the clock restarts, and the
+//    event lasts T = 2 r_S / V_S, twice a shear wave's travel to the sphere's edge (a single crack
+//    of two balls of radius R: r_S = 2R, T = 4R/V_S, eq 3.17); a crack in several merges them.
 //  - When a ball joins an event, the force it exerts on each neighbour is stored as a baseline;
 //    every step, M_ij = sum over the source balls' contacts of dF_i (x^c_j - x_E,j) (eq 3.18),
 //    dF = force now - baseline, x_E the centroid of the event's cracks. Contacts between two
@@ -68,8 +74,11 @@ double scalar_moment(const std::array<double, 6>& m);
 
 class AcousticEmission {
  public:
+  enum class Clustering : std::uint8_t { SharedBall, SourceArea };
   bool on = false;
-  double event_duration = 0.0;  ///< T_ev [s]
+  Clustering clustering = Clustering::SharedBall;
+  double shear_wave_speed = 0.0;  ///< V_S [m/s] (the source-area rule's durations)
+  double event_duration = 0.0;  ///< T_ev of eq 3.17 [s]: the shared-ball rule's, and each crack's window
   double mw_constant = 6.0;     ///< C of M_w = 2/3 log10 M0 - C (physics.md 14.3)
   double p_wave_speed = 0.0;    ///< V_P [m/s]; 0: no measurement-sphere estimate
   double sphere_cap = 0.0;      ///< r_cap of the measurement sphere [m]
@@ -89,6 +98,10 @@ class AcousticEmission {
 
   void save(std::ostream& o) const;
   void load(std::istream& i);
+  /// The clustering rule and each open event's source radius and duration (checkpoint state layout 4
+  /// on; after load(), and before the next cycle).
+  void save_clustering(std::ostream& o) const;
+  void load_clustering(std::istream& i);
 
  private:
   struct Baseline {
@@ -99,6 +112,8 @@ class AcousticEmission {
     int id = 0;                      ///< label of its balls in owner_
     AEEvent ev;
     double t_last = 0.0;
+    double duration = 0.0;           ///< how long after t_last it stays open [s]
+    double source_radius = 0.0;      ///< r_S (source-area rule) [m]
     std::vector<Index> balls;        ///< source balls, in ascending order after each cycle (memory locality)
     std::size_t balls_sorted = 0;    ///< length of the sorted prefix of `balls`
     std::vector<Baseline> baseline;  ///< one entry per (source ball, neighbour)
@@ -119,6 +134,10 @@ class AcousticEmission {
   int next_id_ = 0;
 
   void add_ball(Active& e, const CycleState& sim, Index p);
+  /// Move event `o` into event `e` (a crack that joins both).
+  void merge(Active& e, Active& o);
+  /// Source-area rule: r_S about the centroid now, and the duration 2 r_S / V_S.
+  void redraw_source(Active& e, const CycleState& sim) const;
   void gather(Active& e, const CycleState& sim, const Crack& c);
   double sphere_change(const Active& e, const CycleState& sim) const;
   std::array<double, 6> tensor_now(const Active& e, const CycleState& sim) const;

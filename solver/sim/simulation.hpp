@@ -125,8 +125,9 @@ class Simulation {
   void save_state(std::ostream& out) const;
   /// Read what save_state wrote; `layout` 1 is the state of checkpoints before receivers, sources
   /// and quiet boundaries (formats 4 and 5, genesis 1 and 2), 2 that before the joint zone's sums
-  /// (format 6, genesis 3), 3 the present one.
-  void load_state(std::istream& in, int layout = 3);
+  /// (format 6, genesis 3), 3 that before the acoustic-emission clustering rule (format 7, genesis 4),
+  /// 4 the present one.
+  void load_state(std::istream& in, int layout = 4);
   /// Force on ball B of each pair from the last cycle [N] (contact plus bond).
   const std::vector<Vec3>& pair_forces() const { return pair_force_; }
 

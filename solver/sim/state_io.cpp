@@ -147,6 +147,7 @@ void Simulation::save_state(std::ostream& out) const {
   for (const Wall& w : walls) io.pod(w.slow.now), io.pod(w.slow.mark);
   io.pod(guard_start), io.pod(guard_work);
   zone_io(io, energy.zone);
+  ae.save_clustering(out);
 }
 
 void Simulation::load_state(std::istream& in, int layout) {
@@ -203,6 +204,7 @@ void Simulation::load_state(std::istream& in, int layout) {
     io.pod(guard_start), io.pod(guard_work);
   }
   if (layout >= 3) zone_io(io, energy.zone);
+  if (layout >= 4) ae.load_clustering(in);
   quiet.index(balls.size());
   neighbors.index(balls.size(), pairs);
 }

@@ -3,7 +3,9 @@
 writes: format 5 and format 4 run checkpoints (state layout 1, before receivers, sources and quiet
 boundaries) and a format-2 genesis checkpoint, written by the solver of commit a9262c3; a format-6 run
 checkpoint and a format-3 genesis checkpoint (state layout 2, before the joint zone's sums), written by
-the solver of commit c930bd6 (tests/data/README.md)."""
+the solver of commit c930bd6; a format-7 run checkpoint and a format-4 genesis checkpoint (state layout
+3, before the acoustic-emission clustering rule), written by the solver of commit 033863a
+(tests/data/README.md)."""
 import shutil
 import subprocess
 
@@ -84,14 +86,16 @@ def test_a_genesis_checkpoint_of_format_2_resumes(bpm, tmp_path, uninterrupted):
     same_run(uninterrupted, folder / "run.h5", genesis_resumed=True)
 
 
-def test_checkpoints_of_format_6_and_genesis_format_3_resume(bpm, tmp_path, uninterrupted):
-    folder = copy(tmp_path / "v6", DATA / "checkpoint_v6")
-    assert (folder / "run.h5.ckpt").read_bytes()[:8] == b"BPMCKPT6"
+@pytest.mark.parametrize("version,step,genesis", [("6", 2484, "3"), ("7", 2016, "4")])
+def test_checkpoints_of_formats_6_and_7_and_their_genesis_formats_resume(bpm, tmp_path, uninterrupted, version, step,
+                                                                         genesis):
+    folder = copy(tmp_path / "run", DATA / f"checkpoint_v{version}")
+    assert (folder / "run.h5.ckpt").read_bytes()[:8] == b"BPMCKPT" + version.encode()
     r = run(bpm, folder)
-    assert r.returncode == 0 and "from step 2484" in r.stderr, r.stderr
+    assert r.returncode == 0 and f"from step {step}" in r.stderr, r.stderr
     same_run(uninterrupted, folder / "run.h5")
-    folder = copy(tmp_path / "v6_genesis", DATA / "checkpoint_v6")
+    folder = copy(tmp_path / "genesis", DATA / f"checkpoint_v{version}")
     (folder / "run.h5.ckpt").unlink()
-    assert (folder / "run.h5.genesis.ckpt").read_bytes()[:8] == b"BPMGENC3"
+    assert (folder / "run.h5.genesis.ckpt").read_bytes()[:8] == b"BPMGENC" + genesis.encode()
     assert run(bpm, folder).returncode == 0
-    same_run(uninterrupted, folder / "run.h5")  # format 3 carries the unbalanced ratio too
+    same_run(uninterrupted, folder / "run.h5")  # formats 3 on carry the unbalanced ratio too

@@ -61,6 +61,86 @@ TEST_CASE("cracks sharing a ball within the event duration form one event; other
   CHECK(s.ae.closed[3].cracks == 1);
 }
 
+TEST_CASE("Hazzard and Young's source area: a crack inside it joins, the area grows, the clock restarts, events merge", "[ae]") {
+  // Balls apart (no contacts), crack points placed by hand; lengths in ball radii, V_S = 5 radii per
+  // unit time, so that an event's duration is 2 r_S / V_S = 0.4 r_S.
+  Simulation s;
+  thesis_material(s);
+  const std::vector<Vec3> at = {{0, 0, 0}, {3, 0, 0}, {1.5, 3, 0}, {1.5, 6, 0}, {9, 0, 0}, {12, 0, 0}, {7, 3, 0}};
+  for (const Vec3& x : at) add_ball(s, R * x, R);
+  s.prepare();
+  auto run = [&](AcousticEmission::Clustering rule) {
+    s.ae = AcousticEmission{};
+    s.ae.on = true, s.ae.clustering = rule, s.ae.shear_wave_speed = 5 * R, s.ae.event_duration = 1.0;
+    s.cracks.clear();
+    std::vector<std::size_t> open;  // active events after each crack
+    auto feed = [&](Index a, Index b, Vec3 x, double t) {
+      Crack c = crack(a, b, t);
+      c.x = R * x;
+      s.cracks.push_back(c);
+      s.time = t;
+      s.ae.after_cycle(s.cycle_state(), s.cracks.size() - 1);
+      open.push_back(s.ae.active_count());
+    };
+    feed(0, 1, {1.5, 0, 0}, 0.0);    // an event: centroid (1.5, 0, 0), r_S = 1.5 + 1 = 2.5, T = 1.0
+    feed(2, 3, {1.5, 2, 0}, 0.5);    // 2 from the centroid: inside, though it shares no ball
+    feed(4, 5, {10.5, 0, 0}, 1.0);   // 9.06 from the new centroid (1.5, 1, 0): a second event
+    feed(4, 6, {7, 0.5, 0}, 1.5);    // ball 4's event, and 5.52 < r_S = 6 from the first's: both merge
+    return open;
+  };
+  SECTION("source area") {
+    const std::vector<std::size_t> open = run(AcousticEmission::Clustering::SourceArea);
+    CHECK(open == std::vector<std::size_t>{1, 1, 2, 1});
+    // After the second crack: centroid (1.5, 1, 0), r_S = |(1.5, 6) - (1.5, 1)| + 1 = 6, T = 2.4, so
+    // at t = 1.4 (past the first crack's T = 1.0) the event is still open; after the merge: centroid
+    // (5.125, 0.625, 0), r_S = |(12, 0) - centroid| + 1 = 7.9031, T = 3.1612 from t = 1.5.
+    const double rS = std::hypot(12 - 5.125, 0.625) + 1, T = 0.4 * rS;
+    s.time = 1.5 + 0.999 * T;
+    s.ae.after_cycle(s.cycle_state(), s.cracks.size());
+    CHECK(s.ae.closed.empty());
+    s.time = 1.5 + 1.001 * T;
+    s.ae.after_cycle(s.cycle_state(), s.cracks.size());
+    REQUIRE(s.ae.closed.size() == 1);
+    const AEEvent& e = s.ae.closed[0];
+    CHECK(e.cracks == 4);
+    CHECK(e.t_start == 0.0);
+    CHECK(e.t_end == 1.5);
+    CHECK(e.location.x() == Approx(5.125 * R).epsilon(1e-12));
+    CHECK(e.location.y() == Approx(0.625 * R).epsilon(1e-12));
+  }
+  SECTION("shared ball, the same cracks") {
+    // 2-3 and 4-5 share no ball with an open event: three events; 4-6 joins 4-5's, and at t = 1.5
+    // the first, 1.5 > T = 1 after its crack, closes.
+    const std::vector<std::size_t> open = run(AcousticEmission::Clustering::SharedBall);
+    CHECK(open == std::vector<std::size_t>{1, 2, 3, 2});
+    s.time = 10.0;
+    s.ae.after_cycle(s.cycle_state(), s.cracks.size());
+    REQUIRE(s.ae.closed.size() == 3);
+    CHECK(s.ae.closed[0].cracks == 1);
+    CHECK(s.ae.closed[1].cracks == 1);
+    CHECK(s.ae.closed[2].cracks == 2);
+  }
+  SECTION("an open event's source radius and duration survive a checkpoint") {
+    run(AcousticEmission::Clustering::SourceArea);
+    Simulation r = s;
+    r.ae = AcousticEmission{};
+    std::stringstream ss;
+    s.save_state(ss);
+    r.load_state(ss);
+    CHECK(r.ae.clustering == AcousticEmission::Clustering::SourceArea);
+    r.time = s.time = 4.6;  // within T = 3.1612 of t = 1.5: open in both
+    s.ae.after_cycle(s.cycle_state(), s.cracks.size());
+    r.ae.after_cycle(r.cycle_state(), r.cracks.size());
+    CHECK(s.ae.active_count() == 1);
+    CHECK(r.ae.active_count() == 1);
+    r.time = s.time = 4.7;
+    s.ae.after_cycle(s.cycle_state(), s.cracks.size());
+    r.ae.after_cycle(r.cycle_state(), r.cracks.size());
+    REQUIRE(r.ae.closed.size() == 1);
+    CHECK(r.ae.closed[0].cracks == 4);
+  }
+}
+
 // A - B - C in a row (A, C fixed), bonds A-B and B-C stretched by the same tension T = kA u;
 // then B-C is made to break at the next step and B swings back on A-B alone, undamped unless
 // the caller sets s.damping, for `steps` cycles. The AE monitor must be configured by `setup`.
