@@ -6,7 +6,8 @@
 #   make docs    docs/scenes.md's key table, written from the validator (`bpm schema`)
 #   make reliability  the fault cases of docs/reliability.md, run, and that table written
 #   make test-sanitize  the fast tier against an ASan + UBSan build in build-sanitize/ (tests/README.md)
-#   make test-sanitize-solver  its part CI runs: the sanitized solver through the input and resume tests
+#   make test-sanitize-solver  its part CI runs: the Catch2 fast tier but [heavy], and the sanitized
+#                solver through the input and resume tests
 #   make bench   throughput and memory benchmark (JSON under bench/out/)
 #   make chN     regenerate chapter N's tables and figures under figures/chN (SIZE=small|full)
 #   make run SCENE=path  run one scene (outputs beside it)
@@ -99,9 +100,10 @@ reliability: build
 
 # The fast tier once more against a build with AddressSanitizer and UndefinedBehaviorSanitizer
 # (CMake option BPM_SANITIZE) in build-sanitize/: a memory error, a leak or undefined behaviour
-# fails the test that meets it. `test-sanitize-solver` is its part that CI runs: the sanitized `bpm`
-# command alone, through the tests that feed it scenes, sample files and checkpoints (the slow fuzz
-# cases included) and interrupt and resume its runs.
+# fails the test that meets it. `test-sanitize-solver` is its part that CI runs: the Catch2 fast tier
+# but the two [heavy] wave cases (minutes each under the sanitizers; tests/README.md), and the
+# sanitized `bpm` command through the tests that feed it scenes, sample files and checkpoints (the
+# slow fuzz cases included) and interrupt and resume its runs.
 SANITIZE_BUILD ?= build-sanitize
 SANITIZE_SOLVER_TESTS := tests/python/test_fuzz.py tests/python/test_sample_files.py tests/python/test_output_guard.py \
   tests/python/test_old_checkpoints.py tests/python/test_cli.py
@@ -116,7 +118,8 @@ test-sanitize: deps
 	BUILD=$(SANITIZE_BUILD) $(PY) -m pytest -q -m "not slow" tests/python
 test-sanitize-solver: deps
 	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Release -DBPM_SANITIZE=ON >/dev/null
-	@cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target bpm
+	@cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target bpm bpm_tests
+	$(SANITIZE_BUILD)/tests/bpm_tests "~[slow]~[heavy]"
 	BUILD=$(SANITIZE_BUILD) $(PY) -m pytest -q $(SANITIZE_SOLVER_TESTS)
 
 # About 10,000 and 40,000 balls (scale 1 is the thesis cylinder, r 5 mm x h 20 mm), 1 and 2

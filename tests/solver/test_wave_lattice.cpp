@@ -237,7 +237,7 @@ Speed measure(const Records& r, double x1, double x2, std::int64_t end1, std::in
 
 }  // namespace
 
-TEST_CASE("waves in a bonded simple cubic lattice travel at its exact P and S speeds", "[waves][lattice]") {
+TEST_CASE("waves in a bonded simple cubic lattice travel at its exact P and S speeds", "[waves][lattice][heavy]") {
   const auto start = std::chrono::steady_clock::now();
   const Links k;
   // below the solver's own critical-step estimate for either lattice (0.29 and 0.36 sqrt(m/k_n)); the

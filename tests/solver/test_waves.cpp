@@ -115,7 +115,7 @@ TEST_CASE("dashpot update: the kinetic energy a free ball loses is the dashpot's
   CHECK((v - v.dot(n) * n).norm() == Approx((v0 - v0.dot(n) * n).norm() * std::exp(-d.cs * t / m)).epsilon(1e-5));
 }
 
-TEST_CASE("a quiet end absorbs a pulse a free end sends back", "[waves][energy]") {
+TEST_CASE("a quiet end absorbs a pulse a free end sends back", "[waves][energy][heavy]") {
   const BarResult freed = bar_pulse(false), quiet = bar_pulse(true);
   const double absorbed_free = 1.0 - freed.reflected / freed.incident, absorbed_quiet = 1.0 - quiet.reflected / quiet.incident;
   std::printf("bar of %d balls, Ricker pulse of 30 balls' wavelength: free end absorbs %.4f %%, quiet end %.4f %% "
