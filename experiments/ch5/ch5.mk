@@ -61,6 +61,15 @@ $(foreach t,$(CH5_52_UCS) $(CH5_52_TRIAX),$(CH5_RUNDIR)/$(t).toml): $(CH5_RUNDIR
 $(CH5_FIGDIR)/README.md: $(foreach r,$(CH5_RUNS),$(CH5_RUNDIR)/$(r).done) $(CH5_CAL) experiments/ch5/figures.py
 	$(PY) -m experiments.ch5.figures $(SIZE) $(CH5_RUNDIR) $(CH5_FIGDIR)
 
+# Dynamic damping (scenes.DYNAMIC_51): the 20 MPa test of 5.1 at alpha 0.7 without and with dynamic damping,
+# beside s51_triax_20; apart from `make ch5` (CI time), its table joins the README when both have run.
+CH5_DYNAMIC := s51_triax_20_a0.7 s51_triax_20_dynamic
+$(foreach t,$(CH5_DYNAMIC),$(CH5_RUNDIR)/$(t).done): $(CH5_RUNDIR)/s51_genesis.done
+$(foreach t,$(CH5_DYNAMIC),$(CH5_RUNDIR)/$(t).toml): $(CH5_RUNDIR)/cal51/calibration.json
+.PHONY: ch5-dynamic
+ch5-dynamic: $(foreach t,$(CH5_DYNAMIC),$(CH5_RUNDIR)/$(t).done) $(CH5_FIGDIR)/README.md
+	$(PY) -m experiments.ch5.figures $(SIZE) $(CH5_RUNDIR) $(CH5_FIGDIR)
+
 .PRECIOUS: $(CH5_RUNDIR)/%.toml $(CH5_RUNDIR)/%.done
 .PHONY: ch5
 ch5: $(CH5_FIGDIR)/README.md

@@ -301,6 +301,8 @@ def section_51(rundir, figdir, size, out):
         fig_5_4(r, tag, what, g, figdir)
     fig_5_5([(r, title) for r, title, _, _ in shown], figdir)
     out["tstat"] = thesis_statistics(out["r52"], R, figdir)
+    out["tdyn"] = table_dynamic_damping(rundir, R, g["radius"], figdir)
+    out["tdyn_runs"] = [rundir / f"{t.name}.h5" for t in S.DYNAMIC_51] + [rundir / f"s51_triax_{S.SIGMA3_DYNAMIC}.h5"]
     fig_5_1(rundir / "s51_triax_40.h5", figdir, g)
     if jm is not None:
         fig_5_3(jm.path, figdir, g)
@@ -628,6 +630,40 @@ def thesis_statistics_line(rows):
             f"{e[1]:.2f} +/- {e[2]:.2f} % of the boundary work (thesis {e[3]:g} %); {z[1]:.1f} % of the events have E_K = 0 "
             f"(thesis {z[3]:g} %), {s0[1]:.0f} % of them single-bond (thesis {s0[3]:g} %); crack initiation of the 5.1 "
             "tests: " + ", ".join(f"{row[0].split(' at ')[1].split(' [')[0]} {row[1]:.1f} MPa" for row in ci) + ".")
+
+
+def table_dynamic_damping(rundir, R51, r0, figdir):
+    """5.1's 20 MPa test at alpha 0.7 without and with dynamic damping, beside the alpha 0.05236 run, where
+    `make ch5-dynamic` has run them (else None)."""
+    done = [t for t in S.DYNAMIC_51 if (rundir / f"{t.name}.done").exists()]
+    if len(done) < len(S.DYNAMIC_51):
+        return None
+    runs_ = [Run(rundir, t, r0) for t in S.DYNAMIC_51] + [R51[float(S.SIGMA3_DYNAMIC)]]
+    base = runs_[0].res.peak_stress
+    rows = [[r.t.label or f"alpha {r.t.damping:g}", r.t.damping, "" if r.t.event_damping is None else r.t.event_damping,
+             r.res.peak_stress / 1e6, rel(r.res.peak_stress, base), r.n_cracks, r.n_events, pct(r.single_fraction),
+             runs.run_info(r.path).wall_seconds] for r in runs_]
+    write_table(figdir, "table_5_dynamic_damping", ["run", "alpha", "alpha near events", "peak sigma1 [MPa]",
+                                                    "rel. to alpha 0.7", "cracks", "events", "single-bond [%]",
+                                                    "wall time [s]"], rows,
+                f"Dynamic damping (thesis 5.1.3): 5.1's {S.SIGMA3_DYNAMIC} MPa test at alpha {S.ALPHA_CAL:g}, without "
+                f"and with alpha {S.ALPHA_RUN:g} on the source balls of open events and their neighbours, and at "
+                f"alpha {S.ALPHA_RUN:g} throughout",
+                ["Thesis: 'a sample has been documented to have a ~15 % reduction in peak strength with the "
+                 "introduction of dynamic damping (Hazzard et al., 2000)'; the thesis gives no damping value near "
+                 "events, the AE runs' alpha is used."])
+    return rows
+
+
+def dynamic_damping_line(rows):
+    if rows is None:
+        return ("- Dynamic damping (thesis 5.1.3): not run at this size; `make ch5-dynamic` runs 5.1's "
+                f"{S.SIGMA3_DYNAMIC} MPa test at alpha {S.ALPHA_CAL:g} without and with it (`table_5_dynamic_damping`).")
+    plain, dyn, low = rows
+    return (f"- Dynamic damping (`table_5_dynamic_damping`, 5.1 at {S.SIGMA3_DYNAMIC} MPa): at alpha {S.ALPHA_CAL:g} the "
+            f"peak is {plain[3]:.1f} MPa; with alpha {S.ALPHA_RUN:g} near open events it is {dyn[3]:.1f} MPa "
+            f"({100 * dyn[4]:+.1f} %; thesis, citing Hazzard et al. 2000: about -15 %), and at alpha {S.ALPHA_RUN:g} "
+            f"throughout {low[3]:.1f} MPa ({100 * low[4]:+.1f} %). Events: {plain[6]}, {dyn[6]} and {low[6]}.")
 
 
 def table_damping(R, figdir):
@@ -1230,7 +1266,7 @@ def readme(size, rundir, figdir, out, files, inputs):
          *table_5_7_lines({r[0]: r for r in out["t57"]}, {r[0]: r for r in out["t57f"]}, g),
          table_5_8_line(mb, bth), energy_magnitude_line(*out["emw"]), damping_line(q),
          section_51_line(out["t52"], out["t53"], out["r51j"], out["t54"], out["t55"]),
-         thesis_statistics_line(out["tstat"]), "",
+         thesis_statistics_line(out["tstat"]), dynamic_damping_line(out["tdyn"]), "",
          "## Where it differs and why (likely)", "",
          size_line(size, out["r52"], gens, mb, bth, mles), kinetic_energy_line(size, out["r52"], q, w["cap52"], g),
          *readings_lines(out["cal51"], out["cal52"]), "",
@@ -1250,6 +1286,8 @@ def main(size, rundir, figdir):
     section_52(rundir, figdir, size, out)
     section_51(rundir, figdir, size, out)
     files = {n: rundir / f"{n}.h5" for n in [g.name for g in S.geneses()] + [t.name for t in S.runs() + S.jointed(size)]}
+    if out["tdyn"] is not None:
+        files.update({t.name: rundir / f"{t.name}.h5" for t in S.DYNAMIC_51})
     cal = {c: list(report.calibration_runs(rundir / c, out[c]).values()) for c in ("cal51", "cal52")}
     for c in cal:
         files.update({f"{c}/{p.stem}": p for p in cal[c]})
@@ -1274,7 +1312,8 @@ def inputs(out, cal):
             "fig_5_11, fig_5_13": paths(seeds),
             "table_5_damping, fig_5_7 (right), fig_5_8 (right), fig_5_10 (right)": paths(q),
             "table_5_thesis_statistics": paths(seeds[::2] + q) + [r.path for r in R51.values()],
-            "fig_5_9, fig_5_12": paths([f"s52_S{S.SEEDS[0]}", f"s52_S{S.SEEDS[0]}w"])}
+            "fig_5_9, fig_5_12": paths([f"s52_S{S.SEEDS[0]}", f"s52_S{S.SEEDS[0]}w"]),
+            **({"table_5_dynamic_damping": out["tdyn_runs"]} if out["tdyn"] is not None else {})}
 
 
 if __name__ == "__main__":

@@ -90,6 +90,7 @@ class Test:
     weak: bool = False      # unbonded weak region (S7w..S12w)
     joint: dict = None      # smooth joint (5.1, Table 5.3): a [[joints]] table (joint_table)
     label: str = ""         # thesis name (S7, S7w, Q2, ...)
+    event_damping: float = None  # dynamic damping: alpha near active events (Hazzard et al. 2000)
     extra: dict = field(default_factory=dict)
 
 
@@ -140,6 +141,16 @@ def runs():
 JOINTED_51 = [Test(f"s51_joint{r}_{s3}", "5.1", "s51_genesis", DEFAULT_SEED, s3 * 1e6, ALPHA_RUN, "post_peak", r == 6,
                    joint=dict(radius=r * 1e-3, angle_from_axis_deg=27.0, friction=0.2), label=f"{s3} MPa - Joint {r} mm")
               for r in (6, 4, 3, 2) for s3 in (20, 40)]
+# Dynamic damping (thesis 5.1.3; Hazzard et al. 2000, cited there for a ~15 % lower peak): the 20 MPa
+# test of 5.1 at the quasi-static alpha 0.7, without and with dynamic damping, the source balls of
+# open events and their neighbours damped at the AE runs' alpha instead (the thesis gives no value).
+# Run by `make ch5-dynamic`, apart from `make ch5`; compared with s51_triax_20 (alpha 0.05236 throughout).
+SIGMA3_DYNAMIC = 20
+DYNAMIC_51 = [Test(f"s51_triax_{SIGMA3_DYNAMIC}_a{ALPHA_CAL:g}", "5.1", "s51_genesis", DEFAULT_SEED, SIGMA3_DYNAMIC * 1e6,
+                   ALPHA_CAL, "post_peak", True, label=f"alpha {ALPHA_CAL:g}"),
+              Test(f"s51_triax_{SIGMA3_DYNAMIC}_dynamic", "5.1", "s51_genesis", DEFAULT_SEED, SIGMA3_DYNAMIC * 1e6,
+                   ALPHA_CAL, "post_peak", True, event_damping=ALPHA_RUN,
+                   label=f"alpha {ALPHA_CAL:g}, {ALPHA_RUN:g} near events")]
 THESIS_RADIUS_51 = 5.0e-3   # Table 5.3: "Sample radius is 5mm"; joint radii are scaled by r_specimen / this
 JOINT_DIP_DIRECTION = 90.0  # normal in the x-z plane, the plane containing the y axis (like the weak region)
 
@@ -227,6 +238,8 @@ def test_scene(t, size, params, speeds):
         # energy (physics.md 13.4); both to 0.1 m/s
         changes["monitors"] = {"energy": True, "acoustic_emission": {
             "shear_wave_speed": rounded(vs, ".1f"), "p_wave_speed": rounded(vp, ".1f"), "mw_constant": MW_CONSTANT}}
+        if t.event_damping is not None:
+            changes["monitors"]["acoustic_emission"]["event_damping"] = t.event_damping
     return override(data, changes)
 
 
@@ -243,7 +256,7 @@ def scenes(size, outdir):
     speeds = {"5.1": wave_speeds(cd["5.1"], outdir / "s51_genesis.h5", TABLE_5_1["density"], TARGETS_5_1),
               "5.2": wave_speeds(cd["5.2"], outdir / f"s52_genesis_{DEFAULT_SEED}.h5", TABLE_4_3["density"], TARGETS_5_2)}
     out = {g.name: genesis_scene(g, size) for g in geneses()}
-    for t in runs() + jointed(size):
+    for t in runs() + jointed(size) + DYNAMIC_51:
         out[t.name] = test_scene(t, size, params[t.section], speeds[t.section])
     return out
 
