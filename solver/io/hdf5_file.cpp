@@ -279,6 +279,7 @@ void OutputFile::define_channels(const Scene& scene, Simulation& sim) {
     e("t_start"), e("t_end"), e("step", 1, true), e("location", 3), e("tensor", 6), e("M0"), e("Mw");
     e("cracks", 1, true), e("tension", 1, true), e("shear", 1, true);
     e("kinetic_energy"), e("kinetic_energy_per_crack"), e("kinetic_energy_sphere"), e("kanamori_energy");
+    e("kinetic_energy_once"), e("kinetic_energy_sphere_once");
   }
 }
 
@@ -436,6 +437,7 @@ void OutputFile::collect_cracks(Simulation& sim) {
     put(ev.M0), put(ev.Mw), put(static_cast<double>(ev.cracks)), put(static_cast<double>(ev.tension));
     put(static_cast<double>(ev.shear));
     put(ev.kinetic_whole), put(ev.kinetic_per_crack), put(ev.kinetic_sphere), put(ev.kanamori);
+    put(ev.kinetic_once), put(ev.kinetic_sphere_once);
   }
   sim.ae.closed.clear();
   for (; cracks_seen_ < sim.cracks.size(); ++cracks_seen_) {

@@ -2,6 +2,7 @@
 #include "monitor/acoustic_emission.hpp"
 
 #include <algorithm>
+#include <cstddef>
 #include <cmath>
 #include <functional>
 #include <istream>
@@ -68,7 +69,13 @@ void AcousticEmission::gather(Active& e, const CycleState& sim, const Crack& c) 
   auto visit = [&](Index i) {
     if (gatherer_[i] == e.id || (sim.balls.x[i] - c.x).squaredNorm() > cap2) return;
     gatherer_[i] = e.id;
-    e.gathered.emplace_back(i, ball_kinetic(sim, i));
+    const double k = ball_kinetic(sim, i);
+    e.gathered.emplace_back(i, k);
+    if (claim_of_[i] < 0) {  // the busy period's first event to gather it owns its rises
+      claim_of_[i] = static_cast<std::int64_t>(claims_.size());
+      e.claims.push_back(claims_.size());
+      claims_.push_back({i, e.id, k});
+    }
     queue.push_back(i);
   };
   visit(c.a), visit(c.b);
@@ -79,9 +86,13 @@ void AcousticEmission::gather(Active& e, const CycleState& sim, const Crack& c) 
     }
 }
 
+double AcousticEmission::sphere_radius(const Active& e) const {
+  return std::min(static_cast<double>(e.ev.cracks) * p_wave_speed * event_duration, sphere_cap);
+}
+
 double AcousticEmission::sphere_change(const Active& e, const CycleState& sim) const {
   const Vec3 xE = e.crack_sum / static_cast<double>(e.ev.cracks);
-  const double rm = std::min(static_cast<double>(e.ev.cracks) * p_wave_speed * event_duration, sphere_cap);
+  const double rm = sphere_radius(e);
   double change = 0.0;
   for (const auto& [i, base] : e.gathered)
     if ((sim.balls.x[i] - xE).squaredNorm() <= rm * rm) change += ball_kinetic(sim, i) - base;
@@ -142,6 +153,9 @@ void AcousticEmission::merge(Active& e, Active& o) {
     if (gatherer_[g.first] != e.id) gatherer_[g.first] = e.id, e.gathered.push_back(g);
   e.near.insert(e.near.end(), o.near.begin(), o.near.end());
   if (scalar_moment(o.tensor) > scalar_moment(e.tensor)) e.tensor = o.tensor;
+  e.ev.kinetic_once += o.ev.kinetic_once, e.ev.kinetic_sphere_once += o.ev.kinetic_sphere_once;
+  for (std::size_t c : o.claims) claims_[c].id = e.id;
+  e.claims.insert(e.claims.end(), o.claims.begin(), o.claims.end());
 }
 
 void AcousticEmission::redraw_source(Active& e, const CycleState& sim) const {
@@ -150,6 +164,17 @@ void AcousticEmission::redraw_source(Active& e, const CycleState& sim) const {
   for (Index p : e.balls) r = std::max(r, (sim.balls.x[p] - xE).norm() + sim.balls.R[p]);
   e.source_radius = r;
   e.duration = 2.0 * r / shear_wave_speed;  // twice a shear wave's travel to the edge (rupture at V_S / 2)
+}
+
+void AcousticEmission::credit_sphere(Active& e, const CycleState& sim) {
+  const Vec3 xE = e.crack_sum / static_cast<double>(e.ev.cracks);
+  const double rm = sphere_radius(e);
+  double change = 0.0;  // over the balls the event owns in its sphere, against their kinetic energy when claimed
+  for (std::size_t c : e.claims) {
+    const Claim& cl = claims_[c];
+    if ((sim.balls.x[cl.ball] - xE).squaredNorm() <= rm * rm) change += ball_kinetic(sim, cl.ball) - cl.base;
+  }
+  e.ev.kinetic_sphere_once = std::max(e.ev.kinetic_sphere_once, change);
 }
 
 void AcousticEmission::update_windows(Active& e, double t, double ek_now) const {
@@ -183,6 +208,8 @@ void AcousticEmission::after_cycle(const CycleState& sim, std::size_t first) {
   if (owner_.size() != sim.balls.size()) {  // first call, or after a restart
     owner_.assign(sim.balls.size(), -1);
     gatherer_.assign(p_wave_speed > 0.0 ? sim.balls.size() : 0, -1);
+    claim_of_.assign(p_wave_speed > 0.0 ? sim.balls.size() : 0, -1);
+    for (std::size_t c = 0; c < claims_.size(); ++c) claim_of_[claims_[c].ball] = static_cast<std::int64_t>(c);
     near_.assign(dynamic_damping() ? sim.balls.size() : 0, 0);
     for (const Active& e : active_) {
       for (Index p : e.balls) owner_[p] = e.id;
@@ -193,6 +220,18 @@ void AcousticEmission::after_cycle(const CycleState& sim, std::size_t first) {
   if (active_.empty() && first == sim.cracks.size()) return;
   // Kinetic energy of the velocities at t - dt/2: the motion before this cycle's cracks act.
   const double ek_now = sim.kinetic_energy();
+  if (active_.empty()) {  // this cycle's first crack begins a busy period
+    period_max_ = ek_now;
+    for (const Claim& c : claims_) claim_of_[c.ball] = -1;
+    claims_.clear();
+  } else if (ek_now > period_max_) {  // a new high of the busy period, made while these events were open
+    double moment_sum = 0.0;
+    for (const Active& e : active_) moment_sum += scalar_moment(e.tensor);
+    const double rise = ek_now - period_max_;
+    for (Active& e : active_)  // shared by M0 (equal shares while all are 0)
+      e.ev.kinetic_once += rise * (moment_sum > 0.0 ? scalar_moment(e.tensor) / moment_sum : 1.0 / static_cast<double>(active_.size()));
+    period_max_ = ek_now;
+  }
   std::vector<std::size_t> joined;  // the active events a crack joins
   for (std::size_t c = first; c < sim.cracks.size(); ++c) {
     const Crack& cr = sim.cracks[c];
@@ -242,13 +281,18 @@ void AcousticEmission::after_cycle(const CycleState& sim, std::size_t first) {
       std::inplace_merge(e.balls.begin(), mid, e.balls.end());
       e.balls_sorted = e.balls.size();
     }
-  for (std::size_t k = 0; k < active_.size();) {
-    Active& e = active_[k];
+  for (Active& e : active_) {
     const std::array<double, 6> m = tensor_now(e, sim);
     if (scalar_moment(m) > scalar_moment(e.tensor)) e.tensor = m;
     e.ev.kinetic_whole = std::max(e.ev.kinetic_whole, ek_now - e.ek_before);
     update_windows(e, sim.time, ek_now);
-    if (p_wave_speed > 0.0) e.ev.kinetic_sphere = std::max(e.ev.kinetic_sphere, sphere_change(e, sim));
+    if (p_wave_speed > 0.0) {
+      e.ev.kinetic_sphere = std::max(e.ev.kinetic_sphere, sphere_change(e, sim));
+      credit_sphere(e, sim);
+    }
+  }
+  for (std::size_t k = 0; k < active_.size();) {
+    Active& e = active_[k];
     if (sim.time - e.t_last > e.duration) {
       close(e);
       active_.erase(active_.begin() + static_cast<std::ptrdiff_t>(k));
@@ -266,6 +310,9 @@ void AcousticEmission::close_all() {
 namespace {
 template <class T>
 void put(std::ostream& o, const T& v) { o.write(reinterpret_cast<const char*>(&v), sizeof v); }
+/// Bytes of an event in checkpoints before state layout 4: the fields up to `kanamori`.
+constexpr std::size_t kEventLayout3 = offsetof(AEEvent, kinetic_once);
+static_assert(kEventLayout3 == 168, "AEEvent's fields before kinetic_once are the layout-3 checkpoint's");
 template <class T>
 void get(std::istream& i, T& v) {
   i.read(reinterpret_cast<char*>(&v), sizeof v);
@@ -293,19 +340,41 @@ void AcousticEmission::save(std::ostream& o) const {
   }
 }
 
-void AcousticEmission::save_clustering(std::ostream& o) const {
-  put(o, clustering), put(o, shear_wave_speed);
-  for (const Active& e : active_) put(o, e.duration), put(o, e.source_radius);
+void AcousticEmission::save_layout4(std::ostream& o) const {
+  put(o, clustering), put(o, shear_wave_speed), put(o, period_max_);
+  put(o, static_cast<std::uint64_t>(claims_.size()));
+  for (const Claim& c : claims_) put(o, c);
+  for (const Active& e : active_) {
+    put(o, e.duration), put(o, e.source_radius);
+    put(o, static_cast<std::uint64_t>(e.claims.size()));
+    for (std::size_t c : e.claims) put(o, static_cast<std::uint64_t>(c));
+  }
 }
 
-void AcousticEmission::load_clustering(std::istream& i) {
-  get(i, clustering), get(i, shear_wave_speed);
-  if (clustering != Clustering::SharedBall && clustering != Clustering::SourceArea)
-    throw InputError("restart error: checkpoint file is corrupt (acoustic emission)");
-  for (Active& e : active_) get(i, e.duration), get(i, e.source_radius);
+void AcousticEmission::load_layout4(std::istream& i) {
+  auto corrupt = [] { throw InputError("restart error: checkpoint file is corrupt (acoustic emission)"); };
+  get(i, clustering), get(i, shear_wave_speed), get(i, period_max_);
+  if (clustering != Clustering::SharedBall && clustering != Clustering::SourceArea) corrupt();
+  std::uint64_t n;
+  get(i, n);
+  if (n > (1ULL << 32)) corrupt();
+  claims_.resize(n);
+  for (Claim& c : claims_) get(i, c);
+  for (Active& e : active_) {
+    get(i, e.duration), get(i, e.source_radius);
+    get(i, n);
+    if (n > claims_.size()) corrupt();
+    e.claims.resize(n);
+    for (std::size_t& c : e.claims) {
+      std::uint64_t k;
+      get(i, k);
+      if (k >= claims_.size()) corrupt();
+      c = k;
+    }
+  }
 }
 
-void AcousticEmission::load(std::istream& i) {
+void AcousticEmission::load(std::istream& i, int layout) {
   get(i, on), get(i, event_duration), get(i, mw_constant), get(i, p_wave_speed), get(i, sphere_cap);
   get(i, event_damping), get(i, next_id_);
   std::uint64_t n;
@@ -313,7 +382,14 @@ void AcousticEmission::load(std::istream& i) {
   active_.assign(n, Active{});
   owner_.clear();  // rebuilt from the events at the next cycle
   for (Active& e : active_) {
-    get(i, e.id), get(i, e.ev), get(i, e.t_last), get(i, e.crack_sum), get(i, e.tensor);
+    get(i, e.id);
+    if (layout >= 4) {
+      get(i, e.ev);
+    } else {  // an event of the layout before the credited-once estimates: their fields start at 0
+      i.read(reinterpret_cast<char*>(&e.ev), kEventLayout3);
+      if (!i) throw InputError("restart error: checkpoint is truncated (acoustic emission)");
+    }
+    get(i, e.t_last), get(i, e.crack_sum), get(i, e.tensor);
     std::uint64_t m;
     get(i, m);
     e.balls.resize(m);
@@ -334,6 +410,11 @@ void AcousticEmission::load(std::istream& i) {
     for (auto& w : e.windows) get(i, w);
     e.duration = event_duration;  // the shared-ball rule's, which older checkpoints knew alone
   }
+  // Before layout 4 (which restores them): no claims, and the busy period's highest kinetic energy as
+  // the open events saw it (their rises credited before the checkpoint are not known).
+  claims_.clear();
+  period_max_ = 0.0;
+  for (const Active& e : active_) period_max_ = std::max(period_max_, e.ek_before + e.ev.kinetic_whole);
   closed.clear();
 }
 

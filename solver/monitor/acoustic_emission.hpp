@@ -23,6 +23,13 @@
 //    measurement sphere, the same change summed over the balls within r_m = min(N_cracks V_P T_ev,
 //    r_cap) of the event's centroid, each ball against its kinetic energy when it was first
 //    gathered (balls within r_cap of a crack, found through the contact graph, at that crack).
+//    These three are kept for comparison: concurrent events each see the same rise. Credited once
+//    (physics.md 13.4): over a busy period (while any event is open), each rise of the whole
+//    sample's E_k above its highest value since the period began goes to the open events in
+//    proportion to their M0 (equal shares while all are 0); and each ball of a measurement sphere
+//    belongs to the first event that gathers it in the period, whose sphere estimate runs over its
+//    own balls alone (the largest change of their kinetic energy, in the sphere, since claimed).
+//    The whole-sample share never counts a joule twice; the sphere's never counts a ball twice.
 //  - Kanamori radiated energy log10 E_s = 1.5 M_w + 4.8 [J] (physics.md 14.5).
 //  - Dynamic damping (Hazzard et al. 2000; thesis 5.1.3): optionally, the source balls of active
 //    events and their neighbours are damped with their own, lower coefficient.
@@ -64,6 +71,9 @@ struct AEEvent {
   double kinetic_per_crack = 0.0;  ///< the same, summed per breakage as the thesis did [J]
   double kinetic_sphere = 0.0;     ///< measurement-sphere estimate [J] (0 when the sphere is off)
   double kanamori = 0.0;           ///< Kanamori radiated energy from M_w [J]
+  // (the fields above are the layout of checkpoints before state layout 4)
+  double kinetic_once = 0.0;         ///< whole-sample rise credited once [J]
+  double kinetic_sphere_once = 0.0;  ///< measurement-sphere rises credited once [J] (0 when the sphere is off)
 };
 
 /// Kanamori (1977) radiated energy, log10 E_s = 1.5 M_w + 4.8 with E_s in joules (physics.md 14.5).
@@ -97,11 +107,12 @@ class AcousticEmission {
   bool dynamic_damping() const { return event_damping >= 0.0; }
 
   void save(std::ostream& o) const;
-  void load(std::istream& i);
-  /// The clustering rule and each open event's source radius and duration (checkpoint state layout 4
-  /// on; after load(), and before the next cycle).
-  void save_clustering(std::ostream& o) const;
-  void load_clustering(std::istream& i);
+  /// `layout`: the checkpoint's state layout (its events lack the credited-once estimates before 4).
+  void load(std::istream& i, int layout);
+  /// What state layout 4 added, after save() and load(): the clustering rule, each open event's
+  /// source radius and duration, the busy period's highest kinetic energy and its claimed balls.
+  void save_layout4(std::ostream& o) const;
+  void load_layout4(std::istream& i);
 
  private:
   struct Baseline {
@@ -126,12 +137,23 @@ class AcousticEmission {
     std::vector<CrackWindow> windows;  ///< per-breakage estimate: the cracks whose window is open
     std::vector<std::pair<Index, double>> gathered;  ///< sphere: balls and their baseline kinetic energy
     std::vector<Index> near;         ///< dynamic damping: source balls and neighbours (with repeats)
+    std::vector<std::size_t> claims; ///< its entries of claims_ (sphere credited once)
+  };
+  /// A ball of a measurement sphere in the busy period: the event it belongs to, and its kinetic
+  /// energy when that event gathered it.
+  struct Claim {
+    Index ball;
+    int id;
+    double base;
   };
   std::vector<Active> active_;
   std::vector<int> owner_;     ///< per ball: id of the active event holding it, -1 if none
   std::vector<int> gatherer_;  ///< per ball: id of the active event that gathered it for its sphere
   std::vector<std::uint16_t> near_;  ///< per ball: number of `near` entries of active events
   int next_id_ = 0;
+  double period_max_ = 0.0;          ///< highest whole-sample E_k since the busy period began [J]
+  std::vector<Claim> claims_;        ///< the busy period's claimed balls
+  std::vector<std::int64_t> claim_of_;  ///< per ball: its entry of claims_, -1 if none (rebuilt)
 
   void add_ball(Active& e, const CycleState& sim, Index p);
   /// Move event `o` into event `e` (a crack that joins both).
@@ -140,9 +162,12 @@ class AcousticEmission {
   void redraw_source(Active& e, const CycleState& sim) const;
   void gather(Active& e, const CycleState& sim, const Crack& c);
   double sphere_change(const Active& e, const CycleState& sim) const;
+  double sphere_radius(const Active& e) const;  ///< r_m = min(N_cracks V_P T_ev, r_cap)
   std::array<double, 6> tensor_now(const Active& e, const CycleState& sim) const;
   void close(Active& e);
   void update_windows(Active& e, double t, double ek_now) const;
+  /// Sphere credited once: the change over the balls `e` owns in its sphere.
+  void credit_sphere(Active& e, const CycleState& sim);
 };
 
 }  // namespace bpm

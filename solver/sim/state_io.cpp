@@ -147,7 +147,7 @@ void Simulation::save_state(std::ostream& out) const {
   for (const Wall& w : walls) io.pod(w.slow.now), io.pod(w.slow.mark);
   io.pod(guard_start), io.pod(guard_work);
   zone_io(io, energy.zone);
-  ae.save_clustering(out);
+  ae.save_layout4(out);
 }
 
 void Simulation::load_state(std::istream& in, int layout) {
@@ -185,7 +185,7 @@ void Simulation::load_state(std::istream& in, int layout) {
   } else {
     ledger_io(io, energy);
   }
-  ae.load(in);
+  ae.load(in, layout);
   if (layout >= 2) {
     std::uint64_t nr = 0, ns = 0, nd = 0;
     io.pod(receivers.interval), io.pod(nr), io.pod(ns), io.pod(nd);
@@ -204,7 +204,7 @@ void Simulation::load_state(std::istream& in, int layout) {
     io.pod(guard_start), io.pod(guard_work);
   }
   if (layout >= 3) zone_io(io, energy.zone);
-  if (layout >= 4) ae.load_clustering(in);
+  if (layout >= 4) ae.load_layout4(in);
   quiet.index(balls.size());
   neighbors.index(balls.size(), pairs);
 }

@@ -205,9 +205,12 @@ TEST_CASE("kinetic-energy estimates: the whole sample and a sphere that holds th
   CHECK(e.kinetic_whole == Approx(whole.released()).epsilon(5e-3));
   CHECK(e.kinetic_per_crack == Approx(e.kinetic_whole).epsilon(1e-12));  // one crack: the same window
   CHECK(e.kinetic_sphere == Approx(whole.released()).epsilon(5e-3));
+  CHECK(e.kinetic_once == Approx(e.kinetic_whole).epsilon(1e-12));  // one event: the whole rise is its own
+  CHECK(e.kinetic_sphere_once == Approx(whole.released()).epsilon(5e-3));
   // A sphere capped at half a radius around the crack point (x = 3R) leaves B (at 2R) out.
   SwingingBall small([](Simulation& s) { s.ae.p_wave_speed = 4 * R / s.ae.event_duration, s.ae.sphere_cap = 0.5 * R; }, 2000);
   CHECK(small.s.ae.closed[0].kinetic_sphere == 0.0);
+  CHECK(small.s.ae.closed[0].kinetic_sphere_once == 0.0);
   CHECK(small.s.ae.closed[0].kinetic_whole == Approx(whole.released()).epsilon(5e-3));
 }
 
@@ -359,32 +362,67 @@ TEST_CASE("a burst over hundreds of balls: the event tensor is the contact-by-co
   CHECK(two.tensor[2] > 0.0);  // an opening: the released tension pulls the outer layers apart
 }
 
-TEST_CASE("the per-breakage kinetic-energy sum counts overlapping windows twice; the per-event estimate does not", "[ae]") {
-  // Two cracks of one event, 0.5 apart, T_ev = 1; the kinetic energy is set by a free ball's speed:
-  // 0 at the first crack, 2 at the second, 3 at t = 0.8, 5 at t = 1.2 (after the first window).
-  // Per event: max E_k - E_k before the first crack = 5. Per breakage: (3 - 0) + (5 - 2) = 6.
+// `n` balls far apart (no contacts), T_ev = 1; feed() logs cracks at time t with the whole sample's
+// kinetic energy set to `ek` by the last ball's speed, and runs the monitor's cycle.
+struct KineticProbe {
   Simulation s;
-  thesis_material(s);
-  for (int i = 0; i < 4; ++i) add_ball(s, Vec3(10 * R * i, 0, 0), R);
-  s.prepare();
-  s.ae.on = true, s.ae.event_duration = 1.0;
-  const double m = s.balls.mass[3];
-  auto feed = [&](std::vector<Crack> cs, double t, double ek) {
-    s.balls.v[3] = Vec3(std::sqrt(2 * ek / m), 0, 0);
+  explicit KineticProbe(int n) {
+    thesis_material(s);
+    for (int i = 0; i < n; ++i) add_ball(s, Vec3(10 * R * i, 0, 0), R);
+    s.prepare();
+    s.ae.on = true, s.ae.event_duration = 1.0;
+  }
+  void feed(const std::vector<Crack>& cs, double t, double ek) {
+    const Index last = static_cast<Index>(s.balls.size() - 1);
+    s.balls.v[last] = Vec3(std::sqrt(2 * ek / s.balls.mass[last]), 0, 0);
     const std::size_t first = s.cracks.size();
     for (const Crack& c : cs) s.cracks.push_back(c);
     s.time = t;
     s.ae.after_cycle(s.cycle_state(), first);
-  };
-  feed({crack(0, 1, 0.0)}, 0.0, 0.0);
-  feed({crack(1, 2, 0.5)}, 0.5, 2.0);
-  feed({}, 0.8, 3.0);
-  feed({}, 1.2, 5.0);
-  feed({}, 3.0, 0.0);
+  }
+};
+
+TEST_CASE("the per-breakage kinetic-energy sum counts overlapping windows twice; the per-event estimate does not", "[ae]") {
+  // Two cracks of one event, 0.5 apart, T_ev = 1; the kinetic energy is set by a free ball's speed:
+  // 0 at the first crack, 2 at the second, 3 at t = 0.8, 5 at t = 1.2 (after the first window).
+  // Per event: max E_k - E_k before the first crack = 5. Per breakage: (3 - 0) + (5 - 2) = 6.
+  KineticProbe p(4);
+  Simulation& s = p.s;
+  p.feed({crack(0, 1, 0.0)}, 0.0, 0.0);
+  p.feed({crack(1, 2, 0.5)}, 0.5, 2.0);
+  p.feed({}, 0.8, 3.0);
+  p.feed({}, 1.2, 5.0);
+  p.feed({}, 3.0, 0.0);
   REQUIRE(s.ae.closed.size() == 1);
   CHECK(s.ae.closed[0].cracks == 2);
   CHECK(s.ae.closed[0].kinetic_whole == Approx(5.0).epsilon(1e-12));
   CHECK(s.ae.closed[0].kinetic_per_crack == Approx(6.0).epsilon(1e-12));
+}
+
+TEST_CASE("concurrent events share each rise of the whole sample's kinetic energy: credited once, it is not counted twice", "[ae]") {
+  // Events A (balls 0-1, t = 0) and B (balls 2-3, t = 0.3) share no ball, T_ev = 1; the kinetic
+  // energy, set by a free ball's speed, is 0 before A, 2 before B's crack acts, 5 at t = 0.6. Each
+  // event's own estimate sees its rise: A 5, B 3, together 8 of the 5 made. Credited once: the rise
+  // to 2 goes to A, open alone; the rise from 2 to 5 is shared equally (no contacts: both M0 are 0).
+  KineticProbe p(5);
+  Simulation& s = p.s;
+  p.feed({crack(0, 1, 0.0)}, 0.0, 0.0);
+  p.feed({crack(2, 3, 0.3)}, 0.3, 2.0);
+  p.feed({}, 0.6, 5.0);
+  p.feed({}, 0.9, 1.0);
+  p.feed({}, 3.0, 0.0);
+  REQUIRE(s.ae.closed.size() == 2);
+  const AEEvent &a = s.ae.closed[0], &b = s.ae.closed[1];
+  CHECK(a.kinetic_whole == Approx(5.0).epsilon(1e-12));
+  CHECK(b.kinetic_whole == Approx(3.0).epsilon(1e-12));
+  CHECK(a.kinetic_once == Approx(2.0 + 1.5).epsilon(1e-12));
+  CHECK(b.kinetic_once == Approx(1.5).epsilon(1e-12));
+  // A later busy period starts from its own first crack: E_k 1 then, 4 at its peak.
+  p.feed({crack(0, 1, 5.0)}, 5.0, 1.0);
+  p.feed({}, 5.2, 4.0);
+  p.feed({}, 8.0, 0.0);
+  REQUIRE(s.ae.closed.size() == 3);
+  CHECK(s.ae.closed[2].kinetic_once == Approx(3.0).epsilon(1e-12));
 }
 
 TEST_CASE("an active event survives a checkpoint: the resumed monitor closes it bit-identically", "[ae][checkpoint]") {
@@ -405,5 +443,8 @@ TEST_CASE("an active event survives a checkpoint: the resumed monitor closes it 
   CHECK(x.kinetic_whole == y.kinetic_whole);
   CHECK(x.kinetic_per_crack == y.kinetic_per_crack);
   CHECK(x.kinetic_sphere == y.kinetic_sphere);
+  CHECK(x.kinetic_once == y.kinetic_once);
+  CHECK(x.kinetic_sphere_once == y.kinetic_sphere_once);
+  CHECK(x.kinetic_sphere_once > 0.0);
   CHECK(x.kinetic_per_crack > 0.0);
 }

@@ -14,9 +14,10 @@ namespace {
 constexpr double R = 2.5e-4;
 
 /// The test block (radii rmin..rmax), built and ready to cycle, ledger on.
-void block(Simulation& s, double damping, double platen_speed, double rmin = 0.09e-3, double rmax = 0.15e-3) {
+void block(Simulation& s, double damping, double platen_speed, double rmin = 0.09e-3, double rmax = 0.15e-3,
+           const std::string& monitors = "") {
   const std::string text = bpm::test::block_scene(bpm::test::scratch("energy.h5"), rmin, rmax, damping, 10,
-                                                  "[monitors]\nenergy = true", platen_speed);
+                                                  "[monitors]\nenergy = true\n" + monitors, platen_speed);
   build_simulation(parse_scene(text, "block"), s);
   REQUIRE(s.energy.on);
 }
@@ -63,6 +64,38 @@ TEST_CASE("energy ledger closes within 1 % when a coarse block is crushed and bo
   CHECK(e.bond_break > 0.0);
   CHECK(e.friction > 0.0);
   CHECK(std::abs(e.residual()) < 0.01 * e.boundary);
+}
+
+TEST_CASE("events' kinetic energy credited once sums to no more than the kinetic energy the run made", "[energy][ae]") {
+  // The coarse block crushed at the AE runs' damping: concurrent events share the whole sample's
+  // rises. Summed over events, each estimate credited once stays within damping + friction + the
+  // change of kinetic energy (what the run made of kinetic energy, physics.md 13.4); the estimates
+  // kept for comparison are each at least as large, event by event.
+  Simulation s;
+  block(s, 0.05236, 0.5, 0.15e-3, 0.25e-3,
+        "[monitors.acoustic_emission]\nshear_wave_speed = 2700.0\np_wave_speed = 4700.0\nclustering = \"source_area\"\n");
+  const double k0 = s.kinetic_energy();
+  for (int k = 0; k < 8000; ++k) s.cycle();
+  s.ae.close_all();
+  const double made = s.energy.damping + s.energy.friction + s.kinetic_energy() - k0;
+  double whole = 0.0, once = 0.0, sphere = 0.0, sphere_once = 0.0, per_crack = 0.0;
+  std::size_t shared = 0;
+  for (const AEEvent& e : s.ae.closed) {
+    whole += e.kinetic_whole, once += e.kinetic_once, per_crack += e.kinetic_per_crack;
+    sphere += e.kinetic_sphere, sphere_once += e.kinetic_sphere_once;
+    CHECK(e.kinetic_once <= e.kinetic_whole * (1 + 1e-12) + 1e-30);
+    if (e.kinetic_once < 0.999 * e.kinetic_whole) ++shared;
+  }
+  std::printf("crushed coarse block at alpha 0.05236: %zu cracks, %zu events (%zu sharing a rise); kinetic energy made %.3e J; "
+              "summed over events: whole %.3e, once %.3e, per crack %.3e, sphere %.3e, sphere once %.3e\n",
+              s.cracks.size(), s.ae.closed.size(), shared, made, whole, once, per_crack, sphere, sphere_once);
+  REQUIRE(s.ae.closed.size() > 10);
+  REQUIRE(shared > 0);  // concurrent events, so that the case tests the sharing
+  CHECK(once > 0.0);
+  CHECK(sphere_once > 0.0);
+  CHECK(once <= made);
+  CHECK(sphere_once <= made);
+  CHECK(whole > once);
 }
 
 TEST_CASE("damping work equals the energy a damped oscillator loses", "[energy][damping]") {
