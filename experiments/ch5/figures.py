@@ -301,6 +301,7 @@ def section_51(rundir, figdir, size, out):
         fig_5_4(r, tag, what, g, figdir)
     fig_5_5([(r, title) for r, title, _, _ in shown], figdir)
     out["tstat"] = thesis_statistics(out["r52"], R, figdir)
+    out["tonce"] = table_kinetic_once(out["r52"], R, figdir)
     out["tdyn"] = table_dynamic_damping(rundir, R, g["radius"], figdir)
     out["tdyn_runs"] = [rundir / f"{t.name}.h5" for t in S.DYNAMIC_51] + [rundir / f"s51_triax_{S.SIGMA3_DYNAMIC}.h5"]
     fig_5_1(rundir / "s51_triax_40.h5", figdir, g)
@@ -630,6 +631,59 @@ def thesis_statistics_line(rows):
             f"{e[1]:.2f} +/- {e[2]:.2f} % of the boundary work (thesis {e[3]:g} %); {z[1]:.1f} % of the events have E_K = 0 "
             f"(thesis {z[3]:g} %), {s0[1]:.0f} % of them single-bond (thesis {s0[3]:g} %); crack initiation of the 5.1 "
             "tests: " + ", ".join(f"{row[0].split(' at ')[1].split(' [')[0]} {row[1]:.1f} MPa" for row in ci) + ".")
+
+
+def table_kinetic_once(R52, R51, figdir):
+    """The kinetic-energy estimates credited once (physics.md 13.4c, d) beside the per-event ones and the
+    thesis', as fractions of the boundary work, with the kinetic energy each run made (damping + friction +
+    change of E_k), which neither may exceed summed over events; raises where one does. None where the
+    runs predate these estimates (no /events/kinetic_energy_once)."""
+    ref = {r["sample"]: r for r in read_ref("table_5_7.csv")}
+    named = [(f"S{s}{w}", R52[f"s52_S{s}{w}"]) for w in ("", "w") for s in S.SEEDS]
+    named += [(q, R52[f"s52_{q}"]) for q in ("Q2", "Q30", "Q200")] + [(r.t.label, r) for r in R51.values() if r.t.monitors]
+    if not all("kinetic_energy_once" in r.ev or r.n_events == 0 for _, r in named):
+        return None
+    rows = []
+    for name, r in named:
+        bw = r.en["boundary_work"]
+        with h5py.File(r.path, "r") as f:
+            kinetic = f["history/energy/kinetic"]
+            made = r.en["damping"] + r.en["friction"] + float(kinetic[-1]) - float(kinetic[0])
+        once, sphere_once = r.total("kinetic_energy_once"), r.total("kinetic_energy_sphere_once")
+        for what, v in (("whole sample", once), ("measurement sphere", sphere_once)):
+            if v > made * (1 + 1e-9):
+                raise SystemExit(f"{r.path}: the {what} kinetic energy credited once, summed over events, {v:.4g} J, "
+                                 f"exceeds the {made:.4g} J the run made (damping + friction + change of E_k)")
+        t = ref.get(name)
+        rows.append([name, r.n_events, pct(overlap_fraction(r)), bw, pct(made / bw),
+                     pct(r.total("kinetic_energy") / bw), pct(once / bw),
+                     pct(float(t["total_kinetic_energy_J"]) / float(t["boundary_work_J"])) if t else np.nan,
+                     pct(r.total("kinetic_energy_sphere") / bw), pct(sphere_once / bw),
+                     pct(float(t["E_K_J"]) / float(t["boundary_work_J"])) if t else np.nan])
+    write_table(figdir, "table_5_kinetic_once", ["run", "events", "starting while another is open [%]",
+                                                 "boundary work [J]", "kinetic energy made / BW [%]",
+                                                 "total KE / BW [%] (per event)", "total KE / BW [%] (credited once)",
+                                                 "thesis total KE / BW [%]", "E_K / BW [%] (sphere, per event)",
+                                                 "E_K / BW [%] (sphere, credited once)", "thesis E_K / BW [%]"], rows,
+                "Radiated-energy estimates that credit each kinetic-energy rise to one event at most (physics.md 13.4c, d), "
+                "beside the per-event estimates and the thesis' Table 5.7, as fractions of the boundary work (BW)",
+                ["Kinetic energy made: damping work + friction work + final - initial kinetic energy (the energy ledger); "
+                 "summed over events, the estimates credited once never exceed it (checked for every run here). Per event: "
+                 "each event's own rise, which concurrent events each count (physics.md 13.4a, b)."])
+    return rows
+
+
+def kinetic_once_line(rows):
+    if rows is None:
+        return ("- Kinetic energy credited once (physics.md 13.4c, d): these runs predate the estimate "
+                "(`/events/kinetic_energy_once`); `make ch5` runs them again with it.")
+    intact = [r for r in rows if r[0] in [f"S{s}" for s in S.SEEDS]]
+    m = lambda j: np.mean([r[j] for r in intact])  # noqa: E731
+    return (f"- Kinetic energy credited once (`table_5_kinetic_once`, mean of S{S.SEEDS[0]}..S{S.SEEDS[-1]}): the "
+            f"whole-sample estimate falls from {m(5):.1f} % of the boundary work per event to {m(6):.1f} % (thesis total "
+            f"KE {m(7):.1f} %), the measurement sphere's from {m(8):.1f} % to {m(9):.1f} % (thesis E_K {m(10):.1f} %); the "
+            f"runs made {m(4):.1f} % of it as kinetic energy, and {m(2):.0f} % of their events began while another was "
+            "open. Summed over events, neither estimate credited once exceeds what its run made, in every run.")
 
 
 def table_dynamic_damping(rundir, R51, r0, figdir):
@@ -1266,7 +1320,7 @@ def readme(size, rundir, figdir, out, files, inputs):
          *table_5_7_lines({r[0]: r for r in out["t57"]}, {r[0]: r for r in out["t57f"]}, g),
          table_5_8_line(mb, bth), energy_magnitude_line(*out["emw"]), damping_line(q),
          section_51_line(out["t52"], out["t53"], out["r51j"], out["t54"], out["t55"]),
-         thesis_statistics_line(out["tstat"]), dynamic_damping_line(out["tdyn"]), "",
+         thesis_statistics_line(out["tstat"]), kinetic_once_line(out["tonce"]), dynamic_damping_line(out["tdyn"]), "",
          "## Where it differs and why (likely)", "",
          size_line(size, out["r52"], gens, mb, bth, mles), kinetic_energy_line(size, out["r52"], q, w["cap52"], g),
          *readings_lines(out["cal51"], out["cal52"]), "",
