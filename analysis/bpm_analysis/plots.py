@@ -20,6 +20,7 @@ from . import source, statistics
 __all__ = [
     "PALETTE",
     "use_style",
+    "thin_3d_ticks",
     "hudson_grid",
     "hudson_plot",
     "frequency_magnitude_plot",
@@ -38,6 +39,13 @@ def use_style():
     from cycler import cycler
     order = ("blue", "vermillion", "green", "orange", "purple", "sky", "black", "yellow")
     matplotlib.rcParams["axes.prop_cycle"] = cycler(color=[PALETTE[k] for k in order])
+
+
+def thin_3d_ticks(ax, nbins: int = 4):
+    """At most ``nbins`` ticks on the horizontal axes of a 3-D view, so that their labels do not run together."""
+    from matplotlib.ticker import MaxNLocator
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_locator(MaxNLocator(nbins))
 
 
 _LENGTH = {"m": 1.0, "mm": 1e3, "um": 1e6}

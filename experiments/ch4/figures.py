@@ -289,16 +289,17 @@ def fig_sample(genesis, figdir):
     with h5py.File(genesis, "r") as f:
         s = f["snapshots/000000"]
         x, r = s["position"][:], s["radius"][:]
-    fig = plt.figure(figsize=(5, 6.5), constrained_layout=True)
+    fig = plt.figure(figsize=(4.6, 6), constrained_layout=True)
     ax = fig.add_subplot(projection="3d")
     front = x[:, 1] < 0.3 * x[:, 1].max()  # cut away the back half for a readable picture
     sc = ax.scatter(x[front, 0] * 1e3, x[front, 1] * 1e3, x[front, 2] * 1e3, s=(r[front] / r.max() * 9) ** 2,
                     c=r[front] * 1e3, cmap="viridis", depthshade=True, linewidths=0)
     ax.set_box_aspect(np.ptp(x, axis=0))
+    plots.thin_3d_ticks(ax, 3)
     ax.set_xlabel("x [mm]"), ax.set_ylabel("y [mm]"), ax.set_zlabel("z [mm]")
     ax.set_title(f"Sample after genesis: {len(r)} balls", fontsize=10)
     fig.colorbar(sc, ax=ax, shrink=0.5, label="radius [mm]")
-    fig.savefig(figdir / "fig_4_1_sample.png", dpi=150)
+    fig.savefig(figdir / "fig_4_1_sample.png", dpi=150, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -309,14 +310,15 @@ def fig_cracks(uniaxial, figdir):
         x0 = f["snapshots/000000/position"][:]
     fig, axs = plt.subplots(1, 2, figsize=(8, 6), constrained_layout=True, sharey=True)
     for ax, (i, lab_) in zip(axs, ((0, "x"), (1, "y"))):
-        ax.scatter(x0[:, i] * 1e3, x0[:, 2] * 1e3, s=1, c="0.85")
+        ax.scatter(x0[:, i] * 1e3, x0[:, 2] * 1e3, s=1, c="0.85", label="ball centres before the test")
         for m, col, name in ((0, plots.PALETTE["vermillion"], "tension"), (1, plots.PALETTE["blue"], "shear")):
             sel = mode == m
-            ax.scatter(p[sel, i] * 1e3, p[sel, 2] * 1e3, s=4, c=col, label=f"{name} ({sel.sum()})")
+            ax.scatter(p[sel, i] * 1e3, p[sel, 2] * 1e3, s=4, c=col, label=f"{name} cracks ({sel.sum()})")
         ax.set_aspect("equal")
         ax.set_xlabel(f"{lab_} [mm]")
     axs[0].set_ylabel("z [mm]")
-    axs[0].legend(fontsize=8, loc="lower left")
+    # below the panels, clear of the cracks
+    fig.legend(*axs[0].get_legend_handles_labels(), loc="outside lower center", ncol=3, fontsize=8, markerscale=2)
     fig.suptitle(f"Cracks after the uniaxial test: {len(mode)} broken bonds (side views)")
     fig.savefig(figdir / "fig_cracks_uniaxial.png", dpi=150)
     plt.close(fig)
