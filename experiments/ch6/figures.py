@@ -27,6 +27,7 @@ NUMBERS = report.numbers("ch6")
 JOINTS = {"cut": "bonds crossing the plane removed",
           "slab": f"{SLAB_THICKNESS * 1e3:g} mm unbonded slab",
           "smooth": f"smooth joint, μ_j = {SMOOTH_MU:g} (not in the thesis)"}
+TITLES = {**JOINTS, "smooth": f"smooth joint, $\\mu_j$ = {SMOOTH_MU:g} (not in the thesis)"}  # JOINTS in math text
 THESIS_FIT = {"cut": (NUMBERS["shear_thin_mu_s"], NUMBERS["shear_thin_S0"] * 1e6),
               "slab": (NUMBERS["shear_thick_mu_s"], NUMBERS["shear_thick_S0"] * 1e6),
               "smooth": (SMOOTH_MU, 0.0)}
@@ -134,29 +135,37 @@ def thickness_line(rows):
 def fig_curves(res, kind, stem, title, figdir):
     """Shear stress (and dilation) against wall strain, one panel per normal stress."""
     stresses = sorted(of(res, kind))
-    cols = 4 if len(stresses) > 6 else 3
-    rows = int(np.ceil(len(stresses) / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 2.9 * rows), sharex=True, squeeze=False)
-    for ax, s, letter in zip(axes.flat, stresses, "abcdefgh"):
+    n = len(stresses)
+    cols = n if n <= 3 else 2 if n == 4 else 3 if n <= 6 else 4
+    rows = int(np.ceil(n / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(3.6 * cols, 2.9 * rows + 0.4), sharex=True, squeeze=False,
+                             layout="constrained")
+    for i, (ax, s, letter) in enumerate(zip(axes.flat, stresses, "abcdefgh")):
         c, r = res[kind, s]
-        ax.plot(100 * c.wall_strain, c.shear_stress / 1e6, color=COLOURS[kind], lw=1)
-        ax.axhline(r.plateau / 1e6, color="0.5", ls=":", lw=0.8)
-        ax.plot(100 * r.peak_strain, r.peak / 1e6, "k.", ms=5)
+        ax.plot(100 * c.wall_strain, c.shear_stress / 1e6, color=COLOURS[kind], lw=1, label="shear stress")
+        ax.axhline(r.plateau / 1e6, color="0.5", ls=":", lw=0.6, zorder=1, label="plateau (mean of the last third)")
+        ax.plot(100 * r.peak_strain, r.peak / 1e6, "k.", ms=5, label="peak")
         ax.set_title(f"{letter}) $\\sigma_n$ = {s:g} MPa: {r.kind}", fontsize=9)
         ax.set_ylim(bottom=0)
         ax2 = ax.twinx()
         ax2.plot(100 * c.wall_strain, c.dilation * 1e6, color="0.6", lw=0.8)
         ax2.tick_params(labelsize=7, colors="0.4")
-        if ax in axes[:, -1]:
-            ax2.set_ylabel("dilation [um]", color="0.4", fontsize=8)
-        if ax in axes[:, 0]:
+        ax.set_zorder(ax2.get_zorder() + 1)  # the shear stress in front of the dilation
+        ax.patch.set_visible(False)
+        if i % cols == cols - 1 or i == n - 1:  # the last panel of each row
+            ax2.set_ylabel("dilation [$\\mu$m]", color="0.4", fontsize=8)
+        if i % cols == 0:
             ax.set_ylabel("shear stress [MPa]")
-        if ax in axes[-1]:
+        if i + cols >= n:  # no panel below
+            ax.xaxis.set_tick_params(labelbottom=True)
             ax.set_xlabel("wall strain [%]")
-    for ax in list(axes.flat)[len(stresses):]:
+    for ax in list(axes.flat)[n:]:
         ax.set_visible(False)
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    handles.insert(1, plt.Line2D([], [], color="0.6", lw=0.8))
+    labels.insert(1, "dilation (right axis)")
+    fig.legend(handles, labels, loc="outside lower center", ncol=4, fontsize=8)
     fig.suptitle(title, fontsize=10)
-    fig.tight_layout()
     fig.savefig(figdir / f"{stem}.png", dpi=130)
     plt.close(fig)
 
@@ -171,15 +180,18 @@ def fig_6_6(res, fits, figdir):
         x = np.linspace(0, 1.05 * sn.max(), 50)
         peak, dyn = fits[kind]
         c = COLOURS[kind]
-        ax.plot(sn, pk, "o", color=c, label="peak")
-        ax.plot(x, peak.S0 / 1e6 + peak.mu * x, "-", color=c, lw=1,
+        y_pk, y_pl = peak.S0 / 1e6 + peak.mu * x, dyn.S0 / 1e6 + dyn.mu * x
+        # wide pale peak line, plateau squares larger than the peak dots: both show where they coincide (smooth joint)
+        ax.plot(sn, pk, "o", color=c, ms=5, label="peak")
+        ax.plot(x, y_pk, "-", color=c, lw=3, alpha=0.35,
                 label=f"$\\mu_s$ = {peak.mu:.2f}, $S_0$ = {peak.S0 / 1e6:.2f} MPa")
-        ax.plot(sn, pl, "o", mfc="none", color=c, label="plateau")
-        ax.plot(x, dyn.S0 / 1e6 + dyn.mu * x, ":", color=c, lw=1, label=f"$\\mu_d$ = {dyn.mu:.2f}, $S_0$ = {dyn.S0 / 1e6:.2f} MPa")
+        ax.plot(sn, pl, "s", mfc="none", color=c, ms=9, label="plateau")
+        on = " (on the peak line)" if np.max(np.abs(y_pl - y_pk)) < 0.03 * y_pk.max() else ""
+        ax.plot(x, y_pl, ":", color=c, lw=1.2, label=f"$\\mu_d$ = {dyn.mu:.2f}, $S_0$ = {dyn.S0 / 1e6:.2f} MPa{on}")
         mu_t, S0_t = THESIS_FIT[kind]
         ax.plot(x, S0_t / 1e6 + mu_t * x, "k--", lw=1,
                 label=("input" if kind == "smooth" else "thesis") + f": $\\mu$ = {mu_t:g}, $S_0$ = {S0_t / 1e6:g} MPa")
-        ax.set_title(f"{letter}) {JOINTS[kind]}", fontsize=9)
+        ax.set_title(f"{letter}) {TITLES[kind]}", fontsize=9)
         ax.set_xlabel("normal stress [MPa]")
         ax.legend(fontsize=7, loc="upper left")
         ax.set_xlim(0, x[-1])
@@ -208,21 +220,24 @@ def fig_joint_zone(h5, g, figdir):
     keep = np.abs(x[:, 1]) < g["W"] / 6
     sc = ax.scatter(1e3 * x[keep, 0], 1e3 * x[keep, 2], s=(radius[keep] / radius.max() * 9) ** 2,
                     c=-1e6 * u[keep, 0], cmap="viridis", edgecolors="none")
-    ax.axhspan(-0.5e3 * SLAB_THICKNESS, 0.5e3 * SLAB_THICKNESS, color=plots.PALETTE["vermillion"], alpha=0.12, lw=0)
+    band = dict(color="0.5", alpha=0.2, lw=0)
+    ax.axhspan(-0.5e3 * SLAB_THICKNESS, 0.5e3 * SLAB_THICKNESS, **band)
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm] (the panel pushes toward -x)")
     ax.set_ylabel("z [mm]")
-    ax.set_title(f"a) slab joint, $\\sigma_n$ = {SNAPSHOT_STRESS_MPA:g} MPa, at the end: slice |y| < W/6 "
-                 "(red: the unbonded slab)", fontsize=9)
-    fig.colorbar(sc, ax=ax, label="displacement along the shear [um]", shrink=0.8)
+    ax.set_title(f"a) slab joint, $\\sigma_n$ = {SNAPSHOT_STRESS_MPA:g} MPa, at the end: the balls with |y| < W/6 = "
+                 f"{1e3 * g['W'] / 6:.2g} mm\n(W = {1e3 * g['W']:g} mm, the block's width; grey band: the unbonded slab)",
+                 fontsize=9)
+    fig.colorbar(sc, ax=ax, label="displacement along the shear [$\\mu$m]", shrink=0.8)
     edges = np.linspace(-g["H"] / 2, g["H"] / 2, 25)
     mid = 0.5 * (edges[1:] + edges[:-1])
     for kind, (x, u, _) in fields.items():
         which = np.digitize(x[:, 2], edges) - 1
         prof = [np.mean(-u[which == k, 0]) if np.any(which == k) else np.nan for k in range(len(mid))]
         bx.plot(1e6 * np.array(prof), 1e3 * mid, "o-", ms=3, color=COLOURS[kind], label=kind)
-    bx.axhspan(-0.5e3 * SLAB_THICKNESS, 0.5e3 * SLAB_THICKNESS, color=plots.PALETTE["vermillion"], alpha=0.12, lw=0)
-    bx.set_xlabel("mean displacement along the shear [um]")
+    bx.axhspan(-0.5e3 * SLAB_THICKNESS, 0.5e3 * SLAB_THICKNESS, **band,
+               label=f"the slab joint's unbonded slab ({SLAB_THICKNESS * 1e3:g} mm)")
+    bx.set_xlabel("mean displacement along the shear [$\\mu$m]")
     bx.set_ylabel("z [mm]")
     bx.set_title(f"b) profile across the joint, $\\sigma_n$ = {SNAPSHOT_STRESS_MPA:g} MPa", fontsize=9)
     bx.legend(fontsize=8)
@@ -408,9 +423,8 @@ def main(size, rundir, figdir):
     fits = coulomb(res, figdir)
     qs = quasi_static(h5, size, figdir)
     th = thickness(h5, size, res, figdir)
-    fig_curves(res, "cut", "fig_6_3_cut", "Shear stress against wall strain, " + JOINTS["cut"], figdir)
-    fig_curves(res, "slab", "fig_6_5_slab", "Shear stress against wall strain, " + JOINTS["slab"], figdir)
-    fig_curves(res, "smooth", "fig_smooth_joint", "Shear stress against wall strain, " + JOINTS["smooth"], figdir)
+    for kind, stem in (("cut", "fig_6_3_cut"), ("slab", "fig_6_5_slab"), ("smooth", "fig_smooth_joint")):
+        fig_curves(res, kind, stem, "Shear stress against wall strain, " + TITLES[kind], figdir)
     fig_6_6(res, fits, figdir)
     fig_joint_zone(h5, g, figdir)
     tests, intact = jointed(size, h5)
