@@ -25,6 +25,15 @@ from experiments.common.compression import Compression
 NUMBERS = report.numbers("ch6")
 LABELS = {"H1": "H1, intact", "J1": f"J1, {scenes.SLAB_THICKNESS * 1e3:g} mm unbonded slab",
           "J1s": f"J1s, smooth joint μ_j = {scenes.SMOOTH_MU:g}"}
+
+
+def tex(label):
+    """A label of LABELS or theory() in math text, for the figures (the tables keep the plain text)."""
+    for plain, math in (("μ_j", "mu_j"), ("mu_j", "$\\mu_j$"), ("mu ", "$\\mu$ "), ("S0", "$S_0$")):
+        label = label.replace(plain, math)
+    return label
+
+
 COLOURS = {"H1": plots.PALETTE["black"], "J1": plots.PALETTE["blue"], "J1s": plots.PALETTE["green"]}
 BASE_MPA = (1.0, 5.0)
 DROP = 0.005
@@ -152,29 +161,28 @@ def table_6_3_slip(tests, ons, th, figdir):
 
 def fig_6_8(tests, figdir):
     """Thesis Fig 6.8: friction (all contacts and the joint zone's) and cracks against boundary work."""
-    fig, axs = plt.subplots(1, len(tests), figsize=(4.2 * len(tests), 3.8), sharex=True, sharey=True)
+    fig, axs = plt.subplots(1, len(tests), figsize=(4.4 * len(tests), 4.2), sharex=True, sharey=True,
+                            layout="constrained")
+    top = max(tt.e.cracks.max() for tt in tests.values()) * 1.05
     for ax, (n, t) in zip(axs, tests.items()):
         e = t.e
         ax.plot(e.boundary, e.friction, color=plots.PALETTE["blue"], label="friction, all contacts")
         ax.plot(e.boundary, e.zone.friction, color=plots.PALETTE["blue"], ls="--", label="friction, joint zone")
         ax.set_xlabel("boundary work [J]")
-        ax.set_title(LABELS[n])
-        for w_t in (2, 5):
+        ax.set_title(tex(LABELS[n]))
+        for w_t in (2, 5):  # labelled at the top, clear of the curves
             ax.axvline(t.work(w_t), color="0.45", lw=0.8, ls=":")
-            ax.text(t.work(w_t), 0.02, f" {w_t} J*", transform=ax.get_xaxis_transform(), va="bottom", fontsize=8,
+            ax.text(t.work(w_t), 0.98, f" {w_t} J*", transform=ax.get_xaxis_transform(), va="top", fontsize=8,
                     color="0.45")
         twin = ax.twinx()
         twin.plot(e.boundary, e.cracks, color=plots.PALETTE["green"])
-        twin.set_ylim(0, max(tt.e.cracks.max() for tt in tests.values()) * 1.05)
-        if ax is axs[-1]:
-            twin.set_ylabel("cracks", color=plots.PALETTE["green"])
-        else:
-            twin.set_yticklabels([])
+        twin.set_ylim(0, top)
+        twin.set_ylabel("cracks", color=plots.PALETTE["green"])
     axs[0].set_ylabel("friction work [J]", color=plots.PALETTE["blue"])
     axs[0].plot([], [], color=plots.PALETTE["green"], label="cracks (right axis)")
-    axs[0].legend(loc="upper left", fontsize=8)
-    fig.text(0.5, -0.02, "* the thesis' 2 J and 5 J per ball as many as here", ha="center", fontsize=8)
-    fig.tight_layout()
+    axs[0].legend(loc="center left", fontsize=8)
+    fig.text(0.5, 0, "* the thesis' 2 J and 5 J of boundary work scaled by the ratio of ball counts, "
+             f"here over the thesis' {NUMBERS['H1_J1_n_particles']:,.0f}", ha="center", va="top", fontsize=8)
     fig.savefig(figdir / "fig_6_8_friction.png", dpi=150, bbox_inches="tight")
     plt.close(fig)
 
@@ -188,11 +196,11 @@ def fig_6_9(tests, ons, th, figdir):
     top_strain = 100 * float(np.interp(top, h1.differential, h1.comp.strain))
     for n, t in tests.items():
         for ax in (a, b):
-            ax.plot(100 * t.comp.strain, t.differential / 1e6, color=COLOURS[n], label=LABELS[n])
+            ax.plot(100 * t.comp.strain, t.differential / 1e6, color=COLOURS[n], label=tex(LABELS[n]))
         if n != "H1":
             ref = np.interp(t.comp.strain, h1.comp.strain, h1.differential)
             keep = ref >= BASE_MPA[0] * 1e6
-            c.plot(100 * t.comp.strain[keep], t.differential[keep] / ref[keep], color=COLOURS[n], label=LABELS[n])
+            c.plot(100 * t.comp.strain[keep], t.differential[keep] / ref[keep], color=COLOURS[n], label=tex(LABELS[n]))
             left = ons[n][0]
             if np.isfinite(left):
                 x = 100 * np.interp(left - scenes.SIGMA3_63, t.differential, t.comp.strain)
@@ -206,7 +214,8 @@ def fig_6_9(tests, ons, th, figdir):
     styles = iter(["-", "--", ":"])
     for label, s1 in th.items():
         if np.isfinite(s1):
-            b.axhline((s1 - scenes.SIGMA3_63) / 1e6, color="0.45", lw=0.9, ls=next(styles), label=f"theory, {label}")
+            b.axhline((s1 - scenes.SIGMA3_63) / 1e6, color="0.45", lw=0.9, ls=next(styles),
+                      label=f"theory, {tex(label)}")
     for n, (left, slipped) in ons.items():
         t = tests[n]
         if np.isfinite(left):
@@ -217,13 +226,14 @@ def fig_6_9(tests, ons, th, figdir):
                    (slipped - scenes.SIGMA3_63) / 1e6, "s", color=COLOURS[n], ms=5)
     b.plot([], [], "o", color="k", mfc="none", label="leaves H1")
     b.plot([], [], "s", color="k", ms=5, label=f"{100 * SLIP_FRACTION:g} % of zone contacts slip")
-    for ax, title in ((a, "(a) to failure"), (b, "(b) the elastic part")):
+    c.plot([], [], "o", color="k", mfc="none", label="leaves H1")
+    for ax, title in ((a, "a) to failure"), (b, "b) the elastic part")):
         ax.set_xlabel("axial strain [%]")
         ax.set_ylabel(r"$\sigma_1 - \sigma_3$ [MPa]")
         ax.set_title(title)
     c.set_xlabel("axial strain [%]")
     c.set_ylabel(r"$(\sigma_1 - \sigma_3)$ over H1's at the same strain")
-    c.set_title("(c) against H1: o where it leaves H1")
+    c.set_title("c) against H1")
     a.legend(fontsize=8)
     b.legend(fontsize=7, loc="upper left")
     c.legend(fontsize=8, loc="lower left")

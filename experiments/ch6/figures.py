@@ -299,11 +299,11 @@ def table_6_1(tests, intact, figdir):
 def fig_6_7(tests, intact, E_m, figdir):
     """Fig 6.7: E against beta, each packing, the mean, the thesis' points and eq 2.27; and the UCS."""
     ref = report.read_ref("ch6", "table_6_1.csv")
-    fig, (ax, rx, bx) = plt.subplots(1, 3, figsize=(15, 4))
+    fig, (ax, rx, bx) = plt.subplots(1, 3, figsize=(15, 5), layout="constrained")
     b = np.linspace(0, 90, 181)
     rx.plot(b, 100 * theory_E(b, 1.0), "-", color=plots.PALETTE["blue"], label="eq 2.27")
     rx.plot([float(r["beta_deg"]) for r in ref], [100 * float(r["E_GPa"]) / NUMBERS["theory_E_m"] for r in ref], "s",
-            color=plots.PALETTE["orange"], label="thesis, E / 39.0 GPa")
+            color=plots.PALETTE["orange"], label="thesis, $E$ / 39.0 GPa")
     ax.plot(b, theory_E(b, E_m) / 1e9, "-", color=plots.PALETTE["blue"], label=f"eq 2.27, $E_m$ = {E_m / 1e9:.2f} GPa (ours)")
     ax.plot(b, theory_E(b, NUMBERS["theory_E_m"] * 1e9) / 1e9, ":", color=plots.PALETTE["blue"], label="eq 2.27, $E_m$ = 39.0 GPa (thesis)")
     ax.plot([float(r["beta_deg"]) for r in ref], [float(r["E_GPa"]) for r in ref], "s", color=plots.PALETTE["orange"],
@@ -320,23 +320,22 @@ def fig_6_7(tests, intact, E_m, figdir):
         rx.plot(betas, [ratios[x][k] for x in betas], ".", color="0.5", label="each packing" if k == 0 else None)
     rx.errorbar(betas, [ratios[x].mean() for x in betas], [ratios[x].std(ddof=1) for x in betas], fmt="o-", color="k",
                 capsize=3, label="mean ± sd (ours)")
-    rx.set_ylabel("E / E of the same packing intact [%]")
-    rx.set_title("b) E over the intact E, packing by packing", fontsize=9)
+    rx.set_ylabel(r"$E$ / $E_\mathrm{intact}$ [%]")
+    rx.set_title(r"b) $E$ over the same packing's intact $E$", fontsize=9)
     ax.errorbar(betas, [np.mean([r.E for r in tests[x]]) / 1e9 for x in betas],
                 [np.std([r.E for r in tests[x]], ddof=1) / 1e9 for x in betas], fmt="o-", color="k", capsize=3,
                 label="mean ± sd (ours)")
     bx.errorbar(betas, [np.mean([r.peak_stress for r in tests[x]]) / 1e6 for x in betas],
                 [np.std([r.peak_stress for r in tests[x]], ddof=1) / 1e6 for x in betas], fmt="o-", color="k", capsize=3,
                 label="mean ± sd (ours)")
-    ax.set_ylabel("Young's modulus [GPa]")
+    ax.set_ylabel("Young's modulus $E$ [GPa]")
     bx.set_ylabel("UCS [MPa]")
-    for a, where in ((ax, "upper right"), (rx, "lower left"), (bx, "lower left")):
+    for a in (ax, rx, bx):
         a.set_xlabel(r"$\beta$, axis to joint normal [$^\circ$]")
         a.set_xticks(range(0, 91, 15))
-        a.legend(fontsize=7, loc=where)
-    ax.set_title("a) E against the joint's angle", fontsize=9)
+        a.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2)  # below: clear of the data
+    ax.set_title("a) $E$ against the joint's angle", fontsize=9)
     bx.set_title("c) strength against the joint's angle", fontsize=9)
-    fig.tight_layout()
     fig.savefig(figdir / "fig_6_7_jointed.png", dpi=130)
     plt.close(fig)
 
