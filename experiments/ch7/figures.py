@@ -41,6 +41,7 @@ from experiments.common import report  # noqa: E402
 NUMBERS = report.numbers("ch7")
 WAVES = {"p": ("P", 2), "s": ("S", 0)}  # kind: (label, component along the source's direction)
 PICKERS = ["peak", "sta_lta", "aic", "xcorr"]
+PICKER_NAMES = {"peak": "peak", "sta_lta": "STA/LTA", "aic": "AIC", "xcorr": "cross-correlation"}
 THESIS_SPEED = {"P": (NUMBERS["measured_V_P_mean"], NUMBERS["measured_V_P_sd"], NUMBERS["theory_V_P"]),
                 "S": (NUMBERS["measured_V_S_mean"], NUMBERS["measured_V_S_sd"], NUMBERS["theory_V_S"])}
 NOISE = 1e-3
@@ -206,9 +207,14 @@ def fig_source_receiver(data, figdir):
         _, _, wb = data["p", b]
         axs[1].plot(t, wb.v[wb.names("axis")[0]][:, 2], color=COLOURS[b], label=f"{b} faces")
     styles = {"peak": ":", "sta_lta": "--", "aic": "-.", "xcorr": "-"}
+    # AIC wide and pale, so that it shows where it falls on the STA/LTA pick
+    same = abs(p["aic"][0] - p["sta_lta"][0]) < 0.05 / KINDS["p"][1]
     for name in PICKERS:
         ref = T0 if name in ("sta_lta", "aic") else T0 + 0.25 / KINDS["p"][1]  # onset, or the source's peak
-        axs[1].axvline(1e6 * (ref + p[name][0]), color=plots.PALETTE["vermillion"], ls=styles[name], lw=1, label=f"{name} pick (quiet)")
+        wide = name == "aic"
+        note = ", on the STA/LTA pick" if wide and same else ""
+        axs[1].axvline(1e6 * (ref + p[name][0]), color=plots.PALETTE["vermillion"], ls=styles[name], lw=3 if wide else 1,
+                       alpha=0.4 if wide else 1, label=f"{PICKER_NAMES[name]} pick (quiet){note}")
     axs[1].set_xlabel("time [$\\mu$s]")
     axs[1].set_ylabel("receiver $v_z$ [m/s]")
     axs[1].set_title(f"Receiver 1 on the axis, {1e3 * d[0]:.2f} mm from the source (run minus its reference run)")
@@ -265,10 +271,10 @@ def fig_radiation(rad, figdir):
         amp = np.array([r["normalised"] for r in rows])
         pol.scatter(a, np.abs(amp), c=[plots.PALETTE["vermillion"] if x > 0 else plots.PALETTE["blue"] for x in amp],
                     marker="o" if b == "quiet" else "s", s=30, alpha=0.9 if b == "quiet" else 0.5,
-                    label=f"{b} faces (red +, blue -)")
+                    label=f"{b} faces (vermilion +, blue −)")
     pol.set_theta_zero_location("N")
     pol.set_theta_direction(1)  # counter-clockwise, as the receivers
-    pol.set_title("First motion / largest, force towards 0$^\\circ$", fontsize=10)
+    pol.set_title("Radial first-motion amplitude over the largest of the ring,\nforce towards 0$^\\circ$", fontsize=10)
     pol.legend(fontsize=7, loc="lower left", bbox_to_anchor=(-0.2, -0.15))
     fig.tight_layout()
     fig.savefig(figdir / "fig_7_7_radiation.png", dpi=150)

@@ -119,8 +119,10 @@ def fig_burst(t, figdir):
     axs[1].legend(fontsize=8, ncol=3)
     fs = 1.0 / t.rec.sample_interval
     f, tt, S = scipy.signal.spectrogram(r.velocity[win, 2], fs=fs, nperseg=64, noverlap=56)
-    axs[2].pcolormesh(1e6 * (t.rec.time[win][0] + tt), f / 1e6, 10 * np.log10(S + S.max() * 1e-8), shading="auto",
-                      cmap="viridis")
+    mesh = axs[2].pcolormesh(1e6 * (t.rec.time[win][0] + tt), f / 1e6, 10 * np.log10(S + S.max() * 1e-8),
+                             shading="auto", cmap="viridis")
+    # beside the panel, which keeps the width of those above
+    fig.colorbar(mesh, cax=axs[2].inset_axes([1.01, 0, 0.015, 1]), label="dB re 1 (m/s)$^2$/Hz")
     axs[2].set_ylim(0, F_MAX / 1e6 * 2)
     axs[2].set_ylabel("frequency [MHz]")
     axs[2].set_xlabel("time [$\\mu$s]")
@@ -142,10 +144,14 @@ def fig_array(t, figdir, radius, height):
         ax.plot(1e3 * radius * np.cos(phi), 1e3 * radius * np.sin(phi), 1e3 * z, color="0.5", lw=0.8)
     ax.set_xlabel("x [mm]"), ax.set_ylabel("y [mm]"), ax.set_zlabel("z [mm]")
     ax.set_box_aspect((1, 1, height / (2 * radius)))
+    plots.thin_3d_ticks(ax, 3)
     ax.set_title("Receiver array (27 balls) in the sample")
     fig.tight_layout()
     fig.savefig(figdir / "fig_7_8_array.png", dpi=150)
     plt.close(fig)
+
+
+RUN_LABELS = {"triaxial": "constant speed", "triaxial_slowed": "slowing platens"}
 
 
 def fig_slowing(tri, figdir):
@@ -153,15 +159,15 @@ def fig_slowing(tri, figdir):
     for k, (name, t) in enumerate(tri.items()):
         iso = t.isolated()
         ts = t.events["t_start"]
-        axs[0].plot(1e3 * t.t_hist, t.stress / 1e6, label=name)
+        axs[0].plot(1e3 * t.t_hist, t.stress / 1e6, label=RUN_LABELS[name])
         axs[1].eventplot([1e3 * ts[~iso], 1e3 * ts[iso]], lineoffsets=[2 * k, 2 * k + 0.8], linelengths=0.7,
                          colors=["0.6", plots.PALETTE["vermillion"]])
     axs[0].set_ylabel("axial stress [MPa]")
     axs[0].legend(fontsize=8)
     axs[1].set_yticks([2 * k + d for k in range(len(tri)) for d in (0, 0.8)],
-                      [label for name in tri for label in (f"{name}: events", "isolated")], fontsize=7)
+                      [label for name in tri for label in (f"{RUN_LABELS[name]}: events", "isolated")], fontsize=7)
     axs[1].set_xlabel("time [ms]")
-    axs[1].set_title("Event starts (isolated in red)")
+    axs[1].set_title("Event starts (isolated ones in vermilion)")
     fig.tight_layout()
     fig.savefig(figdir / "fig_7_slowing_platens.png", dpi=150)
     plt.close(fig)
@@ -225,7 +231,10 @@ def spectra(t, density, vs, figdir):
             axs[0].set_ylabel("|U(f)| [m s]")
             axs[0].set_title(f"Largest isolated event at the middle receiver ({1e3 * dist:.1f} mm)", fontsize=10)
             axs[0].legend(fontsize=8)
-            axs[0].xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+            # numbers at 1, 2, 5 of each decade
+            axs[0].xaxis.set_minor_locator(matplotlib.ticker.LogLocator(subs=(2, 5)))
+            for fmt in (axs[0].xaxis.set_major_formatter, axs[0].xaxis.set_minor_formatter):
+                fmt(matplotlib.ticker.FormatStrFormatter("%g"))
         hy = np.array([r[3] for r in rows])
         sp = np.array([r[4] for r in rows])
         axs[1].loglog(hy, sp, "o", color=plots.PALETTE["blue"])
