@@ -95,3 +95,13 @@ def test_events_stress_plot(tmp_path, rng):
     p = tmp_path / "ev.png"
     fig.savefig(p, dpi=100)
     assert_png_has_content(p)
+
+
+def test_thin_3d_ticks():
+    fig = Figure()
+    ax = fig.add_subplot(projection="3d")
+    ax.set_xlim(-2.7, 1.0), ax.set_ylim(-3.0, 3.0)
+    plots.thin_3d_ticks(ax, 3)
+    for axis in (ax.xaxis, ax.yaxis):
+        lo, hi = axis.get_view_interval()
+        assert sum(lo <= t <= hi for t in axis.get_majorticklocs()) <= 4
