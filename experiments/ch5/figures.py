@@ -352,7 +352,7 @@ def fig_5_2b(R, J, figdir, scale):
     ax.set_ylabel(r"differential stress $\sigma_1 - \sigma_3$ [MPa]")
     angle, _, mu = joint_plane()
     ax.set_title(f"Circular smooth joint, {angle:g}$^\\circ$ to the axis, $\\mu_j$ = {mu:g}\n(thesis radius; run with "
-                 f"radius x {scale:.3f} = r_specimen / {S.THESIS_RADIUS_51 * 1e3:g} mm)", fontsize=10)
+                 f"radius × {scale:.3f} = $r_\\mathrm{{specimen}}$ / {S.THESIS_RADIUS_51 * 1e3:g} mm)", fontsize=10)
     ax.legend(fontsize=8)
     ax.set_xlim(left=0)
     fig.savefig(figdir / "fig_5_2b_stress_strain_jointed.png", dpi=150)
@@ -832,7 +832,7 @@ def snapshot(path, which):
 
 
 def draw_cracks(ax, c, i):
-    """All cracks projected on the view plane: tension red, shear black (thesis Figs 5.1c, 5.3b)."""
+    """All cracks projected on the view plane: tension vermilion, shear black (thesis Figs 5.1c, 5.3b)."""
     for m, col, name in ((0, plots.PALETTE["vermillion"], "tension"), (1, "black", "shear")):
         sel = c["mode"] == m
         ax.scatter(c["cracks"][sel, i] * 1e3, c["cracks"][sel, 2] * 1e3, s=6, c=col, lw=0, zorder=3,
@@ -863,12 +863,14 @@ def fig_5_1(path, figdir, g):
     slice_balls(axs[1], x, rad, g, 0, [(np.ones(len(rad), bool), "none")], edge="0.8")
     for (p, q), f in zip(pairs[sel], F[sel]):
         axs[1].plot(x[[p, q], 0] * 1e3, x[[p, q], 2] * 1e3, color=plots.PALETTE["green"], lw=0.3 + 3.0 * f / F[sel].max())
-    axs[1].set_title(f"b) contact-force chains before loading\n({sel.sum()} contacts in the slice, width ~ F_n)",
+    axs[1].set_title(f"b) contact-force chains before loading\n({sel.sum()} contacts in the slice, width $\\propto F_n$)",
                      fontsize=9)
     slice_balls(axs[2], c["x"], c["rad"], g, 0, [(np.ones(len(c["rad"]), bool), "0.9")], edge="0.75")
     draw_cracks(axs[2], c, 0)
     axs[2].set_title(f"c) cracks after the {S.CONFINEMENTS_51[-1]} MPa test\n(all, projected)", fontsize=9)
-    axs[2].legend(fontsize=8, loc="lower left")
+    # below the axes: inside, any corner covers cracks
+    axs[2].legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=2, frameon=False,
+                   markerscale=2)
     axs[0].set_ylabel("z [mm]")
     fig.suptitle(f"The section-5.1 sandstone sample ({len(rad)} balls)")
     fig.savefig(figdir / "fig_5_1_sample.png", dpi=150)
@@ -885,24 +887,28 @@ def fig_5_3(path, figdir, g):
     t = np.array([-n[2], 0.0, n[0]]) / np.hypot(n[0], n[2])  # the disc's trace in the x-z plane
     fig, axs = plt.subplots(1, 2, figsize=(8.5, 7.5), constrained_layout=True, sharey=True)
     for ax, s_, title in ((axs[0], a, "a) before the test"), (axs[1], c, f"b) after the {S.CONFINEMENTS_51[-1]} MPa test")):
-        side = s_["x"] @ n > 0
-        slice_balls(ax, s_["x"], s_["rad"], g, 0, [(side, "0.65" if s_ is a else "0.9"),
-                                                   (~side, "0.85" if s_ is a else "0.97")], edge="0.6")
+        side = s_["x"] @ n > 0  # the side the joint's normal points to: right of its trace in this view when n_x > 0
+        shades = ("0.65", "0.85") if s_ is a else ("0.9", "0.97")
+        slice_balls(ax, s_["x"], s_["rad"], g, 0, [(side, shades[0]), (~side, shades[1])], edge="0.6")
+        for shade, where in zip(shades, ("right", "left") if n[0] > 0 else ("left", "right")):  # a key to the shades
+            ax.scatter([], [], s=60, marker="o", c=shade, edgecolors="0.6", linewidths=0.3,
+                       label=f"balls {where} of the joint's plane")
         ax.plot(np.array([-1, 1]) * jt["radius"] * t[0] * 1e3, np.array([-1, 1]) * jt["radius"] * t[2] * 1e3,
                 color=plots.PALETTE["blue"], lw=2, label=f"joint (radius {jt['radius'] * 1e3:.2f} mm)")
         ax.set_title(title, fontsize=10)
     draw_cracks(axs[1], c, 0)
-    axs[1].legend(fontsize=8, loc="lower left")
+    for ax in axs:  # below the axes: inside, any corner covers balls or cracks
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=2, frameon=False)
     axs[0].set_ylabel("z [mm]")
     fig.suptitle(f"Circular smooth joint at {90 - jt['dip']:g}$^\\circ$ to the axis, $\\mu_j$ = {jt['mu']:g} "
                  f"\n(thesis: radius {monitor_joint():g} mm in a {S.THESIS_RADIUS_51 * 1e3:g} mm-radius sample; here "
-                 f"{monitor_joint():g} mm x r_specimen / {S.THESIS_RADIUS_51 * 1e3:g} mm)", fontsize=10)
+                 f"{monitor_joint():g} mm × $r_\\mathrm{{specimen}}$ / {S.THESIS_RADIUS_51 * 1e3:g} mm)", fontsize=10)
     fig.savefig(figdir / "fig_5_3_joint_sample.png", dpi=150)
     plt.close(fig)
 
 
 def fig_5_6(path, figdir, g):
-    """The weakened sample S7w (its run file) before the test, the balls of the unbonded region in red."""
+    """The weakened sample S7w (its run file) before the test, the balls of the unbonded region in vermilion."""
     with h5py.File(path, "r") as f:
         s = f["snapshots/000000"]
         x, rad = s["position"][:], s["radius"][:]
@@ -915,9 +921,9 @@ def fig_5_6(path, figdir, g):
     for ax, i in zip(axs, (0, 1)):
         slice_balls(ax, x, rad, g, i, [(~weak, "0.8"), (weak, plots.PALETTE["vermillion"])])
     axs[0].set_ylabel("z [mm]")
-    fig.suptitle(f"Sample S{S.SEEDS[0]}w, balls in the unbonded region in red ({weak.sum()} of {len(rad)}; "
-                 f"{int(np.sum(nb == 0))} balls have no bond)\nweak disc at {S.WEAK_DIP_DEG:g} deg to the axis, radius "
-                 f"{S.WEAK_RADIUS_FRACTION:g} x specimen radius, {S.WEAK_THICKNESS * 1e3:g} mm thick", fontsize=9)
+    fig.suptitle(f"Sample S{S.SEEDS[0]}w, balls in the unbonded region in vermilion ({weak.sum()} of {len(rad)}; "
+                 f"{int(np.sum(nb == 0))} balls have no bond)\nweak disc at {S.WEAK_DIP_DEG:g}° to the axis, radius "
+                 f"{S.WEAK_RADIUS_FRACTION:g} × specimen radius, {S.WEAK_THICKNESS * 1e3:g} mm thick", fontsize=9)
     fig.savefig(figdir / "fig_5_6_weak_sample.png", dpi=150)
     plt.close(fig)
 
