@@ -87,6 +87,9 @@ _HUDSON_LABEL_OFFSETS = {
     "+crack": (-6, 3, "right", "bottom"),
     "-crack": (6, -3, "left", "top"),
 }
+# names drawn off their point, at this (u, v), joined to it by a thin line: DC sits at the crowded centre;
+# k > 0, T > 0 between it and the k = 0.25 line holds few events
+_HUDSON_LEADERS = {"DC": (0.32, 0.2)}
 
 
 def hudson_grid(ax, k_levels=(-0.75, -0.5, -0.25, 0.25, 0.5, 0.75), T_levels=(-0.5, 0.5),
@@ -110,7 +113,7 @@ def hudson_grid(ax, k_levels=(-0.75, -0.5, -0.25, 0.25, 0.5, 0.75), T_levels=(-0
             # k > 0 at the upper-right edge (T = +1), k < 0 at the lower-left edge (T = -1)
             ue, ve = source.hudson_uv_from_kT(k, 1.0 if k > 0 else -1.0)
             off, ha, va = ((4, 2), "left", "bottom") if k > 0 else ((-4, -2), "right", "top")
-            ax.annotate(f"k = {k:g}", (ue, ve), xytext=off, textcoords="offset points",
+            ax.annotate(f"$k$ = {k:g}", (ue, ve), xytext=off, textcoords="offset points",
                         fontsize=6.5, color=grey, ha=ha, va=va)
     for T in (0.0, *T_levels):
         u, v = source.hudson_uv_from_kT(s, np.full_like(s, T))
@@ -118,7 +121,7 @@ def hudson_grid(ax, k_levels=(-0.75, -0.5, -0.25, 0.25, 0.5, 0.75), T_levels=(-0
                 ls="-" if T == 0 else ":", zorder=1)
         if level_labels and T:
             ue, ve = source.hudson_uv_from_kT(0.0, T)
-            ax.annotate(f"T = {T:g}", (ue, ve), xytext=(3, -3), textcoords="offset points",
+            ax.annotate(f"$T$ = {T:g}", (ue, ve), xytext=(3, -3), textcoords="offset points",
                         fontsize=6.5, color=grey, ha="left", va="top", zorder=5,
                         bbox=dict(fc="w", ec="none", alpha=0.7, pad=0.3))
     if reference_points:
@@ -126,6 +129,11 @@ def hudson_grid(ax, k_levels=(-0.75, -0.5, -0.25, 0.25, 0.5, 0.75), T_levels=(-0
             u, v = source.hudson_uv(t)
             ax.plot(u, v, "o", ms=3.5, mfc="w", mec="k", mew=0.9, zorder=4)
             dx, dy, ha, va = _HUDSON_LABEL_OFFSETS[name]
+            if name in _HUDSON_LEADERS:
+                ax.annotate(name, (u, v), xytext=_HUDSON_LEADERS[name], textcoords="data", fontsize=8, ha="center",
+                            va="center", zorder=5, bbox=dict(fc="w", ec="none", alpha=0.7, pad=0.4),
+                            arrowprops=dict(arrowstyle="-", lw=0.6, color="0.3", shrinkA=0, shrinkB=2))
+                continue
             ax.annotate(name, (u, v), xytext=(dx, dy), textcoords="offset points",
                         fontsize=8, ha=ha, va=va, zorder=5,
                         bbox=dict(fc="w", ec="none", alpha=0.7, pad=0.4))

@@ -398,10 +398,10 @@ def fig_5_5(shown, figdir):
         st, _ = stage_of(r)
         plots.hudson_grid(ax)
         u, v = source.hudson_uv(r.ev["tensor"])
-        for i in range(3):
+        for i in range(3):  # stage I (the fewest events) on top, a little larger, so II and III do not hide it
             sel = st == i
-            ax.scatter(u[sel], v[sel], s=10, color=STAGE_COLOURS[i], alpha=0.7, lw=0, zorder=3,
-                       label=f"{STAGES[i]} ({sel.sum()})")
+            ax.scatter(u[sel], v[sel], s=14 if i == 0 else 10, color=STAGE_COLOURS[i], alpha=0.9 if i == 0 else 0.6,
+                       lw=0, zorder=3.3 - 0.1 * i, label=f"{STAGES[i]} ({sel.sum()})")
         ax.set_title(f"Source types by stage: {title}", pad=14)
         ax.legend(fontsize=7, loc="upper right", frameon=False)
     fig.savefig(figdir / "fig_5_5_hudson.png", dpi=130)
@@ -991,7 +991,7 @@ def fig_5_12(r, label, figdir):
         idx = order[w]
         plots.hudson_plot(r.ev["tensor"][idx], ax=ax, s=10)
         t = r.ev["t_start"][idx] * 1e3
-        ax.set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)", color=plots.PALETTE["vermillion"], fontsize=10)
+        ax.set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)", fontsize=10)
     fig.suptitle(f"Source types of {label} on Hudson plots, {N_WINDOWS} windows of equal event counts")
     fig.savefig(figdir / f"fig_5_12_hudson_{label}.png", dpi=120)
     plt.close(fig)
