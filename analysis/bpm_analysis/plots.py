@@ -321,7 +321,7 @@ def event_locations_plot(xyz, c=None, *, c_label: str | None = None, radius: flo
 # --------------------------------------------------------------------------------------
 def events_stress_plot(event_times, stress_times=None, stress=None, *, ax=None,
                        time_unit: str = "ms", stress_unit: str = "MPa",
-                       stress_label: str = "Axial stress", figsize=(6.5, 4.2)) -> Figure:
+                       stress_label: str = "axial stress", figsize=(6.5, 4.2)) -> Figure:
     """Cumulative number of events and stress against time on twin axes (thesis Fig 5.8).
 
     Parameters
@@ -343,8 +343,8 @@ def events_stress_plot(event_times, stress_times=None, stress=None, *, ax=None,
         t0 = min(t0, float(np.min(stress_times)) * ft)
     h1 = ax.step(np.r_[t0, t], np.r_[0, n], where="post", color="k", lw=1.4,
                  label="cumulative events")
-    ax.set_xlabel(f"Time [{time_unit}]")
-    ax.set_ylabel("Cumulative number of events")
+    ax.set_xlabel(f"time [{time_unit}]")
+    ax.set_ylabel("cumulative number of events")
     ax.set_ylim(bottom=0)
     ax.grid(True, color="0.88", lw=0.6)
     handles = list(h1)

@@ -88,8 +88,8 @@ def test_events_stress_plot(tmp_path, rng):
     stress = 240e6 * np.sin(np.pi * ts / 12e-3)
     fig = plots.events_stress_plot(et, ts, stress)
     ax, ax2 = fig.axes
-    assert ax.get_ylabel() == "Cumulative number of events"
-    assert ax2.get_ylabel() == "Axial stress [MPa]"
+    assert ax.get_ylabel() == "cumulative number of events"
+    assert ax2.get_ylabel() == "axial stress [MPa]"
     np.testing.assert_allclose(ax2.lines[0].get_ydata(), stress / 1e6)  # Pa -> MPa
     assert ax.lines[0].get_ydata()[-1] == 1500
     p = tmp_path / "ev.png"

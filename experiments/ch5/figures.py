@@ -936,13 +936,14 @@ def fig_5_7(R, figdir):
             axs[0].plot(100 * r.strain, r.stress / 1e6, ls, color=SEED_COLOURS[s], lw=1.1, label=f"S{s}{w}")
     for q, c in Q_COLOURS.items():
         r = R[f"s52_{q}"]
-        axs[1].plot(100 * r.strain, r.stress / 1e6, color=c, lw=1.2, label=f"{q} (alpha {r.t.damping:g})")
+        axs[1].plot(100 * r.strain, r.stress / 1e6, color=c, lw=1.2, label=f"{q} ($\\alpha$ = {r.t.damping:g})")
     for ax, title in zip(axs, (f"{len(S.SEEDS)} intact (solid) and {len(S.SEEDS)} weakened (dashed) samples",
                                f"seed {S.DEFAULT_SEED}, three dampings")):
         ax.set_xlabel("axial strain [%] (from the start of axial loading)")
         ax.set_title(title, fontsize=10)
-        ax.legend(fontsize=7, ncol=2)
         ax.set_xlim(left=0)
+    axs[0].legend(fontsize=7, ncol=2, loc="lower right")  # upper right, it cut the post-peak curves near 150 MPa
+    axs[1].legend(fontsize=7, ncol=2, loc="upper right")
     axs[0].set_ylabel(f"axial stress $\\sigma_1$ [MPa] ($\\sigma_3$ = {S.SIGMA3_52 / 1e6:g} MPa)")
     fig.suptitle("Stress-strain curves")
     fig.savefig(figdir / "fig_5_7_stress_strain.png", dpi=150)
@@ -957,8 +958,8 @@ def fig_5_8(R, figdir):
     for q, c in Q_COLOURS.items():
         t = np.sort(R[f"s52_{q}"].ev["t_start"]) * 1e3
         axs[1].step(np.r_[0, t], np.r_[0, np.arange(1, t.size + 1)], where="post", color=c, label=q)
-    axs[1].set_xlabel("Time [ms]")
-    axs[1].set_ylabel("Cumulative number of events")
+    axs[1].set_xlabel("time [ms]")
+    axs[1].set_ylabel("cumulative number of events")
     axs[1].set_title(f"seed {S.DEFAULT_SEED} at three dampings", fontsize=10)
     axs[1].legend()
     fig.suptitle("Events against time")
@@ -975,7 +976,7 @@ def fig_5_9(r, tag, label, g, figdir):
         idx = order[w]
         plots.event_locations_plot(r.ev["location"][idx], radius=g["radius"], height=g["height"], axes=axs[i], s=8)
         t = r.ev["t_start"][idx] * 1e3
-        axs[i][0].set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)\nmap view", fontsize=9, color=plots.PALETTE["vermillion"])
+        axs[i][0].set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)\nmap view", fontsize=9)
     fig.suptitle(f"Event locations of {label} in {N_WINDOWS} windows of equal event counts")
     fig.savefig(figdir / f"fig_5_9{tag}_locations_{label}.png", dpi=110)
     plt.close(fig)
