@@ -227,8 +227,8 @@ def frequency_magnitude_plot(mags, *, dm: float = 0.1, fit: str | None = "lsq",
         x = np.linspace(mc_, centres.max(), 50)
         ax.semilogy(x, 10 ** (r.a - r.b * x), "--", color=color, lw=1.6,
                     label=f"{pre}MLE b = {r.b:.2f} ± {r.b_err:.2f} ($M_c$ = {mc_:.1f})")
-    ax.set_xlabel("Moment magnitude $M_w$")
-    ax.set_ylabel("Number of events")
+    ax.set_xlabel("moment magnitude $M_w$")
+    ax.set_ylabel("number of events")
     ax.set_ylim(bottom=0.7)
     ax.grid(True, which="major", color="0.85", lw=0.6)
     ax.legend(fontsize=8, frameon=False)

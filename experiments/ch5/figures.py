@@ -789,15 +789,19 @@ def fig_5_13(mw, ek, sd, wk, fit, figdir):
         fig.colorbar(hb, ax=ax, label="events per bin")
     x = np.linspace(np.nanmin(mw[keep]), np.nanmax(mw[keep]), 20)
     ax.plot(x, 10 ** (fit.intercept + fit.slope * x), "--", color="0.4", lw=1.6,
-            label=f"LSQ: log E = {fit.slope:.2f} Mw + {fit.intercept:.2f}")
+            label=f"LSQ: $\\log E$ = {fit.slope:.2f} $M_w$ + {fit.intercept:.2f}")
     ax.plot(x, source.energy_thesis_eq56(x, ts, ti), ":", color=plots.PALETTE["purple"], lw=1.5,
-            label=f"thesis eq 5.6: {ts:g} Mw + {ti:g}")
-    ax.plot(x, source.radiated_energy_kanamori(x), "-.", color=plots.PALETTE["orange"], lw=1.2, label="Kanamori: 1.5 Mw + 4.8")
+            label=f"thesis eq 5.6: $\\log E$ = {ts:g} $M_w$ + {ti:g}")
+    ax.plot(x, source.radiated_energy_kanamori(x), "-.", color=plots.PALETTE["orange"], lw=1.2, label="Kanamori: $\\log E$ = 1.5 $M_w$ + 4.8")
     ax.set_yscale("log")
     ax.set_xlabel("moment magnitude $M_w$")
     ax.set_ylabel("event kinetic energy $E_K$ (measurement sphere) [J]")
     ax.set_title("Event energy against magnitude" + ("" if many else " (circles intact, triangles weak)"), fontsize=10)
-    ax.legend(fontsize=7, ncol=2)
+    # keys clear of the points and lines: the lines' at upper left, the seeds' below the axes
+    ax.legend(handles=ax.get_lines(), fontsize=7, loc="upper left", framealpha=1)
+    if not many:
+        fig.legend(handles=ax.collections, fontsize=7, ncol=5, loc="outside lower center", frameon=False,
+                   markerscale=1.5)
     fig.savefig(figdir / "fig_5_13_energy_magnitude.png", dpi=150)
     plt.close(fig)
 
@@ -1010,8 +1014,9 @@ def fig_5_10(R, figdir):
         plots.frequency_magnitude_plot(R[f"s52_{q}"].mw, fit="lsq", m_range=B_RANGE, ax=axs[1], color=c,
                                        incremental=False, label=q, shade=k == 0)
     axs[0].axvspan(*B_RANGE, fc="0.93", ec="0.8", zorder=0, lw=0.8)
-    for ax in axs:
-        ax.legend(fontsize=7, ncol=2, frameon=False)
+    # opaque frames, and the fits' key at upper right, clear of points and lines (at lower left the fits ran through it)
+    axs[0].legend(fontsize=7, ncol=2, loc="lower left", framealpha=1)
+    axs[1].legend(fontsize=7, loc="upper right", framealpha=1)
     axs[0].set_title("10 runs (circles intact, triangles weak); shaded: b-value range", fontsize=10)
     axs[1].set_title(f"seed {S.DEFAULT_SEED} at three dampings", fontsize=10)
     fig.suptitle("Frequency-magnitude distributions (cumulative)")
@@ -1035,14 +1040,16 @@ def fig_5_11(R, figdir):
             ax.plot(tb.t_mid * 1e3, tb.b, mk + "-", color=SEED_COLOURS[s], ms=4, lw=0.8, label=f"S{s}{w}")
     r = R[f"s52_S{S.SEEDS[0]}"]
     ax2 = ax.twinx()
-    ax2.plot(r.curve.time * 1e3, r.curve.axial_stress / 1e6, color="0.6", lw=1, label=f"S{S.SEEDS[0]} stress")
-    ax2.set_ylabel(f"axial stress of S{S.SEEDS[0]} [MPa] (grey)")
+    ax2.plot(r.curve.time * 1e3, r.curve.axial_stress / 1e6, color="0.6", lw=1,
+             label=f"S{S.SEEDS[0]} axial stress (right axis)")
+    ax2.set_ylabel(f"axial stress of S{S.SEEDS[0]} [MPa]")
     ax.set_zorder(ax2.get_zorder() + 1)  # b-values over the stress curve
     ax.patch.set_visible(False)
     ax.set_xlabel("time [ms] (window mean)")
-    ax.set_ylabel(f"b (LSQ, Mw {B_RANGE[0]} to {B_RANGE[1]})")
+    ax.set_ylabel(f"$b$ (LSQ, $M_w$ {B_RANGE[0]} to {B_RANGE[1]})")
     ax.set_title("Temporal b-value, windows of max(50, N/5) events with 50 % overlap", fontsize=10)
-    ax.legend(fontsize=7, ncol=2, loc="upper left")
+    handles = ax.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0]  # the grey curve in the key
+    ax.legend(handles=handles, fontsize=7, ncol=2, loc="upper left")
     fig.savefig(figdir / "fig_5_11_temporal_b.png", dpi=150)
     plt.close(fig)
 
