@@ -87,6 +87,9 @@ _HUDSON_LABEL_OFFSETS = {
     "+crack": (-6, 3, "right", "bottom"),
     "-crack": (6, -3, "left", "top"),
 }
+# names drawn off their point, at this (u, v), joined to it by a thin line: DC sits at the crowded centre;
+# k > 0, T > 0 between it and the k = 0.25 line holds few events
+_HUDSON_LEADERS = {"DC": (0.32, 0.2)}
 
 
 def hudson_grid(ax, k_levels=(-0.75, -0.5, -0.25, 0.25, 0.5, 0.75), T_levels=(-0.5, 0.5),
@@ -110,7 +113,7 @@ def hudson_grid(ax, k_levels=(-0.75, -0.5, -0.25, 0.25, 0.5, 0.75), T_levels=(-0
             # k > 0 at the upper-right edge (T = +1), k < 0 at the lower-left edge (T = -1)
             ue, ve = source.hudson_uv_from_kT(k, 1.0 if k > 0 else -1.0)
             off, ha, va = ((4, 2), "left", "bottom") if k > 0 else ((-4, -2), "right", "top")
-            ax.annotate(f"k = {k:g}", (ue, ve), xytext=off, textcoords="offset points",
+            ax.annotate(f"$k$ = {k:g}", (ue, ve), xytext=off, textcoords="offset points",
                         fontsize=6.5, color=grey, ha=ha, va=va)
     for T in (0.0, *T_levels):
         u, v = source.hudson_uv_from_kT(s, np.full_like(s, T))
@@ -118,7 +121,7 @@ def hudson_grid(ax, k_levels=(-0.75, -0.5, -0.25, 0.25, 0.5, 0.75), T_levels=(-0
                 ls="-" if T == 0 else ":", zorder=1)
         if level_labels and T:
             ue, ve = source.hudson_uv_from_kT(0.0, T)
-            ax.annotate(f"T = {T:g}", (ue, ve), xytext=(3, -3), textcoords="offset points",
+            ax.annotate(f"$T$ = {T:g}", (ue, ve), xytext=(3, -3), textcoords="offset points",
                         fontsize=6.5, color=grey, ha="left", va="top", zorder=5,
                         bbox=dict(fc="w", ec="none", alpha=0.7, pad=0.3))
     if reference_points:
@@ -126,6 +129,11 @@ def hudson_grid(ax, k_levels=(-0.75, -0.5, -0.25, 0.25, 0.5, 0.75), T_levels=(-0
             u, v = source.hudson_uv(t)
             ax.plot(u, v, "o", ms=3.5, mfc="w", mec="k", mew=0.9, zorder=4)
             dx, dy, ha, va = _HUDSON_LABEL_OFFSETS[name]
+            if name in _HUDSON_LEADERS:
+                ax.annotate(name, (u, v), xytext=_HUDSON_LEADERS[name], textcoords="data", fontsize=8, ha="center",
+                            va="center", zorder=5, bbox=dict(fc="w", ec="none", alpha=0.7, pad=0.4),
+                            arrowprops=dict(arrowstyle="-", lw=0.6, color="0.3", shrinkA=0, shrinkB=2))
+                continue
             ax.annotate(name, (u, v), xytext=(dx, dy), textcoords="offset points",
                         fontsize=8, ha=ha, va=va, zorder=5,
                         bbox=dict(fc="w", ec="none", alpha=0.7, pad=0.4))
@@ -219,8 +227,8 @@ def frequency_magnitude_plot(mags, *, dm: float = 0.1, fit: str | None = "lsq",
         x = np.linspace(mc_, centres.max(), 50)
         ax.semilogy(x, 10 ** (r.a - r.b * x), "--", color=color, lw=1.6,
                     label=f"{pre}MLE b = {r.b:.2f} ± {r.b_err:.2f} ($M_c$ = {mc_:.1f})")
-    ax.set_xlabel("Moment magnitude $M_w$")
-    ax.set_ylabel("Number of events")
+    ax.set_xlabel("moment magnitude $M_w$")
+    ax.set_ylabel("number of events")
     ax.set_ylim(bottom=0.7)
     ax.grid(True, which="major", color="0.85", lw=0.6)
     ax.legend(fontsize=8, frameon=False)
@@ -313,7 +321,7 @@ def event_locations_plot(xyz, c=None, *, c_label: str | None = None, radius: flo
 # --------------------------------------------------------------------------------------
 def events_stress_plot(event_times, stress_times=None, stress=None, *, ax=None,
                        time_unit: str = "ms", stress_unit: str = "MPa",
-                       stress_label: str = "Axial stress", figsize=(6.5, 4.2)) -> Figure:
+                       stress_label: str = "axial stress", figsize=(6.5, 4.2)) -> Figure:
     """Cumulative number of events and stress against time on twin axes (thesis Fig 5.8).
 
     Parameters
@@ -335,8 +343,8 @@ def events_stress_plot(event_times, stress_times=None, stress=None, *, ax=None,
         t0 = min(t0, float(np.min(stress_times)) * ft)
     h1 = ax.step(np.r_[t0, t], np.r_[0, n], where="post", color="k", lw=1.4,
                  label="cumulative events")
-    ax.set_xlabel(f"Time [{time_unit}]")
-    ax.set_ylabel("Cumulative number of events")
+    ax.set_xlabel(f"time [{time_unit}]")
+    ax.set_ylabel("cumulative number of events")
     ax.set_ylim(bottom=0)
     ax.grid(True, color="0.88", lw=0.6)
     handles = list(h1)

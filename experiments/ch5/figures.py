@@ -352,7 +352,7 @@ def fig_5_2b(R, J, figdir, scale):
     ax.set_ylabel(r"differential stress $\sigma_1 - \sigma_3$ [MPa]")
     angle, _, mu = joint_plane()
     ax.set_title(f"Circular smooth joint, {angle:g}$^\\circ$ to the axis, $\\mu_j$ = {mu:g}\n(thesis radius; run with "
-                 f"radius x {scale:.3f} = r_specimen / {S.THESIS_RADIUS_51 * 1e3:g} mm)", fontsize=10)
+                 f"radius × {scale:.3f} = $r_\\mathrm{{specimen}}$ / {S.THESIS_RADIUS_51 * 1e3:g} mm)", fontsize=10)
     ax.legend(fontsize=8)
     ax.set_xlim(left=0)
     fig.savefig(figdir / "fig_5_2b_stress_strain_jointed.png", dpi=150)
@@ -398,10 +398,10 @@ def fig_5_5(shown, figdir):
         st, _ = stage_of(r)
         plots.hudson_grid(ax)
         u, v = source.hudson_uv(r.ev["tensor"])
-        for i in range(3):
+        for i in range(3):  # stage I (the fewest events) on top, a little larger, so II and III do not hide it
             sel = st == i
-            ax.scatter(u[sel], v[sel], s=10, color=STAGE_COLOURS[i], alpha=0.7, lw=0, zorder=3,
-                       label=f"{STAGES[i]} ({sel.sum()})")
+            ax.scatter(u[sel], v[sel], s=14 if i == 0 else 10, color=STAGE_COLOURS[i], alpha=0.9 if i == 0 else 0.6,
+                       lw=0, zorder=3.3 - 0.1 * i, label=f"{STAGES[i]} ({sel.sum()})")
         ax.set_title(f"Source types by stage: {title}", pad=14)
         ax.legend(fontsize=7, loc="upper right", frameon=False)
     fig.savefig(figdir / "fig_5_5_hudson.png", dpi=130)
@@ -789,15 +789,19 @@ def fig_5_13(mw, ek, sd, wk, fit, figdir):
         fig.colorbar(hb, ax=ax, label="events per bin")
     x = np.linspace(np.nanmin(mw[keep]), np.nanmax(mw[keep]), 20)
     ax.plot(x, 10 ** (fit.intercept + fit.slope * x), "--", color="0.4", lw=1.6,
-            label=f"LSQ: log E = {fit.slope:.2f} Mw + {fit.intercept:.2f}")
+            label=f"LSQ: $\\log E$ = {fit.slope:.2f} $M_w$ + {fit.intercept:.2f}")
     ax.plot(x, source.energy_thesis_eq56(x, ts, ti), ":", color=plots.PALETTE["purple"], lw=1.5,
-            label=f"thesis eq 5.6: {ts:g} Mw + {ti:g}")
-    ax.plot(x, source.radiated_energy_kanamori(x), "-.", color=plots.PALETTE["orange"], lw=1.2, label="Kanamori: 1.5 Mw + 4.8")
+            label=f"thesis eq 5.6: $\\log E$ = {ts:g} $M_w$ + {ti:g}")
+    ax.plot(x, source.radiated_energy_kanamori(x), "-.", color=plots.PALETTE["orange"], lw=1.2, label="Kanamori: $\\log E$ = 1.5 $M_w$ + 4.8")
     ax.set_yscale("log")
     ax.set_xlabel("moment magnitude $M_w$")
     ax.set_ylabel("event kinetic energy $E_K$ (measurement sphere) [J]")
     ax.set_title("Event energy against magnitude" + ("" if many else " (circles intact, triangles weak)"), fontsize=10)
-    ax.legend(fontsize=7, ncol=2)
+    # keys clear of the points and lines: the lines' at upper left, the seeds' below the axes
+    ax.legend(handles=ax.get_lines(), fontsize=7, loc="upper left", framealpha=1)
+    if not many:
+        fig.legend(handles=ax.collections, fontsize=7, ncol=5, loc="outside lower center", frameon=False,
+                   markerscale=1.5)
     fig.savefig(figdir / "fig_5_13_energy_magnitude.png", dpi=150)
     plt.close(fig)
 
@@ -832,7 +836,7 @@ def snapshot(path, which):
 
 
 def draw_cracks(ax, c, i):
-    """All cracks projected on the view plane: tension red, shear black (thesis Figs 5.1c, 5.3b)."""
+    """All cracks projected on the view plane: tension vermilion, shear black (thesis Figs 5.1c, 5.3b)."""
     for m, col, name in ((0, plots.PALETTE["vermillion"], "tension"), (1, "black", "shear")):
         sel = c["mode"] == m
         ax.scatter(c["cracks"][sel, i] * 1e3, c["cracks"][sel, 2] * 1e3, s=6, c=col, lw=0, zorder=3,
@@ -863,12 +867,14 @@ def fig_5_1(path, figdir, g):
     slice_balls(axs[1], x, rad, g, 0, [(np.ones(len(rad), bool), "none")], edge="0.8")
     for (p, q), f in zip(pairs[sel], F[sel]):
         axs[1].plot(x[[p, q], 0] * 1e3, x[[p, q], 2] * 1e3, color=plots.PALETTE["green"], lw=0.3 + 3.0 * f / F[sel].max())
-    axs[1].set_title(f"b) contact-force chains before loading\n({sel.sum()} contacts in the slice, width ~ F_n)",
+    axs[1].set_title(f"b) contact-force chains before loading\n({sel.sum()} contacts in the slice, width $\\propto F_n$)",
                      fontsize=9)
     slice_balls(axs[2], c["x"], c["rad"], g, 0, [(np.ones(len(c["rad"]), bool), "0.9")], edge="0.75")
     draw_cracks(axs[2], c, 0)
     axs[2].set_title(f"c) cracks after the {S.CONFINEMENTS_51[-1]} MPa test\n(all, projected)", fontsize=9)
-    axs[2].legend(fontsize=8, loc="lower left")
+    # below the axes: inside, any corner covers cracks
+    axs[2].legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=2, frameon=False,
+                   markerscale=2)
     axs[0].set_ylabel("z [mm]")
     fig.suptitle(f"The section-5.1 sandstone sample ({len(rad)} balls)")
     fig.savefig(figdir / "fig_5_1_sample.png", dpi=150)
@@ -885,24 +891,28 @@ def fig_5_3(path, figdir, g):
     t = np.array([-n[2], 0.0, n[0]]) / np.hypot(n[0], n[2])  # the disc's trace in the x-z plane
     fig, axs = plt.subplots(1, 2, figsize=(8.5, 7.5), constrained_layout=True, sharey=True)
     for ax, s_, title in ((axs[0], a, "a) before the test"), (axs[1], c, f"b) after the {S.CONFINEMENTS_51[-1]} MPa test")):
-        side = s_["x"] @ n > 0
-        slice_balls(ax, s_["x"], s_["rad"], g, 0, [(side, "0.65" if s_ is a else "0.9"),
-                                                   (~side, "0.85" if s_ is a else "0.97")], edge="0.6")
+        side = s_["x"] @ n > 0  # the side the joint's normal points to: right of its trace in this view when n_x > 0
+        shades = ("0.65", "0.85") if s_ is a else ("0.9", "0.97")
+        slice_balls(ax, s_["x"], s_["rad"], g, 0, [(side, shades[0]), (~side, shades[1])], edge="0.6")
+        for shade, where in zip(shades, ("right", "left") if n[0] > 0 else ("left", "right")):  # a key to the shades
+            ax.scatter([], [], s=60, marker="o", c=shade, edgecolors="0.6", linewidths=0.3,
+                       label=f"balls {where} of the joint's plane")
         ax.plot(np.array([-1, 1]) * jt["radius"] * t[0] * 1e3, np.array([-1, 1]) * jt["radius"] * t[2] * 1e3,
                 color=plots.PALETTE["blue"], lw=2, label=f"joint (radius {jt['radius'] * 1e3:.2f} mm)")
         ax.set_title(title, fontsize=10)
     draw_cracks(axs[1], c, 0)
-    axs[1].legend(fontsize=8, loc="lower left")
+    for ax in axs:  # below the axes: inside, any corner covers balls or cracks
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=2, frameon=False)
     axs[0].set_ylabel("z [mm]")
     fig.suptitle(f"Circular smooth joint at {90 - jt['dip']:g}$^\\circ$ to the axis, $\\mu_j$ = {jt['mu']:g} "
                  f"\n(thesis: radius {monitor_joint():g} mm in a {S.THESIS_RADIUS_51 * 1e3:g} mm-radius sample; here "
-                 f"{monitor_joint():g} mm x r_specimen / {S.THESIS_RADIUS_51 * 1e3:g} mm)", fontsize=10)
+                 f"{monitor_joint():g} mm × $r_\\mathrm{{specimen}}$ / {S.THESIS_RADIUS_51 * 1e3:g} mm)", fontsize=10)
     fig.savefig(figdir / "fig_5_3_joint_sample.png", dpi=150)
     plt.close(fig)
 
 
 def fig_5_6(path, figdir, g):
-    """The weakened sample S7w (its run file) before the test, the balls of the unbonded region in red."""
+    """The weakened sample S7w (its run file) before the test, the balls of the unbonded region in vermilion."""
     with h5py.File(path, "r") as f:
         s = f["snapshots/000000"]
         x, rad = s["position"][:], s["radius"][:]
@@ -915,9 +925,9 @@ def fig_5_6(path, figdir, g):
     for ax, i in zip(axs, (0, 1)):
         slice_balls(ax, x, rad, g, i, [(~weak, "0.8"), (weak, plots.PALETTE["vermillion"])])
     axs[0].set_ylabel("z [mm]")
-    fig.suptitle(f"Sample S{S.SEEDS[0]}w, balls in the unbonded region in red ({weak.sum()} of {len(rad)}; "
-                 f"{int(np.sum(nb == 0))} balls have no bond)\nweak disc at {S.WEAK_DIP_DEG:g} deg to the axis, radius "
-                 f"{S.WEAK_RADIUS_FRACTION:g} x specimen radius, {S.WEAK_THICKNESS * 1e3:g} mm thick", fontsize=9)
+    fig.suptitle(f"Sample S{S.SEEDS[0]}w, balls in the unbonded region in vermilion ({weak.sum()} of {len(rad)}; "
+                 f"{int(np.sum(nb == 0))} balls have no bond)\nweak disc at {S.WEAK_DIP_DEG:g}° to the axis, radius "
+                 f"{S.WEAK_RADIUS_FRACTION:g} × specimen radius, {S.WEAK_THICKNESS * 1e3:g} mm thick", fontsize=9)
     fig.savefig(figdir / "fig_5_6_weak_sample.png", dpi=150)
     plt.close(fig)
 
@@ -930,13 +940,14 @@ def fig_5_7(R, figdir):
             axs[0].plot(100 * r.strain, r.stress / 1e6, ls, color=SEED_COLOURS[s], lw=1.1, label=f"S{s}{w}")
     for q, c in Q_COLOURS.items():
         r = R[f"s52_{q}"]
-        axs[1].plot(100 * r.strain, r.stress / 1e6, color=c, lw=1.2, label=f"{q} (alpha {r.t.damping:g})")
+        axs[1].plot(100 * r.strain, r.stress / 1e6, color=c, lw=1.2, label=f"{q} ($\\alpha$ = {r.t.damping:g})")
     for ax, title in zip(axs, (f"{len(S.SEEDS)} intact (solid) and {len(S.SEEDS)} weakened (dashed) samples",
                                f"seed {S.DEFAULT_SEED}, three dampings")):
         ax.set_xlabel("axial strain [%] (from the start of axial loading)")
         ax.set_title(title, fontsize=10)
-        ax.legend(fontsize=7, ncol=2)
         ax.set_xlim(left=0)
+    axs[0].legend(fontsize=7, ncol=2, loc="lower right")  # upper right, it cut the post-peak curves near 150 MPa
+    axs[1].legend(fontsize=7, ncol=2, loc="upper right")
     axs[0].set_ylabel(f"axial stress $\\sigma_1$ [MPa] ($\\sigma_3$ = {S.SIGMA3_52 / 1e6:g} MPa)")
     fig.suptitle("Stress-strain curves")
     fig.savefig(figdir / "fig_5_7_stress_strain.png", dpi=150)
@@ -951,8 +962,8 @@ def fig_5_8(R, figdir):
     for q, c in Q_COLOURS.items():
         t = np.sort(R[f"s52_{q}"].ev["t_start"]) * 1e3
         axs[1].step(np.r_[0, t], np.r_[0, np.arange(1, t.size + 1)], where="post", color=c, label=q)
-    axs[1].set_xlabel("Time [ms]")
-    axs[1].set_ylabel("Cumulative number of events")
+    axs[1].set_xlabel("time [ms]")
+    axs[1].set_ylabel("cumulative number of events")
     axs[1].set_title(f"seed {S.DEFAULT_SEED} at three dampings", fontsize=10)
     axs[1].legend()
     fig.suptitle("Events against time")
@@ -969,7 +980,7 @@ def fig_5_9(r, tag, label, g, figdir):
         idx = order[w]
         plots.event_locations_plot(r.ev["location"][idx], radius=g["radius"], height=g["height"], axes=axs[i], s=8)
         t = r.ev["t_start"][idx] * 1e3
-        axs[i][0].set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)\nmap view", fontsize=9, color=plots.PALETTE["vermillion"])
+        axs[i][0].set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)\nmap view", fontsize=9)
     fig.suptitle(f"Event locations of {label} in {N_WINDOWS} windows of equal event counts")
     fig.savefig(figdir / f"fig_5_9{tag}_locations_{label}.png", dpi=110)
     plt.close(fig)
@@ -985,7 +996,7 @@ def fig_5_12(r, label, figdir):
         idx = order[w]
         plots.hudson_plot(r.ev["tensor"][idx], ax=ax, s=10)
         t = r.ev["t_start"][idx] * 1e3
-        ax.set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)", color=plots.PALETTE["vermillion"], fontsize=10)
+        ax.set_title(f"{t.min():.2f}-{t.max():.2f} ms ({len(idx)} events)", fontsize=10)
     fig.suptitle(f"Source types of {label} on Hudson plots, {N_WINDOWS} windows of equal event counts")
     fig.savefig(figdir / f"fig_5_12_hudson_{label}.png", dpi=120)
     plt.close(fig)
@@ -1003,8 +1014,9 @@ def fig_5_10(R, figdir):
         plots.frequency_magnitude_plot(R[f"s52_{q}"].mw, fit="lsq", m_range=B_RANGE, ax=axs[1], color=c,
                                        incremental=False, label=q, shade=k == 0)
     axs[0].axvspan(*B_RANGE, fc="0.93", ec="0.8", zorder=0, lw=0.8)
-    for ax in axs:
-        ax.legend(fontsize=7, ncol=2, frameon=False)
+    # opaque frames, and the fits' key at upper right, clear of points and lines (at lower left the fits ran through it)
+    axs[0].legend(fontsize=7, ncol=2, loc="lower left", framealpha=1)
+    axs[1].legend(fontsize=7, loc="upper right", framealpha=1)
     axs[0].set_title("10 runs (circles intact, triangles weak); shaded: b-value range", fontsize=10)
     axs[1].set_title(f"seed {S.DEFAULT_SEED} at three dampings", fontsize=10)
     fig.suptitle("Frequency-magnitude distributions (cumulative)")
@@ -1028,14 +1040,16 @@ def fig_5_11(R, figdir):
             ax.plot(tb.t_mid * 1e3, tb.b, mk + "-", color=SEED_COLOURS[s], ms=4, lw=0.8, label=f"S{s}{w}")
     r = R[f"s52_S{S.SEEDS[0]}"]
     ax2 = ax.twinx()
-    ax2.plot(r.curve.time * 1e3, r.curve.axial_stress / 1e6, color="0.6", lw=1, label=f"S{S.SEEDS[0]} stress")
-    ax2.set_ylabel(f"axial stress of S{S.SEEDS[0]} [MPa] (grey)")
+    ax2.plot(r.curve.time * 1e3, r.curve.axial_stress / 1e6, color="0.6", lw=1,
+             label=f"S{S.SEEDS[0]} axial stress (right axis)")
+    ax2.set_ylabel(f"axial stress of S{S.SEEDS[0]} [MPa]")
     ax.set_zorder(ax2.get_zorder() + 1)  # b-values over the stress curve
     ax.patch.set_visible(False)
     ax.set_xlabel("time [ms] (window mean)")
-    ax.set_ylabel(f"b (LSQ, Mw {B_RANGE[0]} to {B_RANGE[1]})")
+    ax.set_ylabel(f"$b$ (LSQ, $M_w$ {B_RANGE[0]} to {B_RANGE[1]})")
     ax.set_title("Temporal b-value, windows of max(50, N/5) events with 50 % overlap", fontsize=10)
-    ax.legend(fontsize=7, ncol=2, loc="upper left")
+    handles = ax.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0]  # the grey curve in the key
+    ax.legend(handles=handles, fontsize=7, ncol=2, loc="upper left")
     fig.savefig(figdir / "fig_5_11_temporal_b.png", dpi=150)
     plt.close(fig)
 
