@@ -400,17 +400,19 @@ void SceneTable::finish() const {
   }
 }
 
-Vec3 direction(SceneTable& t, const std::string& key, const Vec3& fallback, const char* shown) {
-  const Vec3 v = t.vec3(key, "-", fallback, shown);
+namespace {
+/// The direction read at `key`, refused if zero, normalised.
+Vec3 unit(SceneTable& t, const std::string& key, const Vec3& v) {
   if (v.norm() == 0.0) t.fail(key, "= [0, 0, 0] is not allowed: a direction must be non-zero");
   return v.normalized();
+}
+}  // namespace
+
+Vec3 direction(SceneTable& t, const std::string& key, const Vec3& fallback, const char* shown) {
+  return unit(t, key, t.vec3(key, "-", fallback, shown));
 }
 
-Vec3 direction(SceneTable& t, const std::string& key) {
-  const Vec3 v = t.vec3(key, "-");
-  if (v.norm() == 0.0) t.fail(key, "= [0, 0, 0] is not allowed: a direction must be non-zero");
-  return v.normalized();
-}
+Vec3 direction(SceneTable& t, const std::string& key) { return unit(t, key, t.vec3(key, "-")); }
 
 void check_name(SceneTable& t, const char* key, const std::string& name) {
   const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
