@@ -947,7 +947,7 @@ def fig_5_7(R, figdir):
         ax.set_title(title, fontsize=10)
         ax.set_xlim(left=0)
     axs[0].legend(fontsize=7, ncol=2, loc="lower right")  # upper right, it cut the post-peak curves near 150 MPa
-    axs[1].legend(fontsize=7, ncol=2, loc="upper right")
+    axs[1].legend(fontsize=7, loc="lower right")  # upper right, it hid the Q2 peak at full size
     axs[0].set_ylabel(f"axial stress $\\sigma_1$ [MPa] ($\\sigma_3$ = {S.SIGMA3_52 / 1e6:g} MPa)")
     fig.suptitle("Stress-strain curves")
     fig.savefig(figdir / "fig_5_7_stress_strain.png", dpi=150)
