@@ -30,6 +30,14 @@ PY_PACKAGES := numpy scipy matplotlib h5py obspy pyasdf pandas meshio pytest tom
 # is skipped (so a fresh clone of committed full-size runs is not redone: runs/README.md), an interrupted
 # one resumes, and NAME.lock refuses a second make on the same scene.
 run_scene = @$(PY) -m experiments.common.run --bpm "$(LAUNCH) $(abspath $(BPM))" --label "$(1) $(SIZE)" $(2) $(3)
+# $(call study,TARGET,README,RUNS): make TARGET a study apart from its chapter: its RUNS (.done stamps) join
+# the chapter's README's prerequisites when TARGET is a goal of this make, so the README is made once, with
+# the study's tables in it.
+define study
+.PHONY: $(1)
+$(1): $(2)
+$(2): $(if $(filter $(1),$(MAKECMDGOALS)),$(3))
+endef
 # $(call calibrate,CHAPTER,RUNDIR,NAME,FOLDER): calibration NAME of experiments/CHAPTER/scenes.py
 # (experiments/common/calibration.py; log FOLDER/calibration.log), its tests run by the same recipe.
 define calibrate

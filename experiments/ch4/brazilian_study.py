@@ -25,6 +25,7 @@ from experiments.common import report  # noqa: E402
 VARIANTS, SEEDS = scenes.BRAZILIAN_STUDY, scenes.BRAZILIAN_SEEDS
 STRIP, CENTRE = 0.1, 0.5  # splitting: cracks with |y| < STRIP x D about the loaded diameter (y = 0), |x| < CENTRE x R
 PLATEN_ZONE = 0.2         # crushing: cracks with |x| > (1 - PLATEN_ZONE) x R, under the platens
+T = 7                     # the table's first T0 column: the seeds' T0, then mean, sd, vs base, vs base / s.e., ...
 
 
 def thesis_brazilian():
@@ -36,7 +37,7 @@ def thesis_brazilian():
 
 def measure(rundir, size, variant, seed):
     """T0 [MPa], cracks, the splitting and platen shares of them, and the disc's balls, of one test."""
-    _, scale, _, _ = VARIANTS[variant]
+    scale = VARIANTS[variant].scale
     g = scenes.SIZES[size]
     r, t = scale * g["disc_radius"], scale * g["disc_thickness"]
     path = pathlib.Path(rundir) / f"{scenes.brazilian_test(variant, seed)}.h5"
@@ -64,19 +65,20 @@ def write(size, rundir, figdir):
     _, t0_thesis, t0_lab = thesis_brazilian()
     base = [m[("base", s)]["T0"] for s in SEEDS]
     rows = []
-    for v, (what, scale, rate, platens) in VARIANTS.items():
-        T = [m[(v, s)]["T0"] for s in SEEDS]
-        mean, sd = float(np.mean(T)), float(np.std(T, ddof=1))
-        se = float(np.sqrt(np.var(T, ddof=1) / len(T) + np.var(base, ddof=1) / len(base)))
+    for v, var in VARIANTS.items():
+        t0 = [m[(v, s)]["T0"] for s in SEEDS]
+        mean, sd = float(np.mean(t0)), float(np.std(t0, ddof=1))
+        se = float(np.sqrt(np.var(t0, ddof=1) / len(t0) + np.var(base, ddof=1) / len(base)))
         d = mean - float(np.mean(base))
-        rows.append([v, what, int(np.mean([m[(v, s)]["balls"] for s in SEEDS])),
-                     2e3 * scale * scenes.SIZES[size]["disc_radius"], rate, platens, *T, mean, sd, d,
+        rows.append([v, var.what, int(np.mean([m[(v, s)]["balls"] for s in SEEDS])),
+                     2e3 * var.scale * scenes.SIZES[size]["disc_radius"], var.rate, var.platens, var.post_peak,
+                     *t0, mean, sd, d,
                      d / se if v != "base" and se > 0 else np.nan,
                      100 * np.mean([m[(v, s)]["split"] for s in SEEDS]), 100 * np.mean([m[(v, s)]["platen"] for s in SEEDS]),
                      float(np.mean([m[(v, s)]["cracks"] for s in SEEDS])), t0_thesis, rel(mean, t0_thesis), t0_lab,
                      rel(mean, t0_lab)])
     write_table(figdir, "table_4_brazilian_study",
-                ["variant", "change", "balls", "D [mm]", "rate factor", "platens"] + [f"T0 seed {s} [MPa]" for s in SEEDS]
+                ["variant", "change", "balls", "D [mm]", "rate factor", "platens", "ends at [of peak]"] + [f"T0 seed {s} [MPa]" for s in SEEDS]
                 + ["mean [MPa]", "sd", "vs base [MPa]", "vs base / s.e.", "cracks at the centre [%]",
                    f"cracks within {PLATEN_ZONE:g} R of the platens [%]", "cracks", "thesis [MPa]", "rel. diff",
                    "laboratory [MPa]", "rel. diff"], rows,
@@ -86,7 +88,8 @@ def write(size, rundir, figdir):
                  f"{scenes.JAW_RADIUS:g} R (ISRM 1978). Disc size: radius and thickness scaled, ball radii kept. "
                  "vs base / s.e.: the difference of the means over its standard error from the packings' spread. "
                  f"At the centre: within {STRIP:g} D of the loaded diameter and {CENTRE:g} R of the disc's centre, "
-                 "which a splitting fracture crosses. "
+                 "which a splitting fracture crosses. Ends at: the load, as a fraction of its peak, that ends the test "
+                 "(the strength is the same test's whatever the fraction). "
                  "Thesis: its eq 2.24 value over the formula's factor 3 (physics.md 11.3)."])
     fig_strength(rows, figdir)
     fig_cracks(m, figdir)
@@ -98,9 +101,9 @@ def fig_strength(rows, figdir):
     y = np.arange(len(rows))
     n = len(SEEDS)
     for i, row in enumerate(rows):
-        ax.plot(row[6:6 + n], [i] * n, "o", ls="none", color=plots.PALETTE["blue"], ms=5, alpha=0.7,
+        ax.plot(row[T:T + n], [i] * n, "o", ls="none", color=plots.PALETTE["blue"], ms=5, alpha=0.7,
                 label="each packing" if i == 0 else None)
-        ax.errorbar(row[6 + n], i, xerr=row[7 + n], fmt="s", color="black", ms=6, capsize=3,
+        ax.errorbar(row[T + n], i, xerr=row[T + 1 + n], fmt="s", color="black", ms=6, capsize=3,
                     label="mean ± sd" if i == 0 else None)
     t0_thesis, t0_lab = rows[0][-4], rows[0][-2]
     ax.axvline(t0_thesis, color=plots.PALETTE["vermillion"], ls="--", lw=1.2, label=f"thesis ({t0_thesis:.1f} MPa)")
@@ -116,7 +119,10 @@ def fig_strength(rows, figdir):
 
 def fig_cracks(m, figdir):
     """The cracks of the first packing's test in each variant, seen along the disc axis (loaded along x)."""
-    fig, axs = plt.subplots(2, 4, figsize=(11, 5.6), constrained_layout=True)
+    nrow = -(-len(VARIANTS) // 4)
+    fig, axs = plt.subplots(nrow, 4, figsize=(11, 2.8 * nrow), constrained_layout=True, squeeze=False)
+    for ax in axs.flat[len(VARIANTS):]:
+        ax.axis("off")
     for ax, v in zip(axs.flat, VARIANTS):
         d = m[(v, SEEDS[0])]
         r = d["r"] * 1e3
@@ -128,7 +134,6 @@ def fig_cracks(m, figdir):
         ax.set_xlabel("x [mm] (load axis)", fontsize=8)
     for ax in axs[:, 0]:
         ax.set_ylabel("y [mm]", fontsize=8)
-    axs.flat[-1].axis("off")
     fig.suptitle(f"Cracks at the end of each Brazilian test (packing {SEEDS[0]}), seen along the disc axis", fontsize=10)
     fig.savefig(figdir / "fig_4_brazilian_cracks.png", dpi=150)
     plt.close(fig)
@@ -141,11 +146,11 @@ def line(rows):
                 "`table_4_brazilian_study`, `fig_4_brazilian_study` and `fig_4_brazilian_cracks`.")
     n = len(SEEDS)
     base = rows[0]
-    moved = [r[0] for r in rows[1:] if abs(r[9 + n]) > 2]
+    moved = [r[0] for r in rows[1:] if abs(r[T + 3 + n]) > 2]
     return ("- Brazilian study (`table_4_brazilian_study`, `make ch4-brazilian-study`, "
-            f"{n} packings each): base T0 {base[6 + n]:.2f} ± {base[7 + n]:.2f} MPa (thesis {base[-4]:.1f}, laboratory "
-            f"{base[-2]:.2f}); " + "; ".join(f"{r[0]} {r[6 + n]:.2f} ± {r[7 + n]:.2f} ({r[8 + n]:+.2f} MPa, "
-                                              f"{r[9 + n]:+.1f} s.e.)" for r in rows[1:])
+            f"{n} packings each): base T0 {base[T + n]:.2f} ± {base[T + 1 + n]:.2f} MPa (thesis {base[-4]:.1f}, laboratory "
+            f"{base[-2]:.2f}); " + "; ".join(f"{r[0]} {r[T + n]:.2f} ± {r[T + 1 + n]:.2f} ({r[T + 2 + n]:+.2f} MPa, "
+                                              f"{r[T + 3 + n]:+.1f} s.e.)" for r in rows[1:])
             + ". Beyond two standard errors of the packings' spread: " + (", ".join(moved) if moved else "none")
             + ". Where the cracks lie (at the centre, which a split crosses / under the platens): "
-            + ", ".join(f"{r[0]} {r[10 + n]:.0f} / {r[11 + n]:.0f} %" for r in rows) + ".")
+            + ", ".join(f"{r[0]} {r[T + 4 + n]:.0f} / {r[T + 5 + n]:.0f} %" for r in rows) + ".")

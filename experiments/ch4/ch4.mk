@@ -62,28 +62,22 @@ $(CH4_RUNDIR)/triaxial_10_reduced.done: $(CH4_RUNDIR)/genesis_reduced.done
 $(CH4_RUNDIR)/triaxial_10_reduced.toml: $(CH4_RUNDIR)/calibration.json
 $(CH4_RUNDIR)/uniaxial_half_rate.done: $(CH4_RUNDIR)/genesis.done
 $(CH4_RUNDIR)/uniaxial_half_rate.toml: $(CH4_RUNDIR)/calibration.json
-.PHONY: ch4-quasistatic
-ch4-quasistatic: $(CH4_RUNDIR)/uniaxial_half_rate.done $(CH4_FIGDIR)/README.md
-	$(PY) -m experiments.ch4.figures $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)
+$(eval $(call study,ch4-quasistatic,$(CH4_FIGDIR)/README.md,$(CH4_RUNDIR)/uniaxial_half_rate.done))
 
-.PHONY: ch4-porosity
-ch4-porosity: $(CH4_RUNDIR)/triaxial_10_reduced.done $(CH4_FIGDIR)/README.md
-	$(PY) -m experiments.ch4.figures $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)
+$(eval $(call study,ch4-porosity,$(CH4_FIGDIR)/README.md,$(CH4_RUNDIR)/triaxial_10_reduced.done))
 
 # Why the porosity reduction stops short of the thesis' (issue 22 part 3; not part of ch4): the genesis
 # with step 4 in the variants of scenes.POROSITY_STUDY, each rejected insertion counted by its reason; their
 # table_4_2_insertion and fig_4_2_insertion join the README (about 30 CPU-minutes at SIZE=small).
 CH4_POROSITY_STUDY := $(foreach v,chapter thesis_target angle_30 uniform fill radius_2 radius_0.25,porosity_$(v))
-.PHONY: ch4-porosity-study
-ch4-porosity-study: $(foreach t,$(CH4_POROSITY_STUDY),$(CH4_RUNDIR)/$(t).done) $(CH4_FIGDIR)/README.md
-	$(PY) -m experiments.ch4.figures $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)
+$(eval $(call study,ch4-porosity-study,$(CH4_FIGDIR)/README.md,$(foreach t,$(CH4_POROSITY_STUDY),$(CH4_RUNDIR)/$(t).done)))
 
 # What moves the Brazilian strength (issue 22 part 2; not part of ch4): the chapter's test on three packings
 # in the variants of scenes.BRAZILIAN_STUDY (loading rate, ISRM jaws, disc size), each test after its seed's
 # disc geneses; table_4_brazilian_study and fig_4_brazilian_study join the README.
 CH4_BRAZIL_SEEDS := 10000 10001 10002
 CH4_BRAZIL_SCALES := 1 0.5 0.7 1.4
-CH4_BRAZIL_VARIANTS := base rate_0.5 rate_0.25 jaws disc_0.5 disc_0.7 disc_1.4
+CH4_BRAZIL_VARIANTS := base rate_0.5 rate_0.25 jaws disc_0.5 disc_0.7 disc_1.4 post_peak_0.3
 CH4_BRAZIL_DISCS := $(foreach s,$(CH4_BRAZIL_SEEDS),$(foreach c,$(CH4_BRAZIL_SCALES),genesis_brazil_$(c)_$(s)))
 CH4_BRAZIL_TESTS := $(foreach s,$(CH4_BRAZIL_SEEDS),$(foreach v,$(CH4_BRAZIL_VARIANTS),brazil_$(v)_$(s)))
 define CH4_BRAZIL_SEED_DEPS
@@ -94,9 +88,7 @@ $(foreach t,$(CH4_BRAZIL_TESTS),$(CH4_RUNDIR)/$(t).toml): $(CH4_RUNDIR)/calibrat
 # the first packing's disc at scale 1 is the chapter's genesis_disc (the same scene but for its file names): copied
 $(CH4_RUNDIR)/genesis_brazil_1_10000.done: $(CH4_RUNDIR)/genesis_brazil_1_10000.toml $(CH4_RUNDIR)/genesis_disc.done
 	@$(PY) -m experiments.common.run --copy $(CH4_RUNDIR)/genesis_disc.toml --label "ch4 $(SIZE)" $(CH4_RUNDIR) genesis_brazil_1_10000
-.PHONY: ch4-brazilian-study
-ch4-brazilian-study: $(foreach t,$(CH4_BRAZIL_DISCS) $(CH4_BRAZIL_TESTS),$(CH4_RUNDIR)/$(t).done) $(CH4_FIGDIR)/README.md
-	$(PY) -m experiments.ch4.figures $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)
+$(eval $(call study,ch4-brazilian-study,$(CH4_FIGDIR)/README.md,$(foreach t,$(CH4_BRAZIL_DISCS) $(CH4_BRAZIL_TESTS),$(CH4_RUNDIR)/$(t).done)))
 
 # Table 4.5 by every reading of eqs 2.21-2.22, with the radial strain of gauge balls as well as the
 # cylinder's (issue 22): the triaxial tests again with a gauge group (not part of ch4: the same runs
@@ -104,6 +96,4 @@ ch4-brazilian-study: $(foreach t,$(CH4_BRAZIL_DISCS) $(CH4_BRAZIL_TESTS),$(CH4_R
 CH4_MODULI := $(foreach s,10 20 30 50,triaxial_$(s)_gauge)
 $(foreach t,$(CH4_MODULI),$(CH4_RUNDIR)/$(t).done): $(CH4_RUNDIR)/genesis.done
 $(foreach t,$(CH4_MODULI),$(CH4_RUNDIR)/$(t).toml): $(CH4_RUNDIR)/calibration.json
-.PHONY: ch4-moduli
-ch4-moduli: $(foreach t,$(CH4_MODULI),$(CH4_RUNDIR)/$(t).done) $(CH4_FIGDIR)/README.md
-	$(PY) -m experiments.ch4.figures $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)
+$(eval $(call study,ch4-moduli,$(CH4_FIGDIR)/README.md,$(foreach t,$(CH4_MODULI),$(CH4_RUNDIR)/$(t).done)))

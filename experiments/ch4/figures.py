@@ -18,7 +18,7 @@ from bpm_analysis.tables import rel, write_table  # noqa: E402
 
 from experiments.ch4 import brazilian_study, porosity_study  # noqa: E402
 from experiments.ch4.brazilian_study import thesis_brazilian  # noqa: E402
-from experiments.ch4.scenes import CONFINEMENTS_MPA, RATIOS, SIZES, STRAIN_RATE, TABLE_4_3, sweep_run  # noqa: E402
+from experiments.ch4.scenes import CONFINEMENTS_MPA, RATIOS, SIZES, STRAIN_RATE, TABLE_4_3, porosity_study_run, sweep_run  # noqa: E402
 from experiments.common import report  # noqa: E402
 from experiments.common.compression import Compression  # noqa: E402
 
@@ -484,7 +484,7 @@ def main(size, rundir, figdir):
     if gauge:
         inputs["table_4_5_readings (gauge balls)"] = list(gauge_runs.values())
     if study:
-        inputs["table_4_2_insertion, fig_4_2_insertion"] = [h5(f"porosity_{v}") for v in porosity_study.VARIANTS]
+        inputs["table_4_2_insertion, fig_4_2_insertion"] = [h5(porosity_study_run(v)) for v in porosity_study.VARIANTS]
     brazil_runs = brazilian_study.run_names()
     if brazil:
         inputs["table_4_brazilian_study, fig_4_brazilian_study, fig_4_brazilian_cracks"] = [h5(n) for n in brazil_runs]
@@ -498,7 +498,7 @@ def main(size, rundir, figdir):
     if gauge:
         files.update({p.stem: p for p in gauge_runs.values()})
     if study:
-        files.update({f"porosity_{v}": h5(f"porosity_{v}") for v in porosity_study.VARIANTS})
+        files.update({n: h5(n) for n in map(porosity_study_run, porosity_study.VARIANTS)})
     if brazil:
         files.update({n: h5(n) for n in brazil_runs})
     gen = runs.genesis_attributes(h5("genesis"))

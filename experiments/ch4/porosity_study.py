@@ -85,7 +85,7 @@ def figure(rows, figdir):
 
 def write(size, rundir, figdir):
     """The study's table and figure from its runs in rundir, where all have run (else None): its rows."""
-    paths = {name: pathlib.Path(rundir) / f"porosity_{name}.h5" for name in VARIANTS}
+    paths = {name: pathlib.Path(rundir) / f"{scenes.porosity_study_run(name)}.h5" for name in VARIANTS}
     if not all(p.with_suffix(".done").exists() for p in paths.values()):
         return None
     rows = rows_of({name: runs.genesis_attributes(p) for name, p in paths.items()})

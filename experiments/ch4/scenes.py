@@ -8,6 +8,7 @@ build on `genesis`, `compression` and `material`, overriding keys of the data th
 import functools
 import math
 import pathlib
+import typing
 
 from experiments.common import calibration, report, scene
 
@@ -52,19 +53,34 @@ POROSITY_STUDY = {
                     {"target_porosity": THESIS_REDUCED_POROSITY, "r_insert_min": 0.25 * TABLE_4_3["rmin"]}),
 }
 
+
+def porosity_study_run(variant):
+    return f"porosity_{variant}"
+
+
 # What moves the Brazilian strength (issue 22 part 2, `make ch4-brazilian-study`): the chapter's test on
 # three packings (each with its own bond strengths), each variant changing one thing: the loading rate (as a
-# factor of the chapter's), the platens (planes, or the ISRM jaws), or the disc's size in balls (radius and
-# thickness scaled together, the ball radii kept). name: (what it changes, disc scale, rate factor, platens)
+# factor of the chapter's), the platens (planes, or the ISRM jaws), the disc's size in balls (radius and
+# thickness scaled together, the ball radii kept), or how far past the peak the test runs (whether a split
+# forms later: the strength is the same test's).
+class BrazilianVariant(typing.NamedTuple):
+    what: str
+    scale: float = 1.0        # disc radius and thickness over the chapter's
+    rate: float = 1.0         # loading rate over the chapter's
+    platens: str = "planes"   # "planes" or "jaws"
+    post_peak: float = 0.7    # the test ends at this fraction of the peak
+
+
 BRAZILIAN_SEEDS = [SEED, SEED + 1, SEED + 2]
 BRAZILIAN_STUDY = {
-    "base": ("the chapter's test", 1.0, 1.0, "planes"),
-    "rate_0.5": ("half the loading rate", 1.0, 0.5, "planes"),
-    "rate_0.25": ("a quarter of the loading rate", 1.0, 0.25, "planes"),
-    "jaws": ("curved jaws (ISRM)", 1.0, 1.0, "jaws"),
-    "disc_0.5": ("disc 0.5 x", 0.5, 1.0, "planes"),
-    "disc_0.7": ("disc 0.7 x", 0.7, 1.0, "planes"),
-    "disc_1.4": ("disc 1.4 x", 1.4, 1.0, "planes"),
+    "base": BrazilianVariant("the chapter's test"),
+    "rate_0.5": BrazilianVariant("half the loading rate", rate=0.5),
+    "rate_0.25": BrazilianVariant("a quarter of the loading rate", rate=0.25),
+    "jaws": BrazilianVariant("curved jaws (ISRM)", platens="jaws"),
+    "disc_0.5": BrazilianVariant("disc 0.5 x", scale=0.5),
+    "disc_0.7": BrazilianVariant("disc 0.7 x", scale=0.7),
+    "disc_1.4": BrazilianVariant("disc 1.4 x", scale=1.4),
+    "post_peak_0.3": BrazilianVariant("on to 30 % of the peak", post_peak=0.3),
 }
 
 
@@ -81,14 +97,14 @@ def brazilian_study(size, params):
     g, m = SIZES[size], TABLE_4_3
     out = {}
     for seed in BRAZILIAN_SEEDS:
-        for scale in dict.fromkeys(scale for _, scale, _, _ in BRAZILIAN_STUDY.values()):
+        for scale in dict.fromkeys(v.scale for v in BRAZILIAN_STUDY.values()):
             disc = brazilian_disc(scale, seed)
             out[disc] = genesis(disc, scale * g["disc_radius"], scale * g["disc_thickness"], m["rmin"], m["rmax"],
                                 seed, f"sample_{disc}.h5")
-        for v, (_, scale, rate, platens) in BRAZILIAN_STUDY.items():
-            r, t, name = scale * g["disc_radius"], scale * g["disc_thickness"], brazilian_test(v, seed)
-            test = brazilian(name, f"sample_{brazilian_disc(scale, seed)}.h5", r, t, rate * 0.5 * STRAIN_RATE * r,
-                             TEST_STEPS, CHECKPOINT, params, platens)
+        for v, var in BRAZILIAN_STUDY.items():
+            r, t, name = var.scale * g["disc_radius"], var.scale * g["disc_thickness"], brazilian_test(v, seed)
+            test = brazilian(name, f"sample_{brazilian_disc(var.scale, seed)}.h5", r, t,
+                             var.rate * 0.5 * STRAIN_RATE * r, TEST_STEPS, CHECKPOINT, params, var.platens, var.post_peak)
             test["run"]["seed"] = seed  # the packing's own bond strengths
             out[name] = test
     return out
@@ -174,10 +190,10 @@ def compression(name, sample, r, h, sigma3, v, steps, checkpoint, params=TABLE_4
 JAW_RADIUS = 1.5  # ISRM (1978) Brazilian jaws: radius 1.5 x the disc's (physics.md 11.3)
 
 
-def brazilian(name, sample, r, t, v, steps, checkpoint, params=TABLE_4_3, platens="planes"):
+def brazilian(name, sample, r, t, v, steps, checkpoint, params=TABLE_4_3, platens="planes", post_peak=0.7):
     """Diametral compression of a disc (axis z) along x (thesis 2.2.3, 4.3) between two planes, or between
     two curved jaws as the ISRM method (`platens` "jaws": cylinders of JAW_RADIUS x r whose inner faces
-    touch the disc at x = +-r)."""
+    touch the disc at x = +-r), until the load falls to `post_peak` of its peak."""
     scene = tested_sample(sample, steps, params)
     motion = {"ramp_steps": 2000, "area": 2 * r * t}
     if platens == "planes":
@@ -187,10 +203,10 @@ def brazilian(name, sample, r, t, v, steps, checkpoint, params=TABLE_4_3, platen
         scene["walls"] = [{"name": n, "type": "cylinder", "point": [s * (1.0 - JAW_RADIUS) * r, 0.0, 0.0],
                            "axis": [0.0, 0.0, 1.0], "radius": JAW_RADIUS * r, "height": t,
                            "velocity": [-s * v, 0.0, 0.0], **motion} for n, s in (("xplus", 1.0), ("xminus", -1.0))]
-    # Load drops from the balls under the line loads settling break few bonds: the test ends at 70 %
+    # Load drops from the balls under the line loads settling break few bonds: the test ends at `post_peak`
     # of a peak above 8 MPa of F/(D t) once 20 bonds have broken, or (planes) at 2 % diametral strain;
     # between jaws, which that rule cannot measure, at `steps` at the latest.
-    scene["stop"] = [{"type": "post_peak", "wall": "xplus", "fraction": 0.7, "min_peak": 8.0e6, "min_cracks": 20}]
+    scene["stop"] = [{"type": "post_peak", "wall": "xplus", "fraction": post_peak, "min_peak": 8.0e6, "min_cracks": 20}]
     if platens == "planes":
         scene["stop"].append({"type": "axial_strain", "wall_a": "xplus", "wall_b": "xminus", "strain": 0.02})
     scene["output"] = {"file": f"{name}.h5", "history_interval": 100, "checkpoint_interval": checkpoint,
@@ -272,8 +288,9 @@ def scenes(size, rundir):
                                  0.5 * STRAIN_RATE * g["disc_radius"], TEST_STEPS, CHECKPOINT, params)
     out.update(brazilian_study(size, params))
     for variant, (_, keys) in POROSITY_STUDY.items():
-        out[f"porosity_{variant}"] = genesis(f"porosity_{variant}", r, h, m["rmin"], m["rmax"], SEED, None,
-                                             {**REDUCTION, **keys, "max_iterations": POROSITY_STUDY_ROUNDS})
+        name = porosity_study_run(variant)
+        out[name] = genesis(name, r, h, m["rmin"], m["rmax"], SEED, None,
+                            {**REDUCTION, **keys, "max_iterations": POROSITY_STUDY_ROUNDS})
     return out
 
 

@@ -66,9 +66,7 @@ $(CH5_FIGDIR)/README.md: $(foreach r,$(CH5_RUNS),$(CH5_RUNDIR)/$(r).done) $(CH5_
 CH5_DYNAMIC := s51_triax_20_a0.7 s51_triax_20_dynamic
 $(foreach t,$(CH5_DYNAMIC),$(CH5_RUNDIR)/$(t).done): $(CH5_RUNDIR)/s51_genesis.done
 $(foreach t,$(CH5_DYNAMIC),$(CH5_RUNDIR)/$(t).toml): $(CH5_RUNDIR)/cal51/calibration.json
-.PHONY: ch5-dynamic
-ch5-dynamic: $(foreach t,$(CH5_DYNAMIC),$(CH5_RUNDIR)/$(t).done) $(CH5_FIGDIR)/README.md
-	$(PY) -m experiments.ch5.figures $(SIZE) $(CH5_RUNDIR) $(CH5_FIGDIR)
+$(eval $(call study,ch5-dynamic,$(CH5_FIGDIR)/README.md,$(foreach t,$(CH5_DYNAMIC),$(CH5_RUNDIR)/$(t).done)))
 
 # The two readings of the joint's angle (scenes.joint_readings): the 6 and 4 mm joints at 20 and 40 MPa with the
 # plane at 27 deg to the axis (the default, make ch5's at full) and with the normal there; apart from `make ch5`
@@ -76,9 +74,7 @@ ch5-dynamic: $(foreach t,$(CH5_DYNAMIC),$(CH5_RUNDIR)/$(t).done) $(CH5_FIGDIR)/R
 CH5_READINGS := $(foreach r,6 4,$(foreach s,20 40,s51_joint$(r)_$(s) s51_joint$(r)_$(s)_normal))
 $(foreach t,$(CH5_READINGS),$(CH5_RUNDIR)/$(t).done): $(CH5_RUNDIR)/s51_genesis.done
 $(foreach t,$(CH5_READINGS),$(CH5_RUNDIR)/$(t).toml): $(CH5_RUNDIR)/cal51/calibration.json
-.PHONY: ch5-joint-readings
-ch5-joint-readings: $(foreach t,$(CH5_READINGS),$(CH5_RUNDIR)/$(t).done) $(CH5_FIGDIR)/README.md
-	$(PY) -m experiments.ch5.figures $(SIZE) $(CH5_RUNDIR) $(CH5_FIGDIR)
+$(eval $(call study,ch5-joint-readings,$(CH5_FIGDIR)/README.md,$(foreach t,$(CH5_READINGS),$(CH5_RUNDIR)/$(t).done)))
 
 # Loading-rate study (scenes.RATE_52): S7's 20 MPa test at 2.5, 1 and 0.5 /s beside s52_S7 at 5 /s; apart from
 # `make ch5` (CI time; at SIZE=full about 1,000, 2,600 and 5,200 s on one core), its table joins the README
@@ -87,9 +83,7 @@ CH5_RATES ?= 2.5 1 0.5
 CH5_RATE_RUNS := $(foreach v,$(CH5_RATES),s52_S7_rate$(v))
 $(foreach t,$(CH5_RATE_RUNS),$(CH5_RUNDIR)/$(t).done): $(CH5_RUNDIR)/s52_genesis_7.done
 $(foreach t,$(CH5_RATE_RUNS),$(CH5_RUNDIR)/$(t).toml): $(CH5_RUNDIR)/cal52/calibration.json
-.PHONY: ch5-rate
-ch5-rate: $(foreach t,$(CH5_RATE_RUNS),$(CH5_RUNDIR)/$(t).done) $(CH5_FIGDIR)/README.md
-	$(PY) -m experiments.ch5.figures $(SIZE) $(CH5_RUNDIR) $(CH5_FIGDIR)
+$(eval $(call study,ch5-rate,$(CH5_FIGDIR)/README.md,$(foreach t,$(CH5_RATE_RUNS),$(CH5_RUNDIR)/$(t).done)))
 
 .PRECIOUS: $(CH5_RUNDIR)/%.toml $(CH5_RUNDIR)/%.done
 .PHONY: ch5

@@ -80,6 +80,18 @@ def test_the_loading_rate_runs_differ_from_s7_only_in_the_platen_speed():
         assert data == base
 
 
+def test_the_brazilian_run_on_past_the_peak_differs_from_the_base_only_in_its_stop():
+    """`make ch4-brazilian-study`: post_peak_0.3 is each packing's base test with its post-peak rule at 30 % of the
+    peak instead of 70 %, so its strength is the base's and only its crack pattern can differ."""
+    study = ch4.brazilian_study("small", ch4.TABLE_4_3)
+    for seed in ch4.BRAZILIAN_SEEDS:
+        base, on = (study[ch4.brazilian_test(v, seed)] for v in ("base", "post_peak_0.3"))
+        assert (base["stop"][0].pop("fraction"), on["stop"][0].pop("fraction")) == (0.7, 0.3)
+        assert on.pop("output")["file"] == f"{ch4.brazilian_test('post_peak_0.3', seed)}.h5"
+        base.pop("output")
+        assert on == base
+
+
 def test_resolution_check_at_full_size_copies_the_chapters_full_size_geneses(tmp_path):
     """resolution.py --reuse copies its thesis-cylinder geneses: seed 10000 is chapter 4's full-size
     genesis, seeds 7 and 8 are chapter 5's."""
@@ -227,11 +239,28 @@ def make_list(variable, size="small"):
 
 def test_chapter_4_studies_run_the_scenes_their_tables_read():
     # ch4.mk lists the studies' runs for Make; they must be the variants experiments/ch4/scenes.py builds
-    assert make_list("CH4_POROSITY_STUDY") == [f"porosity_{v}" for v in ch4.POROSITY_STUDY]
+    assert make_list("CH4_POROSITY_STUDY") == [ch4.porosity_study_run(v) for v in ch4.POROSITY_STUDY]
     brazil = make_list("CH4_BRAZIL_DISCS") + make_list("CH4_BRAZIL_TESTS")
     assert sorted(brazil) == sorted(ch4.brazilian_study("small", ch4.TABLE_4_3)) and len(brazil) == len(set(brazil))
     assert make_list("CH4_BRAZIL_SEEDS") == [str(s) for s in ch4.BRAZILIAN_SEEDS]
     assert set(make_list("CH4_POROSITY_STUDY") + brazil) <= set(ch4.scenes("small", ROOT / "runs" / "ch4" / "small"))
+
+
+@pytest.mark.parametrize("study", ["ch4-quasistatic", "ch4-porosity", "ch4-porosity-study", "ch4-brazilian-study",
+                                   "ch4-moduli", "ch5-dynamic", "ch5-joint-readings", "ch5-rate"])
+def test_a_study_writes_its_chapters_figures_once_with_its_runs_among_their_inputs(study):
+    chapter = study.split("-")[0]
+    plan = subprocess.run(["make", "-n", "-C", str(ROOT), study, "SIZE=small"], capture_output=True, text=True,
+                          env=MAKE_ENV, check=True).stdout
+    assert plan.count(f"-m experiments.{chapter}.figures") == 1
+    # the study's runs come before it, and the chapter's README alone (`make chN`) waits for none of them
+    alone = subprocess.run(["make", "-n", "-C", str(ROOT), chapter, "SIZE=small"], capture_output=True, text=True,
+                           env=MAKE_ENV, check=True).stdout
+
+    def runs(text):
+        return {line.split()[-1] for line in text.splitlines() if "-m experiments.common.run" in line}
+    before = plan[:plan.index(f"-m experiments.{chapter}.figures")]
+    assert runs(before) == runs(plan) > runs(alone)
 
 
 def test_chapter_5_studies_run_the_scenes_their_tables_read():
