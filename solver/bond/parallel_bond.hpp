@@ -4,10 +4,13 @@
 //   geometry      A = pi R^2, I = pi R^4/4, J = pi R^4/2                      (P&C eq 9)
 //   increments    dFn = kn A dn, dFs = -ks A dUs, dMt = -ks J dth_t, dMb = -kn I dth_b (P&C eq 10-11)
 //   peak stresses sigma = -Fn/A + beta |Mb| R/I,  tau = |Fs|/A + beta |Mt| R/J   (P&C eq 12)
+//   time step     k = max(kn, ks) A, ks A at the lever arms, max(kn I, ks J) against rotation (physics.md 6)
 #pragma once
+#include <algorithm>
 #include <cmath>
 
 #include "contact/kinematics.hpp"
+#include "contact/pair_step.hpp"
 #include "core/crack.hpp"
 #include "core/types.hpp"
 
@@ -42,7 +45,7 @@ struct ParallelBond {
   }
 
   /// Incremental force-displacement update over one step (physics.md 4.2).
-  void update(const ContactKinematics& k, const Vec3& n_old) {
+  [[gnu::always_inline]] void update(const ContactKinematics& k, const Vec3& n_old) {
     rotate_with_contact_plane(Fs, n_old, k.n, k.spin_n);
     rotate_with_contact_plane(Mb, n_old, k.n, k.spin_n);
     const double A = area();
@@ -52,6 +55,30 @@ struct ParallelBond {
     Fs -= ks * A * k.dUs;
     Mt -= ks * J() * dth_t;
     Mb -= kn * I() * dth_b;
+  }
+
+  /// Stiffness for the critical time step (physics.md 6).
+  StepStiffness step_stiffness() const { return {std::max(kn, ks) * area(), ks * area(), std::max(kn * I(), ks * J())}; }
+
+  /// The bond's part of its pair's step with kinematics k: the update, then the failure check; an intact
+  /// bond adds its force, moment, stiffness and (when `ledger`) strain energy, a broken one its crack.
+  [[gnu::always_inline]] void step(const ContactKinematics& k, const Vec3& n_old, double beta, bool ledger, PairStep& s) {
+    update(k, n_old);
+    const double sigma = tensile_stress(beta);
+    const double tau = shear_stress(beta);
+    const bool tension = sigma >= sigma_c;
+    if (tension || tau >= tau_c) {
+      s.broke = true;
+      s.crack = Crack{0, 0.0, k.xc, k.n, R, 0, 0, tension ? CrackMode::Tension : CrackMode::Shear,
+                      sigma, tau, Fn, Fs.norm(), Mt, Mb.norm(), strain_energy()};
+      break_now();
+      return;
+    }
+    s.F += Fn * k.n + Fs;
+    s.M = Mt * k.n + Mb;
+    s.intact = true;
+    if (ledger) s.bond_strain = strain_energy();
+    s.k += step_stiffness();
   }
 
   /// Break the bond: delete its forces and stiffness (physics.md 4.3).

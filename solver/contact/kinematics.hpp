@@ -3,6 +3,7 @@
 #pragma once
 #include <cmath>
 
+#include "core/contact_point.hpp"
 #include "core/types.hpp"
 
 namespace bpm {
@@ -27,7 +28,7 @@ struct ContactKinematics {
   k.d = l.norm();
   k.n = k.d > 0.0 ? Vec3(l / k.d) : Vec3(0.0, 0.0, 1.0);  // guard coincident centres
   k.Un = Ra + Rb - k.d;
-  k.xc = xa + (Ra - 0.5 * k.Un) * k.n;
+  k.xc = contact_point(xa, Ra, k.Un, k.n);
   const Vec3 V = (vb + wb.cross(k.xc - xb)) - (va + wa.cross(k.xc - xa));
   // Split the relative motion over the step with the mid-step normal (second order).
   const Vec3 nm = n_old.squaredNorm() > 0.0 ? Vec3((n_old + k.n).normalized()) : k.n;

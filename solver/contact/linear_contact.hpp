@@ -1,8 +1,15 @@
 // SPDX-License-Identifier: MIT
 // Linear contact model with Coulomb slip (thesis eqs 3.3-3.5, 3.12; physics.md 2.2, 2.5).
 // Normal force absolute F_n = K_n U_n; shear force incremental F_s <- F_s - K_s dU_s, capped at mu F_n.
+// Its part of a pair's step (linear_contact_step): forces while the balls overlap, the strain energy
+// 1/2 (F_n^2/K_n + |F_s|^2/K_s), the stiffness max(K_n, K_s) for the time step with K_s at the lever arms,
+// and the shear strain energy lost when the balls part.
 #pragma once
+#include <algorithm>
+
 #include "contact/kinematics.hpp"
+#include "contact/pair_step.hpp"
+#include "core/balls.hpp"
 
 namespace bpm {
 
@@ -39,6 +46,42 @@ struct LinearContactResult {
     r.slip = Ks > 0.0 ? (trial - Fs).norm() / Ks : 0.0;
   }
   return r;
+}
+
+/// Stiffness for the critical time step (physics.md 6): max(K_n, K_s), and K_s at the lever arms.
+inline StepStiffness linear_contact_stiffness(double Kn, double Ks) { return {std::max(Kn, Ks), Ks, 0.0}; }
+
+/// The linear contact of pair a-b when its balls are apart: the shear strain energy it held is lost (when
+/// `ledger`) and its state is cleared. `touching` and `Fs` are the pair's contact state.
+[[gnu::always_inline]] inline void linear_contact_open(const Balls& balls, Index a, Index b, bool ledger,
+                                                       std::uint8_t& touching, Vec3& Fs, PairStep& s) {
+  if (ledger && touching) s.lost = 0.5 * Fs.squaredNorm() / series(balls.ks[a], balls.ks[b]);
+  touching = 0;
+  Fs.setZero();
+}
+
+/// The linear contact's part of the step of pair a-b with kinematics k: `touching` and `Fs` are the pair's
+/// contact state (whether it touched at the last step, its shear force on B); the ledger's terms only
+/// when `ledger` (each costs divisions).
+[[gnu::always_inline]] inline void linear_contact_step(const Balls& balls, Index a, Index b, const ContactKinematics& k,
+                                                       const Vec3& n_old, bool ledger, std::uint8_t& touching,
+                                                       Vec3& Fs, PairStep& s) {
+  if (k.Un < 0.0) {
+    if (touching) linear_contact_open(balls, a, b, ledger, touching, Fs, s);
+    return;
+  }
+  const double Kn = series(balls.kn[a], balls.kn[b]);
+  const double Ks = series(balls.ks[a], balls.ks[b]);
+  const double mu = std::min(balls.mu[a], balls.mu[b]);
+  const LinearContactResult r = linear_contact(Kn, Ks, mu, k, n_old, !touching, Fs);
+  s.F = r.Fn * k.n + Fs;
+  if (ledger) {
+    s.slip_work = r.slip_work, s.slip = r.slip;
+    s.strain = 0.5 * (r.Fn * r.Fn / Kn + (Ks > 0.0 ? Fs.squaredNorm() / Ks : 0.0));
+  }
+  s.touching = true, s.held = k.Un;
+  s.k += linear_contact_stiffness(Kn, Ks);
+  touching = 1;
 }
 
 }  // namespace bpm

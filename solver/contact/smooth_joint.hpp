@@ -15,10 +15,14 @@
 // F_n follows the joint overlap U_n, which starts at the pair's overlap R_A + R_B - d when the
 // joint contact is made and accumulates dn: a pair that opens meets again where it opened.
 // Small-strain mode: the contact holds while the surface gap is at most 2 min(R_A, R_B).
+// Time step (physics.md 6): k = max(k_n, k_s) A, acting at the lever arms.
 #pragma once
 #include <algorithm>
 #include <cmath>
 
+#include "contact/pair_step.hpp"
+#include "core/balls.hpp"
+#include "core/contact_point.hpp"
 #include "core/crack.hpp"
 #include "core/cut_plane.hpp"
 #include "core/types.hpp"
@@ -76,6 +80,12 @@ struct JointContact {
     return 0.5 * (fn * fn / (kn * area()) + Fs.squaredNorm() / (ks * area()));
   }
 
+  /// Stiffness for the critical time step (physics.md 6).
+  StepStiffness step_stiffness() const {
+    const double k = std::max(kn, ks) * area();
+    return {k, k, 0.0};
+  }
+
   /// Start over from the pair's overlap (the pair left the range); returns the strain energy lost [J].
   double restart(double overlap) {
     const double e = strain_energy();
@@ -124,6 +134,38 @@ struct JointContact {
       Un += dUn;
     }
     return r;
+  }
+
+  /// The joint contact's step for its pair a-b over the step dt that led to the positions: in range, the
+  /// update with the contact point's displacement, its force and stiffness, and the ledger's terms when
+  /// `ledger`; out of range, a restart from the pair's overlap.
+  [[gnu::always_inline]] void step(const SmoothJoint& j, const Balls& balls, Index a, Index b, double dt, bool ledger,
+                                   PairStep& s) {
+    const Vec3 &xa = balls.x[a], &xb = balls.x[b];
+    const double Ra = balls.R[a], Rb = balls.R[b];
+    const Vec3 l = xb - xa;
+    const double d = l.norm();
+    s.Un = Ra + Rb - d;
+    if (!joint_in_range(d, Ra, Rb)) {
+      const double e = restart(s.Un);
+      if (ledger) s.lost = e;
+      return;
+    }
+    s.acting = true, s.n = n;
+    s.xc = contact_point(xa, Ra, s.Un, d > 0.0 ? Vec3(l / d) : Vec3::UnitZ());
+    // Relative motion of the contact point, spins included: the force acts at x_c, so its moments do work
+    // on the spins, and the joint's springs must see that motion too.
+    const Vec3 dU = (balls.v[b] + balls.w[b].cross(s.xc - xb) - balls.v[a] - balls.w[a].cross(s.xc - xa)) * dt;
+    const SmoothJointStep r = update(j, dU);
+    if (r.broke) {
+      s.broke = true;
+      s.crack = Crack{0, 0.0, s.xc, n, R, 0, 0, r.mode, r.sigma, r.tau, r.Fn, r.Fs, 0.0, 0.0, r.released};
+    }
+    const double fn = Fn();
+    s.F = fn * n + Fs;
+    s.touching = fn > 0.0, s.held = Un;
+    if (ledger) s.strain = strain_energy(), s.slip_work = r.slip_work, s.slip = r.slip, s.lost = r.lost;
+    s.k = step_stiffness();
   }
 };
 

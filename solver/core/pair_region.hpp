@@ -8,6 +8,7 @@
 #pragma once
 #include <cmath>
 
+#include "core/contact_point.hpp"
 #include "core/cut_plane.hpp"
 #include "core/types.hpp"
 
@@ -26,7 +27,7 @@ struct PairRegion {
   bool contains_pair(const Vec3& xa, const Vec3& xb, double Ra, double Rb) const {
     const Vec3 l = xb - xa;
     const double d = l.norm();
-    return contains(xa, xb, d > 0.0 ? Vec3(xa + (Ra - 0.5 * (Ra + Rb - d)) * (l / d)) : xa);
+    return contains(xa, xb, d > 0.0 ? contact_point(xa, Ra, Ra + Rb - d, l / d) : xa);
   }
 
   /// True if the pair of balls at xa and xb, touching at xc, lies in the region.

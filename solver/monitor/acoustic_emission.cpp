@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "monitor/acoustic_emission.hpp"
 
+#include "core/contact_point.hpp"
+
 #include <algorithm>
 #include <cstddef>
 #include <cmath>
@@ -42,7 +44,7 @@ inline Vec3 contact_point(const CycleState& sim, Index a, Index b) {
   const Vec3 l = sim.balls.x[b] - sim.balls.x[a];
   const double d = l.norm();
   const double Un = sim.balls.R[a] + sim.balls.R[b] - d;
-  return sim.balls.x[a] + (sim.balls.R[a] - 0.5 * Un) * (l / d);
+  return bpm::contact_point(sim.balls.x[a], sim.balls.R[a], Un, l / d);
 }
 }  // namespace
 

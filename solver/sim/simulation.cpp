@@ -7,7 +7,9 @@
 #include <limits>
 #include <sstream>
 
-#include "contact/linear_contact.hpp"
+#include "contact/wall_contact.hpp"
+#include "core/contact_point.hpp"
+#include "sim/pair_laws.hpp"
 
 namespace bpm {
 
@@ -19,11 +21,6 @@ struct WallPartial {
   double normal = 0.0, k = 0.0;
   std::int64_t count = 0;
 };
-
-/// Wall stiffness as seen by a ball: k_w, or the ball's own k_n when the wall has none.
-inline double wall_contact_stiffness(const Wall& w, double kn_ball) {
-  return series(kn_ball, w.kn > 0.0 ? w.kn : kn_ball);
-}
 }  // namespace
 
 std::uint32_t Simulation::group_bit(const std::string& name) {
@@ -97,37 +94,16 @@ double Simulation::estimate_critical_dt() {
   const std::int64_t n = static_cast<std::int64_t>(balls.size());
   if (neighbors.needs_rebuild(balls)) rebuild_list();
   std::vector<double> ktr(n, 0.0), krot(n, 0.0);
+  const PairLaws laws{bonds, joint_contacts, joints, bond.moment_factor};
   for (const Pair& p : pairs) {
     const Index a = p.a, b = p.b;
     const double d = (balls.x[b] - balls.x[a]).norm();
-    if (p.joint >= 0) {  // a joint contact: its springs act at the contact point (physics.md 9)
-      const JointContact& jc = joint_contacts[p.joint];
-      const double kt = joint_in_range(d, balls.R[a], balls.R[b]) ? std::max(jc.kn, jc.ks) * jc.area() : 0.0;
-      const double la = balls.R[a] - 0.5 * (balls.R[a] + balls.R[b] - d), lb = d - la;
-      ktr[a] += kt, ktr[b] += kt;
-      krot[a] += kt * la * la, krot[b] += kt * lb * lb;
-      continue;
-    }
-    const bool touch = balls.R[a] + balls.R[b] - d >= 0.0;
-    const bool bonded = p.bond >= 0 && bonds[p.bond].intact;
-    if (!touch && !bonded) continue;
-    double kt = 0.0, ks_lin = 0.0, kb_rot = 0.0, ks_bond = 0.0;
-    if (touch) {
-      const double Kn = series(balls.kn[a], balls.kn[b]), Ks = series(balls.ks[a], balls.ks[b]);
-      kt += std::max(Kn, Ks);
-      ks_lin = Ks;
-    }
-    if (bonded) {
-      const ParallelBond& pb = bonds[p.bond];
-      kt += std::max(pb.kn, pb.ks) * pb.area();
-      ks_bond = pb.ks * pb.area();
-      kb_rot = std::max(pb.kn * pb.I(), pb.ks * pb.J());
-    }
+    const StepStiffness k = pair_stiffness(p, balls, laws, d);
     const double Un = balls.R[a] + balls.R[b] - d;
     const double la = balls.R[a] - 0.5 * Un, lb = balls.R[b] - 0.5 * Un;
-    ktr[a] += kt, ktr[b] += kt;
-    krot[a] += (ks_lin + ks_bond) * la * la + kb_rot;
-    krot[b] += (ks_lin + ks_bond) * lb * lb + kb_rot;
+    ktr[a] += k.k, ktr[b] += k.k;
+    krot[a] += k.lever * la * la + k.rot;
+    krot[b] += k.lever * lb * lb + k.rot;
   }
   double crit = std::numeric_limits<double>::infinity();
   for (std::int64_t i = 0; i < n; ++i) {
@@ -135,7 +111,7 @@ double Simulation::estimate_critical_dt() {
     for (const Wall& w : walls) {
       double Un;
       Vec3 nw;
-      if (w.touch(balls.x[i], balls.R[i], Un, nw)) ktr[i] += wall_contact_stiffness(w, balls.kn[i]);
+      if (w.touch(balls.x[i], balls.R[i], Un, nw)) ktr[i] += wall_contact_stiffness(balls.kn[i], w.kn);
     }
     // A ball without contacts is limited by its own stiffness, as if it met an equal ball.
     const double kt = ktr[i] > 0.0 ? ktr[i] : 0.5 * balls.kn[i];
@@ -186,7 +162,7 @@ bool Simulation::join(Pair& p, bool bonded) {
   const double Ra = balls.R[a], Rb = balls.R[b];
   const Vec3 l = balls.x[b] - balls.x[a];
   const double d = l.norm();
-  const Vec3 xc = balls.x[a] + (Ra - 0.5 * (Ra + Rb - d)) * (d > 0.0 ? Vec3(l / d) : Vec3::UnitZ());
+  const Vec3 xc = contact_point(balls.x[a], Ra, Ra + Rb - d, d > 0.0 ? Vec3(l / d) : Vec3::UnitZ());
   for (std::size_t k = 0; k < joints.size(); ++k) {
     const SmoothJoint& j = joints[k];
     if (!j.plane.crossed_by(balls.x[a], balls.x[b], xc)) continue;
@@ -293,7 +269,7 @@ void Simulation::force_loop() {
     pair_krot_b_.assign(np, 0.0);
   }
   const bool want_dt = need_dt_;
-  const double beta = bond.moment_factor;
+  const PairLaws laws{bonds, joint_contacts, joints, bond.moment_factor};
   std::int64_t touching = 0, intact = 0;
   std::int64_t bad_pair = -1;  // a pair whose overlap exceeds the smaller radius
   std::vector<std::pair<std::int64_t, Crack>> broken;
@@ -324,118 +300,36 @@ void Simulation::force_loop() {
      };
      for (std::int64_t q = blk * kPairBlock; q < std::min(np, (blk + 1) * kPairBlock); ++q) {
       Pair& p = pairs[q];
-      const Index a = p.a, b = p.b;
-      const Vec3& xa = balls.x[a];
-      const Vec3& xb = balls.x[b];
-      const double Ra = balls.R[a], Rb = balls.R[b];
-      const double sumR = Ra + Rb;
-      if (p.joint >= 0) {  // smooth-joint contact, in place of the linear contact and bond (physics.md 9)
-        JointContact& jc = joint_contacts[p.joint];
-        const Vec3 l = xb - xa;
-        const double d = l.norm();
-        const Vec3 xc = xa + (Ra - 0.5 * (sumR - d)) * (d > 0.0 ? Vec3(l / d) : Vec3::UnitZ());
-        Vec3 F = Vec3::Zero();
-        if (joint_in_range(d, Ra, Rb)) {
-          // Relative motion of the contact point, spins included: the force acts at x_c, so its
-          // moments do work on the spins, and the joint's springs must see that motion too.
-          const Vec3 dU = (balls.v[b] + balls.w[b].cross(xc - xb) - balls.v[a] - balls.w[a].cross(xc - xa)) * dt_last;
-          const SmoothJointStep r = jc.update(joints[jc.joint], dU);
-          if (r.broke)
-            mine.emplace_back(q, Crack{step, time, xc, jc.n, jc.R, a, b, r.mode, r.sigma, r.tau, r.Fn, r.Fs, 0.0, 0.0,
-                                       r.released});
-          const double Fn = jc.Fn();
-          F = Fn * jc.n + jc.Fs;
-          p.touching = Fn > 0.0;
-          touching += p.touching;
-          if (jc.Un > std::min(Ra, Rb)) bad_pair = std::max(bad_pair, q);
-          if (ledger) e_strain += jc.strain_energy(), e_slip += r.slip_work, e_lost += r.lost;
-          if (zone && p.touching) in_zone(a, b, xc, jc.n, r.slip_work, r.slip);
-          if (want_dt) {
-            const double k = std::max(jc.kn, jc.ks) * jc.area();
-            pair_ktr_[q] = k;
-            pair_krot_a_[q] = k * (xc - xa).squaredNorm();
-            pair_krot_b_[q] = k * (xc - xb).squaredNorm();
-          }
-        } else {
-          const double e = jc.restart(sumR - d);
-          if (ledger) e_lost += e;
-          p.touching = 0;
-        }
-        pair_force_[q] = F;
-        pair_moment_a_[q] = -(xc - xa).cross(F);  // physics.md 2.6 (lever arms); no joint moment
-        pair_moment_b_[q] = (xc - xb).cross(F);
-        continue;
-      }
-      ParallelBond* pb = (p.bond >= 0 && bonds[p.bond].intact) ? &bonds[p.bond] : nullptr;
-      if (!pb && (xb - xa).squaredNorm() > sumR * sumR) {  // fast path: apart and unbonded
-        if (ledger && p.touching) e_lost += 0.5 * p.Fs.squaredNorm() / series(balls.ks[a], balls.ks[b]);
-        p.touching = 0;
-        p.Fs.setZero();
+      const PairStep s = pair_step(p, balls, laws, dt_last, ledger);
+      if (ledger) e_lost += s.lost;
+      if (!s.acting) {
         pair_force_[q].setZero();
         pair_moment_a_[q].setZero();
         pair_moment_b_[q].setZero();
         continue;
       }
-      // Increments over the step that led to the present positions (velocities at t - dt/2).
-      const ContactKinematics k =
-          contact_kinematics(xa, xb, Ra, Rb, balls.v[a], balls.v[b], balls.w[a], balls.w[b], dt_last,
-                             (p.touching || pb) ? p.n_prev : Vec3::Zero());
-      Vec3 F = Vec3::Zero(), Mbar = Vec3::Zero();
-      double Ks = 0.0;
-      if (k.Un >= 0.0) {
-        const double Kn = series(balls.kn[a], balls.kn[b]);
-        Ks = series(balls.ks[a], balls.ks[b]);
-        const double mu = std::min(balls.mu[a], balls.mu[b]);
-        const LinearContactResult r = linear_contact(Kn, Ks, mu, k, p.n_prev, !p.touching, p.Fs);
-        F = r.Fn * k.n + p.Fs;
-        if (ledger) {
-          e_slip += r.slip_work;
-          e_strain += 0.5 * (r.Fn * r.Fn / Kn + (Ks > 0.0 ? p.Fs.squaredNorm() / Ks : 0.0));
-          if (zone) in_zone(a, b, k.xc, k.n, r.slip_work, r.slip);
-        }
-        p.touching = 1;
-        ++touching;
-        if (k.Un > std::min(Ra, Rb)) bad_pair = std::max(bad_pair, q);
-        if (want_dt) pair_ktr_[q] = std::max(Kn, Ks);
-      } else if (p.touching) {
-        if (ledger) e_lost += 0.5 * p.Fs.squaredNorm() / series(balls.ks[a], balls.ks[b]);
-        p.touching = 0;
-        p.Fs.setZero();
+      const Index a = p.a, b = p.b;
+      const double Ra = balls.R[a], Rb = balls.R[b];
+      touching += s.touching, intact += s.intact;
+      if (s.held > std::min(Ra, Rb)) bad_pair = std::max(bad_pair, q);
+      if (s.broke) {
+        Crack c = s.crack;
+        c.step = step, c.time = time, c.a = a, c.b = b;
+        mine.emplace_back(q, c);
       }
-      if (pb) {
-        pb->update(k, p.n_prev);
-        const double sigma = pb->tensile_stress(beta);
-        const double tau = pb->shear_stress(beta);
-        const bool tension = sigma >= pb->sigma_c;
-        if (tension || tau >= pb->tau_c) {
-          Crack c{step, time, k.xc, k.n, pb->R, a, b, tension ? CrackMode::Tension : CrackMode::Shear,
-                  sigma, tau, pb->Fn, pb->Fs.norm(), pb->Mt, pb->Mb.norm(), pb->strain_energy()};
-          mine.emplace_back(q, c);
-          pb->break_now();
-        } else {
-          F += pb->Fn * k.n + pb->Fs;
-          Mbar = pb->Mt * k.n + pb->Mb;
-          ++intact;
-          if (ledger) e_bond += pb->strain_energy();
-          if (want_dt) {
-            pair_ktr_[q] += std::max(pb->kn, pb->ks) * pb->area();
-            const double kb = std::max(pb->kn * pb->I(), pb->ks * pb->J());
-            const double kshear = Ks + pb->ks * pb->area();
-            const double la = Ra - 0.5 * k.Un, lb = Rb - 0.5 * k.Un;
-            pair_krot_a_[q] = kshear * la * la + kb;
-            pair_krot_b_[q] = kshear * lb * lb + kb;
-          }
-        }
+      if (ledger) {
+        e_strain += s.strain, e_bond += s.bond_strain, e_slip += s.slip_work;
+        if (zone && s.touching) in_zone(a, b, s.xc, s.n, s.slip_work, s.slip);
       }
-      if (want_dt && !pb && k.Un >= 0.0) {
-        const double la = Ra - 0.5 * k.Un, lb = Rb - 0.5 * k.Un;
-        pair_krot_a_[q] = Ks * la * la;
-        pair_krot_b_[q] = Ks * lb * lb;
+      if (want_dt) {  // physics.md 6: k, and k_lever (R - U_n/2)^2 + k_rot for the spins
+        const double la = Ra - 0.5 * s.Un, lb = Rb - 0.5 * s.Un;
+        pair_ktr_[q] = s.k.k;
+        pair_krot_a_[q] = s.k.lever * la * la + s.k.rot;
+        pair_krot_b_[q] = s.k.lever * lb * lb + s.k.rot;
       }
-      p.n_prev = k.n;
-      pair_force_[q] = F;
-      pair_moment_a_[q] = -(k.xc - xa).cross(F) - Mbar;  // physics.md 2.6 (corrects eq 3.6)
-      pair_moment_b_[q] = (k.xc - xb).cross(F) + Mbar;
+      pair_force_[q] = s.F;
+      pair_moment_a_[q] = -(s.xc - balls.x[a]).cross(s.F) - s.M;  // physics.md 2.6 (corrects eq 3.6)
+      pair_moment_b_[q] = (s.xc - balls.x[b]).cross(s.F) + s.M;
      }
      if (ledger) block_energy[blk] = {e_strain, e_bond, e_slip, e_lost, z_work, z_slip, z_roll, z_contacts, z_slipping};
     }
@@ -512,15 +406,14 @@ void Simulation::ball_loop() {
         double Un;
         Vec3 nrm;
         if (!walls[k].touch(balls.x[i], balls.R[i], Un, nrm)) continue;
-        const double K = wall_contact_stiffness(walls[k], balls.kn[i]);
-        const double fn = K * Un;
-        F += fn * nrm;
-        wp[k].force -= fn * nrm;
-        wp[k].normal += fn;
-        wp[k].k += K;
+        const WallContactStep c = wall_contact(balls.kn[i], walls[k].kn, Un, nrm);
+        F += c.F;
+        wp[k].force -= c.F;
+        wp[k].normal += c.Fn;
+        wp[k].k += c.K;
         ++wp[k].count;
-        if (want_dt) ktr += K;
-        if (ledger) e_wall += 0.5 * fn * fn / K;
+        if (want_dt) ktr += c.K;
+        if (ledger) e_wall += c.strain;
       }
       // Work done by a driven ball over the last step, mean of its forces at both ends.
       if (ledger && balls.fixed[i]) e_fixed -= 0.5 * (F + balls.f[i] - balls.mass[i] * gravity).dot(balls.v[i]) * dt_last;

@@ -158,3 +158,57 @@ TEST_CASE("undamped bonded cluster conserves energy over 100,000 steps at the au
   CHECK(drift < 1e-4);
   CHECK(swing < 0.3);  // leapfrog's O((omega dt)^2) oscillation of the measured energy
 }
+
+TEST_CASE("each law's time-step stiffness, by hand: linear contact, parallel bond, smooth joint, wall", "[timestep]") {
+  // Ball 1 is free between fixed balls 0 and 2 (overlap u with each): its critical step is
+  // min(sqrt(m / sum k), sqrt(I / sum (k_lever (R - U_n/2)^2 + k_rot))) over the laws of its two pairs
+  // (physics.md 6). The estimate from the balls as they stand and the force loop's must both give it.
+  const double u = 1e-6;
+  enum class Laws { Contacts, Bonded, Joint, Wall };
+  for (Laws laws : {Laws::Contacts, Laws::Bonded, Laws::Joint, Laws::Wall}) {
+    Simulation s;
+    thesis_material(s);
+    s.bond.sigma_c_mean = s.bond.tau_c_mean = 1e15;
+    add_ball(s, Vec3(0, 0, 0), R, true);
+    add_ball(s, Vec3(2 * R - u, 0, 0), R);
+    add_ball(s, Vec3(4 * R - 2 * u, 0, 0), R, true);
+    if (laws == Laws::Wall) {
+      Wall w;
+      w.point = Vec3(0, 0, -R + u), w.normal = Vec3::UnitZ(), w.kn = 2.0 * s.balls.kn[1];
+      s.walls.push_back(w);
+    }
+    s.prepare();
+    if (laws == Laws::Bonded) REQUIRE(s.install_bonds(1e-2) == 2);
+    if (laws == Laws::Joint) {
+      SmoothJoint j;
+      j.plane.point = Vec3(3 * R, 0, 0), j.plane.normal = Vec3::UnitX(), j.mu = 0.5;
+      s.joints.push_back(j);
+      REQUIRE(s.install_joints() == 1);
+    }
+    const double kn = s.balls.kn[1], ks = s.balls.ks[1], la = R - 0.5 * u;
+    const double Kn = 0.5 * kn, Ks = 0.5 * ks;  // two equal balls in series
+    double k = 0.0, krot = 0.0;
+    for (int pair = 0; pair < 2; ++pair) {
+      if (laws == Laws::Joint && pair == 1) {  // the pair across x = 3R: its joint contact alone
+        const JointContact& jc = s.joint_contacts[0];
+        const double kj = std::max(jc.kn, jc.ks) * M_PI * jc.R * jc.R;
+        k += kj, krot += kj * la * la;
+        continue;
+      }
+      k += std::max(Kn, Ks), krot += Ks * la * la;
+      if (laws == Laws::Bonded) {
+        const ParallelBond& b = s.bonds[pair];
+        const double A = M_PI * b.R * b.R, I = 0.25 * M_PI * std::pow(b.R, 4), J = 2.0 * I;
+        k += std::max(b.kn, b.ks) * A;
+        krot += b.ks * A * la * la + std::max(b.kn * I, b.ks * J);
+      }
+    }
+    if (laws == Laws::Wall) k += kn * s.walls[0].kn / (kn + s.walls[0].kn);
+    const double expected = std::min(std::sqrt(s.balls.mass[1] / k), std::sqrt(s.balls.inertia[1] / krot));
+    CHECK(s.estimate_critical_dt() == Approx(expected).epsilon(1e-12));
+    s.prepare();
+    s.cycle();  // step 0: the force loop measures the stiffness too, for the next cycle's estimate
+    s.cycle();
+    CHECK(s.dt_critical == Approx(expected).epsilon(1e-9));  // the balls moved by one step's motion
+  }
+}
