@@ -4,6 +4,7 @@
 #   make test      build everything and run the fast tier: Catch2 cases not tagged [slow], pytest -m "not slow"
 #   make test-all  build everything and run the whole suite, slow cases included (tests/README.md)
 #   make docs    docs/scenes.md's key table, written from the validator (`bpm schema`)
+#   make speed-vs-error  docs/speed-vs-error.md, from the committed tables of the speed-against-error studies
 #   make reliability  the fault cases of docs/reliability.md, run, and that table written
 #   make test-sanitize  the fast tier against an ASan + UBSan build in build-sanitize/ (tests/README.md)
 #   make test-sanitize-solver  its part CI runs: the Catch2 fast tier but [heavy], and the sanitized
@@ -98,6 +99,12 @@ test-all: build
 .PHONY: docs
 docs: solver
 	$(PY) docs/scene_table.py $(BPM)
+
+# Speed against error in one place (docs/speed-vs-error.md and its figure), from the tables of the time-step,
+# resolution and loading-rate studies as committed.
+.PHONY: speed-vs-error
+speed-vs-error: | deps
+	$(PY) docs/speed_vs_error.py
 
 # The reliability table (docs/reliability.md): every fault case of the reliability probe, the test that
 # covers it and its outcome, run now (about 11 s).

@@ -5,6 +5,7 @@ its first table states, and docs/output.md holds the dataset table as `bpm layou
 import importlib.util
 import re
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -139,3 +140,10 @@ def test_schema_refuses_an_invalid_scene(bpm, tmp_path):
     r = subprocess.run([str(bpm), "schema", str(scene)], capture_output=True, text=True)
     assert r.returncode == 2 and r.stdout == ""
     assert "balls.packing.rmin = -1 is out of range" in r.stderr
+
+
+def test_speed_against_error_is_written_from_the_studies_tables():
+    """docs/speed-vs-error.md is what docs/speed_vs_error.py writes from the committed study tables today."""
+    out = subprocess.run([sys.executable, str(ROOT / "docs" / "speed_vs_error.py"), "--check"], capture_output=True,
+                         text=True)
+    assert out.returncode == 0, "docs/speed-vs-error.md is stale: run `make speed-vs-error`"
