@@ -28,7 +28,7 @@ STUDIES = {
     "rate_ch4_full": ("figures/ch4/full/quasi_static.csv", "make ch4 SIZE=full"),
     "rate_ch5": ("figures/ch5/full/table_5_rate.csv", "make ch5-rate SIZE=full"),
 }
-SMALL_BALLS, FULL_BALLS = "2000", "10578"  # the chapter-4 samples of SIZE=small and full (resolution.csv's rows)
+SMALL_BALLS, FULL_BALLS = 2000, 10578  # the chapter-4 samples of SIZE=small and full (resolution.csv's rows)
 QUANTITIES = [("ucs", "UCS or peak strength"), ("E", "Young's modulus E"), ("residual", "ledger residual / boundary work")]
 
 
@@ -49,9 +49,10 @@ def points():
         out.append(("time step", f"safety {f:g}", "ch4 small uniaxial", float(r["run time [s]"]),
                     {"ucs": abs(float(r["UCS vs f=0.1"])), "E": abs(float(r["E vs f=0.1"])),
                      "residual": abs(float(r["residual / boundary work"]))}))
-    res = read("resolution")
+    res = sorted(read("resolution"), key=lambda r: float(r["balls (mean)"]))
     for r in res[:-1]:
-        out.append(("particle count", f"{r['balls (mean)']} balls", "ch4 uniaxial, 3 seeds", float(r["run time [s]"]),
+        out.append(("particle count", f"{r['balls (mean)']} balls", "ch4 uniaxial, 3 seeds (genesis + test)",
+                    float(r["run time [s]"]),
                     {"ucs": abs(float(r["UCS vs largest"])), "E": abs(float(r["E vs largest"])), "residual": None}))
     for key, size in (("rate_ch4_small", "small"), ("rate_ch4_full", "full")):
         q = {r["quantity"]: r for r in read(key)}
@@ -68,8 +69,11 @@ def points():
     # the seed-to-seed sd of each sample size: the column after each quantity (the header repeats "sd")
     with open(ROOT / STUDIES["resolution"][0], newline="") as f:
         head, *rows = list(csv.reader(f))
-    spread = {row[head.index("balls (mean)")]: {q: float(row[head.index(c) + 1]) / float(row[head.index(c)])
-                                               for q, c in (("ucs", "UCS [MPa]"), ("E", "E [GPa]"))} for row in rows}
+    by_size = {round(float(row[head.index("balls (mean)")])): {q: float(row[head.index(c) + 1]) / float(row[head.index(c)])
+                                                             for q, c in (("ucs", "UCS [MPa]"), ("E", "E [GPa]"))}
+               for row in rows}
+    spread = {balls: by_size[min(by_size, key=lambda k: abs(k - balls))] for balls in (SMALL_BALLS, FULL_BALLS)}
+    spread.update({f"at {k}": v for k, v in by_size.items()})
     return out, spread
 
 
@@ -115,10 +119,12 @@ def page(pts, spread):
     lines = ["# Speed against error", "",
              "Written by `make speed-vs-error` (`docs/speed_vs_error.py`) from the tables the studies committed; "
              "do not edit by hand.", "",
-             "Each faster setting is run beside a more accurate one, and its error is the relative difference from "
-             "its study's most accurate run: the finest time step (safety factor 0.1), the largest sample, or the "
-             "slowest loading rate. Each study has its own sample and reference, so a point says what one setting "
-             "costs in that study. The dotted lines, the standard deviation over three packings "
+             "Each faster setting is run beside a more accurate one, and its error in UCS and E is the relative "
+             "difference from its study's most accurate run: the finest time step (safety factor 0.1), the largest "
+             "sample, or the slowest loading rate; the residual is each run's own closure of the energy ledger. Each "
+             "study has its own sample and reference, so a point says what one setting costs in that study. Wall "
+             "times are those of the test, and for the particle count of its genesis as well. The grey lines, the "
+             "standard deviation over three packings "
              f"(`{STUDIES['resolution'][0]}`), are the differences a single run cannot resolve: UCS "
              f"{100 * small['ucs']:.2g} % and E {100 * small['E']:.2g} % at {SMALL_BALLS} balls (SIZE=small), UCS "
              f"{100 * full['ucs']:.2g} % and E {100 * full['E']:.2g} % at {FULL_BALLS} (SIZE=full).", "",
@@ -137,20 +143,22 @@ def page(pts, spread):
                  "step perturbs the failure of one packing as a change of packing does, only less. "
                  if worst[4]["ucs"] < small["ucs"] else
                  f"beyond the {100 * small['ucs']:.2g} % seed spread of its {SMALL_BALLS}-ball sample. ")
-              + "E moves by at "
-              f"most {100 * max(p[4]['E'] for p in ts.values()):.2g} %, and the ledger's residual grows with the step "
-              f"but stays under {100 * max(p[4]['residual'] for p in ts.values()):.2g} % of the boundary work. "
+              + f"E moves by at most {100 * max(p[4]['E'] for p in ts.values()):.3g} %, and the ledger's residual "
+              f"goes from {100 * min(p[4]['residual'] for p in ts.values()):.3g} % of the boundary work to at most "
+              f"{100 * max(p[4]['residual'] for p in ts.values()):.3g} %. "
               f"At {fastest[1]} the run takes {fastest[3]:.3g} s against {default[3]:.3g} s at the default safety 0.8 "
               f"({default[3] / fastest[3]:.2f} times faster)."]
     pc = [p for p in pts if p[0] == "particle count"]
-    lines.append("- **Particle count.** The setting that saves the most and costs the most: " + "; ".join(
+    lines.append("- **Particle count.** " + "; ".join(
         f"{p[1]} {100 * p[4]['ucs']:.3g} % in UCS and {100 * p[4]['E']:.3g} % in E in {p[3]:.4g} s" for p in pc)
         + f", against the {FULL_BALLS}-ball sample's {float(read('resolution')[-1]['run time [s]']):.4g} s (genesis "
         "and test). "
-        + ("Every one is negative, far beyond the seed spread: fewer balls across the sample make a weaker, "
-           "softer material, not a noisier one." if all(float(r[c]) < 0 for r in read("resolution")[:-1]
-                                                         for c in ("UCS vs largest", "E vs largest"))
-           else "Their signs differ: see the table's source."))
+        + ("Every one is negative and more than twice its size's seed spread: fewer balls across the sample "
+           "make a weaker, softer material, not a noisier one."
+           if all(float(r[c]) < 0 and abs(float(r[c])) > 2 * spread[f"at {round(float(r['balls (mean)']))}"][q]
+                  for r in sorted(read("resolution"), key=lambda r: float(r["balls (mean)"]))[:-1]
+                  for q, c in (("ucs", "UCS vs largest"), ("E", "E vs largest")))
+           else "Not all of them are negative and beyond twice the seed spread: see the table."))
     lr = [p for p in pts if p[0] == "loading rate"]
     lines.append("- **Loading rate.** " + "; ".join(f"{p[2]}, {p[1]}: {100 * p[4]['ucs']:.2g} % in strength"
                                                    + (f", {100 * p[4]['E']:.2g} % in E" if p[4]['E'] is not None else "")

@@ -78,7 +78,7 @@ def write(size, rundir, figdir):
                      float(np.mean([m[(v, s)]["cracks"] for s in SEEDS])), t0_thesis, rel(mean, t0_thesis), t0_lab,
                      rel(mean, t0_lab)])
     write_table(figdir, "table_4_brazilian_study",
-                ["variant", "change", "balls", "D [mm]", "rate factor", "platens", "ends at [of peak]"] + [f"T0 seed {s} [MPa]" for s in SEEDS]
+                ["variant", "change", "balls", "D [mm]", "rate factor", "platens", "post-peak stop [of peak]"] + [f"T0 seed {s} [MPa]" for s in SEEDS]
                 + ["mean [MPa]", "sd", "vs base [MPa]", "vs base / s.e.", "cracks at the centre [%]",
                    f"cracks within {PLATEN_ZONE:g} R of the platens [%]", "cracks", "thesis [MPa]", "rel. diff",
                    "laboratory [MPa]", "rel. diff"], rows,
@@ -88,8 +88,9 @@ def write(size, rundir, figdir):
                  f"{scenes.JAW_RADIUS:g} R (ISRM 1978). Disc size: radius and thickness scaled, ball radii kept. "
                  "vs base / s.e.: the difference of the means over its standard error from the packings' spread. "
                  f"At the centre: within {STRIP:g} D of the loaded diameter and {CENTRE:g} R of the disc's centre, "
-                 "which a splitting fracture crosses. Ends at: the load, as a fraction of its peak, that ends the test "
-                 "(the strength is the same test's whatever the fraction). "
+                 "which a splitting fracture crosses. Post-peak stop: the fraction of its peak the load falls to "
+                 "before the test ends (planes also end at 2 % diametral strain); run on past 0.7, a test keeps "
+                 "the base's T0 unless its load climbs past the first peak. "
                  "Thesis: its eq 2.24 value over the formula's factor 3 (physics.md 11.3)."])
     fig_strength(rows, figdir)
     fig_cracks(m, figdir)

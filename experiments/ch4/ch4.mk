@@ -73,7 +73,7 @@ CH4_POROSITY_STUDY := $(foreach v,chapter thesis_target angle_30 uniform fill ra
 $(eval $(call study,ch4-porosity-study,$(CH4_FIGDIR)/README.md,$(foreach t,$(CH4_POROSITY_STUDY),$(CH4_RUNDIR)/$(t).done)))
 
 # What moves the Brazilian strength (issue 22 part 2; not part of ch4): the chapter's test on three packings
-# in the variants of scenes.BRAZILIAN_STUDY (loading rate, ISRM jaws, disc size), each test after its seed's
+# in the variants of scenes.BRAZILIAN_STUDY (loading rate, ISRM jaws, disc size, how far past the peak), each test after its seed's
 # disc geneses; table_4_brazilian_study and fig_4_brazilian_study join the README.
 CH4_BRAZIL_SEEDS := 10000 10001 10002
 CH4_BRAZIL_SCALES := 1 0.5 0.7 1.4

@@ -62,7 +62,7 @@ def porosity_study_run(variant):
 # three packings (each with its own bond strengths), each variant changing one thing: the loading rate (as a
 # factor of the chapter's), the platens (planes, or the ISRM jaws), the disc's size in balls (radius and
 # thickness scaled together, the ball radii kept), or how far past the peak the test runs (whether a split
-# forms later: the strength is the same test's).
+# forms later: its T0 is the base's unless the load climbs past the first peak after the base has stopped).
 class BrazilianVariant(typing.NamedTuple):
     what: str
     scale: float = 1.0        # disc radius and thickness over the chapter's

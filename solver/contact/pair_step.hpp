@@ -25,7 +25,7 @@ struct StepStiffness {
 
 /// One pair over one step, the sum of the laws acting on it.
 struct PairStep {
-  bool acting = false;     ///< false: the balls are apart and nothing acts (the rest is zero)
+  bool acting = false;     ///< false: nothing acts (only `lost` and `Un` may be set)
   bool touching = false;   ///< a contact carries load (counted in n_contacts)
   bool intact = false;     ///< a parallel bond is intact after the step (counted in n_bonds_intact)
   Vec3 F = Vec3::Zero();   ///< force on B [N]

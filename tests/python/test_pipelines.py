@@ -82,7 +82,7 @@ def test_the_loading_rate_runs_differ_from_s7_only_in_the_platen_speed():
 
 def test_the_brazilian_run_on_past_the_peak_differs_from_the_base_only_in_its_stop():
     """`make ch4-brazilian-study`: post_peak_0.3 is each packing's base test with its post-peak rule at 30 % of the
-    peak instead of 70 %, so its strength is the base's and only its crack pattern can differ."""
+    peak instead of 70 %: the same test run on, whose cracks show whether a split forms later."""
     study = ch4.brazilian_study("small", ch4.TABLE_4_3)
     for seed in ch4.BRAZILIAN_SEEDS:
         base, on = (study[ch4.brazilian_test(v, seed)] for v in ("base", "post_peak_0.3"))
@@ -248,19 +248,22 @@ def test_chapter_4_studies_run_the_scenes_their_tables_read():
 
 @pytest.mark.parametrize("study", ["ch4-quasistatic", "ch4-porosity", "ch4-porosity-study", "ch4-brazilian-study",
                                    "ch4-moduli", "ch5-dynamic", "ch5-joint-readings", "ch5-rate"])
-def test_a_study_writes_its_chapters_figures_once_with_its_runs_among_their_inputs(study):
+def test_a_study_writes_its_chapters_figures_once_with_its_runs_among_their_inputs(study, tmp_path):
     chapter = study.split("-")[0]
-    plan = subprocess.run(["make", "-n", "-C", str(ROOT), study, "SIZE=small"], capture_output=True, text=True,
-                          env=MAKE_ENV, check=True).stdout
-    assert plan.count(f"-m experiments.{chapter}.figures") == 1
-    # the study's runs come before it, and the chapter's README alone (`make chN`) waits for none of them
-    alone = subprocess.run(["make", "-n", "-C", str(ROOT), chapter, "SIZE=small"], capture_output=True, text=True,
-                           env=MAKE_ENV, check=True).stdout
+    # empty run and figure folders, so that every run is due whatever this checkout has run
+    fresh = [f"{c}_{k}DIR={tmp_path / (c + k)}" for c in ("CH4", "CH5") for k in ("RUN", "FIG")]
+
+    def plan(goal):
+        return subprocess.run(["make", "-n", "-C", str(ROOT), goal, "SIZE=small", *fresh], capture_output=True,
+                              text=True, env=MAKE_ENV, check=True).stdout
+    study_plan, alone = plan(study), plan(chapter)
+    assert study_plan.count(f"-m experiments.{chapter}.figures") == 1
 
     def runs(text):
         return {line.split()[-1] for line in text.splitlines() if "-m experiments.common.run" in line}
-    before = plan[:plan.index(f"-m experiments.{chapter}.figures")]
-    assert runs(before) == runs(plan) > runs(alone)
+    # the study's runs come before the figures, and the chapter's README alone (`make chN`) waits for none of them
+    before = study_plan[:study_plan.index(f"-m experiments.{chapter}.figures")]
+    assert runs(before) == runs(study_plan) > runs(alone)
 
 
 def test_chapter_5_studies_run_the_scenes_their_tables_read():
