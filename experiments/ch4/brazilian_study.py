@@ -3,7 +3,8 @@ three packings in the variants of scenes.BRAZILIAN_STUDY (`make ch4-brazilian-st
 
 `write` (called by experiments/ch4/figures.py once the runs are done) writes FIGDIR/table_4_brazilian_study.
 {csv,md}, FIGDIR/fig_4_brazilian_study.png (strength of each variant and packing) and
-FIGDIR/fig_4_brazilian_cracks.png (the cracks of the first packing's test in each variant); `line` is the
+FIGDIR/fig_4_brazilian_cracks.png (the cracks of the first packing's test in each variant) and
+FIGDIR/fig_4_brazilian_load.png (that test's stress against diametral strain); `line` is the
 README's sentence on them. The failure pattern is measured by where the cracks lie: the share at the
 centre, within 0.1 D of the loaded diameter and 0.5 R of the disc's centre (which a splitting fracture
 crosses), and the share within 0.2 R of the platens (crushing under them).
@@ -41,15 +42,17 @@ def measure(rundir, size, variant, seed):
     g = scenes.SIZES[size]
     r, t = scale * g["disc_radius"], scale * g["disc_thickness"]
     path = pathlib.Path(rundir) / f"{scenes.brazilian_test(variant, seed)}.h5"
-    P, _, _ = lab.read_brazilian(path)
+    P, time, load = lab.read_brazilian(path)
     with h5py.File(path, "r") as f:
         p = f["cracks/position"][:] if "cracks/position" in f else np.zeros((0, 3))
     balls = int(runs.genesis_attributes(pathlib.Path(rundir) / f"{scenes.brazilian_disc(scale, seed)}.h5")["balls"])
     n = len(p)
     split = float(np.mean((np.abs(p[:, 1]) < STRIP * 2 * r) & (np.abs(p[:, 0]) < CENTRE * r))) if n else np.nan
     platen = float(np.mean(np.abs(p[:, 0]) > (1 - PLATEN_ZONE) * r)) if n else np.nan
+    # the stress 2P/(pi D t) against the diametral strain the two platens' speed gives (ramp neglected)
+    strain = VARIANTS[variant].rate * 0.5 * scenes.STRAIN_RATE * time
     return dict(T0=mohr.brazilian_tensile_strength(P, 2 * r, t) / 1e6, cracks=n, split=split, platen=platen,
-                balls=balls, positions=p, r=r)
+                balls=balls, positions=p, r=r, strain=strain, stress=mohr.brazilian_tensile_strength(load, 2 * r, t) / 1e6)
 
 
 def run_names():
@@ -94,6 +97,7 @@ def write(size, rundir, figdir):
                  "Thesis: its eq 2.24 value over the formula's factor 3 (physics.md 11.3)."])
     fig_strength(rows, figdir)
     fig_cracks(m, figdir)
+    fig_load(m, figdir)
     return rows
 
 
@@ -115,6 +119,26 @@ def fig_strength(rows, figdir):
     ax.legend(fontsize=8, loc="lower right")
     ax.set_title("Brazilian strength, one change at a time", fontsize=10)
     fig.savefig(figdir / "fig_4_brazilian_study.png", dpi=150)
+    plt.close(fig)
+
+
+def fig_load(m, figdir):
+    """The first packing's stress 2P/(pi D t) against diametral strain in each variant."""
+    fig, ax = plt.subplots(figsize=(7.5, 4.4), constrained_layout=True)
+    colours = plots.PALETTE
+    # the variant that runs the base test on is the base's colour, dashed where it goes on
+    colour = {"base": "black", "rate_0.5": "sky", "rate_0.25": "blue", "jaws": "vermillion", "disc_0.5": "orange",
+              "disc_0.7": "purple", "disc_1.4": "green", "post_peak_0.3": "black"}
+    for v in VARIANTS:
+        d = m[(v, SEEDS[0])]
+        ax.plot(100 * d["strain"], d["stress"], color=colours[colour.get(v, "sky")], lw=1.2, label=v,
+                ls=(0, (4, 2)) if v.startswith("post_peak") else "-", zorder=3 if v == "base" else 2)
+    ax.set_xlabel("diametral strain from the platens' speed [%]")
+    ax.set_ylabel(r"$2P/(\pi D t)$ [MPa]")
+    ax.set_xlim(left=0), ax.set_ylim(bottom=0)
+    ax.legend(fontsize=8, ncol=2, loc="lower right")
+    ax.set_title(f"Load of each Brazilian test (packing {SEEDS[0]}); its highest point is T0", fontsize=10)
+    fig.savefig(figdir / "fig_4_brazilian_load.png", dpi=150)
     plt.close(fig)
 
 
@@ -144,7 +168,7 @@ def line(rows):
     """The README's sentence: each variant's mean beside the base's, and what moves it beyond the seed spread."""
     if rows is None:
         return ("- What moves the Brazilian strength: `make ch4-brazilian-study` (not run at this size) writes "
-                "`table_4_brazilian_study`, `fig_4_brazilian_study` and `fig_4_brazilian_cracks`.")
+                "`table_4_brazilian_study`, `fig_4_brazilian_study`, `fig_4_brazilian_cracks` and `fig_4_brazilian_load`.")
     n = len(SEEDS)
     base = rows[0]
     moved = [r[0] for r in rows[1:] if abs(r[T + 3 + n]) > 2]
@@ -154,4 +178,16 @@ def line(rows):
                                               f"{r[T + 3 + n]:+.1f} s.e.)" for r in rows[1:])
             + ". Beyond two standard errors of the packings' spread: " + (", ".join(moved) if moved else "none")
             + ". Where the cracks lie (at the centre, which a split crosses / under the platens): "
-            + ", ".join(f"{r[0]} {r[T + 4 + n]:.0f} / {r[T + 5 + n]:.0f} %" for r in rows) + ".")
+            + ", ".join(f"{r[0]} {r[T + 4 + n]:.0f} / {r[T + 5 + n]:.0f} %" for r in rows) + "."
+            + "".join(run_on(r, base, n) for r in rows if VARIANTS[r[0]]._replace(what="", post_peak=0)
+                      == VARIANTS["base"]._replace(what="", post_peak=0) and r is not base))
+
+
+def run_on(row, base, n):
+    """The README's sentence on a variant that only runs the base test further past its peak."""
+    rise = [t / b - 1.0 for t, b in zip(row[T:T + n], base[T:T + n])]
+    higher = [x for x in rise if x > 1e-3]
+    return (f" Run on to {row[6]:g} of the peak ({row[0]}), the load climbs past the first peak in {len(higher)} of "
+            f"{n} packings" + (f", by {100 * min(higher):.0f} to {100 * max(higher):.0f} %: there the base test's T0 "
+                               "is that of a first peak the disc outlasts." if higher else
+                               ": the base test's T0 is the disc's highest load."))

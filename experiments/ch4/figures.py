@@ -487,7 +487,7 @@ def main(size, rundir, figdir):
         inputs["table_4_2_insertion, fig_4_2_insertion"] = [h5(porosity_study_run(v)) for v in porosity_study.VARIANTS]
     brazil_runs = brazilian_study.run_names()
     if brazil:
-        inputs["table_4_brazilian_study, fig_4_brazilian_study, fig_4_brazilian_cracks"] = [h5(n) for n in brazil_runs]
+        inputs["table_4_brazilian_study, fig_4_brazilian_study, fig_4_brazilian_cracks, fig_4_brazilian_load"] = [h5(n) for n in brazil_runs]
     if t42:
         inputs["table_4_2, fig_4_2"] = [h5(n) for n in ("genesis", "genesis_reduced", "triaxial_10", "triaxial_10_reduced")]
     files = {n: h5(n) for n in ["genesis", "genesis_disc"] + [sweep_run(size, r) for r in RATIOS
