@@ -55,6 +55,40 @@ def measure(rundir, size, variant, seed):
                 balls=balls, positions=p, r=r, strain=strain, stress=mohr.brazilian_tensile_strength(load, 2 * r, t) / 1e6)
 
 
+def direct_tension(rundir, size):
+    """The direct tension test (scenes.direct_tension), if it has run: its peak stress T [MPa] (the grips' force
+    P = (dW/dt)/(2v) over the cross-section), the strain there [%] from the grips' separation, and its cracks."""
+    path = pathlib.Path(rundir) / f"{scenes.TENSION}.h5"
+    if not path.with_suffix(".done").exists():
+        return None
+    g = scenes.SIZES[size]
+    r, h, v = g["radius"], g["height"], 0.5 * scenes.STRAIN_RATE * g["height"]
+    with h5py.File(path, "r") as f:
+        hist = f["history"]
+        t, work = hist["time"][:], hist["energy/boundary_work"][:]
+        gap = hist["groups/top/mean_position"][:, 2] - hist["groups/bottom/mean_position"][:, 2]
+        cracks = len(f["cracks/time"]) if "cracks/time" in f else 0
+    stress = np.gradient(work, t) / (2.0 * v) / (np.pi * r * r)
+    k = int(np.argmax(stress))
+    return dict(T=stress[k] / 1e6, strain=100.0 * (gap[k] - gap[0]) / h, cracks=cracks, after=stress[-1] / 1e6)
+
+
+def tension_line(rows, tension):
+    """The README's sentence on the direct tension test beside the discs' T0."""
+    if tension is None:
+        return ("- Direct tension of the chapter's cylinder (`make ch4-brazilian-study` runs it): not run at this "
+                "size.")
+    n = len(SEEDS)
+    text = (f"- Direct tension of the chapter's cylinder (grips of 2 R_max at each end pulled apart at the chapter's "
+            f"rate, `{scenes.TENSION}`): T = {tension['T']:.1f} MPa at {tension['strain']:.3f} % strain, "
+            f"{tension['cracks']} cracks, {tension['after']:.1f} MPa left at the end")
+    if rows is not None:
+        text += ("; the discs' T0 over it: " + ", ".join(f"{r[0]} {r[T + n] / tension['T']:.2f}" for r in rows)
+                 + ". A disc splits when the tension at its centre, 2P/(pi D t), reaches this strength before the "
+                 "balls under its platens crush")
+    return text + "."
+
+
 def run_names():
     """The study's tests, variant by variant."""
     return [scenes.brazilian_test(v, s) for v in VARIANTS for s in SEEDS]

@@ -88,7 +88,11 @@ $(foreach t,$(CH4_BRAZIL_TESTS),$(CH4_RUNDIR)/$(t).toml): $(CH4_RUNDIR)/calibrat
 # the first packing's disc at scale 1 is the chapter's genesis_disc (the same scene but for its file names): copied
 $(CH4_RUNDIR)/genesis_brazil_1_10000.done: $(CH4_RUNDIR)/genesis_brazil_1_10000.toml $(CH4_RUNDIR)/genesis_disc.done
 	@$(PY) -m experiments.common.run --copy $(CH4_RUNDIR)/genesis_disc.toml --label "ch4 $(SIZE)" $(CH4_RUNDIR) genesis_brazil_1_10000
-$(eval $(call study,ch4-brazilian-study,$(CH4_FIGDIR)/README.md,$(foreach t,$(CH4_BRAZIL_DISCS) $(CH4_BRAZIL_TESTS),$(CH4_RUNDIR)/$(t).done)))
+# beside it, the direct tension test of the chapter's cylinder (scenes.direct_tension): the strength a disc's centre
+# would have to reach to split
+$(CH4_RUNDIR)/tension.done: $(CH4_RUNDIR)/genesis.done
+$(CH4_RUNDIR)/tension.toml: $(CH4_RUNDIR)/calibration.json
+$(eval $(call study,ch4-brazilian-study,$(CH4_FIGDIR)/README.md,$(foreach t,$(CH4_BRAZIL_DISCS) $(CH4_BRAZIL_TESTS) tension,$(CH4_RUNDIR)/$(t).done)))
 
 # Table 4.5 by every reading of eqs 2.21-2.22, with the radial strain of gauge balls as well as the
 # cylinder's (issue 22): the triaxial tests again with a gauge group (not part of ch4: the same runs

@@ -16,7 +16,7 @@ import numpy as np  # noqa: E402
 from bpm_analysis import lab, mohr, plots, runs  # noqa: E402
 from bpm_analysis.tables import rel, write_table  # noqa: E402
 
-from experiments.ch4 import brazilian_study, porosity_study  # noqa: E402
+from experiments.ch4 import brazilian_study, porosity_study, scenes  # noqa: E402
 from experiments.ch4.brazilian_study import thesis_brazilian  # noqa: E402
 from experiments.ch4.scenes import CONFINEMENTS_MPA, RATIOS, SIZES, STRAIN_RATE, TABLE_4_3, porosity_study_run, sweep_run  # noqa: E402
 from experiments.common import report  # noqa: E402
@@ -486,6 +486,9 @@ def main(size, rundir, figdir):
     if study:
         inputs["table_4_2_insertion, fig_4_2_insertion"] = [h5(porosity_study_run(v)) for v in porosity_study.VARIANTS]
     brazil_runs = brazilian_study.run_names()
+    tension = brazilian_study.direct_tension(rundir, size)
+    if tension:
+        inputs["direct tension"] = [h5(scenes.TENSION)]
     if brazil:
         inputs["table_4_brazilian_study, fig_4_brazilian_study, fig_4_brazilian_cracks, fig_4_brazilian_load"] = [h5(n) for n in brazil_runs]
     if t42:
@@ -501,11 +504,14 @@ def main(size, rundir, figdir):
         files.update({n: h5(n) for n in map(porosity_study_run, porosity_study.VARIANTS)})
     if brazil:
         files.update({n: h5(n) for n in brazil_runs})
+    if tension:
+        files[scenes.TENSION] = h5(scenes.TENSION)
     gen = runs.genesis_attributes(h5("genesis"))
     lines = [partial_note(size, t41),
              [calibration_line(cal), sample_line(gen, g), uniaxial_line(tests[0].res), quasi_static_line(qs),
               triaxial_line(t45), readings_line(t45r), mohr_line(mc), brazilian_line(T0, T224), table_4_1_line(t41)],
              [porosity_line(size, t42), porosity_study.line(study), brazilian_study.line(brazil),
+              brazilian_study.tension_line(brazil, tension),
               "- Also: `make ch4-timestep` (time-step safety against error) and `make ch4-resolution` (sample size "
               "against error) write their tables beside these; the time-step study predates the calibration (Table 4.3 "
               "as printed).", ""]]

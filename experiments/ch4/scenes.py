@@ -84,6 +84,25 @@ BRAZILIAN_STUDY = {
 }
 
 
+TENSION = "tension"        # the direct tension test beside the study (brazilian_study.tension_line)
+TENSION_STEPS = 60_000     # about 0.4 % strain at the chapter's rate: past the peak (0.22 % at full size)
+
+
+def direct_tension(name, sample, r, h, v, steps, params):
+    """Direct tension of the cylinder (issue 22, what the Brazilian discs could reach): the balls within 2 R_max of
+    each end are grips pulled apart along z at +-v; no wall touches the sample, so the energy ledger's boundary
+    work is the grips' alone and their force is P = (dW/dt) / (2 v)."""
+    scene = tested_sample(sample, steps, params)
+    grip = 2.0 * TABLE_4_3["rmax"]
+    scene["groups"] = [{"name": n, "shape": "box", "lo": [-2 * r, -2 * r, lo], "hi": [2 * r, 2 * r, hi], "fixed": True,
+                        "velocity": [0.0, 0.0, s * v]}
+                       for n, s, lo, hi in (("top", 1.0, 0.5 * h - grip, h), ("bottom", -1.0, -h, -0.5 * h + grip))]
+    scene["monitors"] = {"energy": True}
+    scene["output"] = {"file": f"{name}.h5", "history_interval": 50, "progress_seconds": 30,
+                       "history_groups": ["top", "bottom"]}
+    return scene
+
+
 def brazilian_disc(scale, seed):
     return f"genesis_brazil_{scale:g}_{seed}"
 
@@ -93,7 +112,8 @@ def brazilian_test(variant, seed):
 
 
 def brazilian_study(size, params):
-    """{name: scene} of the Brazilian study: each disc's genesis (brazilian_disc) and each test (brazilian_test)."""
+    """{name: scene} of the Brazilian study: each disc's genesis (brazilian_disc), each test (brazilian_test), and
+    the direct tension test of the chapter's cylinder (TENSION)."""
     g, m = SIZES[size], TABLE_4_3
     out = {}
     for seed in BRAZILIAN_SEEDS:
@@ -107,6 +127,8 @@ def brazilian_study(size, params):
                              var.rate * 0.5 * STRAIN_RATE * r, TEST_STEPS, CHECKPOINT, params, var.platens, var.post_peak)
             test["run"]["seed"] = seed  # the packing's own bond strengths
             out[name] = test
+    out[TENSION] = direct_tension(TENSION, "sample.h5", g["radius"], g["height"], 0.5 * STRAIN_RATE * g["height"],
+                                  TENSION_STEPS, params)
     return out
 
 

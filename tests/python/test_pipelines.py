@@ -240,7 +240,7 @@ def make_list(variable, size="small"):
 def test_chapter_4_studies_run_the_scenes_their_tables_read():
     # ch4.mk lists the studies' runs for Make; they must be the variants experiments/ch4/scenes.py builds
     assert make_list("CH4_POROSITY_STUDY") == [ch4.porosity_study_run(v) for v in ch4.POROSITY_STUDY]
-    brazil = make_list("CH4_BRAZIL_DISCS") + make_list("CH4_BRAZIL_TESTS")
+    brazil = make_list("CH4_BRAZIL_DISCS") + make_list("CH4_BRAZIL_TESTS") + [ch4.TENSION]
     assert sorted(brazil) == sorted(ch4.brazilian_study("small", ch4.TABLE_4_3)) and len(brazil) == len(set(brazil))
     assert make_list("CH4_BRAZIL_SEEDS") == [str(s) for s in ch4.BRAZILIAN_SEEDS]
     assert set(make_list("CH4_POROSITY_STUDY") + brazil) <= set(ch4.scenes("small", ROOT / "runs" / "ch4" / "small"))
@@ -300,3 +300,16 @@ def test_size_comparison_reads_each_number_with_its_thesis_value(tmp_path):
         rows = list(csv.reader(f))[1:]
     assert len(rows) == len(sizes.QUANTITIES) + 2 * len(sizes.B_ROWS)
     assert all(float(r[1]) == float(r[2]) and float(r[4]) == 0.0 for r in rows)
+
+
+def test_the_direct_tension_test_pulls_the_chapters_cylinder_apart_by_its_end_balls():
+    """`make ch4-brazilian-study`'s tension run: grips of 2 R_max at each end at +-v along z, no wall (so the
+    ledger's boundary work is the grips' and their force is dW/dt / 2v), the chapter's sample and rate."""
+    scene = ch4.brazilian_study("small", ch4.TABLE_4_3)[ch4.TENSION]
+    g = ch4.SIZES["small"]
+    assert "walls" not in scene and scene["monitors"]["energy"] and scene["balls"]["file"] == "sample.h5"
+    top, bottom = scene["groups"]
+    v = 0.5 * ch4.STRAIN_RATE * g["height"]
+    assert top["fixed"] and bottom["fixed"] and top["velocity"] == [0, 0, v] and bottom["velocity"] == [0, 0, -v]
+    assert top["lo"][2] == pytest.approx(0.5 * g["height"] - 2 * ch4.TABLE_4_3["rmax"]) and top["hi"][2] > 0.5 * g["height"]
+    assert bottom["hi"][2] == pytest.approx(-top["lo"][2]) and scene["output"]["history_groups"] == ["top", "bottom"]
