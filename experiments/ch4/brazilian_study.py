@@ -201,7 +201,7 @@ def fig_cracks(m, figdir):
 def line(rows):
     """The README's sentence: each variant's mean beside the base's, and what moves it beyond the seed spread."""
     if rows is None:
-        return ("- What moves the Brazilian strength: `make ch4-brazilian-study` (not run at this size) writes "
+        return ("- What moves the Brazilian strength: `make ch4-brazilian-study` (not every run done at this size) writes "
                 "`table_4_brazilian_study`, `fig_4_brazilian_study`, `fig_4_brazilian_cracks` and `fig_4_brazilian_load`.")
     n = len(SEEDS)
     base = rows[0]

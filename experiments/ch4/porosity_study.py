@@ -103,7 +103,7 @@ def write(size, rundir, figdir):
 def line(rows):
     """The README's line on the study (experiments/ch4/figures.py)."""
     if rows is None:
-        return ("- Why the insertion stops short of the thesis' porosity: `make ch4-porosity-study` (not run at this "
+        return ("- Why the insertion stops short of the thesis' porosity: `make ch4-porosity-study` (not every run done at this "
                 "size) writes `table_4_2_insertion` and `fig_4_2_insertion`.")
     r = {row[0]: row for row in rows}
     return ("- Porosity-reduction study (`table_4_2_insertion`, `fig_4_2_insertion`, `make ch4-porosity-study`): "
