@@ -83,9 +83,7 @@ def tension_line(rows, tension):
             f"rate, `{scenes.TENSION}`): T = {tension['T']:.1f} MPa at {tension['strain']:.3f} % strain, "
             f"{tension['cracks']} cracks, {tension['after']:.1f} MPa left at the end")
     if rows is not None:
-        text += ("; the discs' T0 over it: " + ", ".join(f"{r[0]} {r[T + n] / tension['T']:.2f}" for r in rows)
-                 + ". A disc splits when the tension at its centre, 2P/(pi D t), reaches this strength before the "
-                 "balls under its platens crush")
+        text += "; the discs' mean T0 over it: " + ", ".join(f"{r[0]} {r[T + n] / tension['T']:.2f}" for r in rows)
     return text + "."
 
 
@@ -221,7 +219,7 @@ def run_on(row, base, n):
     """The README's sentence on a variant that only runs the base test further past its peak."""
     rise = [t / b - 1.0 for t, b in zip(row[T:T + n], base[T:T + n])]
     higher = [x for x in rise if x > 1e-3]
-    return (f" Run on to {row[6]:g} of the peak ({row[0]}), the load climbs past the first peak in {len(higher)} of "
+    return (f" Run on to {row[T - 1]:g} of the peak ({row[0]}), the load climbs past the first peak in {len(higher)} of "
             f"{n} packings" + (f", by {100 * min(higher):.0f} to {100 * max(higher):.0f} %: there the base test's T0 "
                                "is that of a first peak the disc outlasts." if higher else
                                ": the base test's T0 is the disc's highest load."))
