@@ -17,7 +17,9 @@ set(BPM_MARCH "x86-64-v2" CACHE STRING "argument of -march for the solver (empty
 # test-sanitize builds so into build-sanitize/); any report ends the process with an error.
 option(BPM_SANITIZE "build with -fsanitize=address,undefined" OFF)
 if(BPM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  # -g1: the line tables the reports name files and lines from, without the full debug information
+  # (which made the sanitized build about 30 % slower to compile: solver/sim/simulation.cpp 135 s against 93 s)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -86,14 +86,25 @@ solver: deps
 # that other runs shared: 11 s spinning, 0.5 s sleeping).
 test test-all: export OMP_WAIT_POLICY := passive
 test: build
-	$(BUILD)/tests/bpm_tests "~[slow]"
-	$(PY) -m pytest -q -m "not slow" analysis tests/python
+	$(call tier,$(BUILD)/tests/bpm_tests,~[slow],$(PY) -m pytest -q -m "not slow" analysis tests/python)
 
 .PHONY: test-all
 test-all: build
-	$(BUILD)/tests/bpm_tests
-	$(PY) -m pytest -q analysis tests/python
-	$(PY) tests/reliability.py
+	$(call tier,$(BUILD)/tests/bpm_tests,,$(PY) -m pytest -q analysis tests/python && $(PY) tests/reliability.py)
+
+# $(call tier,BINARY,SPEC,PYTEST): a test tier, in three parts side by side (a sub-make with -j3 and -O): the
+# Catch2 cases of BINARY that SPEC selects, in two shards (tests/catch2_shard.sh), and the PYTEST command. Most
+# cases run on one thread, so on 2 cores the tier takes about half the time of its parts one after another;
+# -O prints each part whole as it ends, and the tier fails if any part fails.
+define tier
+@$(MAKE) --no-print-directory -j3 -O tier-catch2-0 tier-catch2-1 tier-pytest TIER_BINARY='$(1)' TIER_SPEC='$(2)' \
+  TIER_PYTEST='$(3)'
+endef
+.PHONY: tier-catch2-0 tier-catch2-1 tier-pytest
+tier-catch2-0 tier-catch2-1: tier-catch2-%:
+	tests/catch2_shard.sh $(TIER_BINARY) '$(TIER_SPEC)' 2 $*
+tier-pytest:
+	$(TIER_PYTEST)
 
 # docs/scenes.md's key table, from `bpm schema` over the examples and tests/scenes (docs/scene_table.py).
 .PHONY: docs
@@ -129,13 +140,11 @@ test-sanitize test-sanitize-solver: export UBSAN_OPTIONS := print_stacktrace=1
 test-sanitize: deps
 	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Release -DBPM_SANITIZE=ON >/dev/null
 	@cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target bpm bpm_tests
-	$(SANITIZE_BUILD)/tests/bpm_tests "~[slow]"
-	BUILD=$(SANITIZE_BUILD) $(PY) -m pytest -q -m "not slow" tests/python
+	$(call tier,$(SANITIZE_BUILD)/tests/bpm_tests,~[slow],BUILD=$(SANITIZE_BUILD) $(PY) -m pytest -q -m "not slow" tests/python)
 test-sanitize-solver: deps
 	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Release -DBPM_SANITIZE=ON >/dev/null
 	@cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target bpm bpm_tests
-	$(SANITIZE_BUILD)/tests/bpm_tests "~[slow]~[heavy]"
-	BUILD=$(SANITIZE_BUILD) $(PY) -m pytest -q $(SANITIZE_SOLVER_TESTS)
+	$(call tier,$(SANITIZE_BUILD)/tests/bpm_tests,~[slow]~[heavy],BUILD=$(SANITIZE_BUILD) $(PY) -m pytest -q $(SANITIZE_SOLVER_TESTS))
 
 # About 10,000 and 40,000 balls (scale 1 is the thesis cylinder, r 5 mm x h 20 mm), 1 and 2
 # threads, energy ledger off and on; packed samples are cached in bench/out, results appended

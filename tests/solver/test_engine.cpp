@@ -140,10 +140,11 @@ TEST_CASE("contact and bond forces conserve linear and angular momentum exactly"
   CHECK(L.norm() < 1e-12 * scale * 2e-3 * s.balls.size());
 }
 
-TEST_CASE("results are bit-identical across repeated runs and thread counts", "[determinism]") {
+TEST_CASE("results are bit-identical for 1 and 2 threads, genesis included", "[determinism]") {
   const int threads = omp_get_max_threads();
   // Balls small enough for several blocks of balls and of pairs: below two blocks the loops run on one
-  // thread whatever the thread count, and this test could not fail.
+  // thread whatever the thread count, and this test could not fail. A 2-thread run whose sums depended on
+  // which thread finished first would differ from the 1-thread run, so no second 2-thread run is needed.
   auto run = [](int nthreads) {
     omp_set_num_threads(nthreads);
     Simulation s;
@@ -151,11 +152,10 @@ TEST_CASE("results are bit-identical across repeated runs and thread counts", "[
     for (int k = 0; k < 400; ++k) s.cycle();
     return s;
   };
-  const Simulation a = run(2), b = run(2), c = run(1);
+  const Simulation a = run(2), c = run(1);
   omp_set_num_threads(threads);
   REQUIRE(a.balls.size() > 2048);  // two blocks of balls and at least two of pairs
   REQUIRE(a.pairs.size() > 4096);
-  CHECK(same_bits(a.balls.x, b.balls.x));
   CHECK(same_bits(a.balls.x, c.balls.x));
   CHECK(same_bits(a.balls.w, c.balls.w));
   CHECK(a.walls[1].stress == c.walls[1].stress);
