@@ -61,8 +61,10 @@ def direct_tension(rundir, size):
     path = pathlib.Path(rundir) / f"{scenes.TENSION}.h5"
     if not path.with_suffix(".done").exists():
         return None
+    scene = runs.run_info(path).scene  # the grips' speed and the cylinder as the run had them
+    v = next(gr["velocity"][2] for gr in scene["groups"] if gr["name"] == "top")
     g = scenes.SIZES[size]
-    r, h, v = g["radius"], g["height"], 0.5 * scenes.STRAIN_RATE * g["height"]
+    r, h = g["radius"], g["height"]
     with h5py.File(path, "r") as f:
         hist = f["history"]
         t, work = hist["time"][:], hist["energy/boundary_work"][:]
