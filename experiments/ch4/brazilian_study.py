@@ -136,7 +136,7 @@ def write(size, rundir, figdir):
 
 
 def fig_strength(rows, figdir):
-    fig, ax = plt.subplots(figsize=(7.5, 4.2), constrained_layout=True)
+    fig, ax = plt.subplots(figsize=(7.5, 4.6), constrained_layout=True)
     y = np.arange(len(rows))
     n = len(SEEDS)
     for i, row in enumerate(rows):
@@ -150,7 +150,7 @@ def fig_strength(rows, figdir):
     ax.set_yticks(y, [f"{r[0]} ({r[2]} balls)" for r in rows])
     ax.invert_yaxis()
     ax.set_xlabel(r"tensile strength $T_0 = 2P/(\pi D t)$ [MPa]")
-    ax.legend(fontsize=8, loc="lower right")
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=4)  # below: points reach every edge
     ax.set_title("Brazilian strength, one change at a time", fontsize=10)
     fig.savefig(figdir / "fig_4_brazilian_study.png", dpi=150)
     plt.close(fig)
@@ -214,7 +214,24 @@ def line(rows):
             + ". Where the cracks lie (at the centre, which a split crosses / under the platens): "
             + ", ".join(f"{r[0]} {r[T + 4 + n]:.0f} / {r[T + 5 + n]:.0f} %" for r in rows) + "."
             + "".join(run_on(r, base, n) for r in rows if VARIANTS[r[0]]._replace(what="", post_peak=0)
-                      == VARIANTS["base"]._replace(what="", post_peak=0) and r is not base))
+                      == VARIANTS["base"]._replace(what="", post_peak=0) and r is not base)
+            + paired(rows))
+
+
+def paired(rows):
+    """The README's sentence on the variants loaded on the base test's own discs (same size, so the same packings):
+    the per-packing difference from the base, whose spread leaves out the packings' own."""
+    n, base = len(SEEDS), rows[0]
+    same = [r for r in rows[1:] if VARIANTS[r[0]].scale == VARIANTS["base"].scale]
+    if not same:
+        return ""
+    parts = []
+    for r in same:
+        d = np.array(r[T:T + n]) - np.array(base[T:T + n])
+        se = float(np.std(d, ddof=1) / np.sqrt(n))
+        parts.append(f"{r[0]} {d.mean():+.2f} ± {se:.2f} MPa ({', '.join(f'{x:+.1f}' for x in d)})")
+    return (" Packing by packing (the variants on the base's own discs; mean ± s.e. of the differences, then each): "
+            + "; ".join(parts) + ".")
 
 
 def run_on(row, base, n):
