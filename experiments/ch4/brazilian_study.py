@@ -225,13 +225,16 @@ def paired(rows):
     same = [r for r in rows[1:] if VARIANTS[r[0]].scale == VARIANTS["base"].scale]
     if not same:
         return ""
-    parts = []
+    parts, moved = [], []
     for r in same:
         d = np.array(r[T:T + n]) - np.array(base[T:T + n])
         se = float(np.std(d, ddof=1) / np.sqrt(n))
         parts.append(f"{r[0]} {d.mean():+.2f} ± {se:.2f} MPa ({', '.join(f'{x:+.1f}' for x in d)})")
+        if se > 0 and abs(d.mean()) > 2 * se:
+            moved.append(r[0])
     return (" Packing by packing (the variants on the base's own discs; mean ± s.e. of the differences, then each): "
-            + "; ".join(parts) + ".")
+            + "; ".join(parts) + ". Beyond two standard errors of the differences: "
+            + (", ".join(moved) if moved else "none") + ".")
 
 
 def run_on(row, base, n):
