@@ -4,8 +4,10 @@ file, log NAME.log, from Make (each chapter's NAME.done rule) and from Python (c
 A run is finished when its stamp NAME.done holds `digest` of its scene: the sha256 of the scene's data
 (the parsed TOML in one canonical JSON form, floats as repr), so a fresh clone's new time stamps or a
 rewritten text of the same data (comments, layout, key order) keep a finished run, and any changed value
-reruns it. NAME.lock keeps a second process from running the same scene at the same time; an
-interrupted run resumes from its checkpoint (the solver does that when given the same scene text).
+reruns it. A scene that is a finished run of the same folder but for its output file names is copied
+from that run instead of run again. NAME.lock keeps a second process from running the same scene at the
+same time; an interrupted run resumes from its checkpoint (the solver does that when given the same
+scene text).
 
 Usage: python -m experiments.common.run [--bpm CMD] [--label TEXT] RUNDIR NAME
        python -m experiments.common.run --copy SCENE RUNDIR NAME   (take a finished run of the same
@@ -89,8 +91,9 @@ def clear_former(path):
 
 
 def run(rundir, name, bpm=BPM, label="", env=None):
-    """Run RUNDIR/NAME.toml unless it is finished (then its stamp is touched, for Make); `bpm` is the
-    solver command with its launcher, if any. Returns whether the solver ran."""
+    """Run RUNDIR/NAME.toml unless it is finished (then its stamp is touched, for Make) or a finished run of
+    RUNDIR is the same scene (then that run is copied); `bpm` is the solver command with its launcher, if
+    any. Returns whether the solver ran."""
     rundir = pathlib.Path(rundir)
     path = rundir / f"{name}.toml"
     if stamped(path):
@@ -102,6 +105,12 @@ def run(rundir, name, bpm=BPM, label="", env=None):
         except BlockingIOError:
             raise RunError(f"{rundir}/{name} is already running (another process holds {name}.lock)") from None
         if stamped(path):  # finished while this one waited for the lock
+            return False
+        # A finished run of the same scene in this folder (the uniaxial test is the calibration's last one when
+        # that converged): taken, not run again.
+        if (same := finished_same_run(path.read_text(), [rundir])) is not None:
+            copy_finished(same, rundir, name)
+            print(f"{prefix(label)}{name} is {same.stem} (the same scene): copied", flush=True)
             return False
         clear_former(path)
         log = rundir / f"{name}.log"

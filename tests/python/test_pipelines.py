@@ -185,6 +185,23 @@ def test_a_finished_run_of_the_same_scene_is_copied_with_a_stamp(tmp_path):
         run.copy_finished(src / "a.toml", dst, "c")
 
 
+def test_run_copies_a_finished_run_of_the_same_scene_in_its_folder_instead_of_running_it(tmp_path):
+    """The chapter-4 uniaxial test is the calibration's last test when that converged: taken, not run twice."""
+    scene = '[run]\nseed = {1}\n\n[output]\nfile = "{0}.h5"\n'
+    (tmp_path / "calibration_5.toml").write_text(scene.format("calibration_5", 1))
+    write_output(tmp_path / "calibration_5.h5", "complete")
+    run.stamp(tmp_path / "calibration_5.toml")
+    (tmp_path / "uniaxial.toml").write_text(scene.format("uniaxial", 1))
+    no_solver = str(tmp_path / "no-such-solver")  # running it would raise
+    assert not run.run(tmp_path, "uniaxial", bpm=no_solver)
+    assert run.finished(tmp_path / "uniaxial.toml")
+    assert (tmp_path / "uniaxial.h5").read_bytes() == (tmp_path / "calibration_5.h5").read_bytes()
+    assert (tmp_path / "uniaxial.log").read_text().startswith("copied from")
+    (tmp_path / "triaxial.toml").write_text(scene.format("triaxial", 2))  # another scene: run
+    with pytest.raises(FileNotFoundError):
+        run.run(tmp_path, "triaxial", bpm=no_solver)
+
+
 def test_run_stamps_survive_new_time_stamps_and_a_second_make_is_refused(tmp_path):
     """The Makefile's run_scene recipe with a stand-in solver: a finished run is not redone when its
     scene gets a newer time stamp (a fresh clone) or a new text of the same data, is redone when its
