@@ -221,7 +221,10 @@ def test_run_stamps_survive_new_time_stamps_and_a_second_make_is_refused(tmp_pat
     try:
         scene.write_text("[run]\nseed = 1\n")
         first = subprocess.Popen(make, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=MAKE_ENV)
-        time.sleep(0.5)
+        # the second starts once the first runs its solver (2 s): a fixed delay lost the race on loaded cores
+        deadline = time.monotonic() + 60
+        while not calls.exists() and first.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.05)
         second = subprocess.run(make, capture_output=True, text=True, env=MAKE_ENV)
         assert first.wait() == 0
         assert second.returncode != 0 and "already running" in second.stdout + second.stderr
