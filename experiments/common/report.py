@@ -111,12 +111,14 @@ def wall_time_line(intro, files):
         if t is None:
             cells.append(f"{n} (not run)")
             continue
+        log = p.with_suffix(".log")
+        if log.exists() and log.read_text(errors="replace").startswith("copied from"):  # run.copy_finished
+            cells.append(f"{n} (copied, not run here)")  # its file holds the wall time of the run it copies
+            continue
         logged = not np.isfinite(t)
         t = logged_wall_seconds(p) if logged else t
         if t is None:
-            log = p.with_suffix(".log")
-            copied = log.exists() and log.read_text(errors="replace").startswith("copied from")
-            cells.append(f"{n} ({'copied, not run here' if copied else 'not recorded'})")
+            cells.append(f"{n} (not recorded)")
             continue
         cells.append(f"{n} {t:.0f}" + (" (log)" if logged else ""))
         told.append(t)

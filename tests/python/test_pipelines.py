@@ -20,7 +20,7 @@ from experiments.ch4 import resolution
 from experiments.ch4 import scenes as ch4
 from experiments.ch5 import scenes as ch5
 from experiments.ch5 import sizes
-from experiments.common import run
+from experiments.common import report, run
 from experiments.common.scene import override, text
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -197,6 +197,12 @@ def test_run_copies_a_finished_run_of_the_same_scene_in_its_folder_instead_of_ru
     assert run.finished(tmp_path / "uniaxial.toml")
     assert (tmp_path / "uniaxial.h5").read_bytes() == (tmp_path / "calibration_5.h5").read_bytes()
     assert (tmp_path / "uniaxial.log").read_text().startswith("copied from")
+    with h5py.File(tmp_path / "calibration_5.h5", "a") as f:  # the copy holds its source's wall time
+        f.create_group("provenance").attrs["wall_seconds"] = 75.0
+    shutil.copyfile(tmp_path / "calibration_5.h5", tmp_path / "uniaxial.h5")
+    line = report.wall_time_line("Wall time", {n: tmp_path / f"{n}.h5" for n in ("calibration_5", "uniaxial")})
+    assert line == ("Wall time: calibration_5 75, uniaxial (copied, not run here); total 1.2 min over the 1 runs that "
+                    "record it.")
     (tmp_path / "triaxial.toml").write_text(scene.format("triaxial", 2))  # another scene: run
     with pytest.raises(FileNotFoundError):
         run.run(tmp_path, "triaxial", bpm=no_solver)
