@@ -19,8 +19,8 @@ option(BPM_SANITIZE "build with -fsanitize=address,undefined" OFF)
 if(BPM_SANITIZE)
   # -g1: the line tables the reports name files and lines from, without the full debug information
   # (which made the sanitized build about 30 % slower to compile: solver/sim/simulation.cpp 135 s against 93 s).
-  # -O1 after the build type's -O3: the sanitizers' checks, not the optimiser, set the running time
-  # (docs/benchmarks.md), and -O1 compiles in about half the time.
+  # -O1 after the build type's -O3: the sanitizers' checks, not the optimiser, set the running time, and
+  # the build took 767 s instead of 913 s of one core (docs/benchmarks.md).
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g1 -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
