@@ -463,6 +463,7 @@ def main(size, rundir, figdir):
         fig_4_2(before, after, runs.genesis_attributes(h5("genesis")), runs.genesis_attributes(h5("genesis_reduced")),
                 figdir)
     study = porosity_study.write(size, rundir, figdir)
+    lowest = porosity_study.lowest(size, rundir, figdir, g["radius"])
     brazil = brazilian_study.write(size, rundir, figdir)
     t45 = table_4_5(tests, figdir)
     gauge_runs = {s3: h5(f"triaxial_{s3}_gauge") for s3 in CONFINEMENTS_MPA}
@@ -485,6 +486,9 @@ def main(size, rundir, figdir):
         inputs["table_4_5_readings (gauge balls)"] = list(gauge_runs.values())
     if study:
         inputs["table_4_2_insertion, fig_4_2_insertion"] = [h5(porosity_study_run(v)) for v in porosity_study.VARIANTS]
+    lowest_runs = [n for _, gen, test in porosity_study.LOWEST_SAMPLES for n in (gen, test)]
+    if lowest:
+        inputs["table_4_2_lowest, fig_4_2_lowest"] = [h5(n) for n in lowest_runs]
     brazil_runs = brazilian_study.run_names()
     tension = brazilian_study.direct_tension(rundir, size)
     if tension:
@@ -502,6 +506,8 @@ def main(size, rundir, figdir):
         files.update({p.stem: p for p in gauge_runs.values()})
     if study:
         files.update({n: h5(n) for n in map(porosity_study_run, porosity_study.VARIANTS)})
+    if lowest:
+        files.update({n: h5(n) for n in lowest_runs})
     if brazil:
         files.update({n: h5(n) for n in brazil_runs})
     if tension:
@@ -510,7 +516,8 @@ def main(size, rundir, figdir):
     lines = [partial_note(size, t41),
              [calibration_line(cal), sample_line(gen, g), uniaxial_line(tests[0].res), quasi_static_line(qs),
               triaxial_line(t45), readings_line(t45r), mohr_line(mc), brazilian_line(T0, T224), table_4_1_line(t41)],
-             [porosity_line(size, t42), porosity_study.line(study), brazilian_study.line(brazil),
+             [porosity_line(size, t42), porosity_study.line(study), porosity_study.lowest_line(lowest),
+              brazilian_study.line(brazil),
               brazilian_study.tension_line(brazil, tension),
               "- Also: `make ch4-timestep` (time-step safety against error) and `make ch4-resolution` (sample size "
               "against error) write their tables beside these; the time-step study predates the calibration (Table 4.3 "

@@ -5,6 +5,9 @@ them), each rejected insertion counted by its reason.
 `write` (called by experiments/ch4/figures.py once the runs are done) writes FIGDIR/table_4_2_insertion.
 {csv,md} and FIGDIR/fig_4_2_insertion.png: attempts, balls inserted, the rejections by reason, porosity
 before and after insertion and at the end, and the floaters; `line` is the README's sentence on them.
+`lowest` writes FIGDIR/table_4_2_lowest.{csv,md} and FIGDIR/fig_4_2_lowest.png: the 10 MPa triaxial test on
+the sample of the lowest porosity reached (scenes.LOWEST_GENESIS) beside the chapter's before and after
+insertion; `lowest_line` is its sentence.
 """
 import pathlib
 
@@ -18,6 +21,7 @@ from bpm_analysis.tables import write_table  # noqa: E402
 
 from experiments.ch4 import scenes  # noqa: E402
 from experiments.common import report  # noqa: E402
+from experiments.common.compression import Compression  # noqa: E402
 
 THESIS = {r["sample"]: r for r in report.read_ref("ch4", "table_4_2.csv")}
 RMIN = scenes.TABLE_4_3["rmin"]
@@ -115,3 +119,60 @@ def line(rows):
                         for row in r.values())
             + f". Thesis: {THESIS['before_insertion']['porosity']} -> {THESIS_POROSITY:g}, "
             f"{THESIS['before_insertion']['n_balls']} -> {THESIS['after_insertion']['n_balls']} balls.")
+
+
+LOWEST_SAMPLES = [("before insertion", "genesis", "triaxial_10"),
+                  ("the chapter's step 4", "genesis_reduced", "triaxial_10_reduced"),
+                  (f"{scenes.POROSITY_LOWEST}: {VARIANTS[scenes.POROSITY_LOWEST][0]}", scenes.LOWEST_GENESIS,
+                   scenes.LOWEST_TRIAXIAL)]
+LOWEST_HEADER = ["sample", "genesis", "balls", "floaters left", "porosity", "peak [MPa]", "peak change [%]",
+                 "E [GPa]", "nu", "wall time of the test [s]"]
+
+
+def lowest(size, rundir, figdir, radius):
+    """The 10 MPa triaxial test on scenes.LOWEST_GENESIS beside the chapter's tests before and after its own
+    step 4 (specimen radius `radius`), where all have run (else None): its rows."""
+    rundir = pathlib.Path(rundir)
+    if not all((rundir / f"{t}.done").exists() for _, _, t in LOWEST_SAMPLES):
+        return None
+    rows, curves = [], []
+    for label, gen, test in LOWEST_SAMPLES:
+        g, t = runs.genesis_attributes(rundir / f"{gen}.h5"), Compression(rundir / f"{test}.h5", radius)
+        peak0 = rows[0][5] if rows else t.res.peak_stress / 1e6
+        rows.append([label, gen, int(g["balls"]), int(g.get("floaters_final", 0)), g["porosity"], t.res.peak_stress / 1e6,
+                     100.0 * (t.res.peak_stress / 1e6 / peak0 - 1.0), t.res.E / 1e9, t.res.nu,
+                     runs.run_info(t.path).wall_seconds])
+        curves.append((f"{label}: porosity {g['porosity']:.3f}, {int(g['balls'])} balls", t))
+    a, b = THESIS["before_insertion"], THESIS["after_insertion"]
+    thesis_change = 100.0 * (float(b["peak_stress_MPa"]) / float(a["peak_stress_MPa"]) - 1.0)
+    write_table(figdir, "table_4_2_lowest", LOWEST_HEADER, rows,
+                f"Porosity reduction (thesis 4.4): the 10 MPa peak at the lowest porosity reached, at SIZE={size}",
+                [f"The last sample is the study's {scenes.POROSITY_LOWEST} variant with the chapter's "
+                 f"{scenes.REDUCTION['max_iterations']} floater rounds; peak change against the test before insertion. "
+                 f"Thesis: porosity {a['porosity']} -> {b['porosity']}, peak {float(a['peak_stress_MPa']):g} -> "
+                 f"{float(b['peak_stress_MPa']):g} MPa ({thesis_change:+.1f} %), on an older parameter set."])
+    fig, ax = plt.subplots(figsize=(7, 4.6), constrained_layout=True)
+    for (label, t), c in zip(curves, ("black", "blue", "vermillion")):
+        ax.plot(t.strain * 100, t.stress / 1e6, color=plots.PALETTE[c], label=label)
+    ax.set_xlabel("axial strain [%] (from the start of axial loading)")
+    ax.set_ylabel(r"axial stress $\sigma_1$ [MPa]")
+    ax.legend(fontsize=8, loc="lower right")
+    ax.set_title(f"10 MPa triaxial test at three porosities (SIZE={size}; thesis peak change {thesis_change:+.1f} %)",
+                 fontsize=10)
+    fig.savefig(figdir / "fig_4_2_lowest.png", dpi=150)
+    plt.close(fig)
+    return rows
+
+
+def lowest_line(rows):
+    """The README's line on `lowest`."""
+    if rows is None:
+        return (f"- The 10 MPa peak at the lowest porosity reached ({scenes.POROSITY_LOWEST}): `make ch4-porosity-study` "
+                "(not run at this size) writes `table_4_2_lowest` and `fig_4_2_lowest`.")
+    a, b = THESIS["before_insertion"], THESIS["after_insertion"]
+    return ("- The 10 MPa peak at the lowest porosity reached (`table_4_2_lowest`, `fig_4_2_lowest`): "
+            + "; ".join(f"{r[0]}: porosity {r[4]:.4f}, {r[2]} balls ({r[3]} floaters), peak {r[5]:.1f} MPa"
+                        + (f" ({r[6]:+.1f} %)" if i else "") + f", E {r[7]:.1f} GPa, nu {r[8]:.3f}"
+                        for i, r in enumerate(rows))
+            + f". Thesis: porosity {a['porosity']} -> {b['porosity']}, peak {float(a['peak_stress_MPa']):g} -> "
+            f"{float(b['peak_stress_MPa']):g} MPa.")

@@ -58,6 +58,13 @@ def porosity_study_run(variant):
     return f"porosity_{variant}"
 
 
+# The peak change at the lowest porosity the study reached with a sample a test can afford: angle_30 ended
+# step 4 at 0.2807 with 51,268 balls at full size (radius_0.25: 0.2824 with 150,853). Its genesis with the
+# chapter's floater rounds (REDUCTION's max_iterations), and that sample's 10 MPa triaxial test.
+POROSITY_LOWEST = "angle_30"
+LOWEST_GENESIS, LOWEST_TRIAXIAL = f"genesis_reduced_{POROSITY_LOWEST}", f"triaxial_10_reduced_{POROSITY_LOWEST}"
+
+
 # What moves the Brazilian strength (issue 22 part 2, `make ch4-brazilian-study`): the chapter's test on
 # three packings (each with its own bond strengths), each variant changing one thing: the loading rate (as a
 # factor of the chapter's), the platens (planes, or the ISRM jaws), the disc's size in balls (radius and
@@ -306,6 +313,10 @@ def scenes(size, rundir):
                                      REDUCTION)
     out["triaxial_10_reduced"] = compression("triaxial_10_reduced", "sample_reduced.h5", r, h, 10e6, v, TEST_STEPS,
                                              CHECKPOINT, params)
+    out[LOWEST_GENESIS] = genesis(LOWEST_GENESIS, r, h, m["rmin"], m["rmax"], SEED, f"sample_reduced_{POROSITY_LOWEST}.h5",
+                                  {**REDUCTION, **POROSITY_STUDY[POROSITY_LOWEST][1]})
+    out[LOWEST_TRIAXIAL] = compression(LOWEST_TRIAXIAL, f"sample_reduced_{POROSITY_LOWEST}.h5", r, h, 10e6, v, TEST_STEPS,
+                                       CHECKPOINT, params)
     out["brazilian"] = brazilian("brazilian", "sample_disc.h5", g["disc_radius"], g["disc_thickness"],
                                  0.5 * STRAIN_RATE * g["disc_radius"], TEST_STEPS, CHECKPOINT, params)
     out.update(brazilian_study(size, params))

@@ -266,10 +266,11 @@ def make_list(variable, size="small"):
 def test_chapter_4_studies_run_the_scenes_their_tables_read():
     # ch4.mk lists the studies' runs for Make; they must be the variants experiments/ch4/scenes.py builds
     assert make_list("CH4_POROSITY_STUDY") == [ch4.porosity_study_run(v) for v in ch4.POROSITY_STUDY]
+    assert make_list("CH4_POROSITY_LOWEST") == [ch4.LOWEST_GENESIS, ch4.LOWEST_TRIAXIAL]
     brazil = make_list("CH4_BRAZIL_DISCS") + make_list("CH4_BRAZIL_TESTS") + [ch4.TENSION]
     assert sorted(brazil) == sorted(ch4.brazilian_study("small", ch4.TABLE_4_3)) and len(brazil) == len(set(brazil))
     assert make_list("CH4_BRAZIL_SEEDS") == [str(s) for s in ch4.BRAZILIAN_SEEDS]
-    assert set(make_list("CH4_POROSITY_STUDY") + brazil) <= set(ch4.scenes("small", ROOT / "runs" / "ch4" / "small"))
+    assert set(make_list("CH4_POROSITY_STUDY") + make_list("CH4_POROSITY_LOWEST") + brazil) <= set(ch4.scenes("small", ROOT / "runs" / "ch4" / "small"))
 
 
 @pytest.mark.parametrize("study", ["ch4-quasistatic", "ch4-porosity", "ch4-porosity-study", "ch4-brazilian-study",
