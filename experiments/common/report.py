@@ -10,6 +10,8 @@ import numpy as np
 from bpm_analysis import runs
 from bpm_analysis.tables import write_table
 
+from experiments.common import run
+
 EXPERIMENTS = pathlib.Path(__file__).resolve().parents[1]
 
 
@@ -111,8 +113,7 @@ def wall_time_line(intro, files):
         if t is None:
             cells.append(f"{n} (not run)")
             continue
-        log = p.with_suffix(".log")
-        if log.exists() and log.read_text(errors="replace").startswith("copied from"):  # run.copy_finished
+        if run.copied(p):
             cells.append(f"{n} (copied, not run here)")  # its file holds the wall time of the run it copies
             continue
         logged = not np.isfinite(t)

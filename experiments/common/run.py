@@ -147,6 +147,15 @@ def finished_same_run(text, dirs):
     return None
 
 
+COPIED = "copied from"  # how the log of a copied run begins
+
+
+def copied(path):
+    """Whether run file `path` is a copy made by copy_finished (its log says so), not a run of its own."""
+    log = pathlib.Path(path).with_suffix(".log")
+    return log.exists() and log.read_text(errors="replace").startswith(COPIED)
+
+
 def copy_finished(source, rundir, name):
     """Take finished run `source` (a scene file: the same run as RUNDIR/NAME.toml but for its output file
     names) as RUNDIR/NAME: its output files and log, and a stamp. Returns whether it copied (not when
@@ -163,7 +172,7 @@ def copy_finished(source, rundir, name):
     for a, b in zip(outputs(theirs), outputs(mine)):
         shutil.copyfile(source.parent / a, path.parent / b)
     log = source.with_suffix(".log")
-    note = f"copied from {source.with_suffix('')} (the same scene but for its file names), not run again\n"
+    note = f"{COPIED} {source.with_suffix('')} (the same scene but for its file names), not run again\n"
     path.with_suffix(".log").write_text(note + (log.read_text() if log.exists() else ""))
     stamp(path)
     return True

@@ -196,7 +196,7 @@ def test_run_copies_a_finished_run_of_the_same_scene_in_its_folder_instead_of_ru
     assert not run.run(tmp_path, "uniaxial", bpm=no_solver)
     assert run.finished(tmp_path / "uniaxial.toml")
     assert (tmp_path / "uniaxial.h5").read_bytes() == (tmp_path / "calibration_5.h5").read_bytes()
-    assert (tmp_path / "uniaxial.log").read_text().startswith("copied from")
+    assert run.copied(tmp_path / "uniaxial.h5") and not run.copied(tmp_path / "calibration_5.h5")
     with h5py.File(tmp_path / "calibration_5.h5", "a") as f:  # the copy holds its source's wall time
         f.create_group("provenance").attrs["wall_seconds"] = 75.0
     shutil.copyfile(tmp_path / "calibration_5.h5", tmp_path / "uniaxial.h5")
