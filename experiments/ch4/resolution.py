@@ -32,8 +32,8 @@ def run(bpm, rundir, name, data, threads, reuse=()):
     """Run scene `data` as RUNDIR/NAME (experiments/common/run.py), or copy it from a finished run of
     the same scene in `reuse`; returns its run time [s]."""
     recipe.prepare(rundir, name, data, "Resolution check (experiments/ch4/resolution.py)")
-    text = (rundir / f"{name}.toml").read_text()
-    same = None if recipe.stamped(rundir / f"{name}.toml") else recipe.finished_same_run(text, reuse)
+    path = rundir / f"{name}.toml"
+    same = None if recipe.stamped(path) else recipe.finished_same_run(path, reuse)
     if same is not None:
         recipe.copy_finished(same, rundir, name)
         print(f"{name}: copied from {same.with_suffix('')} (the same run)", flush=True)

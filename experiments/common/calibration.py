@@ -56,7 +56,7 @@ def test(cal, k, params, bpm):
     name = f"calibration_{k}"
     run.prepare(cal.folder, name, cal.test(name, {**cal.start, **params}), f"Calibration test {k}")
     path = cal.folder / f"{name}.toml"
-    if not run.stamped(path) and (same := run.finished_same_run(path.read_text(), cal.reuse)) is not None:
+    if not run.stamped(path) and (same := run.finished_same_run(path, cal.reuse)) is not None:
         run.copy_finished(same, cal.folder, name)
         print(f"calibration {k}: copied from {same}", flush=True)
     elif not run.run(cal.folder, name, bpm):

@@ -4,8 +4,11 @@ file, log NAME.log, from Make (each chapter's NAME.done rule) and from Python (c
 A run is finished when its stamp NAME.done holds `digest` of its scene: the sha256 of the scene's data
 (the parsed TOML in one canonical JSON form, floats as repr), so a fresh clone's new time stamps or a
 rewritten text of the same data (comments, layout, key order) keep a finished run, and any changed value
-reruns it. A scene that is a finished run of the same folder but for its output file names is copied
-from that run instead of run again. NAME.lock keeps a second process from running the same scene at the
+reruns it. NAME.inputs holds the sha256 of each file the run reads (its balls' file: a genesis' sample),
+as they were when the solver started: a test whose sample has been made again since is run again, from
+the start (runs from before this record have none and are kept). A scene that is a finished run of the
+same folder but for its output file names, with the same inputs, is copied from that run instead of run
+again. NAME.lock keeps a second process from running the same scene at the
 same time; an interrupted run resumes from its checkpoint (the solver does that when given the same
 scene text).
 
@@ -55,12 +58,45 @@ def stamp(path):
 
 
 def stamped(path):
-    """Whether scene file NAME.toml has a NAME.done stamp of its data."""
+    """Whether scene file NAME.toml has a NAME.done stamp of its data, and its inputs are the ones its
+    output was made from."""
     path, done = pathlib.Path(path), pathlib.Path(path).with_suffix(".done")
     if not (path.exists() and done.exists()):
         return False
     words = done.read_text().split()
-    return bool(words) and words[0] == digest(path.read_text())
+    return bool(words) and words[0] == digest(path.read_text()) and inputs_unchanged(path)
+
+
+def inputs(text):
+    """The files a scene's run reads besides its scene text, as the text names them: its balls' file."""
+    balls = tomllib.loads(text).get("balls", {})
+    return [balls["file"]] if balls.get("source") == "file" else []
+
+
+def input_digests(path):
+    """Lines "SHA256  NAME" of the input files of scene file `path` (relative to its folder) as they are now
+    ("missing" for one that is not there); empty for a scene that reads none."""
+    path = pathlib.Path(path)
+    lines = []
+    for name in inputs(path.read_text()):
+        f = path.parent / name
+        lines.append(f"{hashlib.sha256(f.read_bytes()).hexdigest() if f.is_file() else 'missing'}  {name}\n")
+    return "".join(lines)
+
+
+def inputs_unchanged(path):
+    """Whether the inputs of scene file `path` are those its output files were made from (NAME.inputs; a
+    run without that record is taken as made from them)."""
+    record = pathlib.Path(path).with_suffix(".inputs")
+    return not record.exists() or record.read_text() == input_digests(path)
+
+
+def record_inputs(path):
+    """Write NAME.inputs for scene file `path`: what its output files are made from (none for a scene that
+    reads no file)."""
+    path = pathlib.Path(path)
+    if digests := input_digests(path):
+        path.with_suffix(".inputs").write_text(digests)
 
 
 def prepare(rundir, name, data, title=""):
@@ -75,17 +111,17 @@ def prepare(rundir, name, data, title=""):
 
 
 def clear_former(path):
-    """Remove the output files (and their checkpoints) that an earlier text of scene file `path` left:
-    the solver refuses to replace a run of another scene text, and these are the pipeline's own files
-    of a scene that no longer exists."""
-    text = path.read_text()
+    """Remove the output files (and their checkpoints) that an earlier text of scene file `path` left, or
+    the same text on other inputs: the solver refuses to replace a run of another scene text, and keeps
+    (or resumes) a run of its own; these are the pipeline's own files of a run that no longer exists."""
+    text, changed = path.read_text(), not inputs_unchanged(path)
     for out in outputs(text):
         f = path.parent / out
         try:
             former = run_info(f).scene_text if f.is_file() else text
         except (OSError, KeyError):
             continue  # not a bpm file: the solver refuses it with a message naming it
-        if former != text:
+        if former != text or changed:
             for stale in (f, f.with_name(f.name + ".ckpt"), f.with_name(f.name + ".genesis.ckpt")):
                 stale.unlink(missing_ok=True)
 
@@ -108,11 +144,12 @@ def run(rundir, name, bpm=BPM, label="", env=None):
             return False
         # A finished run of the same scene in this folder (the uniaxial test is the calibration's last one when
         # that converged): taken, not run again.
-        if (same := finished_same_run(path.read_text(), [rundir])) is not None:
+        if (same := finished_same_run(path, [rundir])) is not None:
             copy_finished(same, rundir, name)
             print(f"{prefix(label)}{name} is {same.stem} (the same scene): copied", flush=True)
             return False
         clear_former(path)
+        record_inputs(path)
         log = rundir / f"{name}.log"
         print(f"{prefix(label)}running {name} (log: {log})", flush=True)
         with open(log, "w") as out:
@@ -137,13 +174,17 @@ def finished(path):
     return stamped(path) and run_complete(path.parent / outputs(path.read_text())[0])
 
 
-def finished_same_run(text, dirs):
-    """The scene file of a finished run, in one of dirs, that is the run of scene text `text` but for its
-    output file names; None if there is none."""
+def finished_same_run(scene_file, dirs):
+    """The scene file of a finished run, in one of dirs, that is the run of scene file `scene_file` but for
+    its output file names, on inputs of the same content; None if there is none."""
+    scene_file = pathlib.Path(scene_file)
+    text, mine = scene_file.read_text(), None
     for d in dirs:
         for path in sorted(pathlib.Path(d).glob("*.toml")):
-            if same_run(text, path.read_text()) and finished(path):
-                return path
+            if path.resolve() != scene_file.resolve() and same_run(text, path.read_text()) and finished(path):
+                mine = input_digests(scene_file) if mine is None else mine
+                if input_digests(path) == mine:
+                    return path
     return None
 
 
@@ -169,11 +210,14 @@ def copy_finished(source, rundir, name):
         raise RunError(f"{path} is not the run {source} (scenes differ beyond their output file names)")
     if not finished(source):
         raise RunError(f"{source} is not a finished run")
+    if input_digests(source) != input_digests(path):
+        raise RunError(f"{path} is not the run {source} (the files they read differ: {inputs(mine)})")
     for a, b in zip(outputs(theirs), outputs(mine)):
         shutil.copyfile(source.parent / a, path.parent / b)
     log = source.with_suffix(".log")
     note = f"{COPIED} {source.with_suffix('')} (the same scene but for its file names), not run again\n"
     path.with_suffix(".log").write_text(note + (log.read_text() if log.exists() else ""))
+    record_inputs(path)
     stamp(path)
     return True
 

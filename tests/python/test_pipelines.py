@@ -9,6 +9,7 @@ import os
 import pathlib
 import shutil
 import subprocess
+import sys
 import time
 
 import h5py
@@ -122,6 +123,8 @@ def test_committed_full_size_runs_are_the_scenes_the_code_builds(chapter):
         pytest.skip(f"{chapter} has no finished full-size runs yet")
     assert set(stamps) <= set(built)
     assert {p: run.digest(text(built[p])) for p in stamps} == stamps
+    # and each test that records its sample (NAME.inputs) read the committed one
+    assert [p for p in stamps if not run.inputs_unchanged(p.with_suffix(".toml"))] == []
 
 
 def test_stamp_is_of_the_scene_data_not_its_text():
@@ -176,13 +179,44 @@ def test_a_finished_run_of_the_same_scene_is_copied_with_a_stamp(tmp_path):
     with pytest.raises(run.RunError, match="not a finished run"):
         run.copy_finished(src / "a.toml", dst, "b")  # no stamp
     run.stamp(src / "a.toml")
-    assert run.finished_same_run(scene.format("b"), [dst, src]) == src / "a.toml"
+    assert run.finished_same_run(dst / "b.toml", [dst, src]) == src / "a.toml"
     assert run.copy_finished(src / "a.toml", dst, "b")
     assert run.finished(dst / "b.toml") and (dst / "s_b.h5").read_text() == "sample"
     assert not run.copy_finished(src / "a.toml", dst, "b")  # finished already
     (dst / "c.toml").write_text(scene.format("c").replace("seed = 1", "seed = 2"))
     with pytest.raises(run.RunError, match="is not the run"):
         run.copy_finished(src / "a.toml", dst, "c")
+
+
+def test_a_test_whose_sample_was_made_again_runs_again_from_the_start(tmp_path):
+    """The genesis' sample is the test's input: a new one reruns the test (its old output and checkpoint
+    go, for the solver would keep or resume them), the same bytes keep it, and no other folder's run on
+    another sample is copied for it."""
+    solver = tmp_path / "bpm"  # a stand-in: records its call and writes a complete output
+    solver.write_text("#!/bin/bash\necho run >> calls\n"
+                      f"{sys.executable} -c \"import h5py, numpy; h5py.File('t.h5', 'w').attrs['status'] = "
+                      "numpy.bytes_('complete')\"\n")
+    solver.chmod(0o755)
+    rundir, other = tmp_path / "a", tmp_path / "b"
+    rundir.mkdir(), other.mkdir()
+    scene = '[run]\nseed = 1\n\n[balls]\nsource = "file"\nfile = "sample.h5"\n\n[output]\nfile = "t.h5"\n'
+    for d, sample in ((rundir, "one"), (other, "two")):
+        (d / "t.toml").write_text(scene)
+        (d / "sample.h5").write_text(sample)
+    assert run.run(rundir, "t", bpm=str(solver)) and run.finished(rundir / "t.toml")
+    assert (rundir / "t.inputs").read_text() == run.input_digests(rundir / "t.toml") != ""
+    assert not run.run(rundir, "t", bpm=str(solver))  # the same sample: kept
+    assert run.finished_same_run(other / "t.toml", [rundir]) is None  # another sample: not the same run
+    with pytest.raises(run.RunError, match="the files they read differ"):
+        run.copy_finished(rundir / "t.toml", other, "t")
+    (rundir / "t.h5.ckpt").write_text("a checkpoint of the former sample")
+    (rundir / "sample.h5").write_text("one, made again")
+    assert not run.stamped(rundir / "t.toml") and not run.finished(rundir / "t.toml")
+    assert run.run(rundir, "t", bpm=str(solver)) and run.finished(rundir / "t.toml")
+    assert (rundir / "calls").read_text() == "run\nrun\n" and not (rundir / "t.h5.ckpt").exists()
+    (other / "t.h5").write_text("a run from before NAME.inputs")  # no record: taken as made from its inputs
+    run.stamp(other / "t.toml")
+    assert run.stamped(other / "t.toml") and not (other / "t.inputs").exists()
 
 
 def test_run_copies_a_finished_run_of_the_same_scene_in_its_folder_instead_of_running_it(tmp_path):
