@@ -850,7 +850,19 @@ def rate_line(rows):
             + "; ".join(f"at {r[1]:g}/s {r[3]:.1f} MPa ({100 * r[4]:+.1f} %) after {r[2]:.2f} ms, {r[6]} events, "
                         f"{r[7]:.0f} % overlapping, b {r[9]:.2f}, wall time {r[16]:.0f} s" for r in rows[1:])
             + ". Not run: " + (", ".join(f"{v:g}/s" for v in S.RATES_52 if v not in [r[1] for r in rows[1:]]) or "none")
-            + ".")
+            + ". " + rate_cost(rows))
+
+
+def rate_cost(rows):
+    """What the slowest rate run changes against the production rate (scenes.STRAIN_RATE), and its cost."""
+    base, slow = rows[0], min(rows[1:], key=lambda r: r[1])
+    return (f"The chapter's tests load at {S.STRAIN_RATE:g}/s (scenes.STRAIN_RATE). At {slow[1]:g}/s the peak moves by "
+            f"{100 * slow[4]:+.1f} %, the events by {100 * (slow[6] / base[6] - 1):+.0f} %, the share starting while another "
+            f"is open from {base[7]:.0f} to {slow[7]:.0f} %, b (LSQ) from {base[9]:.2f} to {slow[9]:.2f} and b (MLE) from "
+            f"{base[10]:.2f} to {slow[10]:.2f}, at {slow[16] / base[16]:.1f} times the wall time: the loading rate is not "
+            "what makes events overlap." if abs(slow[7] - base[7]) < 0.5 * base[7] else
+            f"At {slow[1]:g}/s the share of events starting while another is open falls from {base[7]:.0f} to "
+            f"{slow[7]:.0f} %, at {slow[16] / base[16]:.1f} times the wall time.")
 
 
 def table_damping(R, figdir):
