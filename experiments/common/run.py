@@ -97,6 +97,8 @@ def record_inputs(path):
     path = pathlib.Path(path)
     if digests := input_digests(path):
         path.with_suffix(".inputs").write_text(digests)
+    else:
+        path.with_suffix(".inputs").unlink(missing_ok=True)
 
 
 def prepare(rundir, name, data, title=""):
@@ -148,6 +150,8 @@ def run(rundir, name, bpm=BPM, label="", env=None):
             copy_finished(same, rundir, name)
             print(f"{prefix(label)}{name} is {same.stem} (the same scene): copied", flush=True)
             return False
+        # from here the solver runs: a stamp of the same text on former inputs is no longer true
+        path.with_suffix(".done").unlink(missing_ok=True)
         clear_former(path)
         record_inputs(path)
         log = rundir / f"{name}.log"

@@ -124,7 +124,7 @@ def test_committed_full_size_runs_are_the_scenes_the_code_builds(chapter):
     assert set(stamps) <= set(built)
     assert {p: run.digest(text(built[p])) for p in stamps} == stamps
     # and each test that records its sample (NAME.inputs) read the committed one
-    assert [p for p in stamps if not run.inputs_unchanged(p.with_suffix(".toml"))] == []
+    assert [p for p in stamps if not run.inputs_unchanged(p.parent / f"{p.name}.toml")] == []
 
 
 def test_stamp_is_of_the_scene_data_not_its_text():
@@ -190,12 +190,14 @@ def test_a_finished_run_of_the_same_scene_is_copied_with_a_stamp(tmp_path):
 
 def test_a_test_whose_sample_was_made_again_runs_again_from_the_start(tmp_path):
     """The genesis' sample is the test's input: a new one reruns the test (its old output and checkpoint
-    go, for the solver would keep or resume them), the same bytes keep it, and no other folder's run on
-    another sample is copied for it."""
-    solver = tmp_path / "bpm"  # a stand-in: records its call and writes a complete output
-    solver.write_text("#!/bin/bash\necho run >> calls\n"
-                      f"{sys.executable} -c \"import h5py, numpy; h5py.File('t.h5', 'w').attrs['status'] = "
-                      "numpy.bytes_('complete')\"\n")
+    go, for the solver would keep or resume them), the same bytes keep it, a rerun that fails leaves no
+    stamp, and no other folder's run on another sample is copied for it."""
+    solver = tmp_path / "bpm"  # a stand-in: notes its call (and a checkpoint it finds), writes a complete output
+    solver.write_text("#!/bin/bash\n[ -e t.h5.ckpt ] && echo 'found a checkpoint' >> calls\necho run >> calls\n"
+                      "[ -e fail ] && exit 3\n"
+                      f"{sys.executable} -c \"import h5py, numpy, sys; f = h5py.File('t.h5', 'w'); "
+                      "f.attrs['status'] = numpy.bytes_('complete'); "
+                      "f.create_group('provenance').attrs['scene_text'] = open(sys.argv[1]).read()\" $2\n")
     solver.chmod(0o755)
     rundir, other = tmp_path / "a", tmp_path / "b"
     rundir.mkdir(), other.mkdir()
@@ -203,17 +205,30 @@ def test_a_test_whose_sample_was_made_again_runs_again_from_the_start(tmp_path):
     for d, sample in ((rundir, "one"), (other, "two")):
         (d / "t.toml").write_text(scene)
         (d / "sample.h5").write_text(sample)
+    calls = rundir / "calls"
     assert run.run(rundir, "t", bpm=str(solver)) and run.finished(rundir / "t.toml")
     assert (rundir / "t.inputs").read_text() == run.input_digests(rundir / "t.toml") != ""
     assert not run.run(rundir, "t", bpm=str(solver))  # the same sample: kept
     assert run.finished_same_run(other / "t.toml", [rundir]) is None  # another sample: not the same run
     with pytest.raises(run.RunError, match="the files they read differ"):
         run.copy_finished(rundir / "t.toml", other, "t")
-    (rundir / "t.h5.ckpt").write_text("a checkpoint of the former sample")
+    # a new sample under a finished run: its output (of the same scene text, which the solver would keep) goes
     (rundir / "sample.h5").write_text("one, made again")
     assert not run.stamped(rundir / "t.toml") and not run.finished(rundir / "t.toml")
+    (rundir / "fail").touch()
+    with pytest.raises(run.RunError, match="failed"):
+        run.run(rundir, "t", bpm=str(solver))
+    assert not run.stamped(rundir / "t.toml") and not (rundir / "t.h5").exists()  # no stamp of the former sample
+    # an interrupted run (a checkpoint, no output) whose sample is then made again starts afresh
+    (rundir / "fail").unlink()
+    (rundir / "t.h5.ckpt").write_text("a checkpoint of 'one, made again'")
+    (rundir / "sample.h5").write_text("one, made a third time")
     assert run.run(rundir, "t", bpm=str(solver)) and run.finished(rundir / "t.toml")
-    assert (rundir / "calls").read_text() == "run\nrun\n" and not (rundir / "t.h5.ckpt").exists()
+    assert calls.read_text() == "run\nrun\nrun\n" and not (rundir / "t.h5.ckpt").exists()
+    # a scene that stops reading a file loses its record
+    (rundir / "t.toml").write_text(scene.replace('source = "file"\nfile = "sample.h5"', 'source = "list"'))
+    run.record_inputs(rundir / "t.toml")
+    assert not (rundir / "t.inputs").exists()
     (other / "t.h5").write_text("a run from before NAME.inputs")  # no record: taken as made from its inputs
     run.stamp(other / "t.toml")
     assert run.stamped(other / "t.toml") and not (other / "t.inputs").exists()
