@@ -68,14 +68,15 @@ $(eval $(call study,ch4-porosity,$(CH4_FIGDIR)/README.md,$(CH4_RUNDIR)/triaxial_
 
 # Why the porosity reduction stops short of the thesis' (issue 22 part 3; not part of ch4): the genesis
 # with step 4 in the variants of scenes.POROSITY_STUDY, each rejected insertion counted by its reason, and the
-# 10 MPa triaxial test on the sample of the lowest porosity reached (scenes.POROSITY_LOWEST, with the chapter's
-# floater rounds); their table_4_2_insertion, table_4_2_lowest and figures join the README (about 30
-# CPU-minutes at SIZE=small without the lowest's test; its genesis and test are about 2 h at SIZE=full).
+# 10 MPa triaxial test on the sample of scenes.POROSITY_LOWEST (with the chapter's floater rounds) beside
+# Table 4.2's two tests; their table_4_2_insertion, table_4_2_lowest and figures join the README (at SIZE=small
+# about 30 CPU-minutes for the variants and 20 for Table 4.2's runs; the lowest's genesis and test about 2 h at
+# SIZE=full).
 CH4_POROSITY_STUDY := $(foreach v,chapter thesis_target angle_30 uniform fill radius_2 radius_0.25,porosity_$(v))
 CH4_POROSITY_LOWEST := genesis_reduced_angle_30 triaxial_10_reduced_angle_30
 $(CH4_RUNDIR)/$(lastword $(CH4_POROSITY_LOWEST)).done: $(CH4_RUNDIR)/$(firstword $(CH4_POROSITY_LOWEST)).done
 $(CH4_RUNDIR)/$(lastword $(CH4_POROSITY_LOWEST)).toml: $(CH4_RUNDIR)/calibration.json
-$(eval $(call study,ch4-porosity-study,$(CH4_FIGDIR)/README.md,$(foreach t,$(CH4_POROSITY_STUDY) $(CH4_POROSITY_LOWEST),$(CH4_RUNDIR)/$(t).done)))
+$(eval $(call study,ch4-porosity-study,$(CH4_FIGDIR)/README.md,$(foreach t,$(CH4_POROSITY_STUDY) $(CH4_POROSITY) $(CH4_POROSITY_LOWEST),$(CH4_RUNDIR)/$(t).done)))
 
 # What moves the Brazilian strength (issue 22 part 2; not part of ch4): the chapter's test on three packings
 # in the variants of scenes.BRAZILIAN_STUDY (loading rate, ISRM jaws, disc size, how far past the peak), each test after its seed's

@@ -89,8 +89,9 @@ def table_4_2(before, after, genesis_before, genesis_after, figdir):
     write_table(figdir, "table_4_2", ["sample", "balls", "porosity", "thesis porosity", "peak [MPa]", "thesis peak", "rel. diff",
                                       "E [GPa]", "thesis E", "nu", "thesis nu", "floaters left"], rows,
                 f"Table 4.2: {reduction_confinement()} MPa triaxial test before and after the porosity-reduction "
-                f"insertion (thesis 4.4; the thesis used an older parameter set, E about {min(thesis_E):.0f}-"
-                f"{max(thesis_E):.0f} GPa, so compare the changes, not the values)")
+                f"insertion (thesis 4.4; directions {scenes.REDUCTION.get('directions', 'eq_4_3')}; the thesis used an "
+                f"older parameter set, E about {min(thesis_E):.0f}-{max(thesis_E):.0f} GPa, so compare the changes, not "
+                "the values)")
     return rows
 
 
@@ -417,7 +418,9 @@ def porosity_line(size, t42):
         return "- Table 4.2 / Fig 4.2 (porosity reduction) are made by `make ch4-porosity`, not run at this size."
     ref = {r["sample"]: r for r in read_ref("table_4_2.csv")}
     a, b = ref["before_insertion"], ref["after_insertion"]
-    return (f"- Porosity reduction (Table 4.2, {'part of `make ch4`' if size == 'full' else '`make ch4-porosity`'}): " +
+    return (f"- Porosity reduction (Table 4.2, {'part of `make ch4`' if size == 'full' else '`make ch4-porosity`'}; "
+            f"insertion directions {scenes.REDUCTION.get('directions', 'eq_4_3')}; `table_4_2_insertion` compares eq 4.3 "
+            "as printed, which favours the axis, with uniform directions at the thesis' target): " +
             "; ".join(f"{r[0]}: {r[1]} balls, porosity {r[2]:.3f}, {reduction_confinement()} MPa peak {r[4]:.1f} MPa, E {r[7]:.1f} GPa, "
                       f"nu {r[9]:.3f}, {r[11]} floaters" for r in t42) +
             f" (thesis: {float(a['porosity']):.4f} -> {float(b['porosity']):.4f}, peak {float(a['peak_stress_MPa']):.1f} -> "
@@ -516,7 +519,7 @@ def main(size, rundir, figdir):
     lines = [partial_note(size, t41),
              [calibration_line(cal), sample_line(gen, g), uniaxial_line(tests[0].res), quasi_static_line(qs),
               triaxial_line(t45), readings_line(t45r), mohr_line(mc), brazilian_line(T0, T224), table_4_1_line(t41)],
-             [porosity_line(size, t42), porosity_study.line(study), porosity_study.lowest_line(lowest),
+             [porosity_line(size, t42), porosity_study.line(study), porosity_study.lowest_line(lowest, study),
               brazilian_study.line(brazil),
               brazilian_study.tension_line(brazil, tension),
               "- Also: `make ch4-timestep` (time-step safety against error) and `make ch4-resolution` (sample size "

@@ -36,7 +36,7 @@ REASONS = [("rejected_near_contact", "near a contact"), ("rejected_inside_ball",
 def rows_of(reports):
     rows = []
     for name, g in reports.items():
-        red = {**scenes.REDUCTION, **VARIANTS[name][1]}
+        red = {**scenes.REDUCTION_AS_PRINTED, **VARIANTS[name][1]}
         att = g["insertion_attempts"]
         rows.append([name, VARIANTS[name][0], red["target_porosity"], red["angle"],
                      f"{red['r_insert_min'] / RMIN:g}-{red['r_insert_max'] / RMIN:g}", red.get("directions", "eq_4_3"),
@@ -95,8 +95,9 @@ def write(size, rundir, figdir):
     rows = rows_of({name: runs.genesis_attributes(p) for name, p in paths.items()})
     write_table(figdir, "table_4_2_insertion", HEADER, rows,
                 f"Porosity reduction (thesis 4.4): what stops the insertion, at SIZE={size}",
-                [f"Each variant is the chapter's genesis with step 4 (scenes.REDUCTION) changed as stated, run with "
-                 f"{STUDY_ROUNDS} floater round (the chapter's: {scenes.REDUCTION['max_iterations']}). An attempt is "
+                [f"Each variant is the chapter's genesis with step 4 as the thesis prints it (scenes.REDUCTION_AS_PRINTED: "
+                 f"eq 4.3's directions) changed as stated, run with {STUDY_ROUNDS} floater round (the chapter's: "
+                 f"{scenes.REDUCTION['max_iterations']}). An attempt is "
                  "rejected for the first reason met (genesis/packing.hpp insert_balls). Thesis: "
                  f"{THESIS['before_insertion']['porosity']} -> {THESIS_POROSITY:g}, "
                  f"{THESIS['before_insertion']['n_balls']} -> {THESIS['after_insertion']['n_balls']} balls."])
@@ -122,7 +123,8 @@ def line(rows):
 
 
 LOWEST_SAMPLES = [("before insertion", "genesis", "triaxial_10"),
-                  ("the chapter's step 4", "genesis_reduced", "triaxial_10_reduced"),
+                  (f"the chapter's step 4 (target {scenes.REDUCTION['target_porosity']:g}, directions "
+                   f"{scenes.REDUCTION.get('directions', 'eq_4_3')})", "genesis_reduced", "triaxial_10_reduced"),
                   (f"{scenes.POROSITY_LOWEST}: {VARIANTS[scenes.POROSITY_LOWEST][0]}", scenes.LOWEST_GENESIS,
                    scenes.LOWEST_TRIAXIAL)]
 LOWEST_HEADER = ["sample", "genesis", "balls", "floaters left", "porosity", "peak [MPa]", "peak change [%]",
@@ -146,9 +148,10 @@ def lowest(size, rundir, figdir, radius):
     a, b = THESIS["before_insertion"], THESIS["after_insertion"]
     thesis_change = 100.0 * (float(b["peak_stress_MPa"]) / float(a["peak_stress_MPa"]) - 1.0)
     write_table(figdir, "table_4_2_lowest", LOWEST_HEADER, rows,
-                f"Porosity reduction (thesis 4.4): the 10 MPa peak at the lowest porosity reached, at SIZE={size}",
-                [f"The last sample is the study's {scenes.POROSITY_LOWEST} variant with the chapter's "
-                 f"{scenes.REDUCTION['max_iterations']} floater rounds; peak change against the test before insertion. "
+                f"Porosity reduction (thesis 4.4): the 10 MPa peak on the {scenes.POROSITY_LOWEST} sample, at SIZE={size}",
+                [f"The last sample is the study's {scenes.POROSITY_LOWEST} variant (eq 4.3's directions, as the study's) "
+                 f"with the chapter's {scenes.REDUCTION['max_iterations']} floater rounds; peak change against the test "
+                 "before insertion. "
                  f"Thesis: porosity {a['porosity']} -> {b['porosity']}, peak {float(a['peak_stress_MPa']):g} -> "
                  f"{float(b['peak_stress_MPa']):g} MPa ({thesis_change:+.1f} %), on an older parameter set."])
     fig, ax = plt.subplots(figsize=(7, 4.6), constrained_layout=True)
@@ -164,13 +167,17 @@ def lowest(size, rundir, figdir, radius):
     return rows
 
 
-def lowest_line(rows):
-    """The README's line on `lowest`."""
+def lowest_line(rows, study):
+    """The README's line on `lowest`, with the study's rows (`write`) where they are made: which variant
+    ended step 4 lowest at this size."""
     if rows is None:
-        return (f"- The 10 MPa peak at the lowest porosity reached ({scenes.POROSITY_LOWEST}): `make ch4-porosity-study` "
-                "(not run at this size) writes `table_4_2_lowest` and `fig_4_2_lowest`.")
+        return (f"- The 10 MPa peak on the study's {scenes.POROSITY_LOWEST} sample: `make ch4-porosity-study` (not every "
+                "run done at this size) writes `table_4_2_lowest` and `fig_4_2_lowest`.")
     a, b = THESIS["before_insertion"], THESIS["after_insertion"]
-    return ("- The 10 MPa peak at the lowest porosity reached (`table_4_2_lowest`, `fig_4_2_lowest`): "
+    low = min(study, key=lambda r: r[17])[0] if study else None
+    which = ("" if low is None else f", the study's lowest porosity at the end of step 4 at this size" if
+             low == scenes.POROSITY_LOWEST else f"; the study's lowest at this size is {low}")
+    return (f"- The 10 MPa peak on the study's {scenes.POROSITY_LOWEST} sample (`table_4_2_lowest`, `fig_4_2_lowest`{which}): "
             + "; ".join(f"{r[0]}: porosity {r[4]:.4f}, {r[2]} balls ({r[3]} floaters), peak {r[5]:.1f} MPa"
                         + (f" ({r[6]:+.1f} %)" if i else "") + f", E {r[7]:.1f} GPa, nu {r[8]:.3f}"
                         for i, r in enumerate(rows))

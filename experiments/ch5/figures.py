@@ -826,12 +826,12 @@ def table_rate(rundir, R52, r0, figdir):
                      pct(r.total("kinetic_energy_once") / bw) if once else np.nan,
                      pct(r.total("kinetic_energy_sphere") / bw),
                      pct(r.total("kinetic_energy_sphere_once") / bw) if once else np.nan,
-                     runs.run_info(r.path).wall_seconds])
+                     int(c.step[-1]), runs.run_info(r.path).wall_seconds])
     write_table(figdir, "table_5_rate", ["run", "strain rate [1/s]", "time to peak [ms]", "peak [MPa]", "vs 5/s",
                                          "cracks", "events", "starting while another is open [%]", "single-bond [%]",
                                          "b (LSQ)", "b (MLE)", "friction / BW [%]", "total KE / BW [%] (per event)",
                                          "total KE / BW [%] (credited once)", "E_K / BW [%] (per event)",
-                                         "E_K / BW [%] (credited once)", "wall time [s]"], rows,
+                                         "E_K / BW [%] (credited once)", "steps", "wall time [s]"], rows,
                 f"Loading rate (issue 16): S{S.SEEDS[0]}'s {S.SIGMA3_52 / 1e6:g} MPa test of 5.2 at lower platen speeds",
                 [f"Time to peak from the start of axial loading (thesis Fig 5.8: crack acceleration near "
                  f"{1e3 * NUMBERS['s52_crack_acceleration_time']:g} ms). b as in Table 5.8 (LSQ over Mw {B_RANGE[0]} "
@@ -848,21 +848,22 @@ def rate_line(rows):
     return (f"- Loading rate (`table_5_rate`, S{S.SEEDS[0]} at 20 MPa): at {base[1]:g}/s the peak is {base[3]:.1f} MPa "
             f"after {base[2]:.2f} ms, {base[6]} events, {base[7]:.0f} % starting while another is open, b {base[9]:.2f}; "
             + "; ".join(f"at {r[1]:g}/s {r[3]:.1f} MPa ({100 * r[4]:+.1f} %) after {r[2]:.2f} ms, {r[6]} events, "
-                        f"{r[7]:.0f} % overlapping, b {r[9]:.2f}, wall time {r[16]:.0f} s" for r in rows[1:])
+                        f"{r[7]:.0f} % overlapping, b {r[9]:.2f}, wall time {r[17]:.0f} s" for r in rows[1:])
             + ". Not run: " + (", ".join(f"{v:g}/s" for v in S.RATES_52 if v not in [r[1] for r in rows[1:]]) or "none")
             + ". " + rate_cost(rows))
 
 
 def rate_cost(rows):
-    """What the slowest rate run changes against the production rate (scenes.STRAIN_RATE), and its cost."""
+    """What the slowest rate run changes against the production rate (scenes.STRAIN_RATE), and its cost: its
+    steps over the production run's (the wall-time ratio holds the machine's load as well)."""
     base, slow = rows[0], min(rows[1:], key=lambda r: r[1])
+    ratio = lambda a, b: f"{a / b:.1f}" if b and np.isfinite(a / b) else "n/a"  # noqa: E731
+    events = f"{100 * (slow[6] / base[6] - 1):+.0f} %" if base[6] else "n/a"
     return (f"The chapter's tests load at {S.STRAIN_RATE:g}/s (scenes.STRAIN_RATE). At {slow[1]:g}/s the peak moves by "
-            f"{100 * slow[4]:+.1f} %, the events by {100 * (slow[6] / base[6] - 1):+.0f} %, the share starting while another "
-            f"is open from {base[7]:.0f} to {slow[7]:.0f} %, b (LSQ) from {base[9]:.2f} to {slow[9]:.2f} and b (MLE) from "
-            f"{base[10]:.2f} to {slow[10]:.2f}, at {slow[16] / base[16]:.1f} times the wall time: the loading rate is not "
-            "what makes events overlap." if abs(slow[7] - base[7]) < 0.5 * base[7] else
-            f"At {slow[1]:g}/s the share of events starting while another is open falls from {base[7]:.0f} to "
-            f"{slow[7]:.0f} %, at {slow[16] / base[16]:.1f} times the wall time.")
+            f"{100 * slow[4]:+.1f} %, the event count by {events}, the share of events starting while another is open "
+            f"from {base[7]:.0f} to {slow[7]:.0f} %, b (LSQ) from {base[9]:.2f} to {slow[9]:.2f} and b (MLE) from "
+            f"{base[10]:.2f} to {slow[10]:.2f}, for {ratio(slow[16], base[16])} times the steps "
+            f"({ratio(slow[17], base[17])} times the wall time, on shared cores).")
 
 
 def table_damping(R, figdir):

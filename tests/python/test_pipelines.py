@@ -389,3 +389,25 @@ def test_the_direct_tension_test_pulls_the_chapters_cylinder_apart_by_its_end_ba
     assert top["fixed"] and bottom["fixed"] and top["velocity"] == [0, 0, v] and bottom["velocity"] == [0, 0, -v]
     assert top["lo"][2] == pytest.approx(0.5 * g["height"] - 2 * ch4.TABLE_4_3["rmax"]) and top["hi"][2] > 0.5 * g["height"]
     assert bottom["hi"][2] == pytest.approx(-top["lo"][2]) and scene["output"]["history_groups"] == ["top", "bottom"]
+
+
+def test_the_rate_sentence_takes_the_slowest_run_and_its_step_ratio():
+    from experiments.ch5 import figures as ch5_figures
+    row = lambda rate, peak_change, events, overlap, steps, wall: (  # noqa: E731  table_rate's columns
+        [f"{rate}/s", rate, 1.0, 240.0, peak_change, 1, events, overlap, 74.0, 2.8, 2.7] + [0.0] * 5 + [steps, wall])
+    rows = [row(5, 0.0, 100, 70.0, 1000, 10.0), row(1, -0.01, 90, 60.0, 5000, 80.0), row(2.5, 0.02, 95, 65.0, 2000, 30.0)]
+    line = ch5_figures.rate_cost(rows)
+    assert "At 1/s the peak moves by -1.0 %, the event count by -10 %" in line and "from 70 to 60 %" in line
+    assert "5.0 times the steps (8.0 times the wall time" in line
+    rows[0][6], rows[0][17] = 0, float("nan")  # no events, no recorded wall time: said, not divided
+    assert "event count by n/a" in ch5_figures.rate_cost(rows) and "(n/a times the wall time" in ch5_figures.rate_cost(rows)
+
+
+def test_the_lowest_porosity_line_says_whether_its_sample_is_the_studys_lowest():
+    from experiments.ch4 import porosity_study
+    rows = [[label, gen, 100, 5, 0.3, 200.0, 0.0, 40.0, 0.25, 10.0] for label, gen, _ in porosity_study.LOWEST_SAMPLES]
+    study = [[name] + [0.0] * 16 + [0.30 if name == ch4.POROSITY_LOWEST else 0.31] for name in ch4.POROSITY_STUDY]
+    assert "the study's lowest porosity at the end of step 4 at this size" in porosity_study.lowest_line(rows, study)
+    study[-1][17] = 0.29
+    assert f"the study's lowest at this size is {study[-1][0]}" in porosity_study.lowest_line(rows, study)
+    assert "not every run done" in porosity_study.lowest_line(None, study)
