@@ -29,20 +29,26 @@ CYLINDER_SERVO_ALPHA = 0.8
 # Thesis 4.4, Table 4.2 / Fig 4.2: the genesis sample again, then balls of 0.5-1 R_min inserted
 # into its voids (genesis step 4) down to porosity 0.34 (the floaters' growth then takes it lower;
 # thesis: 0.3748 -> 0.2457), with 6 floater rounds, which keep the small genesis to minutes; and
-# the 10 MPa triaxial test on both samples.
-REDUCTION = dict(target_porosity=0.34, r_insert_min=0.5 * TABLE_4_3["rmin"], r_insert_max=TABLE_4_3["rmin"],
-                 angle=60.0, max_attempts=2_000_000, max_iterations=6)
+# the 10 MPa triaxial test on both samples. REDUCTION_AS_PRINTED draws the directions of eq 4.3 as the
+# thesis prints it, biased towards the axis (E[d_z^2] = 1/2, not 1/3; docs/physics.md 8); the chapter's
+# REDUCTION draws them uniformly on the sphere. At full size, aimed at the thesis' 0.2457, the study's
+# thesis_target (eq 4.3) and uniform variants ended step 4 at 0.3058 and 0.3036, and this step 4 (target
+# 0.34) ends at 0.3204 with eq 4.3 and 0.3200 with uniform directions: the porosity does not favour eq 4.3,
+# and uniform directions leave no preferred axis in the sample.
+REDUCTION_AS_PRINTED = dict(target_porosity=0.34, r_insert_min=0.5 * TABLE_4_3["rmin"], r_insert_max=TABLE_4_3["rmin"],
+                            angle=60.0, max_attempts=2_000_000, max_iterations=6)
+REDUCTION = {**REDUCTION_AS_PRINTED, "directions": "uniform"}
 
 # Why the porosity reduction stops short of the thesis' (issue 22 part 3, `make ch4-porosity-study`): the
-# genesis with step 4 aimed at the thesis' final porosity instead of REDUCTION's 0.34, each variant then
-# changing one thing the thesis leaves open (name: what it changes, keys over REDUCTION), with
+# genesis with step 4 as printed aimed at the thesis' final porosity instead of 0.34, each variant then
+# changing one thing the thesis leaves open (name: what it changes, keys over REDUCTION_AS_PRINTED), with
 # POROSITY_STUDY_ROUNDS floater rounds: the insertion, which the study is about, is the same whatever
 # follows it, and the porosity it leaves is its own.
 THESIS_REDUCED_POROSITY = float(next(r for r in report.read_ref("ch4", "table_4_2.csv")
                                      if r["sample"] == "after_insertion")["porosity"])
 POROSITY_STUDY_ROUNDS = 1
 POROSITY_STUDY = {
-    "chapter": ("the chapter's step 4 (target 0.34)", {}),
+    "chapter": ("step 4 as printed (target 0.34)", {}),
     "thesis_target": (f"target {THESIS_REDUCED_POROSITY:g}", {"target_porosity": THESIS_REDUCED_POROSITY}),
     "angle_30": ("target, angle 30 deg", {"target_porosity": THESIS_REDUCED_POROSITY, "angle": 30.0}),
     "uniform": ("target, uniform directions", {"target_porosity": THESIS_REDUCED_POROSITY, "directions": "uniform"}),
@@ -58,9 +64,9 @@ def porosity_study_run(variant):
     return f"porosity_{variant}"
 
 
-# The peak change at the lowest porosity the study reached with a sample a test can afford: angle_30 ended
-# step 4 at 0.2807 with 51,268 balls at full size (radius_0.25: 0.2824 with 150,853). Its genesis with the
-# chapter's floater rounds (REDUCTION's max_iterations), and that sample's 10 MPa triaxial test.
+# The peak change at the lowest porosity the study reached: at full size angle_30 ended step 4 at 0.2807 with
+# 51,268 balls (next, radius_0.25 at 0.2824 with 150,853). Its genesis with the chapter's floater rounds
+# (REDUCTION's max_iterations; its directions, as the study's, eq 4.3's), and that sample's 10 MPa triaxial test.
 POROSITY_LOWEST = "angle_30"
 LOWEST_GENESIS, LOWEST_TRIAXIAL = f"genesis_reduced_{POROSITY_LOWEST}", f"triaxial_10_reduced_{POROSITY_LOWEST}"
 
@@ -314,7 +320,7 @@ def scenes(size, rundir):
     out["triaxial_10_reduced"] = compression("triaxial_10_reduced", "sample_reduced.h5", r, h, 10e6, v, TEST_STEPS,
                                              CHECKPOINT, params)
     out[LOWEST_GENESIS] = genesis(LOWEST_GENESIS, r, h, m["rmin"], m["rmax"], SEED, f"sample_reduced_{POROSITY_LOWEST}.h5",
-                                  {**REDUCTION, **POROSITY_STUDY[POROSITY_LOWEST][1]})
+                                  {**REDUCTION_AS_PRINTED, **POROSITY_STUDY[POROSITY_LOWEST][1]})
     out[LOWEST_TRIAXIAL] = compression(LOWEST_TRIAXIAL, f"sample_reduced_{POROSITY_LOWEST}.h5", r, h, 10e6, v, TEST_STEPS,
                                        CHECKPOINT, params)
     out["brazilian"] = brazilian("brazilian", "sample_disc.h5", g["disc_radius"], g["disc_thickness"],
@@ -323,7 +329,7 @@ def scenes(size, rundir):
     for variant, (_, keys) in POROSITY_STUDY.items():
         name = porosity_study_run(variant)
         out[name] = genesis(name, r, h, m["rmin"], m["rmax"], SEED, None,
-                            {**REDUCTION, **keys, "max_iterations": POROSITY_STUDY_ROUNDS})
+                            {**REDUCTION_AS_PRINTED, **keys, "max_iterations": POROSITY_STUDY_ROUNDS})
     return out
 
 
