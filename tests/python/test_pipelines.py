@@ -265,9 +265,10 @@ def test_run_stamps_survive_new_time_stamps_and_a_second_make_is_refused(tmp_pat
     size = f"stamptest{time.time_ns()}"
     rundir = ROOT / "runs" / "ch4" / size
     rundir.mkdir(parents=True)
-    calls = tmp_path / "calls"
-    fake = tmp_path / "bpm"
-    fake.write_text(f"#!/bin/bash\necho $2 >> {calls}\nsleep 2\n"
+    calls, release = tmp_path / "calls", tmp_path / "release"
+    fake = tmp_path / "bpm"  # runs until the test releases it (at most 60 s), so that a second make meets it running
+    fake.write_text(f"#!/bin/bash\necho $2 >> {calls}\n"
+                    f"for i in $(seq 600); do [ -e {release} ] && break; sleep 0.1; done\n"
                     f"if grep -q 'seed = 3' $2; then echo 'it broke'; exit 1; fi\n")
     fake.chmod(0o755)
     make = ["make", "-s", "-C", str(ROOT), "-o", "build", "-o", "deps", f"SIZE={size}", f"BPM={fake}",
@@ -276,11 +277,13 @@ def test_run_stamps_survive_new_time_stamps_and_a_second_make_is_refused(tmp_pat
     try:
         scene.write_text("[run]\nseed = 1\n")
         first = subprocess.Popen(make, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=MAKE_ENV)
-        # the second starts once the first runs its solver (2 s): a fixed delay lost the race on loaded cores
+        # the second starts once the first runs its solver, which waits for it: fixed delays lost the race on
+        # loaded cores
         deadline = time.monotonic() + 60
         while not calls.exists() and first.poll() is None and time.monotonic() < deadline:
             time.sleep(0.05)
         second = subprocess.run(make, capture_output=True, text=True, env=MAKE_ENV)
+        release.touch()
         assert first.wait() == 0
         assert second.returncode != 0 and "already running" in second.stdout + second.stderr
         assert calls.read_text().split() == ["x.toml"]
