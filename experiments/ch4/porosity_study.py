@@ -17,6 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from bpm_analysis import plots, runs  # noqa: E402
+from bpm_analysis.run import Run  # noqa: E402
 from bpm_analysis.tables import write_table  # noqa: E402
 
 from experiments.ch4 import scenes  # noqa: E402
@@ -128,7 +129,19 @@ LOWEST_SAMPLES = [("before insertion", "genesis", "triaxial_10"),
                   (f"{scenes.POROSITY_LOWEST}: {VARIANTS[scenes.POROSITY_LOWEST][0]}", scenes.LOWEST_GENESIS,
                    scenes.LOWEST_TRIAXIAL)]
 LOWEST_HEADER = ["sample", "genesis", "balls", "floaters left", "porosity", "peak [MPa]", "peak change [%]",
-                 "E [GPa]", "nu", "wall time of the test [s]"]
+                 "E [GPa]", "nu", "wall time of the test [s]", "bonds", "mean min(R_a, R_b) of a bond [mm]",
+                 "bonds with a ball under R_min [%]", "cracks at the end"]
+
+
+def bond_sizes(test):
+    """The bonds a test installs on its sample (its first snapshot): their number, the mean of the smaller
+    radius of their two balls (the bond radius over its multiplier), the share with a ball under the genesis'
+    R_min (an inserted ball), and the cracks of the whole test."""
+    run = Run(test)
+    snap = run.snapshot(0)
+    r, pairs = snap["radius"], snap["bonds"]["balls"]
+    smaller = np.minimum(r[pairs[:, 0]], r[pairs[:, 1]])
+    return [len(pairs), 1e3 * smaller.mean(), 100.0 * np.mean(smaller < RMIN * (1 - 1e-9)), len(run.cracks)]
 
 
 def lowest(size, rundir, figdir, radius):
@@ -143,7 +156,7 @@ def lowest(size, rundir, figdir, radius):
         peak0 = rows[0][5] if rows else t.res.peak_stress / 1e6
         rows.append([label, gen, int(g["balls"]), int(g.get("floaters_final", 0)), g["porosity"], t.res.peak_stress / 1e6,
                      100.0 * (t.res.peak_stress / 1e6 / peak0 - 1.0), t.res.E / 1e9, t.res.nu,
-                     runs.run_info(t.path).wall_seconds])
+                     runs.run_info(t.path).wall_seconds] + bond_sizes(t.path))
         curves.append((f"{label}: porosity {g['porosity']:.3f}, {int(g['balls'])} balls", t))
     a, b = THESIS["before_insertion"], THESIS["after_insertion"]
     thesis_change = 100.0 * (float(b["peak_stress_MPa"]) / float(a["peak_stress_MPa"]) - 1.0)
@@ -151,7 +164,8 @@ def lowest(size, rundir, figdir, radius):
                 f"Porosity reduction (thesis 4.4): the 10 MPa peak on the {scenes.POROSITY_LOWEST} sample, at SIZE={size}",
                 [f"The last sample is the study's {scenes.POROSITY_LOWEST} variant (eq 4.3's directions, as the study's) "
                  f"with the chapter's {scenes.REDUCTION['max_iterations']} floater rounds; peak change against the test "
-                 "before insertion. "
+                 "before insertion. Bonds: those the test installs where balls touch; a bond's radius is its multiplier "
+                 "times min(R_a, R_b); R_min is the genesis' (an inserted ball is smaller). "
                  f"Thesis: porosity {a['porosity']} -> {b['porosity']}, peak {float(a['peak_stress_MPa']):g} -> "
                  f"{float(b['peak_stress_MPa']):g} MPa ({thesis_change:+.1f} %), on an older parameter set."])
     fig, ax = plt.subplots(figsize=(7, 4.6), constrained_layout=True)
@@ -179,7 +193,8 @@ def lowest_line(rows, study):
              low == scenes.POROSITY_LOWEST else f"; the study's lowest at this size is {low}")
     return (f"- The 10 MPa peak on the study's {scenes.POROSITY_LOWEST} sample (`table_4_2_lowest`, `fig_4_2_lowest`{which}): "
             + "; ".join(f"{r[0]}: porosity {r[4]:.4f}, {r[2]} balls ({r[3]} floaters), peak {r[5]:.1f} MPa"
-                        + (f" ({r[6]:+.1f} %)" if i else "") + f", E {r[7]:.1f} GPa, nu {r[8]:.3f}"
+                        + (f" ({r[6]:+.1f} %)" if i else "") + f", E {r[7]:.1f} GPa, nu {r[8]:.3f}, {r[10]} bonds of mean "
+                        f"min(R_a, R_b) {r[11]:.3f} mm ({r[12]:.0f} % with a ball under R_min), {r[13]} cracks"
                         for i, r in enumerate(rows))
             + f". Thesis: porosity {a['porosity']} -> {b['porosity']}, peak {float(a['peak_stress_MPa']):g} -> "
             f"{float(b['peak_stress_MPa']):g} MPa.")

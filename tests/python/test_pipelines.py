@@ -408,7 +408,9 @@ def test_the_rate_sentence_takes_the_slowest_run_and_its_step_ratio():
 
 def test_the_lowest_porosity_line_says_whether_its_sample_is_the_studys_lowest():
     from experiments.ch4 import porosity_study
-    rows = [[label, gen, 100, 5, 0.3, 200.0, 0.0, 40.0, 0.25, 10.0] for label, gen, _ in porosity_study.LOWEST_SAMPLES]
+    rows = [[label, gen, 100, 5, 0.3, 200.0, 0.0, 40.0, 0.25, 10.0, 250, 0.2, 10.0, 30]
+            for label, gen, _ in porosity_study.LOWEST_SAMPLES]
+    assert len(rows[0]) == len(porosity_study.LOWEST_HEADER)
     study = [[name] + [0.0] * 16 + [0.30 if name == ch4.POROSITY_LOWEST else 0.31] for name in ch4.POROSITY_STUDY]
     assert "the study's lowest porosity at the end of step 4 at this size" in porosity_study.lowest_line(rows, study)
     study[-1][17] = 0.29
