@@ -409,7 +409,8 @@ void Simulation::ball_loop() {
         const WallContactStep c = wall_contact(balls.kn[i], walls[k].kn, Un, nrm);
         F += c.F;
         wp[k].force -= c.F;
-        wp[k].normal += c.Fn;
+        // the wall's stress takes an edge contact's share along the wall's normal
+        wp[k].normal += walls[k].shape == WallShape::Cylinder || nrm == walls[k].normal ? c.Fn : c.F.dot(walls[k].normal);
         wp[k].k += c.K;
         ++wp[k].count;
         if (want_dt) ktr += c.K;

@@ -4,6 +4,7 @@
 // Normal force only, series stiffness of wall and ball (thesis eqs 3.7-3.8).
 // Motion is velocity-controlled, ramped linearly, or set by a stress servo (physics.md 7.1).
 #pragma once
+#include <algorithm>
 #include <limits>
 #include <string>
 
@@ -71,6 +72,12 @@ struct Wall {
 
   /// Contact of a ball (centre x, radius R) with this wall: overlap and unit normal pointing
   /// from the wall toward the ball centre. Returns false when there is no contact.
+  /// A disc or rectangle is a thin plate acting on its front side: a ball centre in front of it that its
+  /// face covers touches the face (n the wall's normal); one beside the face touches its rim, at the rim
+  /// point nearest the centre, n from that point to the centre (an edge contact), so that a ball crossing
+  /// the rim meets an overlap that grows from zero. (A face acting only over its extent gave a ball that
+  /// rose past a shear box panel's lower edge an overlap of up to R at once, a one-row spike of the panel
+  /// force to 190 % of its neighbours.)
   bool touch(const Vec3& x, double R, double& Un, Vec3& n) const {
     if (shape == WallShape::Cylinder) {
       const Vec3 rel = x - point;
@@ -89,8 +96,15 @@ struct Wall {
     // edge from behind (a grain squeezed out past a shear box's end wall) would otherwise meet it
     // with an overlap of up to 2R at once.
     if (shape != WallShape::Plane && dist <= 0.0) return false;
-    if (!covers(rel, dist)) return false;
-    n = normal;
+    if (covers(rel, dist)) {
+      n = normal;
+      return true;
+    }
+    const Vec3 d = rel - rim_point(rel, dist);  // from the nearest rim point to the centre
+    const double len = d.norm();
+    Un = R - len;
+    if (Un <= 0.0) return false;
+    n = d / len;
     return true;
   }
 
@@ -100,6 +114,15 @@ struct Wall {
     if (shape == WallShape::Rectangle)
       return std::abs(rel.dot(u_axis)) <= half_u && std::abs(rel.dot(normal.cross(u_axis))) <= half_v;
     return true;
+  }
+
+  /// The point of a disc's or rectangle's rim nearest to a point at `rel` from its point, `dist` along its
+  /// normal, that the face does not cover (relative to the wall's point).
+  Vec3 rim_point(const Vec3& rel, double dist) const {
+    const Vec3 in_plane = rel - dist * normal;
+    if (shape == WallShape::Disc) return in_plane * (radius / in_plane.norm());
+    const Vec3 v_axis = normal.cross(u_axis);
+    return std::clamp(rel.dot(u_axis), -half_u, half_u) * u_axis + std::clamp(rel.dot(v_axis), -half_v, half_v) * v_axis;
   }
 
   /// How far a ball centre x lies on the far side of this wall [m] (> 0: behind it; a cylinder's far

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Walls and the stress servo (physics.md 7).
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "contact/linear_contact.hpp"
 #include "genesis/packing.hpp"
@@ -41,13 +42,46 @@ TEST_CASE("finite walls act only over their extent; the cylinder pushes inward",
   Wall rect = plane("r", Vec3::Zero(), Vec3::UnitZ());
   rect.shape = WallShape::Rectangle, rect.u_axis = Vec3::UnitX(), rect.half_u = 1e-3, rect.half_v = 2e-3;
   CHECK(rect.touch(Vec3(0.9e-3, 1.9e-3, 1e-4), R, Un, n));
-  CHECK(!rect.touch(Vec3(0.9e-3, 2.1e-3, 1e-4), R, Un, n));
+  CHECK(n == Vec3::UnitZ());
+  CHECK(!rect.touch(Vec3(0.9e-3, 2.3e-3, 1e-4), R, Un, n));  // 0.32 mm from the rim
+  CHECK(!rect.touch(Vec3(0.9e-3, 1.9e-3, -1e-5), R, Un, n));  // behind the face
+  CHECK(!rect.touch(Vec3(0.9e-3, 2.1e-3, -1e-5), R, Un, n));  // behind, beside the rim
   Wall cyl;
   cyl.shape = WallShape::Cylinder, cyl.radius = 1e-3, cyl.normal = Vec3::UnitZ();
   REQUIRE(cyl.touch(Vec3(0.9e-3, 0, 5.0), R, Un, n));
   CHECK(Un == Approx(R - 1e-4));
   CHECK((n - Vec3(-1, 0, 0)).norm() < 1e-12);
   CHECK(!cyl.touch(Vec3(0, 0.5e-3, 0), R, Un, n));
+}
+
+TEST_CASE("a ball beside a rectangle's or disc's face touches its rim, the overlap growing from zero", "[wall]") {
+  // A ball centre h in front of the plane and e beyond the rim: overlap R - sqrt(e^2 + h^2), normal from the
+  // rim point to the centre; at e = 0 the face's R - h, so a ball that crosses the rim meets no jump.
+  Wall rect = plane("r", Vec3::Zero(), Vec3::UnitZ());
+  rect.shape = WallShape::Rectangle, rect.u_axis = Vec3::UnitX(), rect.half_u = 1e-3, rect.half_v = 2e-3;
+  Wall disc = plane("d", Vec3::Zero(), Vec3::UnitZ());
+  disc.shape = WallShape::Disc, disc.radius = 1e-3;
+  const double h = 1e-4;
+  double Un, before = 0.0;
+  Vec3 n;
+  for (double e : {0.0, 1e-6, 5e-5, 1e-4, 2e-4}) {
+    const double expect = R - std::hypot(e, h);
+    REQUIRE(rect.touch(Vec3(0.3e-3, 2e-3 + e, h), R, Un, n));  // beside the long edge
+    CHECK(Un == Approx(expect).epsilon(1e-12));
+    CHECK((n - Vec3(0, e, h) / std::hypot(e, h)).norm() < 1e-12);
+    REQUIRE(rect.touch(Vec3(-1e-3 - e, 0.0, h), R, Un, n));  // beside the short edge, u < 0
+    CHECK(Un == Approx(expect).epsilon(1e-12));
+    CHECK((n - Vec3(-e, 0, h) / std::hypot(e, h)).norm() < 1e-12);
+    REQUIRE(disc.touch(Vec3(0.6e-3, 0.8e-3, 0) * (1.0 + e / 1e-3) + Vec3(0, 0, h), R, Un, n));
+    CHECK(Un == Approx(expect).epsilon(1e-12));
+    CHECK((n - Vec3(0.6 * e, 0.8 * e, h) / std::hypot(e, h)).norm() < 1e-12);
+    if (e > 0.0) CHECK(Un < before);
+    before = Un;
+  }
+  // beside a corner: the distance to the corner
+  REQUIRE(rect.touch(Vec3(1e-3 + 6e-5, -2e-3 - 8e-5, h), R, Un, n));
+  CHECK(Un == Approx(R - std::sqrt(6e-5 * 6e-5 + 8e-5 * 8e-5 + h * h)).epsilon(1e-12));
+  CHECK(!rect.touch(Vec3(1e-3 + 2e-4, -2e-3 - 2e-4, h), R, Un, n));  // 0.3 mm from the corner
 }
 
 TEST_CASE("a cylinder moved along its velocity presses a ball as a curved jaw, its stress over its stated area",
@@ -168,4 +202,35 @@ TEST_CASE("a slowing platen falls to its factor after a window of many cracks an
   for (int k = 0; k < 2; ++k) s.cracks.push_back(Crack{});  // two cracks: under the threshold
   while (s.step < 61) s.cycle();
   CHECK(speed() == Approx(0.1));  // 0.3, 0.55, 0.8, then capped at full speed
+}
+
+TEST_CASE("a ball driven across a rectangle's rim meets a force without a jump; the stress takes its normal share",
+          "[wall]") {
+  // A fixed ball h = 1e-4 m in front of a 2 x 2 mm rectangle, driven at 1 m/s from 3e-4 m beyond its rim onto
+  // its face. The overlap changes by at most v dt a step, so the force by at most k v dt; a face acting only
+  // over its extent jumped by k (R - h) as the centre crossed the rim.
+  Simulation s;
+  thesis_material(s, 0.7);
+  const double h = 1e-4;
+  add_ball(s, Vec3(0.0, 1e-3 + 3e-4, h), R, true);
+  s.balls.v[0] = Vec3(0.0, -1.0, 0.0);
+  Wall rect = plane("r", Vec3::Zero(), Vec3::UnitZ());
+  rect.shape = WallShape::Rectangle, rect.u_axis = Vec3::UnitX(), rect.half_u = 1e-3, rect.half_v = 1e-3;
+  rect.area = 1e-6;
+  s.walls.push_back(rect);
+  s.timestep.fixed = true, s.timestep.value = 1.0e-8;
+  s.prepare();
+  const double k = series(s.balls.kn[0], s.balls.kn[0]), step = 1.0 * 1.0e-8;
+  double before = 0.0, largest_jump = 0.0, edge_share = -1.0;
+  for (int n = 0; n < 40000; ++n) {
+    s.cycle();
+    const Wall& w = s.walls[0];
+    largest_jump = std::max(largest_jump, std::abs(w.force.norm() - before));
+    before = w.force.norm();
+    CHECK(w.normal_force == Approx(-w.force.dot(w.normal)).epsilon(1e-12).margin(1e-15));
+    if (n == 20000) edge_share = w.normal_force / w.force.norm();  // 1e-4 m beyond the rim
+  }
+  CHECK(largest_jump <= 1.001 * k * step);
+  CHECK(before == Approx(k * (R - h)).epsilon(1e-9));           // on the face at the end
+  CHECK(edge_share == Approx(h / std::hypot(1e-4, h)).epsilon(1e-3));
 }
