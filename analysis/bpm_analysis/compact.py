@@ -8,8 +8,8 @@ The compact layout (docs in runs/README.md) is what the solver writes since it h
 - a snapshot's per-ball constants (``radius``, ``group``, ``fixed``) and bond ends
   (``bonds/balls``) are hard links to the previous snapshot's datasets while unchanged;
 - no object carries a modification time, and ``wall_seconds`` is an attribute of
-  ``/provenance`` (beside ``created_utc``): the only two values that differ between two runs
-  of one scene.
+  ``/provenance`` (beside ``created_utc`` and ``peak_memory_MiB``): the only values that differ
+  between two runs of one scene.
 
 ``python -m bpm_analysis.compact FILE...`` converts each file in place: it writes a new file
 beside it, checks that every dataset holds the same values and every attribute the same value

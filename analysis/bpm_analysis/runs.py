@@ -62,6 +62,7 @@ class RunInfo:
     status: str
     stop_reason: str
     wall_seconds: float        # NaN where the file does not record it
+    peak_memory_mib: float     # of the process that finished the run; NaN where the file does not record it
     scene_text: str
     scene_path: str
     seed: int | None
@@ -82,6 +83,7 @@ def run_info(path) -> RunInfo:
         root = {k: _value(v) for k, v in f.attrs.items()}
     return RunInfo(status=root.get("status", ""), stop_reason=root.get("stop_reason", ""),
                    wall_seconds=float(prov.get("wall_seconds", root.get("wall_seconds", float("nan")))),
+                   peak_memory_mib=float(prov.get("peak_memory_MiB", float("nan"))),
                    scene_text=prov.get("scene_text", ""), scene_path=prov.get("scene_path", ""),
                    seed=prov.get("seed"), solver_version=prov.get("solver_version", ""),
                    git_commit=prov.get("git_commit", ""), created_utc=prov.get("created_utc", ""))

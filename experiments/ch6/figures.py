@@ -455,7 +455,10 @@ def main(size, rundir, figdir):
              "2.5 mm x r / 5 mm, E and UCS as in chapter 4. 6.3: " + energy_budget.method_line(size) + " Not yet here: "
              "slip events (acoustic emission of joint slip).", "",
              *report.commits_note(inputs),
-             report.wall_time_line("Wall time of each run (s, from its run file; on 2 cores)", files), "",
+             report.wall_time_line("Wall time of each run (s, from its run file; on 2 cores)", files),
+             report.memory_line("Peak memory of the 6.3 tests (the process that finished each)",
+                                {n: h5(n) for n in scenes.triaxial_runs()},
+                                runs.ball_count(rundir / scenes.TRIAXIAL_63[size]["sample"])), "",
              "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
     (figdir / "README.md").write_text("\n".join(lines) + "\n")
 

@@ -127,6 +127,19 @@ def wall_time_line(intro, files):
             (f" over the {len(told)} runs that record it." if len(told) < len(files) else "."))
 
 
+def memory_line(intro, files, balls):
+    """README line: the peak resident memory each run file records (MiB, of the process that finished the run)
+    and per ball, for runs of `balls` balls (files: {name: path})."""
+    cells = []
+    for n, p in files.items():
+        m = runs.run_info(p).peak_memory_mib if p.exists() else None
+        if m is None or not np.isfinite(m):
+            cells.append(f"{n} ({'not run' if m is None else 'not recorded'})")
+            continue
+        cells.append(f"{n} {m:.0f} MiB ({m * 1024 ** 2 / balls / 1024:.2f} KiB per ball)")
+    return f"{intro}, {balls:,} balls: " + ", ".join(cells) + "."
+
+
 def commits_note(inputs):
     """README lines naming the solver commits of each table or figure built from runs of more than one
     (inputs: {output: [run files]}); none where each comes from one commit."""

@@ -101,6 +101,7 @@ int run(const std::string& path, const std::vector<std::string>& settings, bool 
                  r.wall_seconds, omp_get_max_threads());
     if (r.wall_seconds > r.process_seconds)
       std::fprintf(stderr, " (resumed: %.1f s in this process, the rest before its checkpoint)", r.process_seconds);
+    std::fprintf(stderr, ", peak memory %.0f MiB", r.peak_memory_mib);
     std::fprintf(stderr, "\n");
     return 0;
   } catch (const bpm::InputError& e) {

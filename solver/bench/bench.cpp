@@ -5,7 +5,6 @@
 // counts once), nanoseconds per contact update and peak memory.
 //   bpm_bench --scale S --threads T --steps N --sample FILE --out FILE.json [--energy 1] [--ae 1]
 #include <omp.h>
-#include <sys/resource.h>
 
 #include <chrono>
 #include <cmath>
@@ -15,6 +14,7 @@
 #include <fstream>
 #include <string>
 
+#include "core/memory.hpp"
 #include "io/hdf5_file.hpp"
 #include "io/scene.hpp"
 
@@ -32,14 +32,6 @@ void thesis_table_4_3(Simulation& s) {
   s.contact = ContactParams{3400.0, 37.9e9, 1.9, 0.6};
   s.bond = BondParams{1.0, 38.9e9, 1.9, 156e6, 35e6, 156e6, 35e6, 1.0};
   s.damping = 0.7;
-}
-
-long peak_rss_kib() {
-  std::ifstream f("/proc/self/status");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
-  return -1;
 }
 
 }  // namespace
@@ -137,7 +129,7 @@ int main(int argc, char** argv) {
                 "\"dt\": %.4e, \"peak_memory_MiB\": %.1f}",
                 scale, threads, ledger ? "true" : "false", ae ? "true" : "false", s.balls.size(), active, static_cast<long long>(s.n_bonds_intact), s.pairs.size(),
                 static_cast<long long>(steps), wall, sps, cups, 1e9 * threads / cups,
-                static_cast<long long>(s.neighbors.builds - builds0), cracks, s.dt, peak_rss_kib() / 1024.0);
+                static_cast<long long>(s.neighbors.builds - builds0), cracks, s.dt, peak_memory_mib());
   std::printf("%s\n", json);
   if (!out.empty()) std::ofstream(out, std::ios::app) << json << "\n";
   return 0;

@@ -23,6 +23,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include "core/memory.hpp"
 #include "core/text.hpp"
 #include "io/hdf5_file.hpp"
 
@@ -463,6 +464,8 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   out.set_status("complete");
   out.set_attribute("stop_reason", stop_reason);
   out.set_provenance("wall_seconds", result.wall_seconds);
+  result.peak_memory_mib = peak_memory_mib();
+  out.set_provenance("peak_memory_MiB", result.peak_memory_mib);
   out.close();
   if (!scene.output.sample.empty()) write_sample(scene.output.sample, scene, sim);
   std::filesystem::remove(ckpt);

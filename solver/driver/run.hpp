@@ -18,6 +18,7 @@ struct RunResult {
   double time = 0.0;
   double wall_seconds = 0.0;     ///< over all processes of the run: earlier ones up to their last checkpoint
   double process_seconds = 0.0;  ///< this process's part
+  double peak_memory_mib = 0.0;  ///< this process's peak resident memory [MiB] (the one that finished the run)
   bool resumed = false;
   bool complete = false;
   int signal = 0;                ///< SIGINT or SIGTERM that stopped the run after a finished step (0: none)

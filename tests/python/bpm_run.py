@@ -29,7 +29,7 @@ def run(bpm, scene, **kw):
 
 
 # The only values that may differ between two runs of one scene (runs/README.md).
-RUN_DEPENDENT = {"/provenance": {"created_utc", "wall_seconds"}}
+RUN_DEPENDENT = {"/provenance": {"created_utc", "wall_seconds", "peak_memory_MiB"}}
 
 
 def links(f):

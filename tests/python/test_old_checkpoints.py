@@ -54,8 +54,9 @@ def same_run(a_path, b_path, genesis_resumed=False):
             allowed.add("genesis (attributes)")
         assert [d for d in diff if d not in allowed] == []
         pa, pb = a["provenance"].attrs, b["provenance"].attrs
-        keep = set(pa) - CREATOR - {"created_utc", "wall_seconds"}
-        assert keep == set(pb) - CREATOR - {"created_utc", "wall_seconds"}
+        run_dependent = {"created_utc", "wall_seconds", "peak_memory_MiB"}
+        keep = set(pa) - CREATOR - run_dependent
+        assert keep == set(pb) - CREATOR - run_dependent
         # the earlier solver wrote fixed-length byte strings, today's variable-length UTF-8
         as_text = lambda v: v.decode() if isinstance(v, bytes) else v  # noqa: E731
         assert all(as_text(pa[k]) == as_text(pb[k]) for k in keep)

@@ -21,6 +21,7 @@ def test_completed_run_has_the_documented_layout(bpm, tmp_path):
     with h5py.File(out, "r") as f:
         assert f.attrs["status"] == "complete"
         assert 0.0 < f["provenance"].attrs["wall_seconds"] < 600.0
+        assert 1.0 < f["provenance"].attrs["peak_memory_MiB"] < 4096.0  # the process's peak resident set
         prov = f["provenance"].attrs
         assert prov["scene_text"] == scene.read_text()
         assert prov["seed"] == 5

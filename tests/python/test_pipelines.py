@@ -416,3 +416,12 @@ def test_the_lowest_porosity_line_says_whether_its_sample_is_the_studys_lowest()
     study[-1][17] = 0.29
     assert f"the study's lowest at this size is {study[-1][0]}" in porosity_study.lowest_line(rows, study)
     assert "not every run done" in porosity_study.lowest_line(None, study)
+
+
+def test_memory_line_gives_each_run_file_s_peak_memory_and_its_share_per_ball(tmp_path):
+    write_output(tmp_path / "a.h5", "complete")
+    with h5py.File(tmp_path / "a.h5", "a") as f:
+        f.require_group("provenance").attrs["peak_memory_MiB"] = 250.0
+    write_output(tmp_path / "b.h5", "complete")  # written before the solver recorded it
+    line = report.memory_line("Peak memory", {n: tmp_path / f"{n}.h5" for n in ("a", "b", "c")}, 100_000)
+    assert line == "Peak memory, 100,000 balls: a 250 MiB (2.56 KiB per ball), b (not recorded), c (not run)."
