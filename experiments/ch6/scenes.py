@@ -16,7 +16,7 @@ z = 0 into an upper and a lower slab by where each ball's centre lies:
 Walls, all frictionless: `top` and `bottom` planes servo-hold the normal stress on the joint, over the
 area the slabs still share, W (L - d) at a shear offset d (`overlap_from`); planes `front` and `back`
 at y = +-W/2 over the whole height; rectangles `lower_left` and `lower_right` hold the lower slab's ends
-(x = -+L/2, z < 0); the rectangle `panel` at x = +L/2, z > 0, pushes the upper slab toward -x at the
+(x = -+L/2, z < -BOX_GAP); the rectangle `panel` at x = +L/2, z > BOX_GAP, pushes the upper slab toward -x at the
 panel speed once the normal stress has been applied for CONSOLIDATE_STEPS. The test ends at a wall
 strain (panel displacement / L, the thesis' "wall strain") of TRAVEL, measured by the solver's
 axial-strain rule between `panel` and `lower_left`.
@@ -85,6 +85,12 @@ CONSOLIDATE_STEPS = 10000
 # 22.7 % below its 10 MPa target during a slip of the small cut joint, at 5 m/s 6.3 %, peak shear stress
 # the same (27.78 and 27.76 MPa).
 SERVO = {"vmax": 5.0, "alpha": 0.8}
+# The box's gap: the panel covers the upper slab's end from BOX_GAP above the joint plane, the lower slab's
+# end walls reach to BOX_GAP below it, as a shear box leaves a gap between its halves. A plate's edge
+# touches every ball within R of it (physics.md 7), and the balls of both slabs straddle the joint plane
+# by up to R_max: walls that ended on the plane would push the other slab's balls and carry shear load
+# past the joint.
+BOX_GAP = TABLE_4_3["rmax"]
 MAX_STEPS = 5_000_000                 # upper bound; the travel ends each test
 CHECKPOINT = 50000
 
@@ -152,9 +158,9 @@ def direct_shear(name, sample, g, kind, sigma_n, speed, params, snapshots=False)
         plane("bottom", [0.0, 0.0, -H / 2], [0.0, 0.0, 1.0], **area, servo=servo),
         plane("front", [0.0, -W / 2, 0.0], [0.0, 1.0, 0.0]),
         plane("back", [0.0, W / 2, 0.0], [0.0, -1.0, 0.0]),
-        end_wall("lower_left", -L / 2, 1.0, -H, 0.0, W),
-        end_wall("lower_right", L / 2, -1.0, -H, 0.0, W),
-        end_wall("panel", L / 2, -1.0, 0.0, H, W, velocity=[-speed, 0.0, 0.0], ramp_steps=2000,
+        end_wall("lower_left", -L / 2, 1.0, -H, -BOX_GAP, W),
+        end_wall("lower_right", L / 2, -1.0, -H, -BOX_GAP, W),
+        end_wall("panel", L / 2, -1.0, BOX_GAP, H, W, velocity=[-speed, 0.0, 0.0], ramp_steps=2000,
                  ramp_start=CONSOLIDATE_STEPS)]
     out["stop"] = [{"type": "axial_strain", "wall_a": "panel", "wall_b": "lower_left", "strain": g["travel"]}]
     out["output"] = {"file": f"{name}.h5", "history_interval": 100, "checkpoint_interval": CHECKPOINT,

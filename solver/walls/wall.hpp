@@ -72,12 +72,13 @@ struct Wall {
 
   /// Contact of a ball (centre x, radius R) with this wall: overlap and unit normal pointing
   /// from the wall toward the ball centre. Returns false when there is no contact.
-  /// A disc or rectangle is a thin plate acting on its front side: a ball centre in front of it that its
-  /// face covers touches the face (n the wall's normal); one beside the face touches its rim, at the rim
-  /// point nearest the centre, n from that point to the centre (an edge contact), so that a ball crossing
-  /// the rim meets an overlap that grows from zero. (A face acting only over its extent gave a ball that
-  /// rose past a shear box panel's lower edge an overlap of up to R at once, a one-row spike of the panel
-  /// force to 190 % of its neighbours.)
+  /// An infinite plane is a half-space: it acts on a ball whose centre is in front of it or at most R
+  /// behind it. A disc or rectangle is a thin plate: a ball touches the point of the plate nearest its
+  /// centre, on either face (n the wall's normal in front, its opposite behind) or on the rim (n from
+  /// the rim point to the centre). The overlap R minus the distance to the plate has no jump anywhere,
+  /// so a ball that comes round or across an edge meets a contact that grows from zero. (A face acting
+  /// on the centres its outline covers, and only in front, gave a ball that rose past a shear-box
+  /// panel's lower edge an overlap of up to R at once: a one-row spike of the panel force.)
   bool touch(const Vec3& x, double R, double& Un, Vec3& n) const {
     if (shape == WallShape::Cylinder) {
       const Vec3 rel = x - point;
@@ -92,18 +93,23 @@ struct Wall {
     const double dist = rel.dot(normal);
     Un = R - dist;
     if (Un <= 0.0 || dist <= -R) return false;
-    // A finite wall acts only on balls whose centre is in front of it: a ball that comes round its
-    // edge from behind (a grain squeezed out past a shear box's end wall) would otherwise meet it
-    // with an overlap of up to 2R at once.
-    if (shape != WallShape::Plane && dist <= 0.0) return false;
-    if (covers(rel, dist)) {
+    if (shape == WallShape::Plane) {
       n = normal;
+      return true;
+    }
+    if (covers(rel, dist)) {
+      if (dist > 0.0) {
+        n = normal;
+      } else {  // the plate's back face
+        Un = R + dist;
+        n = -normal;
+      }
       return true;
     }
     const Vec3 d = rel - rim_point(rel, dist);  // from the nearest rim point to the centre
     const double len = d.norm();
     Un = R - len;
-    if (Un <= 0.0) return false;
+    if (!(Un > 0.0)) return false;
     n = d / len;
     return true;
   }

@@ -44,8 +44,12 @@ TEST_CASE("finite walls act only over their extent; the cylinder pushes inward",
   CHECK(rect.touch(Vec3(0.9e-3, 1.9e-3, 1e-4), R, Un, n));
   CHECK(n == Vec3::UnitZ());
   CHECK(!rect.touch(Vec3(0.9e-3, 2.3e-3, 1e-4), R, Un, n));  // 0.32 mm from the rim
-  CHECK(!rect.touch(Vec3(0.9e-3, 1.9e-3, -1e-5), R, Un, n));  // behind the face
-  CHECK(!rect.touch(Vec3(0.9e-3, 2.1e-3, -1e-5), R, Un, n));  // behind, beside the rim
+  REQUIRE(rect.touch(Vec3(0.9e-3, 1.9e-3, -1e-5), R, Un, n));  // behind the face: a plate, its back face
+  CHECK(Un == Approx(R - 1e-5));
+  CHECK(n == -Vec3::UnitZ());
+  REQUIRE(rect.touch(Vec3(0.9e-3, 2.1e-3, -1e-5), R, Un, n));  // behind, beside the rim: the rim
+  CHECK(Un == Approx(R - std::hypot(1e-4, 1e-5)).epsilon(1e-12));
+  CHECK(!rect.touch(Vec3(0.9e-3, 1.9e-3, -R - 1e-9), R, Un, n));  // more than R behind
   Wall cyl;
   cyl.shape = WallShape::Cylinder, cyl.radius = 1e-3, cyl.normal = Vec3::UnitZ();
   REQUIRE(cyl.touch(Vec3(0.9e-3, 0, 5.0), R, Un, n));
@@ -77,6 +81,12 @@ TEST_CASE("a ball beside a rectangle's or disc's face touches its rim, the overl
     CHECK((n - Vec3(0.6 * e, 0.8 * e, h) / std::hypot(e, h)).norm() < 1e-12);
     if (e > 0.0) CHECK(Un < before);
     before = Un;
+  }
+  // beside the rim, across the plate's plane: R - sqrt(e^2 + z^2) on both sides, no jump at z = 0
+  for (double z : {2e-4, 5e-5, 1e-9, -1e-9, -5e-5, -2e-4}) {
+    REQUIRE(rect.touch(Vec3(0.3e-3, 2e-3 + 1e-4, z), R, Un, n));
+    CHECK(Un == Approx(R - std::hypot(1e-4, z)).epsilon(1e-12));
+    CHECK((n - Vec3(0, 1e-4, z) / std::hypot(1e-4, z)).norm() < 1e-12);
   }
   // beside a corner: the distance to the corner
   REQUIRE(rect.touch(Vec3(1e-3 + 6e-5, -2e-3 - 8e-5, h), R, Un, n));
@@ -204,16 +214,19 @@ TEST_CASE("a slowing platen falls to its factor after a window of many cracks an
   CHECK(speed() == Approx(0.1));  // 0.3, 0.55, 0.8, then capped at full speed
 }
 
-TEST_CASE("a ball driven across a rectangle's rim meets a force without a jump; the stress takes its normal share",
-          "[wall]") {
-  // A fixed ball h = 1e-4 m in front of a 2 x 2 mm rectangle, driven at 1 m/s from 3e-4 m beyond its rim onto
-  // its face. The overlap changes by at most v dt a step, so the force by at most k v dt; a face acting only
-  // over its extent jumped by k (R - h) as the centre crossed the rim.
+TEST_CASE("a ball driven across a rectangle's rim or round it meets a force without a jump; the stress takes its "
+          "normal share", "[wall]") {
+  // A fixed ball driven at 1 m/s past a 2 x 2 mm rectangle: h = 1e-4 m in front of it from 3e-4 m beyond its
+  // rim onto its face, or 1e-4 m beyond the rim from 3e-4 m behind the plate's plane to in front of it. The
+  // overlap changes by at most v dt a step, so the force by at most k v dt; a face acting on the centres its
+  // outline covers, and only in front, jumped by k (R - h) as the centre crossed the rim, or by about k R as
+  // it crossed the plane.
+  const bool across = GENERATE(true, false);
   Simulation s;
   thesis_material(s, 0.7);
   const double h = 1e-4;
-  add_ball(s, Vec3(0.0, 1e-3 + 3e-4, h), R, true);
-  s.balls.v[0] = Vec3(0.0, -1.0, 0.0);
+  add_ball(s, across ? Vec3(0.0, 1e-3 + 3e-4, h) : Vec3(0.0, 1e-3 + 1e-4, -3e-4), R, true);
+  s.balls.v[0] = across ? Vec3(0.0, -1.0, 0.0) : Vec3(0.0, 0.0, 1.0);
   Wall rect = plane("r", Vec3::Zero(), Vec3::UnitZ());
   rect.shape = WallShape::Rectangle, rect.u_axis = Vec3::UnitX(), rect.half_u = 1e-3, rect.half_v = 1e-3;
   rect.area = 1e-6;
@@ -228,9 +241,14 @@ TEST_CASE("a ball driven across a rectangle's rim meets a force without a jump; 
     largest_jump = std::max(largest_jump, std::abs(w.force.norm() - before));
     before = w.force.norm();
     CHECK(w.normal_force == Approx(-w.force.dot(w.normal)).epsilon(1e-12).margin(1e-15));
-    if (n == 20000) edge_share = w.normal_force / w.force.norm();  // 1e-4 m beyond the rim
+    if (n == 20000) edge_share = w.normal_force / w.force.norm();  // half way: on the rim
   }
   CHECK(largest_jump <= 1.001 * k * step);
-  CHECK(before == Approx(k * (R - h)).epsilon(1e-9));           // on the face at the end
-  CHECK(edge_share == Approx(h / std::hypot(1e-4, h)).epsilon(1e-3));
+  if (across) {
+    CHECK(before == Approx(k * (R - h)).epsilon(1e-9));           // on the face at the end
+    CHECK(edge_share == Approx(h / std::hypot(1e-4, h)).epsilon(1e-3));
+  } else {
+    CHECK(before == Approx(k * (R - std::hypot(1e-4, 1e-4))).epsilon(1e-3));  // 1e-4 in front at the end
+    CHECK(edge_share == Approx(-1e-4 / std::hypot(1e-4, 1e-4)).epsilon(1e-3));  // 1e-4 behind: pushed back
+  }
 }
