@@ -35,7 +35,7 @@ class ShearResult:
     normal_stress: float        # mean over the sheared part [Pa]
     normal_stress_spread: float # max |sigma_n / mean - 1| over the sheared part [-]
     normal_stress_held: float   # fraction of the sheared part's rows with |sigma_n / mean - 1| <= 1 % [-]
-    peak: float                 # max shear stress [Pa]
+    peak: float                 # max of the shear stress's running mean (smoothed) [Pa]
     peak_strain: float          # wall strain at the peak [-]
     plateau: float              # mean shear stress over the last third of the travel [Pa]
     drops: int                  # stress drops (stress_drops)
@@ -128,13 +128,17 @@ def classify(peak, plateau, drops, rising=False):
 
 
 def analyse(c: ShearCurve, tail=1.0 / 3.0) -> ShearResult:
+    """The peak is read on the running mean (smoothed), as the drops are: the sliding slab's elastic ringing
+    is a vibration of the test, not a strength of the joint, and on the raw rows it lifted the smooth joint's
+    peaks at 10 MPa by up to 12 % above its friction (SIZE=small)."""
     sheared = c.wall_strain > 0.0
     sn = c.normal_stress[sheared]
-    i = int(np.argmax(c.shear_stress))
+    mean = smoothed(c)
+    i = int(np.argmax(mean))
     end = c.wall_strain[-1]
     last = c.wall_strain >= (1.0 - tail) * end
-    peak, plateau = float(c.shear_stress[i]), float(np.mean(c.shear_stress[last]))
-    drops = stress_drops(smoothed(c), DROP_FRACTION * peak)
+    peak, plateau = float(mean[i]), float(np.mean(c.shear_stress[last]))
+    drops = stress_drops(mean, DROP_FRACTION * peak)
     x = c.wall_strain[last]
     rise = np.polyfit(x, c.shear_stress[last], 1)[0] * (x[-1] - x[0]) if np.count_nonzero(last) > 1 else 0.0
     kind = classify(peak, plateau, drops, rising=rise > DROP_FRACTION * peak)

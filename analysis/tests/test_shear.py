@@ -32,6 +32,12 @@ def test_smoothing_removes_ringing_and_keeps_a_slip():
     assert shear.stress_drops(shear.smoothed(c), 0.3e6) == 1
     r = shear.analyse(c)
     assert r.drops == 1 and r.kind == "stable sliding"
+    # the peak is the running mean's: the ringing's crests (10.2 MPa) and a one-row spike are not the joint's
+    assert r.peak == pytest.approx(10e6, rel=2e-3)
+    spiked = tau.copy()
+    spiked[700] += 5e6
+    c.shear_stress = spiked
+    assert shear.analyse(c).peak == pytest.approx(10e6, rel=2e-2)
 
 
 def test_coulomb_fit_recovers_a_line():
@@ -84,6 +90,6 @@ def test_read_curve_and_analyse_a_written_history(tmp_path):
     assert np.allclose(c.dilation, 1e-7 * np.arange(n - 2))
     assert list(c.cracks) == [0, 0, 0, 0, 7, 7, 7, 7, 7, 7]
     r = shear.analyse(c)
-    assert r.peak == pytest.approx(c.shear_stress[-1]) and r.drops == 0 and r.kind == "still rising"
+    assert r.peak == pytest.approx(np.max(shear.smoothed(c))) and r.drops == 0 and r.kind == "still rising"
     assert r.normal_stress == pytest.approx(1e6) and r.normal_stress_spread == 0 and r.normal_stress_held == 1
     assert r.cracks == 7

@@ -408,7 +408,8 @@ def block_line(size, gen, g):
     return (f"- Block: {g['L'] * 1e3:g} x {g['W'] * 1e3:g} x {g['H'] * 1e3:g} mm (L x W x H, sheared along L; "
             f"`experiments/ch6/scenes.py` gives the reasons), {int(gen['balls'])} balls, porosity {gen['porosity']:.3f}, "
             f"chapter 4's Table 4.3 genesis and its SIZE={size} calibration (`runs/ch4/{size}/calibration.json`); "
-            f"panel at {g['panel_speed']:g} m/s to a wall strain of {100 * g['travel']:g} %.")
+            f"panel at {g['panel_speed']:g} m/s to a wall strain of {100 * g['travel']:g} %; the panel and the lower slab's "
+            f"end walls stop {scenes.BOX_GAP * 1e3:g} mm (R_max) short of the joint plane, the box's gap.")
 
 
 def main(size, rundir, figdir):
@@ -449,7 +450,9 @@ def main(size, rundir, figdir):
              kinds_line(res), servo_line(res), quasi_static_line(qs), thickness_line(th), jointed_line(t61, E_m),
              *energy_budget.readme_lines(tri, budget, slip, ons, onset_theory), "",
              "Method: shear stress = panel force / the area the slabs share, W (L - d); wall strain = panel travel d / L "
-             "(the thesis' definition); peak = largest shear stress; plateau = mean over the last third of the travel; "
+             "(the thesis' definition); peak = largest value of the shear stress's running mean over "
+             f"{100 * shear.SMOOTHING_STRAIN:g} % of wall strain (the sliding slab's elastic ringing removed, as for the "
+             "drops); plateau = mean over the last third of the travel; "
              "dilation = change of the top-bottom wall distance from the start of shearing. Table 6.1: chapter 5's uniaxial "
              "test of packings S7, S8, S9 with a disc of unbonded contacts (the slab joint) through the centre, radius "
              "2.5 mm x r / 5 mm, E and UCS as in chapter 4. 6.3: " + energy_budget.method_line(size) + " Not yet here: "
