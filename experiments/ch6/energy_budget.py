@@ -192,7 +192,11 @@ def fig_6_9(tests, ons, th, figdir):
     (c) the jointed tests' stress over H1's at equal strain, which the departure rule reads."""
     fig, (a, b, c) = plt.subplots(1, 3, figsize=(15, 4.4))
     h1 = tests["H1"]
-    top = 3.0 * max(v for v in th.values() if np.isfinite(v)) - 2 * scenes.SIGMA3_63
+    # (b) zooms on the theoretical onsets the tests reach; one above H1's peak is named, not drawn
+    peak = float(np.max(h1.differential)) + scenes.SIGMA3_63
+    reached = [v for v in th.values() if np.isfinite(v) and v < peak]
+    top = min(3.0 * max(reached) - 2 * scenes.SIGMA3_63 if reached else 0.5 * (peak - scenes.SIGMA3_63),
+              peak - scenes.SIGMA3_63)
     top_strain = 100 * float(np.interp(top, h1.differential, h1.comp.strain))
     for n, t in tests.items():
         for ax in (a, b):
@@ -213,9 +217,12 @@ def fig_6_9(tests, ons, th, figdir):
     c.set_ylim(min(lows) - 0.01, 1.0)
     styles = iter(["-", "--", ":"])
     for label, s1 in th.items():
-        if np.isfinite(s1):
+        if np.isfinite(s1) and s1 < peak:
             b.axhline((s1 - scenes.SIGMA3_63) / 1e6, color="0.45", lw=0.9, ls=next(styles),
                       label=f"theory, {tex(label)}")
+        elif np.isfinite(s1):
+            b.plot([], [], color="0.45", lw=0.9, ls=next(styles),
+                   label=f"theory, {tex(label)}:\n    {s1 / 1e6:.0f} MPa, above the peak (not drawn)")
     for n, (left, slipped) in ons.items():
         t = tests[n]
         if np.isfinite(left):
