@@ -3,6 +3,7 @@
 probe's cases where balls went through the walls (a platen far too fast, a ball shot at 1e9 m/s,
 gravity of 1e15 m/s^2) ended "complete" with exit 0; time steps too long to be stable are refused."""
 import h5py
+import numpy as np
 import pytest
 
 from bpm_run import run, write_scene
@@ -120,16 +121,24 @@ def test_a_ball_that_leaves_past_a_rectangles_edge_is_no_instability(bpm, tmp_pa
     assert x[0] > 1.0e-3 + 2e-3 and abs(x[1]) < 0.5e-3  # behind the rectangle, inside its extent
 
 
-def test_a_ball_that_comes_round_a_rectangles_edge_from_behind_meets_no_force(bpm, tmp_path):
-    # Centre 50 um behind the gate's plane (less than its radius), moving in -y across the gate's
-    # extent: a wall acting on it would push it with an overlap of 150 um; it must pass untouched.
+def test_a_ball_that_comes_round_a_rectangles_edge_from_behind_bounces_off_the_plate_s_rim(bpm, tmp_path):
+    # Centre 50 um behind the gate's plane (less than its radius R = 100 um), moving in -y toward the gate's
+    # extent. The gate is a thin plate (physics.md 7): the ball meets its rim, the overlap growing from zero,
+    # and bounces off with its speed (no damping, no friction; a step of 5e-9 s resolves the contact in
+    # about 40 steps). A wall acting in front only let it pass untouched; one acting on the centres behind
+    # its face threw it with an overlap of 150 um at once.
     out = tmp_path / "run.h5"
-    r = run(bpm, gate_scene(tmp_path / "s.toml", out, (1.05e-3, 2.0e-3, 0.0), (0.0, -1.0, 0.0)), timeout=60)
+    scene = gate_scene(tmp_path / "s.toml", out, (1.05e-3, 0.7e-3, 0.0), (0.0, -1.0, 0.0))
+    scene.write_text(scene.read_text().replace("steps = 50000", "steps = 100000").replace("value = 5e-8", "value = 5e-9")
+                     .replace("progress = false", "progress = false\nhistory_interval = 1"))
+    r = run(bpm, scene, timeout=60)
     assert r.returncode == 0, r.stderr
     with h5py.File(out, "r") as f:
         v = f["snapshots/000001/velocity"][0]
         contacts = f["history/walls/gate/contacts"][:]
-    assert list(v) == [0.0, -1.0, 0.0] and contacts.max() == 0
+    assert contacts.max() == 1 and contacts[-1] == 0
+    assert v[1] > 0.0  # turned back by the rim
+    assert np.linalg.norm(v) == pytest.approx(1.0, rel=1e-2)
 
 
 @pytest.mark.parametrize("balls, names", [
