@@ -130,7 +130,7 @@ def classify(peak, plateau, drops, rising=False):
 def analyse(c: ShearCurve, tail=1.0 / 3.0) -> ShearResult:
     """The peak is read on the running mean (smoothed), as the drops are: the sliding slab's elastic ringing
     is a vibration of the test, not a strength of the joint, and on the raw rows it lifted the smooth joint's
-    peaks at 10 MPa by up to 12 % above its friction (SIZE=small)."""
+    peak at 10 MPa to 3.22 MPa, 12 % above its plateau of 2.86 MPa (SIZE=small)."""
     sheared = c.wall_strain > 0.0
     sn = c.normal_stress[sheared]
     mean = smoothed(c)

@@ -136,7 +136,7 @@ def memory_line(intro, files, balls):
         if m is None or not np.isfinite(m):
             cells.append(f"{n} ({'not run' if m is None else 'not recorded'})")
             continue
-        cells.append(f"{n} {m:.0f} MiB ({m * 1024 ** 2 / balls / 1024:.2f} KiB per ball)")
+        cells.append(f"{n} {m:.0f} MiB ({m * 1024 / balls:.2f} KiB per ball)")
     return f"{intro}, {balls:,} balls: " + ", ".join(cells) + "."
 
 
