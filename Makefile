@@ -127,7 +127,7 @@ reliability: build
 # The fast tier once more against a build with AddressSanitizer and UndefinedBehaviorSanitizer
 # (CMake option BPM_SANITIZE) in build-sanitize/: a memory error, a leak or undefined behaviour
 # fails the test that meets it. `test-sanitize-solver` is its part that CI runs: the Catch2 fast tier
-# but the two [heavy] wave cases (minutes each under the sanitizers; tests/README.md), and the
+# but the [heavy] cases (minutes each under the sanitizers; tests/README.md), and the
 # sanitized `bpm` command through the tests that feed it scenes, sample files and checkpoints (the
 # slow fuzz cases included) and interrupt and resume its runs.
 SANITIZE_BUILD ?= build-sanitize

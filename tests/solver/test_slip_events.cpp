@@ -88,7 +88,7 @@ struct ClampedBlock {
 }  // namespace
 
 TEST_CASE("a clamped block whose joint loses its friction slips by its elastic offset, seismically: mu A D",
-          "[slip_events]") {
+          "[slip_events][heavy]") {
   ClampedBlock b(10.0);
   b.move_top(Vec3(0, 0, -0.01), 2000);  // compress: the joint must carry a normal force to slip
   const double dt = b.s.dt, x0 = b.s.balls.x[b.top[0]].x();
@@ -143,7 +143,8 @@ TEST_CASE("a clamped block whose joint loses its friction slips by its elastic o
   CHECK(std::abs(big->tensor[4]) == largest);  // a double couple of the slip's plane
 }
 
-TEST_CASE("the same joint sliding at the clamps' slow speed is aseismic: no event, no fast slip", "[slip_events]") {
+TEST_CASE("the same joint sliding at the clamps' slow speed is aseismic: no event, no fast slip",
+          "[slip_events][heavy]") {
   ClampedBlock b(0.3);
   b.move_top(Vec3(0, 0, -0.01), 2000);
   for (Index i : b.top) b.s.balls.v[i] = Vec3(0.01, 0, 0);  // 0.01 m/s, a fifth of the slip rate
