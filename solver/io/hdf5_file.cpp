@@ -226,6 +226,77 @@ Channel make_channel(const std::string& path, int cols, bool integer) {
   return c;
 }
 
+void put3(double* v, const Vec3& x) { v[0] = x.x(), v[1] = x.y(), v[2] = x.z(); }
+
+/// The columns of /cracks, in dataset order: each writes its `cols` values of one crack.
+struct CrackColumn {
+  const char* name;
+  int cols;
+  bool integer;
+  void (*get)(const Crack&, double*);
+};
+const CrackColumn kCrackColumns[] = {
+    {"step", 1, true, [](const Crack& c, double* v) { v[0] = static_cast<double>(c.step); }},
+    {"time", 1, false, [](const Crack& c, double* v) { v[0] = c.time; }},
+    {"position", 3, false, [](const Crack& c, double* v) { put3(v, c.x); }},
+    {"normal", 3, false, [](const Crack& c, double* v) { put3(v, c.n); }},
+    {"radius", 1, false, [](const Crack& c, double* v) { v[0] = c.R; }},
+    {"balls", 2, true, [](const Crack& c, double* v) { v[0] = static_cast<double>(c.a), v[1] = static_cast<double>(c.b); }},
+    {"mode", 1, true, [](const Crack& c, double* v) { v[0] = static_cast<double>(c.mode); }},
+    {"sigma", 1, false, [](const Crack& c, double* v) { v[0] = c.sigma; }},
+    {"tau", 1, false, [](const Crack& c, double* v) { v[0] = c.tau; }},
+    {"Fn", 1, false, [](const Crack& c, double* v) { v[0] = c.Fn; }},
+    {"Fs", 1, false, [](const Crack& c, double* v) { v[0] = c.Fs; }},
+    {"Mt", 1, false, [](const Crack& c, double* v) { v[0] = c.Mt; }},
+    {"Mb", 1, false, [](const Crack& c, double* v) { v[0] = c.Mb; }},
+    {"energy", 1, false, [](const Crack& c, double* v) { v[0] = c.energy; }},
+};
+
+/// The columns of the event catalogues, in dataset order: their names in /events (of cracks) and in
+/// /slip_events (of slips, which have no modes nor a measurement sphere; nullptr: not there).
+struct EventColumn {
+  const char* crack_name;
+  const char* slip_name;
+  int cols;
+  bool integer;
+  void (*get)(const AEEvent&, double*);
+};
+const EventColumn kEventColumns[] = {
+    {"t_start", "t_start", 1, false, [](const AEEvent& e, double* v) { v[0] = e.t_start; }},
+    {"t_end", "t_end", 1, false, [](const AEEvent& e, double* v) { v[0] = e.t_end; }},
+    {"step", "step", 1, true, [](const AEEvent& e, double* v) { v[0] = static_cast<double>(e.step_start); }},
+    {"location", "location", 3, false, [](const AEEvent& e, double* v) { put3(v, e.location); }},
+    {"tensor", "tensor", 6, false, [](const AEEvent& e, double* v) { std::copy(e.tensor.begin(), e.tensor.end(), v); }},
+    {"M0", "M0", 1, false, [](const AEEvent& e, double* v) { v[0] = e.M0; }},
+    {"Mw", "Mw", 1, false, [](const AEEvent& e, double* v) { v[0] = e.Mw; }},
+    {"cracks", "slips", 1, true, [](const AEEvent& e, double* v) { v[0] = static_cast<double>(e.cracks); }},
+    {"tension", nullptr, 1, true, [](const AEEvent& e, double* v) { v[0] = static_cast<double>(e.tension); }},
+    {"shear", nullptr, 1, true, [](const AEEvent& e, double* v) { v[0] = static_cast<double>(e.shear); }},
+    {"kinetic_energy", "kinetic_energy", 1, false, [](const AEEvent& e, double* v) { v[0] = e.kinetic_whole; }},
+    {"kinetic_energy_per_crack", "kinetic_energy_per_slip", 1, false,
+     [](const AEEvent& e, double* v) { v[0] = e.kinetic_per_crack; }},
+    {"kinetic_energy_sphere", nullptr, 1, false, [](const AEEvent& e, double* v) { v[0] = e.kinetic_sphere; }},
+    {"kanamori_energy", "kanamori_energy", 1, false, [](const AEEvent& e, double* v) { v[0] = e.kanamori; }},
+    {"kinetic_energy_once", "kinetic_energy_once", 1, false, [](const AEEvent& e, double* v) { v[0] = e.kinetic_once; }},
+    {"kinetic_energy_sphere_once", nullptr, 1, false, [](const AEEvent& e, double* v) { v[0] = e.kinetic_sphere_once; }},
+};
+
+/// The column's name in the catalogue of slips (`slips`) or of cracks.
+const char* event_column_name(const EventColumn& c, bool slips) { return slips ? c.slip_name : c.crack_name; }
+
+/// Queue one row on `list`, whose channels are the columns of `table` in order.
+template <class Row, class Table, class Included>
+void queue_row(std::vector<Channel>& list, const Table& table, const Row& row, Included included) {
+  std::size_t k = 0;
+  double v[6];
+  for (const auto& col : table) {
+    if (!included(col)) continue;
+    col.get(row, v);
+    auto& b = list[k++].buf;
+    b.insert(b.end(), v, v + col.cols);
+  }
+}
+
 }  // namespace
 
 OutputFile::~OutputFile() {
@@ -265,9 +336,7 @@ void OutputFile::define_channels(const Scene& scene, Simulation& sim) {
     group_bits_.push_back(sim.group_bit(g));
     h("groups/" + g + "/mean_position", 3), h("groups/" + g + "/mean_radial_distance");
   }
-  auto c = [&](const std::string& p, int cols = 1, bool integer = false) { cracks_.push_back(make_channel("/cracks/" + p, cols, integer)); };
-  c("step", 1, true), c("time"), c("position", 3), c("normal", 3), c("radius"), c("balls", 2, true);
-  c("mode", 1, true), c("sigma"), c("tau"), c("Fn"), c("Fs"), c("Mt"), c("Mb"), c("energy");
+  for (const CrackColumn& c : kCrackColumns) cracks_.push_back(make_channel(std::string("/cracks/") + c.name, c.cols, c.integer));
   receivers_.clear();
   if (sim.receivers.on()) {
     receivers_.push_back(make_channel("/receivers/time", 1, false));
@@ -276,16 +345,10 @@ void OutputFile::define_channels(const Scene& scene, Simulation& sim) {
       if (r.displacement) receivers_.push_back(make_channel("/receivers/" + r.name + "/displacement", 3, false));
     }
   }
-  // The catalogues: /events of cracks, /slip_events of slips (which have no modes, nor a measurement sphere).
+  // The catalogues: /events of cracks, /slip_events of slips.
   const auto catalogue = [&](std::vector<Channel>& list, const std::string& group, bool slips) {
-    auto e = [&](const std::string& p, int cols = 1, bool integer = false) { list.push_back(make_channel(group + p, cols, integer)); };
-    e("t_start"), e("t_end"), e("step", 1, true), e("location", 3), e("tensor", 6), e("M0"), e("Mw");
-    if (slips) e("slips", 1, true);
-    else e("cracks", 1, true), e("tension", 1, true), e("shear", 1, true);
-    e("kinetic_energy"), e(slips ? "kinetic_energy_per_slip" : "kinetic_energy_per_crack");
-    if (!slips) e("kinetic_energy_sphere");
-    e("kanamori_energy"), e("kinetic_energy_once");
-    if (!slips) e("kinetic_energy_sphere_once");
+    for (const EventColumn& c : kEventColumns)
+      if (const char* name = event_column_name(c, slips)) list.push_back(make_channel(group + name, c.cols, c.integer));
   };
   if (sim.ae.on) catalogue(events_, "/events/", false);
   if (sim.slip_events.on) catalogue(slip_events_, "/slip_events/", true);
@@ -434,42 +497,15 @@ void OutputFile::receiver_row(const Simulation& sim) {
 }
 
 void OutputFile::collect_cracks(Simulation& sim) {
-  // the columns of define_channels' catalogue, in its order
   const auto queue = [](std::vector<Channel>& list, std::vector<AEEvent>& closed, bool slips) {
-    for (const AEEvent& ev : closed) {
-      std::size_t k = 0;
-      auto put = [&](double v) { list[k++].buf.push_back(v); };
-      auto put_all = [&](std::initializer_list<double> v) {
-        auto& b = list[k++].buf;
-        b.insert(b.end(), v);
-      };
-      const auto& m = ev.tensor;
-      put(ev.t_start), put(ev.t_end), put(static_cast<double>(ev.step_start));
-      put_all({ev.location.x(), ev.location.y(), ev.location.z()});
-      put_all({m[0], m[1], m[2], m[3], m[4], m[5]});
-      put(ev.M0), put(ev.Mw), put(static_cast<double>(ev.cracks));
-      if (!slips) put(static_cast<double>(ev.tension)), put(static_cast<double>(ev.shear));
-      put(ev.kinetic_whole), put(ev.kinetic_per_crack);
-      if (!slips) put(ev.kinetic_sphere);
-      put(ev.kanamori), put(ev.kinetic_once);
-      if (!slips) put(ev.kinetic_sphere_once);
-    }
+    for (const AEEvent& ev : closed)
+      queue_row(list, kEventColumns, ev, [slips](const EventColumn& c) { return event_column_name(c, slips) != nullptr; });
     closed.clear();
   };
   queue(events_, sim.ae.closed, false);
   queue(slip_events_, sim.slip_events.closed, true);
-  for (; cracks_seen_ < sim.cracks.size(); ++cracks_seen_) {
-    const Crack& c = sim.cracks[cracks_seen_];
-    std::size_t k = 0;
-    auto put = [&](double v) { cracks_[k++].buf.push_back(v); };
-    auto put3 = [&](const Vec3& v) {
-      auto& b = cracks_[k++].buf;
-      b.insert(b.end(), {v.x(), v.y(), v.z()});
-    };
-    put(static_cast<double>(c.step)), put(c.time), put3(c.x), put3(c.n), put(c.R);
-    cracks_[k].buf.push_back(c.a), cracks_[k++].buf.push_back(c.b);
-    put(static_cast<double>(c.mode)), put(c.sigma), put(c.tau), put(c.Fn), put(c.Fs), put(c.Mt), put(c.Mb), put(c.energy);
-  }
+  for (; cracks_seen_ < sim.cracks.size(); ++cracks_seen_)
+    queue_row(cracks_, kCrackColumns, sim.cracks[cracks_seen_], [](const CrackColumn&) { return true; });
 }
 
 void OutputFile::ensure_room(std::uint64_t bytes) const {
