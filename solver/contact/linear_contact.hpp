@@ -25,9 +25,10 @@ struct LinearContactResult {
 };
 
 /// Update the stored shear force Fs (on B) of an existing or new contact; returns F_n.
-/// `is_new` starts the shear force at zero; otherwise Fs is carried with the contact plane first.
+/// `is_new` starts the shear force at zero; otherwise Fs is carried with the contact plane first. The slip
+/// terms are computed only when `ledger` (zero otherwise).
 [[gnu::always_inline]] inline LinearContactResult linear_contact(double Kn, double Ks, double mu, const ContactKinematics& k,
-                                          const Vec3& n_old, bool is_new, Vec3& Fs) {
+                                          const Vec3& n_old, bool is_new, bool ledger, Vec3& Fs) {
   LinearContactResult r;
   r.Fn = Kn * k.Un;
   if (is_new) Fs.setZero();
@@ -37,12 +38,13 @@ struct LinearContactResult {
   const double limit = mu * r.Fn;
   const double t2 = trial.squaredNorm();
   r.slipped = t2 > limit * limit;
+  r.slip_work = r.slip = 0.0;
+  r.slip_vector.setZero();
   if (!r.slipped) {
     Fs = trial;
-    r.slip_work = r.slip = 0.0;
-    r.slip_vector.setZero();
   } else {
     Fs = (t2 > 0.0 && limit > 0.0) ? Vec3(trial * (limit / std::sqrt(t2))) : Vec3::Zero();
+    if (!ledger) return r;
     // physics.md section 12: E_mu += <F_s> . (F_s* - F_s)/K_s
     r.slip_work = Ks > 0.0 ? 0.5 * (F_old + Fs).dot(trial - Fs) / Ks : 0.0;
     r.slip = Ks > 0.0 ? (trial - Fs).norm() / Ks : 0.0;
@@ -76,7 +78,7 @@ inline StepStiffness linear_contact_stiffness(double Kn, double Ks) { return {st
   const double Kn = series(balls.kn[a], balls.kn[b]);
   const double Ks = series(balls.ks[a], balls.ks[b]);
   const double mu = std::min(balls.mu[a], balls.mu[b]);
-  const LinearContactResult r = linear_contact(Kn, Ks, mu, k, n_old, !touching, Fs);
+  const LinearContactResult r = linear_contact(Kn, Ks, mu, k, n_old, !touching, ledger, Fs);
   s.F = r.Fn * k.n + Fs;
   if (ledger) {
     s.slip_work = r.slip_work, s.slip = r.slip, s.slip_vector = r.slip_vector;

@@ -100,7 +100,7 @@ TEST_CASE("shear force grows with K_s and saturates at mu F_n; slip work is mu F
   const double limit = mu * Kn * k.Un;  // 5 N
   double work = 0.0, u = 0.0;
   for (int step = 1; step <= 300; ++step) {
-    const LinearContactResult r = linear_contact(Kn, Ks, mu, k, k.n, step == 1, Fs);
+    const LinearContactResult r = linear_contact(Kn, Ks, mu, k, k.n, step == 1, true, Fs);
     u += 1e-8;
     work += r.slip_work;
     const double expected = std::min(Ks * u, limit);
@@ -137,7 +137,7 @@ TEST_CASE("rigid rotation of a touching pair rotates the forces and makes none",
     const double t = step * dt;
     const Vec3 xa = pos(t, -1), xb = pos(t, 1);
     const ContactKinematics k = contact_kinematics(xa, xb, R, R, w.cross(xa), w.cross(xb), w, w, dt, n_old);
-    Fn = linear_contact(Kn, Ks, 0.6, k, n_old, false, Fs).Fn;
+    Fn = linear_contact(Kn, Ks, 0.6, k, n_old, false, false, Fs).Fn;
     pb.update(k, n_old);
     n_old = k.n;
   }
@@ -156,7 +156,7 @@ TEST_CASE("rigid rotation of a touching pair rotates the forces and makes none",
     const double t = step * dt;
     const Vec3 xa = pos(t, -1), xb = pos(t, 1);
     const ContactKinematics k = contact_kinematics(xa, xb, R, R, w.cross(xa), w.cross(xb), w, w, dt, n_old);
-    linear_contact(Kn, Ks, 0.6, k, n_old, step == 1, zero);
+    linear_contact(Kn, Ks, 0.6, k, n_old, step == 1, false, zero);
     n_old = k.n;
   }
   CHECK(zero.norm() < 1e-12);
