@@ -33,6 +33,14 @@ inline Index add_ball(Simulation& s, const Vec3& x, double R, bool fixed = false
   return static_cast<Index>(i);
 }
 
+/// Switch on the energy ledger's joint zone as a slab `thickness` thick about the plane (point, normal).
+inline void slab_zone(Simulation& s, const Vec3& point, const Vec3& normal, double thickness) {
+  s.energy.zone.on = true;
+  s.energy.zone.region.kind = PairRegion::Kind::Slab;
+  s.energy.zone.region.point = point, s.energy.zone.region.normal = normal;
+  s.energy.zone.region.thickness = thickness;
+}
+
 /// Total strain energy of linear contacts and parallel bonds (physics.md section 12) [J].
 inline double strain_energy(const Simulation& s) {
   double e = 0.0;

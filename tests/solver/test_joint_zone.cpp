@@ -14,6 +14,7 @@
 
 using namespace bpm;
 using bpm::test::add_ball;
+using bpm::test::slab_zone;
 using bpm::test::thesis_material;
 
 namespace {
@@ -31,10 +32,7 @@ struct DrivenPair {
     s.timestep.fixed = true, s.timestep.value = 1e-8;
     s.prepare();
     s.energy.on = true;
-    s.energy.zone.on = true;
-    s.energy.zone.region.kind = PairRegion::Kind::Slab;
-    s.energy.zone.region.point = Vec3(0, 0, zone_z), s.energy.zone.region.normal = Vec3::UnitZ();
-    s.energy.zone.region.thickness = R;
+    slab_zone(s, Vec3(0, 0, zone_z), Vec3::UnitZ(), R);
   }
   double Fn() const { return series(s.balls.kn[0], s.balls.kn[1]) * (2 * R - (s.balls.x[1] - s.balls.x[0]).norm()); }
 };

@@ -23,6 +23,7 @@
 
 using namespace bpm;
 using bpm::test::add_ball;
+using bpm::test::slab_zone;
 using bpm::test::thesis_material;
 
 namespace {
@@ -54,10 +55,7 @@ struct ClampedBlock {
     REQUIRE(s.install_joints() == contacts());
     s.prepare();
     s.energy.on = true;
-    s.energy.zone.on = true;
-    s.energy.zone.region.kind = PairRegion::Kind::Slab;
-    s.energy.zone.region.point = Vec3(0, 0, zj), s.energy.zone.region.normal = Vec3::UnitZ();
-    s.energy.zone.region.thickness = R;
+    slab_zone(s, Vec3(0, 0, zj), Vec3::UnitZ(), R);
     const double vs = 2500.0;  // [m/s], near the lattice's shear-wave speed
     s.slip_events.on = true;
     s.slip_events.shear_wave_speed = vs;

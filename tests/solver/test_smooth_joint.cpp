@@ -338,10 +338,8 @@ TEST_CASE("energy ledger closes while a block slides on a joint; friction = mu N
   b.s.damping = 0.0;
   b.s.energy.on = true;
   // The joint zone: a slab R thick about the joint plane holds its 9 contacts, no other (at +-R from it).
-  JointZone& zone = b.s.energy.zone;
-  zone.on = true;
-  zone.region.kind = PairRegion::Kind::Slab;
-  zone.region.point = Vec3::Zero(), zone.region.normal = b.s.joints[0].plane.normal, zone.region.thickness = R;
+  bpm::test::slab_zone(b.s, Vec3::Zero(), b.s.joints[0].plane.normal, R);
+  const JointZone& zone = b.s.energy.zone;
   const Vec3 x0 = b.centroid();
   for (int k = 0; k < 8000; ++k) b.s.cycle();
   const EnergyLedger& e = b.s.energy;
