@@ -129,14 +129,16 @@ def wall_time_line(intro, files):
 
 def memory_line(intro, files, balls):
     """README line: the peak resident memory each run file records (MiB, of the process that finished the run)
-    and per ball, for runs of `balls` balls (files: {name: path})."""
+    and per ball, for runs of `balls` balls (files: {name: path}); a copied run is marked, its file holding
+    the memory of the run it copies (the same scene)."""
     cells = []
     for n, p in files.items():
         m = runs.run_info(p).peak_memory_mib if p.exists() else None
         if m is None or not np.isfinite(m):
             cells.append(f"{n} ({'not run' if m is None else 'not recorded'})")
             continue
-        cells.append(f"{n} {m:.0f} MiB ({m * 1024 / balls:.2f} KiB per ball)")
+        copy = ", copied: the run it copies" if run.copied(p) else ""
+        cells.append(f"{n} {m:.0f} MiB ({m * 1024 / balls:.2f} KiB per ball{copy})")
     return f"{intro}, {balls:,} balls: " + ", ".join(cells) + "."
 
 

@@ -425,3 +425,7 @@ def test_memory_line_gives_each_run_file_s_peak_memory_and_its_share_per_ball(tm
     write_output(tmp_path / "b.h5", "complete")  # written before the solver recorded it
     line = report.memory_line("Peak memory", {n: tmp_path / f"{n}.h5" for n in ("a", "b", "c")}, 100_000)
     assert line == "Peak memory, 100,000 balls: a 250 MiB (2.56 KiB per ball), b (not recorded), c (not run)."
+    shutil.copyfile(tmp_path / "a.h5", tmp_path / "d.h5")  # as run.copy_finished leaves it: its log says so
+    (tmp_path / "d.log").write_text(run.COPIED + " a.toml\n")
+    line = report.memory_line("Peak memory", {"d": tmp_path / "d.h5"}, 100_000)
+    assert line == "Peak memory, 100,000 balls: d 250 MiB (2.56 KiB per ball, copied: the run it copies)."
