@@ -235,7 +235,7 @@ struct CrackColumn {
   bool integer;
   void (*get)(const Crack&, double*);
 };
-const CrackColumn kCrackColumns[] = {
+constexpr CrackColumn kCrackColumns[] = {
     {"step", 1, true, [](const Crack& c, double* v) { v[0] = static_cast<double>(c.step); }},
     {"time", 1, false, [](const Crack& c, double* v) { v[0] = c.time; }},
     {"position", 3, false, [](const Crack& c, double* v) { put3(v, c.x); }},
@@ -261,7 +261,7 @@ struct EventColumn {
   bool integer;
   void (*get)(const AEEvent&, double*);
 };
-const EventColumn kEventColumns[] = {
+constexpr EventColumn kEventColumns[] = {
     {"t_start", "t_start", 1, false, [](const AEEvent& e, double* v) { v[0] = e.t_start; }},
     {"t_end", "t_end", 1, false, [](const AEEvent& e, double* v) { v[0] = e.t_end; }},
     {"step", "step", 1, true, [](const AEEvent& e, double* v) { v[0] = static_cast<double>(e.step_start); }},
@@ -281,6 +281,15 @@ const EventColumn kEventColumns[] = {
     {"kinetic_energy_sphere_once", nullptr, 1, false, [](const AEEvent& e, double* v) { v[0] = e.kinetic_sphere_once; }},
 };
 
+constexpr int kMaxColumns = 6;  // the widest column's values (the tensor's)
+template <class Table>
+constexpr bool fits(const Table& table) {
+  for (const auto& c : table)
+    if (c.cols > kMaxColumns) return false;
+  return true;
+}
+static_assert(fits(kCrackColumns) && fits(kEventColumns), "a catalogue column wider than kMaxColumns");
+
 /// The column's name in the catalogue of slips (`slips`) or of cracks.
 const char* event_column_name(const EventColumn& c, bool slips) { return slips ? c.slip_name : c.crack_name; }
 
@@ -288,7 +297,7 @@ const char* event_column_name(const EventColumn& c, bool slips) { return slips ?
 template <class Row, class Table, class Included>
 void queue_row(std::vector<Channel>& list, const Table& table, const Row& row, Included included) {
   std::size_t k = 0;
-  double v[6];
+  double v[kMaxColumns];
   for (const auto& col : table) {
     if (!included(col)) continue;
     col.get(row, v);
