@@ -9,15 +9,21 @@
 //    (tau0 the clamps' shear stress, H their distance, u the elastic offset) and A the block's section, is
 //    the moment of the clamps' reactions, tau0 A H, within 2 %: a clamped body's stress change integrated
 //    over it is its moment (physics.md 13.5).
-//  - The Hazzard-Young tensor of the slip events is a double couple of the xz plane, the slip's: M_xz is
-//    the largest component of the largest event. Its M0 is not mu A D: the sum covers the event's source
-//    balls alone, and the joint's contacts share no ball here, so the slide comes apart into many events
-//    (the test prints them against the thin-slab estimate mu A D t / (2 H)).
+//  - What the Hazzard-Young sum measures: for a ball set at rest, the forces on it from outside times their
+//    contact points sum to the stress integrated over the region its outer contacts enclose (Love's
+//    formula), worked here apart from the monitor. Over the joint's two layers (height t = 4R) the change is
+//    mu A D t / H, over every free ball (12R) mu A D 12R / H, each within 2 %.
+//  - The slip events' tensors, under both clustering rules: a double couple of the xz plane, the slip's
+//    (M_xz the largest component of the largest event). Under the shared-ball rule the joint's contacts
+//    share no ball, so the slide comes apart into many events. Under the source-area rule it is one event,
+//    whose source balls are the two layers: its M0, the largest over its life, lies between their static
+//    sum mu A D t / H and that times the slip's path over its net (the slide overshoots and slips back).
 //  - A fast slip is seismic; the same joint sliding at the clamps' slow speed is aseismic: no event, and
 //    the zone's fast slip stays 0 while its slip grows.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "helpers.hpp"
 
@@ -81,13 +87,35 @@ struct ClampedBlock {
   }
   double area() const { return kN * kN * 4 * R * R; }
   double height() const { return 2 * R * (kNz - 1); }  // between the clamps' centres
+  double inner() const { return 2 * R * (kNz - 2); }   // between the clamps' contacts
   double slab() const { return 4 * R; }  // between the outer contacts of the joint's two layers
+  bool in_slab(Index i) const { return std::abs(s.balls.x[i].z() - zj) < 1.5 * R; }  // the joint's two layers
 };
+
+/// Love's formula (the mean stress of a ball set times its volume): the sum over the contacts between a
+/// free ball of the set and a ball outside it of the force on the set's ball, times the contact point
+/// x_A + (R_A - U_n/2) n, worked from the pair forces alone [N m].
+Eigen::Matrix3d outer_force_moment(const Simulation& s, const std::function<bool(Index)>& in_set) {
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  const auto in = [&](Index i) { return !s.balls.fixed[i] && in_set(i); };
+  for (std::size_t q = 0; q < s.pairs.size(); ++q) {
+    const Pair& p = s.pairs[q];
+    if (in(p.a) == in(p.b)) continue;
+    const Vec3 l = s.balls.x[p.b] - s.balls.x[p.a];
+    const double d = l.norm(), Un = s.balls.R[p.a] + s.balls.R[p.b] - d;
+    const Vec3 xc = s.balls.x[p.a] + (s.balls.R[p.a] - 0.5 * Un) * l / d;
+    const Vec3 f = in(p.b) ? Vec3(s.pair_forces()[q]) : Vec3(-s.pair_forces()[q]);  // pair forces act on B
+    M += f * xc.transpose();
+  }
+  return M;
+}
 }  // namespace
 
 TEST_CASE("a clamped block whose joint loses its friction slips by its elastic offset, seismically: mu A D",
           "[slip_events][heavy]") {
+  const bool source_area = GENERATE(false, true);
   ClampedBlock b(10.0);
+  if (source_area) b.s.slip_events.clustering = AcousticEmission::Clustering::SourceArea;
   b.move_top(Vec3(0, 0, -0.01), 2000);  // compress: the joint must carry a normal force to slip
   const double dt = b.s.dt, x0 = b.s.balls.x[b.top[0]].x();
   const double u0 = 1e-6;
@@ -106,6 +134,9 @@ TEST_CASE("a clamped block whose joint loses its friction slips by its elastic o
   REQUIRE(tau0 > 0.0);
   REQUIRE(tau0 < 10.0 * sigma);  // held by friction 10
 
+  const auto slab = [&](Index i) { return b.in_slab(i); };
+  const auto every = [](Index) { return true; };
+  const Eigen::Matrix3d slab0 = outer_force_moment(b.s, slab), every0 = outer_force_moment(b.s, every);
   b.s.joints[0].mu = 0.0;  // the friction goes
   for (int k = 0; k < 20000; ++k) b.s.cycle();
   b.s.slip_events.close_all();
@@ -114,31 +145,43 @@ TEST_CASE("a clamped block whose joint loses its friction slips by its elastic o
   const double D = net.x(), path = (z.slip - stuck_slip) / n;
   const double tau1 = -b.top_reaction().x() / b.area();
   const double mu_AD = mu_block * b.area() * D;
+  const Eigen::Matrix3d love_slab = outer_force_moment(b.s, slab) - slab0, love_all = outer_force_moment(b.s, every) - every0;
+  const double slab_static = mu_AD * b.slab() / b.height();  // the stress drop tau0 over the two layers
   const auto& events = b.s.slip_events.closed;
-  double M0 = 0.0, slips = 0.0;
-  for (const AEEvent& e : events) M0 = std::max(M0, e.M0), slips += static_cast<double>(e.cracks);
-  const double static_hy = mu_AD * b.slab() / (2 * b.height());
-  std::printf("clamped block: offset %.4e m (held elastically %.4e m), tau0 %.4e Pa, sigma_n %.4e Pa, mu %.4e Pa; after the slip tau %.3e Pa, "
-              "D %.4e m (%.4f of it; y, z %.1e %.1e; path %.4f), fast slip %.4f of the net; %zu events, %.0f slips; "
-              "mu A D %.4e N m, clamps' moment %.4e N m, largest event M0 %.4e N m = %.3f x the static t/(2H) mu A D "
-              "(%.4e)\n",
-              u, u_el, tau0, sigma, mu_block, tau1, D, D / u_el, net.y(), net.z(), path / u_el,
-              z.fast_slip_vector.x() / n / D, events.size(), slips,
-              mu_AD, (tau0 - tau1) * b.area() * b.height(), M0, M0 / static_hy, static_hy);
+  REQUIRE(!events.empty());
+  const AEEvent* big = &events[0];
+  double slips = 0.0;
+  for (const AEEvent& e : events) big = e.M0 > big->M0 ? &e : big, slips += static_cast<double>(e.cracks);
+  std::printf("clamped block (%s rule): offset %.4e m (held elastically %.4e m), tau0 %.4e Pa, sigma_n %.4e Pa, mu %.4e Pa; "
+              "after the slip tau %.3e Pa, D %.4e m (%.4f of it; y, z %.1e %.1e; path %.4f), fast slip %.4f of the net; "
+              "mu A D %.4e N m, clamps' moment %.4e N m; Love's sum, xz (zx): two layers %.4e (%.4e) = %.4f x mu A D t/H, "
+              "every free ball %.4e (%.4e) = %.4f x mu A D 12R/H; %zu events, %.0f slips, the largest M0 %.4e N m = %.3f x "
+              "mu A D t/H\n",
+              source_area ? "source-area" : "shared-ball", u, u_el, tau0, sigma, mu_block, tau1, D, D / u_el, net.y(),
+              net.z(), path / u_el, z.fast_slip_vector.x() / n / D, mu_AD, (tau0 - tau1) * b.area() * b.height(),
+              -love_slab(0, 2), -love_slab(2, 0), -love_slab(0, 2) / slab_static, -love_all(0, 2), -love_all(2, 0),
+              -love_all(0, 2) / (mu_AD * b.inner() / b.height()), events.size(), slips, big->M0, big->M0 / slab_static);
   CHECK(std::abs(tau1) < 0.02 * tau0);        // free of shear
   CHECK(D == Approx(u_el).epsilon(0.02));      // the joint took the offset
   // the clamps' moment is mu A D: (tau0 - tau1) A H against tau0 H / u A D
   CHECK((tau0 - tau1) * b.area() * b.height() == Approx(mu_AD).epsilon(0.02));
   CHECK(std::abs(net.y()) + std::abs(net.z()) < 1e-3 * D);  // along the clamps' offset
   CHECK(z.fast_slip_vector.x() > 0.9 * D * n);  // seismic
-  REQUIRE(!events.empty());
-  const AEEvent* big = &events[0];
-  for (const AEEvent& e : events) big = e.M0 > big->M0 ? &e : big;
+  // Love: the force-change sum is the stress drop integrated over the region the outer contacts enclose
+  CHECK(-love_slab(0, 2) == Approx(slab_static).epsilon(0.02));
+  CHECK(-love_all(0, 2) == Approx(mu_AD * b.inner() / b.height()).epsilon(0.02));
   double largest = 0.0;
   for (double m : big->tensor) largest = std::max(largest, std::abs(m));
   std::printf("  largest event: M_xx %.3e M_yy %.3e M_zz %.3e M_xy %.3e M_xz %.3e M_yz %.3e N m\n", big->tensor[0],
               big->tensor[1], big->tensor[2], big->tensor[3], big->tensor[4], big->tensor[5]);
   CHECK(std::abs(big->tensor[4]) == largest);  // a double couple of the slip's plane
+  if (source_area) {  // one event over the two layers: their static sum, or more while the slide overshoots
+    CHECK(events.size() == 1);
+    CHECK(big->M0 >= slab_static);
+    CHECK(big->M0 <= path / u_el * slab_static);
+  } else {
+    CHECK(events.size() > 1);  // no two contacts share a ball
+  }
 }
 
 TEST_CASE("the same joint sliding at the clamps' slow speed is aseismic: no event, no fast slip",
