@@ -146,21 +146,23 @@ test-sanitize-solver: deps
 	@cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target bpm bpm_tests
 	$(call tier,$(SANITIZE_BUILD)/tests/bpm_tests,~[slow]~[heavy],BUILD=$(SANITIZE_BUILD) $(PY) -m pytest -q $(SANITIZE_SOLVER_TESTS))
 
-# About 10,000 and 40,000 balls (scale 1 is the thesis cylinder, r 5 mm x h 20 mm), 1 and 2
-# threads, energy ledger off and on; packed samples are cached in bench/out, results appended
-# to bench/out/bench.jsonl.
-BENCH_SCALES ?= 1 1.5874
+# Chapter genesis samples (committed with their chapter's full-size runs): the chapter-4 cylinder, 10,578
+# balls, and chapter 6's H1 cylinder, 72,551; each loaded to failure at 1 and 2 threads with the monitors
+# off, the energy ledger on, and the ledger and acoustic emission on; results appended to
+# bench/out/bench.jsonl, by phase (elastic loading, failure burst; solver/bench/bench.cpp). A sample not
+# made yet is skipped with a note.
+BENCH_SAMPLES ?= runs/ch4/full/sample.h5 runs/ch6/full/sample_h1.h5
 BENCH_THREADS ?= 1 2
-BENCH_STEPS ?= 2000
+BENCH_SPEED ?= 0.5
 # monitors: none, energy ledger, energy ledger + acoustic emission
 BENCH_MONITORS ?= 0,0 1,0 1,1
 bench: build
 	@mkdir -p bench/out
 	@rm -f bench/out/bench.jsonl
-	@for s in $(BENCH_SCALES); do for t in $(BENCH_THREADS); do for m in $(BENCH_MONITORS); do \
-	  $(LAUNCH) $(BUILD)/solver/bpm_bench --scale $$s --threads $$t --steps $(BENCH_STEPS) \
-	    --energy $${m%,*} --ae $${m#*,} \
-	    --sample bench/out/sample_$$s.h5 --out bench/out/bench.jsonl || exit 1; done; done; done
+	@for f in $(BENCH_SAMPLES); do if [ ! -f $$f ]; then echo "bench: $$f not made yet (its chapter's full-size genesis), skipped"; continue; fi; \
+	  for t in $(BENCH_THREADS); do for m in $(BENCH_MONITORS); do \
+	  $(LAUNCH) $(BUILD)/solver/bpm_bench --sample $$f --threads $$t --speed $(BENCH_SPEED) \
+	    --energy $${m%,*} --ae $${m#*,} --out bench/out/bench.jsonl || exit 1; done; done; done
 	@echo "results: bench/out/bench.jsonl"
 
 # Run one scene, any path (default: the genesis example); its outputs land beside it.

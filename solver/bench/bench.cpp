@@ -1,32 +1,30 @@
 // SPDX-License-Identifier: MIT
-// Throughput benchmark (make bench): a bonded cylinder with the thesis Table 4.3
-// micro-parameters under uniaxial compression. Prints and writes JSON: balls, contacts, bonds,
-// steps per second, contact updates per second (active contacts x steps / s; a bonded contact
-// counts once), nanoseconds per contact update and peak memory.
-//   bpm_bench --scale S --threads T --steps N --sample FILE --out FILE.json [--energy 1] [--ae 1]
+// Throughput benchmark (make bench) on a chapter's genesis sample (a sample file of `output.sample`): the
+// thesis Table 4.3 micro-parameters, bonds on its touching pairs, loaded uniaxially to failure by two
+// platens at --speed each, until the axial stress falls to 80 % of its peak (or --steps). Timed in windows
+// of 100 steps and reported by phase, as JSON (printed, and appended to --out):
+//   elastic  the windows after the platens' ramp whose axial stress is below half the peak;
+//   burst    the windows from the stress first reaching 95 % of the peak to the stop: the failure burst.
+// For each: steps per second, contact updates per second (active contacts x steps / s; a bonded contact
+// counts once), nanoseconds per contact update (per thread) and cracks; and the run's peak memory, per ball.
+//   bpm_bench --sample FILE --threads T [--speed V] [--steps N] [--out FILE.json] [--energy 0|1] [--ae 0|1]
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "core/memory.hpp"
 #include "io/hdf5_file.hpp"
-#include "io/scene.hpp"
 
 using namespace bpm;
 
 namespace {
-
-Wall plane(const std::string& name, double z, double nz) {
-  Wall w;
-  w.name = name, w.point = Vec3(0, 0, z), w.normal = Vec3(0, 0, nz), w.area_from = "";
-  return w;
-}
 
 void thesis_table_4_3(Simulation& s) {
   s.contact = ContactParams{3400.0, 37.9e9, 1.9, 0.6};
@@ -34,67 +32,78 @@ void thesis_table_4_3(Simulation& s) {
   s.damping = 0.7;
 }
 
+Wall platen(const std::string& name, double z, double nz, double area, double speed) {
+  Wall w;
+  w.name = name, w.point = Vec3(0, 0, z), w.normal = Vec3(0, 0, nz), w.area_from = "", w.area = area;
+  w.velocity = Vec3(0, 0, nz * speed), w.ramp_steps = 200;
+  return w;
+}
+
+/// 100 steps of the loading: their wall time, mean active contacts, cracks and the axial stress after them.
+struct Window {
+  double seconds, contacts, stress;
+  std::size_t cracks;
+};
+
+struct Phase {
+  std::int64_t steps = 0;
+  double seconds = 0.0, updates = 0.0;
+  std::size_t cracks = 0;
+  void add(const Window& w, std::int64_t n) {
+    steps += n, seconds += w.seconds, updates += w.contacts * static_cast<double>(n), cracks += w.cracks;
+  }
+  std::string json(int threads) const {
+    const double sps = seconds > 0.0 ? steps / seconds : 0.0, cups = seconds > 0.0 ? updates / seconds : 0.0;
+    char b[320];
+    std::snprintf(b, sizeof b,
+                  "{\"steps\": %lld, \"seconds\": %.3f, \"steps_per_second\": %.1f, \"contacts\": %.0f, "
+                  "\"contact_updates_per_second\": %.4g, \"ns_per_contact_update\": %.2f, \"cracks\": %zu}",
+                  static_cast<long long>(steps), seconds, sps, steps > 0 ? updates / steps : 0.0, cups,
+                  cups > 0.0 ? 1e9 * threads / cups : 0.0, cracks);
+    return b;
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  double scale = 1.0;  // specimen size factor: 1 is the thesis cylinder (r 5 mm, h 20 mm, ~10,600 balls)
   int threads = 1;
-  std::int64_t steps = 2000;
+  std::int64_t max_steps = 400000;
+  double speed = 0.5;  // [m/s] each platen: failure in some 10^4 steps on the thesis cylinder
   std::string sample, out;
   bool ledger = false, ae = false;  // monitors on, to measure what they cost
   for (int k = 1; k + 1 < argc; k += 2) {
-    if (!std::strcmp(argv[k], "--scale")) scale = std::atof(argv[k + 1]);
-    else if (!std::strcmp(argv[k], "--threads")) threads = std::atoi(argv[k + 1]);
-    else if (!std::strcmp(argv[k], "--steps")) steps = std::atoll(argv[k + 1]);
+    if (!std::strcmp(argv[k], "--threads")) threads = std::atoi(argv[k + 1]);
+    else if (!std::strcmp(argv[k], "--steps")) max_steps = std::atoll(argv[k + 1]);
+    else if (!std::strcmp(argv[k], "--speed")) speed = std::atof(argv[k + 1]);
     else if (!std::strcmp(argv[k], "--sample")) sample = argv[k + 1];
     else if (!std::strcmp(argv[k], "--out")) out = argv[k + 1];
     else if (!std::strcmp(argv[k], "--energy")) ledger = std::atoi(argv[k + 1]) != 0;
     else if (!std::strcmp(argv[k], "--ae")) ae = std::atoi(argv[k + 1]) != 0;
-    else {
-      std::fprintf(stderr, "usage: bpm_bench --scale S --threads T --steps N --sample FILE --out FILE.json [--energy 0|1] [--ae 0|1]\n");
-      return 2;
-    }
+    else sample.clear(), k = argc;
+  }
+  if (sample.empty() || threads < 1 || speed <= 0.0 || max_steps < 1) {
+    std::fprintf(stderr, "usage: bpm_bench --sample FILE --threads T [--speed V] [--steps N] [--out FILE.json] "
+                         "[--energy 0|1] [--ae 0|1]\n");
+    return 2;
   }
   omp_set_num_threads(threads);
-  const double rc = 5e-3 * scale, h = 20e-3 * scale;
-  Scene scene;  // provenance of the sample file
-  scene.path = "bpm_bench", scene.text = "bench sample, scale " + std::to_string(scale), scene.seed = 10000;
-
-  Simulation s;
-  thesis_table_4_3(s);
-  Wall cyl;
-  cyl.name = "cylinder", cyl.shape = WallShape::Cylinder, cyl.radius = rc, cyl.normal = Vec3::UnitZ(), cyl.height = h;
-  Wall top = plane("top", 0.5 * h, -1), bottom = plane("bottom", -0.5 * h, 1);
-  top.area = bottom.area = M_PI * rc * rc;
-  // The sample: read from --sample when that file exists, else packed (and written there when given).
   std::vector<Vec3> x;
   std::vector<double> R;
-  if (sample.empty() || !std::filesystem::exists(sample)) {
-    s.walls = {cyl, top, bottom};
-    PackingSpec ps;
-    ps.region.kind = Region::Kind::Cylinder, ps.region.radius = rc, ps.region.height = h;
-    ps.rmin = 0.14e-3, ps.rmax = 0.392e-3, ps.porosity = 0.36, ps.seed = 10000;
-    const auto t0 = std::chrono::steady_clock::now();
-    pack_balls(s, ps, true);
-    std::fprintf(stderr, "packed %zu balls in %.1f s\n", s.balls.size(),
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    if (!sample.empty()) write_sample(sample, scene, s);
-    x = s.balls.x, R = s.balls.R;
-    s = Simulation();
-    thesis_table_4_3(s);
-  } else {
-    read_sample(sample, x, R);
-  }
+  read_sample(sample, x, R);
+  Simulation s;
+  thesis_table_4_3(s);
   s.balls.resize(x.size());
+  double zlo = 1e300, zhi = -1e300, radius = 0.0;  // the sample's extent: platens on its ends, its section
   for (std::size_t i = 0; i < x.size(); ++i) {
     s.balls.x[i] = x[i], s.balls.density[i] = s.contact.density;
     s.balls.set_radius(i, R[i], s.contact.Ec, s.contact.kn_ks);
     s.balls.mu[i] = s.contact.mu;
+    zlo = std::min(zlo, x[i].z() - R[i]), zhi = std::max(zhi, x[i].z() + R[i]);
+    radius = std::max(radius, std::hypot(x[i].x(), x[i].y()) + R[i]);
   }
-  // Uniaxial compression: no cylinder, platens approach at 0.05 m/s each after a short ramp.
-  top.velocity = Vec3(0, 0, -0.05), bottom.velocity = Vec3(0, 0, 0.05);
-  top.ramp_steps = bottom.ramp_steps = 200;
-  s.walls = {top, bottom};
+  const double area = M_PI * radius * radius;
+  s.walls = {platen("top", zhi, -1, area, speed), platen("bottom", zlo, 1, area, speed)};
   s.bond_rng.reseed(10000);
   s.prepare();
   s.install_bonds(1e-6);
@@ -105,32 +114,41 @@ int main(int argc, char** argv) {
     for (double r : s.balls.R) rmean += r / static_cast<double>(s.balls.size());
     s.ae.on = true, s.ae.event_duration = 4.0 * rmean / 2660.0;
   }
-  for (int k = 0; k < 200; ++k) s.cycle();  // warm-up
-  const std::int64_t builds0 = s.neighbors.builds;
-  std::int64_t active_sum = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (std::int64_t k = 0; k < steps; ++k) {
-    s.cycle();
-    if (k % 100 == 0) {  // sample the number of active contacts (touching or bonded)
-      std::int64_t a = 0;
-      for (const Pair& p : s.pairs) a += (p.touching || (p.bond >= 0 && s.bonds[p.bond].intact)) ? 1 : 0;
-      active_sum += a;
-    }
+  const std::int64_t bonds = s.n_bonds_intact, builds0 = s.neighbors.builds;
+  std::vector<Window> windows;
+  constexpr std::int64_t kWindow = 100;
+  double peak = 0.0;
+  for (std::int64_t k = 0; k < max_steps; k += kWindow) {
+    const std::size_t cracks0 = s.cracks.size();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::int64_t j = 0; j < kWindow; ++j) s.cycle();
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::int64_t active = 0;  // touching or bonded
+    for (const Pair& p : s.pairs) active += (p.touching || (p.bond >= 0 && s.bonds[p.bond].intact)) ? 1 : 0;
+    const double stress = s.walls[0].stress;
+    windows.push_back({sec, static_cast<double>(active), stress, s.cracks.size() - cracks0});
+    peak = std::max(peak, stress);
+    if (stress < 0.8 * peak && windows.size() > 10) break;  // post-peak
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::size_t cracks = s.cracks.size();
-  const double active = static_cast<double>(active_sum) / static_cast<double>((steps + 99) / 100);
-  const double sps = steps / wall, cups = active * sps;
-  char json[1024];
-  std::snprintf(json, sizeof json,
-                "{\"scale\": %g, \"threads\": %d, \"energy_ledger\": %s, \"acoustic_emission\": %s, \"balls\": %zu, \"contacts\": %.0f, \"bonds\": %lld, "
-                "\"verlet_pairs\": %zu, \"steps\": %lld, \"seconds\": %.3f, \"steps_per_second\": %.1f, "
-                "\"contact_updates_per_second\": %.4g, \"ns_per_contact_update\": %.2f, \"list_rebuilds\": %lld, \"cracks\": %zu, "
-                "\"dt\": %.4e, \"peak_memory_MiB\": %.1f}",
-                scale, threads, ledger ? "true" : "false", ae ? "true" : "false", s.balls.size(), active, static_cast<long long>(s.n_bonds_intact), s.pairs.size(),
-                static_cast<long long>(steps), wall, sps, cups, 1e9 * threads / cups,
-                static_cast<long long>(s.neighbors.builds - builds0), cracks, s.dt, peak_memory_mib());
-  std::printf("%s\n", json);
+  Phase elastic, burst;
+  bool near_peak = false;
+  for (std::size_t w = 3; w < windows.size(); ++w) {  // the first 300 steps: the platens' ramp
+    near_peak = near_peak || windows[w].stress >= 0.95 * peak;
+    if (near_peak) burst.add(windows[w], kWindow);
+    else if (windows[w].stress < 0.5 * peak) elastic.add(windows[w], kWindow);
+  }
+  const double mib = peak_memory_mib();
+  char head[640];
+  std::snprintf(head, sizeof head,
+                "{\"sample\": \"%s\", \"threads\": %d, \"energy_ledger\": %s, \"acoustic_emission\": %s, \"balls\": %zu, "
+                "\"bonds\": %lld, \"speed\": %g, \"dt\": %.4e, \"steps\": %lld, \"peak_stress\": %.4e, \"cracks\": %zu, "
+                "\"list_rebuilds\": %lld, \"peak_memory_MiB\": %.1f, \"KiB_per_ball\": %.3f, ",
+                sample.c_str(), threads, ledger ? "true" : "false", ae ? "true" : "false", s.balls.size(),
+                static_cast<long long>(bonds), speed, s.dt, static_cast<long long>(windows.size()) * kWindow, peak,
+                s.cracks.size(), static_cast<long long>(s.neighbors.builds - builds0), mib,
+                mib * 1024.0 / static_cast<double>(s.balls.size()));
+  const std::string json = std::string(head) + "\"elastic\": " + elastic.json(threads) + ", \"burst\": " + burst.json(threads) + "}";
+  std::printf("%s\n", json.c_str());
   if (!out.empty()) std::ofstream(out, std::ios::app) << json << "\n";
-  return 0;
+  return peak > 0.0 && burst.steps > 0 ? 0 : 3;  // no failure within --steps: not a result
 }

@@ -1,0 +1,37 @@
+# SPDX-License-Identifier: MIT
+"""`make bench`'s program (solver/bench/bench.cpp) on chapter 4's full-size genesis sample: it loads the
+sample to failure and reports the elastic phase and the failure burst apart. What it measures is a speed,
+never tested; that it runs, finds the peak and splits the phases is."""
+import json
+import subprocess
+
+import pytest
+
+from bpm_run import BPM, ROOT
+
+SAMPLE = ROOT / "runs" / "ch4" / "full" / "sample.h5"  # 10,578 balls, committed
+
+
+def bench(*args):
+    return subprocess.run([str(BPM.parent / "bpm_bench"), *args], capture_output=True, text=True, timeout=600)
+
+
+@pytest.mark.slow
+def test_the_bench_loads_a_sample_to_failure_and_reports_its_elastic_phase_and_burst_apart(tmp_path):
+    out = tmp_path / "bench.jsonl"  # at 2 m/s a platen, 4 times make bench's speed: failure in 3,000 steps
+    r = bench("--sample", str(SAMPLE), "--threads", "1", "--speed", "2", "--energy", "1", "--ae", "1", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    row = json.loads(r.stdout)
+    assert json.loads(out.read_text()) == row
+    assert row["balls"] == 10578 and row["bonds"] > 0 and row["peak_stress"] > 0 and row["KiB_per_ball"] > 0
+    elastic, burst = row["elastic"], row["burst"]
+    for phase in (elastic, burst):
+        assert phase["steps"] > 0 and phase["contact_updates_per_second"] > 0 and phase["ns_per_contact_update"] > 0
+    assert elastic["steps"] + burst["steps"] <= row["steps"]
+    assert burst["cracks"] > elastic["cracks"]  # the bonds break near the peak
+
+
+def test_the_bench_refuses_a_missing_sample_or_a_bad_argument():
+    assert bench("--threads", "1").returncode == 2
+    assert bench("--sample", "x.h5", "--threads", "0").returncode == 2
+    assert bench("--sample", "x.h5", "--speeed", "1").returncode == 2
