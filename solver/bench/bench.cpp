@@ -7,7 +7,11 @@
 //   burst    the windows from the stress first reaching 95 % of the peak to the stop: the failure burst.
 // For each: steps per second, contact updates per second (active contacts x steps / s; a bonded contact
 // counts once), nanoseconds per contact update (per thread) and cracks; and the run's peak memory, per ball.
+// Monitors, to measure what each costs: the energy ledger, acoustic emission, and --receivers N: N
+// receivers on balls spread through the sample, recording every step into a scratch HDF5 file flushed every
+// 1,000 steps (as a run's output is, every few seconds).
 //   bpm_bench --sample FILE --threads T [--speed V] [--steps N] [--out FILE.json] [--energy 0|1] [--ae 0|1]
+//             [--receivers N]
 #include <omp.h>
 
 #include <algorithm>
@@ -15,12 +19,15 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include "core/memory.hpp"
 #include "io/hdf5_file.hpp"
+#include "io/scene.hpp"
 
 using namespace bpm;
 
@@ -72,6 +79,7 @@ int main(int argc, char** argv) {
   double speed = 0.5;  // [m/s] each platen: failure in some 10^4 steps on the thesis cylinder
   std::string sample, out;
   bool ledger = false, ae = false;  // monitors on, to measure what they cost
+  long receivers = 0;
   for (int k = 1; k + 1 < argc; k += 2) {
     if (!std::strcmp(argv[k], "--threads")) threads = std::atoi(argv[k + 1]);
     else if (!std::strcmp(argv[k], "--steps")) max_steps = std::atoll(argv[k + 1]);
@@ -80,11 +88,12 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[k], "--out")) out = argv[k + 1];
     else if (!std::strcmp(argv[k], "--energy")) ledger = std::atoi(argv[k + 1]) != 0;
     else if (!std::strcmp(argv[k], "--ae")) ae = std::atoi(argv[k + 1]) != 0;
+    else if (!std::strcmp(argv[k], "--receivers")) receivers = std::atol(argv[k + 1]);
     else sample.clear(), k = argc;
   }
-  if (sample.empty() || threads < 1 || speed <= 0.0 || max_steps < 1) {
+  if (sample.empty() || threads < 1 || speed <= 0.0 || max_steps < 1 || receivers < 0) {
     std::fprintf(stderr, "usage: bpm_bench --sample FILE --threads T [--speed V] [--steps N] [--out FILE.json] "
-                         "[--energy 0|1] [--ae 0|1]\n");
+                         "[--energy 0|1] [--ae 0|1] [--receivers N]\n");
     return 2;
   }
   omp_set_num_threads(threads);
@@ -114,6 +123,21 @@ int main(int argc, char** argv) {
     for (double r : s.balls.R) rmean += r / static_cast<double>(s.balls.size());
     s.ae.on = true, s.ae.event_duration = 4.0 * rmean / 2660.0;
   }
+  const std::int64_t n_balls = static_cast<std::int64_t>(s.balls.size());
+  for (long r = 0; r < std::min<long>(receivers, n_balls); ++r) {
+    Receiver rc;
+    rc.name = "r" + std::to_string(r), rc.array = "bench";
+    rc.ball = static_cast<Index>(r * n_balls / receivers), rc.x0 = s.balls.x[rc.ball];
+    s.receivers.list.push_back(rc);
+  }
+  const std::string scratch =
+      (std::filesystem::temp_directory_path() / ("bpm_bench_" + std::to_string(getpid()) + ".h5")).string();
+  OutputFile file;
+  if (s.receivers.on()) {
+    Scene scene;
+    scene.path = "bpm_bench", scene.text = "bench receivers", scene.seed = 10000;
+    file.create(scratch, scene, s);
+  }
   const std::int64_t bonds = s.n_bonds_intact, builds0 = s.neighbors.builds;
   std::vector<Window> windows;
   constexpr std::int64_t kWindow = 100;
@@ -121,7 +145,11 @@ int main(int argc, char** argv) {
   for (std::int64_t k = 0; k < max_steps; k += kWindow) {
     const std::size_t cracks0 = s.cracks.size();
     const auto t0 = std::chrono::steady_clock::now();
-    for (std::int64_t j = 0; j < kWindow; ++j) s.cycle();
+    for (std::int64_t j = 0; j < kWindow; ++j) {
+      s.cycle();
+      if (s.receivers.on()) file.receiver_row(s);
+    }
+    if (s.receivers.on() && (k + kWindow) % 1000 == 0) file.flush();
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::int64_t active = 0;  // touching or bonded
     for (const Pair& p : s.pairs) active += (p.touching || (p.bond >= 0 && s.bonds[p.bond].intact)) ? 1 : 0;
@@ -130,6 +158,7 @@ int main(int argc, char** argv) {
     peak = std::max(peak, stress);
     if (stress < 0.8 * peak && windows.size() > 10) break;  // post-peak
   }
+  if (s.receivers.on()) file.close(), std::filesystem::remove(scratch);
   Phase elastic, burst;
   bool near_peak = false;
   for (std::size_t w = 3; w < windows.size(); ++w) {  // the first 300 steps: the platens' ramp
@@ -138,12 +167,14 @@ int main(int argc, char** argv) {
     else if (windows[w].stress < 0.5 * peak) elastic.add(windows[w], kWindow);
   }
   const double mib = peak_memory_mib();
-  char head[640];
+  char head[2048];
   std::snprintf(head, sizeof head,
-                "{\"sample\": \"%s\", \"threads\": %d, \"energy_ledger\": %s, \"acoustic_emission\": %s, \"balls\": %zu, "
+                "{\"sample\": \"%s\", \"threads\": %d, \"energy_ledger\": %s, \"acoustic_emission\": %s, \"receivers\": %zu, "
+                "\"balls\": %zu, "
                 "\"bonds\": %lld, \"speed\": %g, \"dt\": %.4e, \"steps\": %lld, \"peak_stress\": %.4e, \"cracks\": %zu, "
                 "\"list_rebuilds\": %lld, \"peak_memory_MiB\": %.1f, \"KiB_per_ball\": %.3f, ",
-                sample.c_str(), threads, ledger ? "true" : "false", ae ? "true" : "false", s.balls.size(),
+                sample.c_str(), threads, ledger ? "true" : "false", ae ? "true" : "false", s.receivers.list.size(),
+                s.balls.size(),
                 static_cast<long long>(bonds), speed, s.dt, static_cast<long long>(windows.size()) * kWindow, peak,
                 s.cracks.size(), static_cast<long long>(s.neighbors.builds - builds0), mib,
                 mib * 1024.0 / static_cast<double>(s.balls.size()));

@@ -19,11 +19,12 @@ def bench(*args):
 @pytest.mark.slow
 def test_the_bench_loads_a_sample_to_failure_and_reports_its_elastic_phase_and_burst_apart(tmp_path):
     out = tmp_path / "bench.jsonl"  # at 2 m/s a platen, 4 times make bench's speed: failure in 3,000 steps
-    r = bench("--sample", str(SAMPLE), "--threads", "1", "--speed", "2", "--energy", "1", "--ae", "1", "--out", str(out))
+    r = bench("--sample", str(SAMPLE), "--threads", "1", "--speed", "2", "--energy", "1", "--ae", "1", "--receivers", "10",
+              "--out", str(out))
     assert r.returncode == 0, r.stderr
     row = json.loads(r.stdout)
     assert json.loads(out.read_text()) == row
-    assert row["balls"] == 10578 and row["bonds"] > 0 and row["peak_stress"] > 0 and row["KiB_per_ball"] > 0
+    assert row["balls"] == 10578 and row["receivers"] == 10 and row["bonds"] > 0 and row["peak_stress"] > 0 and row["KiB_per_ball"] > 0
     elastic, burst = row["elastic"], row["burst"]
     for phase in (elastic, burst):
         assert phase["steps"] > 0 and phase["contact_updates_per_second"] > 0 and phase["ns_per_contact_update"] > 0
@@ -35,3 +36,4 @@ def test_the_bench_refuses_a_missing_sample_or_a_bad_argument():
     assert bench("--threads", "1").returncode == 2
     assert bench("--sample", "x.h5", "--threads", "0").returncode == 2
     assert bench("--sample", "x.h5", "--speeed", "1").returncode == 2
+    assert bench("--sample", "x.h5", "--receivers", "-1").returncode == 2
