@@ -42,6 +42,8 @@ CASES = [
      PY + "test_output_guard.py::test_an_output_in_a_missing_folder_is_refused_before_anything_runs"),
     ("SIGTERM and SIGINT: no message, status 'running'", "step finished, checkpoint, 'interrupted', 143/130, resumes",
      PY + "test_output_guard.py::test_a_signal_stops_after_a_step_and_the_same_command_resumes_bit_identically"),
+    ("SIGTERM and SIGINT during a genesis: killed without a message", "ended at once, 143/130, a message; resumes after the last stage",
+     PY + "test_output_guard.py::test_a_signal_in_a_genesis_ends_it_at_once_and_the_same_command_resumes_after_its_last_stage"),
     ("a stop rule between a wall and itself never fires", "refused, exit 2",
      PY + "test_output_guard.py::test_a_stop_rule_between_a_wall_and_itself_is_refused"),
     ("a listed ball behind a wall is launched", "refused, exit 2",

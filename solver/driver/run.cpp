@@ -272,27 +272,45 @@ void check_output_paths(const Scene& scene, const RunOptions& options) {
     throw InputError("scene error: output.sample = " + quote(scene.output.sample) + " is output.file");
 }
 
-volatile std::sig_atomic_t g_signal = 0;  ///< SIGINT or SIGTERM received while cycling
-extern "C" void note_signal(int sig) { g_signal = sig; }
-
-/// While it lives, SIGINT and SIGTERM only set g_signal: the cycle loop then finishes its step,
-/// flushes, checkpoints and stops (docs/output.md). The former handlers come back after.
-class StopOnSignal {
+/// While it lives, SIGINT and SIGTERM go to `handler`; the former handlers come back after.
+class OnSignal {
  public:
-  StopOnSignal() {
-    g_signal = 0;
+  explicit OnSignal(void (*handler)(int)) {
     struct sigaction sa = {};
-    sa.sa_handler = note_signal;
+    sa.sa_handler = handler;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old_int_), sigaction(SIGTERM, &sa, &old_term_);
   }
-  ~StopOnSignal() { sigaction(SIGINT, &old_int_, nullptr), sigaction(SIGTERM, &old_term_, nullptr); }
-  StopOnSignal(const StopOnSignal&) = delete;
-  StopOnSignal& operator=(const StopOnSignal&) = delete;
+  ~OnSignal() { sigaction(SIGINT, &old_int_, nullptr), sigaction(SIGTERM, &old_term_, nullptr); }
+  OnSignal(const OnSignal&) = delete;
+  OnSignal& operator=(const OnSignal&) = delete;
 
  private:
   struct sigaction old_int_ = {}, old_term_ = {};
 };
+
+/// While cycling, SIGINT and SIGTERM only set g_signal: the cycle loop then finishes its step, flushes,
+/// checkpoints and stops (docs/output.md).
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void note_signal(int sig) { g_signal = sig; }
+
+/// During a genesis, whose stages checkpoint only as they end, SIGINT and SIGTERM end the process at once,
+/// with a run's interrupted status (130, 143) and a message: the stages finished are in the genesis
+/// checkpoint, and the same command resumes after the last of them, doing the one under way again.
+/// Nothing else is open then (the output file is created after the genesis); a checkpoint being written
+/// is written to a temporary file first, so the last one stays whole.
+std::string g_genesis_note[2];  ///< the message for SIGINT, SIGTERM: made before the handler is installed
+extern "C" void exit_in_genesis(int sig) {
+  const std::string& m = g_genesis_note[sig == SIGINT ? 0 : 1];
+  [[maybe_unused]] const ssize_t written = write(STDERR_FILENO, m.data(), m.size());  // async-signal-safe
+  _exit(128 + sig);
+}
+void write_genesis_note(const std::string& checkpoint) {
+  for (int k = 0; k < 2; ++k)
+    g_genesis_note[k] = std::string("\ninterrupted by ") + (k == 0 ? "SIGINT" : "SIGTERM") +
+                        " during the genesis: the same command resumes after its last finished stage (" +
+                        quote(checkpoint) + "), or starts it again if none has finished\n";
+}
 
 /// An advisory lock on OUTPUT.lock, held while this process writes the output: a second run of
 /// the same output is refused at once, before it touches anything.
@@ -382,6 +400,8 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
     int saves = 0;
     PackingReport genesis;
     try {
+      write_genesis_note(gckpt);
+      const OnSignal on_signal(exit_in_genesis);
       genesis = build_simulation(scene, sim, genesis_checkpoint(gckpt, hash, options.abandon_genesis_at, saves, wall));
     } catch (const GenesisAbandoned&) {
       result.wall_seconds = wall.total();
@@ -399,7 +419,8 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
   const std::int64_t step_at_start = sim.step;
   const double f_at_start = fraction_done(scene, sim, stops);
   const auto cycle_start = clock::now();
-  const StopOnSignal on_signal;
+  g_signal = 0;
+  const OnSignal on_signal(note_signal);
   try {
     bool stopped = false;
     while (!stopped && !finished(scene, sim)) {

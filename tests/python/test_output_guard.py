@@ -8,7 +8,7 @@ import subprocess
 import h5py
 import pytest
 
-from bpm_run import differences, run, write_scene
+from bpm_run import SCENES, differences, run, write_scene
 
 
 def bpm_run(bpm, scene, *flags):
@@ -147,6 +147,37 @@ def test_a_signal_stops_after_a_step_and_the_same_command_resumes_bit_identicall
     r = subprocess.run([str(bpm), "run", "s.toml"], cwd=part.parent, capture_output=True, text=True)
     assert r.returncode == 0 and "resuming" in r.stderr, r.stderr
     with h5py.File(whole.parent / "run.h5", "r") as a, h5py.File(out, "r") as b:
+        assert differences(a, b) == []
+
+
+@pytest.mark.parametrize("sig, code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_a_signal_in_a_genesis_ends_it_at_once_and_the_same_command_resumes_after_its_last_stage(bpm, tmp_path, sig,
+                                                                                                   code):
+    """A genesis checkpoints only as its stages end: a signal ends the process at once with a message, and the
+    same command resumes after the last finished stage to the file an uninterrupted run writes."""
+    # a coarse block (139 balls): step 1, then the stress installed and three floater rounds, each checkpointed
+    packing = (SCENES / "block_packing.toml.in").read_text().format(rmin=0.15e-3, rmax=0.25e-3) + \
+        "isotropic_stress = 1.0e6\nmax_iterations = 3\ncycle_steps = 200\n"
+
+    def scene(folder):
+        folder.mkdir()
+        return write_scene(folder / "s.toml", "run.h5", steps=10, balls=packing, output="progress_seconds = 0.05")
+    whole = scene(tmp_path / "whole")
+    assert subprocess.run([str(bpm), "run", "s.toml"], cwd=whole.parent, capture_output=True).returncode == 0
+    part = scene(tmp_path / "part")
+    p = subprocess.Popen([str(bpm), "run", "s.toml"], cwd=part.parent, stdout=subprocess.DEVNULL,
+                         stderr=subprocess.PIPE, text=True)
+    for line in p.stderr:  # in the second floater round: the checkpoints of steps 1 and 2 are written
+        if line.startswith("genesis: floater round 1,"):
+            break
+    p.send_signal(sig)
+    err = p.stderr.read()
+    assert p.wait() == code, err
+    assert "during the genesis: the same command resumes after its last finished stage" in err, err
+    assert (part.parent / "run.h5.genesis.ckpt").exists() and not (part.parent / "run.h5").exists()
+    r = subprocess.run([str(bpm), "run", "s.toml"], cwd=part.parent, capture_output=True, text=True)
+    assert r.returncode == 0 and "genesis: resuming after stage" in r.stderr, r.stderr
+    with h5py.File(whole.parent / "run.h5", "r") as a, h5py.File(part.parent / "run.h5", "r") as b:
         assert differences(a, b) == []
 
 
