@@ -150,11 +150,11 @@ def test_a_signal_stops_after_a_step_and_the_same_command_resumes_bit_identicall
         assert differences(a, b) == []
 
 
-@pytest.mark.parametrize("sig, code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
-def test_a_signal_in_a_genesis_ends_it_at_once_and_the_same_command_resumes_after_its_last_stage(bpm, tmp_path, sig,
-                                                                                                   code):
+def test_a_signal_in_a_genesis_ends_it_at_once_and_the_same_command_resumes_after_its_last_stage(bpm, tmp_path):
     """A genesis checkpoints only as its stages end: a signal ends the process at once with a message, and the
-    same command resumes after the last finished stage to the file an uninterrupted run writes."""
+    same command resumes after the last finished stage to the file an uninterrupted run writes. (SIGTERM only:
+    SIGINT has the same handler, 128 + the signal, and this case is among the slowest under the sanitizers.)"""
+    sig, code = signal.SIGTERM, 143
     # a coarse block (139 balls): step 1, then the stress installed and three floater rounds, each checkpointed
     packing = (SCENES / "block_packing.toml.in").read_text().format(rmin=0.15e-3, rmax=0.25e-3) + \
         "isotropic_stress = 1.0e6\nmax_iterations = 3\ncycle_steps = 200\n"
