@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -46,7 +47,7 @@ Wall platen(const std::string& name, double z, double nz, double area, double sp
   return w;
 }
 
-/// 100 steps of the loading: their wall time, mean active contacts, cracks and the axial stress after them.
+/// 100 steps of the loading: their wall time, the active contacts and axial stress after them, and cracks.
 struct Window {
   double seconds, contacts, stress;
   std::size_t cracks;
@@ -73,7 +74,7 @@ struct Phase {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run_bench(int argc, char** argv) {
   int threads = 1;
   std::int64_t max_steps = 400000;
   double speed = 0.5;  // [m/s] each platen: failure in some 10^4 steps on the thesis cylinder
@@ -130,25 +131,32 @@ int main(int argc, char** argv) {
     rc.ball = static_cast<Index>(r * n_balls / receivers), rc.x0 = s.balls.x[rc.ball];
     s.receivers.list.push_back(rc);
   }
-  const std::string scratch =
-      (std::filesystem::temp_directory_path() / ("bpm_bench_" + std::to_string(getpid()) + ".h5")).string();
+  struct Scratch {  // the receivers' file, removed however the bench ends (after `file` closes it)
+    std::string path;
+    ~Scratch() {
+      std::error_code ec;
+      std::filesystem::remove(path, ec);
+    }
+  } const scratch{(std::filesystem::temp_directory_path() / ("bpm_bench_" + std::to_string(getpid()) + ".h5")).string()};
   OutputFile file;
   if (s.receivers.on()) {
     Scene scene;
     scene.path = "bpm_bench", scene.text = "bench receivers", scene.seed = 10000;
-    file.create(scratch, scene, s);
+    file.create(scratch.path, scene, s);
   }
   const std::int64_t bonds = s.n_bonds_intact, builds0 = s.neighbors.builds;
   std::vector<Window> windows;
   constexpr std::int64_t kWindow = 100;
   double peak = 0.0;
-  for (std::int64_t k = 0; k < max_steps; k += kWindow) {
+  bool failed = false;  // the stress fell to 80 % of its peak: the burst is whole
+  for (std::int64_t k = 0; k < max_steps && !failed; k += kWindow) {
     const std::size_t cracks0 = s.cracks.size();
     const auto t0 = std::chrono::steady_clock::now();
     for (std::int64_t j = 0; j < kWindow; ++j) {
       s.cycle();
       if (s.receivers.on()) file.receiver_row(s);
     }
+    s.ae.closed.clear();  // the catalogue is not written: closed events are dropped, as a run's output takes them
     if (s.receivers.on() && (k + kWindow) % 1000 == 0) file.flush();
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::int64_t active = 0;  // touching or bonded
@@ -156,9 +164,9 @@ int main(int argc, char** argv) {
     const double stress = s.walls[0].stress;
     windows.push_back({sec, static_cast<double>(active), stress, s.cracks.size() - cracks0});
     peak = std::max(peak, stress);
-    if (stress < 0.8 * peak && windows.size() > 10) break;  // post-peak
+    failed = stress < 0.8 * peak && windows.size() > 10;  // post-peak
   }
-  if (s.receivers.on()) file.close(), std::filesystem::remove(scratch);
+  if (s.receivers.on()) file.close();
   Phase elastic, burst;
   bool near_peak = false;
   for (std::size_t w = 3; w < windows.size(); ++w) {  // the first 300 steps: the platens' ramp
@@ -181,5 +189,16 @@ int main(int argc, char** argv) {
   const std::string json = std::string(head) + "\"elastic\": " + elastic.json(threads) + ", \"burst\": " + burst.json(threads) + "}";
   std::printf("%s\n", json.c_str());
   if (!out.empty()) std::ofstream(out, std::ios::app) << json << "\n";
-  return peak > 0.0 && burst.steps > 0 ? 0 : 3;  // no failure within --steps: not a result
+  if (!failed) std::fprintf(stderr, "bpm_bench: no failure within %lld steps: the burst is not whole\n",
+                           static_cast<long long>(max_steps));
+  return failed ? 0 : 3;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run_bench(argc, argv);
+  } catch (const std::exception& e) {  // a bad sample, an instability, a full disk: no JSON, exit 1
+    std::fprintf(stderr, "bpm_bench: %s\n", e.what());
+    return 1;
+  }
 }

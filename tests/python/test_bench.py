@@ -30,6 +30,8 @@ def test_the_bench_loads_a_sample_to_failure_and_reports_its_elastic_phase_and_b
         assert phase["steps"] > 0 and phase["contact_updates_per_second"] > 0 and phase["ns_per_contact_update"] > 0
     assert elastic["steps"] + burst["steps"] <= row["steps"]
     assert burst["cracks"] > elastic["cracks"]  # the bonds break near the peak
+    short = bench("--sample", str(SAMPLE), "--threads", "1", "--steps", "500")  # cut off while loading
+    assert short.returncode == 3 and "no failure within 500 steps" in short.stderr, short.stderr
 
 
 def test_the_bench_refuses_a_missing_sample_or_a_bad_argument():
@@ -37,3 +39,5 @@ def test_the_bench_refuses_a_missing_sample_or_a_bad_argument():
     assert bench("--sample", "x.h5", "--threads", "0").returncode == 2
     assert bench("--sample", "x.h5", "--speeed", "1").returncode == 2
     assert bench("--sample", "x.h5", "--receivers", "-1").returncode == 2
+    missing = bench("--sample", "no-such-sample.h5", "--threads", "1")
+    assert missing.returncode == 1 and "no-such-sample.h5" in missing.stderr, missing.stderr
