@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <sstream>
 #include <utility>
 #include <cerrno>
@@ -308,8 +309,8 @@ extern "C" void exit_in_genesis(int sig) {
 void write_genesis_note(const std::string& checkpoint) {
   for (int k = 0; k < 2; ++k)
     g_genesis_note[k] = std::string("\ninterrupted by ") + (k == 0 ? "SIGINT" : "SIGTERM") +
-                        " during the genesis: the same command resumes after its last finished stage (" +
-                        quote(checkpoint) + "), or starts it again if none has finished\n";
+                        " during the genesis: `bpm run` of the scene (without --fresh) resumes after its last finished"
+                        " stage (" + quote(checkpoint) + "), or starts it again if none has finished\n";
 }
 
 /// An advisory lock on OUTPUT.lock, held while this process writes the output: a second run of
@@ -401,7 +402,8 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
     PackingReport genesis;
     try {
       write_genesis_note(gckpt);
-      const OnSignal on_signal(exit_in_genesis);
+      std::optional<OnSignal> on_signal;  // a packing only: a sample file or ball list is read at once
+      if (scene.balls.kind == BallSource::Kind::Packing) on_signal.emplace(exit_in_genesis);
       genesis = build_simulation(scene, sim, genesis_checkpoint(gckpt, hash, options.abandon_genesis_at, saves, wall));
     } catch (const GenesisAbandoned&) {
       result.wall_seconds = wall.total();

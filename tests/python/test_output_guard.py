@@ -173,7 +173,7 @@ def test_a_signal_in_a_genesis_ends_it_at_once_and_the_same_command_resumes_afte
     p.send_signal(sig)
     err = p.stderr.read()
     assert p.wait() == code, err
-    assert "during the genesis: the same command resumes after its last finished stage" in err, err
+    assert "during the genesis: `bpm run` of the scene (without --fresh) resumes after its last finished stage" in err, err
     assert (part.parent / "run.h5.genesis.ckpt").exists() and not (part.parent / "run.h5").exists()
     r = subprocess.run([str(bpm), "run", "s.toml"], cwd=part.parent, capture_output=True, text=True)
     assert r.returncode == 0 and "genesis: resuming after stage" in r.stderr, r.stderr
