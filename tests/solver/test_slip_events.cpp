@@ -12,7 +12,9 @@
 //  - What the Hazzard-Young sum measures: for a ball set at rest, the forces on it from outside times their
 //    contact points sum to the stress integrated over the region its outer contacts enclose (Love's
 //    formula), worked here apart from the monitor. Over the joint's two layers (height t = 4R) the change is
-//    mu A D t / H, over every free ball (12R) mu A D 12R / H, each within 2 %.
+//    mu A D t / H, over every free ball (12R) mu A D 12R / H, each within 2 %, and its xz and zx parts agree
+//    within 2 %. (In this lattice force balance ties these sums to the clamps' reaction: they check the
+//    static state the monitor's sum should reach, not the monitor.)
 //  - The slip events' tensors, under both clustering rules: a double couple of the xz plane, the slip's
 //    (M_xz the largest component of the largest event). Under the shared-ball rule the joint's contacts
 //    share no ball, so the slide comes apart into many events. Under the source-area rule it is one event,
@@ -169,6 +171,7 @@ TEST_CASE("a clamped block whose joint loses its friction slips by its elastic o
   CHECK(z.fast_slip_vector.x() > 0.9 * D * n);  // seismic
   // Love: the force-change sum is the stress drop integrated over the region the outer contacts enclose
   CHECK(-love_slab(0, 2) == Approx(slab_static).epsilon(0.02));
+  CHECK(love_slab(2, 0) == Approx(love_slab(0, 2)).epsilon(0.02));  // symmetric: no factor 1/2 from symmetrising
   CHECK(-love_all(0, 2) == Approx(mu_AD * b.inner() / b.height()).epsilon(0.02));
   double largest = 0.0;
   for (double m : big->tensor) largest = std::max(largest, std::abs(m));
