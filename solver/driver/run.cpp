@@ -401,9 +401,8 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
     int saves = 0;
     PackingReport genesis;
     try {
-      write_genesis_note(gckpt);
       std::optional<OnSignal> on_signal;  // a packing only: a sample file or ball list is read at once
-      if (scene.balls.kind == BallSource::Kind::Packing) on_signal.emplace(exit_in_genesis);
+      if (scene.balls.kind == BallSource::Kind::Packing) write_genesis_note(gckpt), on_signal.emplace(exit_in_genesis);
       genesis = build_simulation(scene, sim, genesis_checkpoint(gckpt, hash, options.abandon_genesis_at, saves, wall));
     } catch (const GenesisAbandoned&) {
       result.wall_seconds = wall.total();
