@@ -27,10 +27,19 @@ All quantities are SI (m, s, Pa, N, N*m, J) unless a docstring says otherwise; s
 docs/physics.md sections 11, 14 and 15 for the formulas.
 """
 
-# plots (matplotlib) is not imported here; use `from bpm_analysis import plots`.
-from . import mohr, source, statistics
-from .run import Run
+# Imported when first used (PEP 562), so that a script that needs one module does not pay for scipy and
+# pandas at start-up: every run of the chapters' Makefiles starts Python twice. plots (matplotlib) is not
+# offered here; use `from bpm_analysis import plots`.
+import importlib
 
 __all__ = ["Run", "mohr", "source", "statistics"]
 __version__ = "0.1.0"
+
+
+def __getattr__(name):
+    if name == "Run":
+        return importlib.import_module(".run", __name__).Run
+    if name in ("mohr", "source", "statistics"):
+        return importlib.import_module("." + name, __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 

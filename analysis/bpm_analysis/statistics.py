@@ -21,8 +21,6 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from scipy.optimize import brentq
-from scipy.spatial import cKDTree
 
 __all__ = [
     "LinearFit",
@@ -284,6 +282,8 @@ def b_value_mle_truncated(mags, mc: float, mmax: float, dm: float = 0.1) -> BVal
         w = q ** bins
         return np.dot(bins, w) / w.sum()
 
+    from scipy.optimize import brentq  # here, not at the top: scipy costs most of the module's import
+
     q = brentq(lambda q: mean_bin(q) - kbar, 1e-12, 1 - 1e-12, xtol=1e-15)
     w = q ** bins / np.sum(q ** bins)
     var = np.dot(bins ** 2, w) - np.dot(bins, w) ** 2
@@ -398,6 +398,8 @@ def correlation_integral(points, r) -> np.ndarray:
     if n < 2:
         raise ValueError("need at least two points")
     r = np.asarray(r, dtype=float)
+    from scipy.spatial import cKDTree
+
     tree = cKDTree(x)
     # count_neighbors of a tree with itself counts ordered pairs, including i == j
     cnt = tree.count_neighbors(tree, r.ravel()).astype(float)
@@ -451,6 +453,8 @@ def correlation_dimension(points, r_min: float | None = None, r_max: float | Non
     x = np.asarray(points, dtype=float)
     if x.ndim != 2 or x.shape[0] < 3:
         raise ValueError("points must be (N, d) with N >= 3")
+    from scipy.spatial import cKDTree
+
     tree = cKDTree(x)
     d, _ = tree.query(x, k=2)
     nn = d[:, 1]
