@@ -35,8 +35,8 @@ using namespace bpm;
 namespace {
 
 void thesis_table_4_3(Simulation& s) {
-  s.contact = ContactParams{3400.0, 37.9e9, 1.9, 0.6};
-  s.bond = BondParams{1.0, 38.9e9, 1.9, 156e6, 35e6, 156e6, 35e6, 1.0};
+  s.contact = kTable43Contact;
+  s.bond = kTable43Bond;
   s.damping = 0.7;
 }
 

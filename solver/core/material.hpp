@@ -24,4 +24,8 @@ struct BondParams {
   double moment_factor = 1.0; ///< beta_bar, moment contribution to the peak stresses [-]
 };
 
+/// Thesis Table 4.3, the sandstone's micro-parameters: what the bench and the tests load.
+inline constexpr ContactParams kTable43Contact{3400.0, 37.9e9, 1.9, 0.6};
+inline constexpr BondParams kTable43Bond{1.0, 38.9e9, 1.9, 156e6, 35e6, 156e6, 35e6, 1.0};
+
 }  // namespace bpm

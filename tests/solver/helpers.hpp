@@ -14,10 +14,11 @@
 
 namespace bpm::test {
 
-/// Thesis Table 4.3 micro-parameters (physics.md section 3).
+/// Thesis Table 4.3 micro-parameters (physics.md section 3), every bond at the mean strengths.
 inline void thesis_material(Simulation& s, double damping = 0.0) {
-  s.contact = ContactParams{3400.0, 37.9e9, 1.9, 0.6};
-  s.bond = BondParams{1.0, 38.9e9, 1.9, 156e6, 0.0, 156e6, 0.0, 1.0};
+  s.contact = kTable43Contact;
+  s.bond = kTable43Bond;
+  s.bond.sigma_c_sd = s.bond.tau_c_sd = 0.0;
   s.damping = damping;
 }
 
