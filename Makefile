@@ -148,21 +148,24 @@ test-sanitize-solver: deps
 
 # Chapter genesis samples (committed with their chapter's full-size runs): the chapter-4 cylinder, 10,578
 # balls, and chapter 6's H1 cylinder, 72,551; each loaded to failure at 1 and 2 threads with the monitors
-# off, the energy ledger on, the ledger and acoustic emission on, and 100 receivers on; results appended to
-# bench/out/bench.jsonl, by phase (elastic loading, failure burst; solver/bench/bench.cpp). A sample not
-# made yet is skipped with a note.
+# off, the energy ledger on, the ledger and acoustic emission on, and 100 receivers on, BENCH_REPEATS times
+# interleaved; results appended to bench/out/bench.jsonl, by phase (elastic loading, failure burst;
+# solver/bench/bench.cpp), and their medians printed as docs/benchmarks.md's table (docs/bench_table.py).
+# A sample not made yet is skipped with a note.
 BENCH_SAMPLES ?= runs/ch4/full/sample.h5 runs/ch6/full/sample_h1.h5
 BENCH_THREADS ?= 1 2
 BENCH_SPEED ?= 0.5
+BENCH_REPEATS ?= 3
 # monitors, as ledger,acoustic emission,receivers: none, the ledger, the ledger and acoustic emission, 100 receivers
 BENCH_MONITORS ?= 0,0,0 1,0,0 1,1,0 0,0,100
 bench: build
 	@mkdir -p bench/out
 	@rm -f bench/out/bench.jsonl
 	@for f in $(BENCH_SAMPLES); do if [ ! -f $$f ]; then echo "bench: $$f not made yet (its chapter's full-size genesis), skipped"; continue; fi; \
-	  for t in $(BENCH_THREADS); do for m in $(BENCH_MONITORS); do set -- $$(echo $$m | tr , ' '); \
+	  for r in $$(seq $(BENCH_REPEATS)); do for t in $(BENCH_THREADS); do for m in $(BENCH_MONITORS); do set -- $$(echo $$m | tr , ' '); \
 	  $(LAUNCH) $(BUILD)/solver/bpm_bench --sample $$f --threads $$t --speed $(BENCH_SPEED) \
-	    --energy $$1 --ae $$2 --receivers $$3 --out bench/out/bench.jsonl || exit 1; done; done; done
+	    --energy $$1 --ae $$2 --receivers $$3 --out bench/out/bench.jsonl || exit 1; done; done; done; done
+	@$(PY) docs/bench_table.py bench/out/bench.jsonl
 	@echo "results: bench/out/bench.jsonl"
 
 # Run one scene, any path (default: the genesis example); its outputs land beside it.

@@ -41,3 +41,21 @@ def test_the_bench_refuses_a_missing_sample_or_a_bad_argument():
     assert bench("--sample", "x.h5", "--receivers", "-1").returncode == 2
     missing = bench("--sample", "no-such-sample.h5", "--threads", "1")
     assert missing.returncode == 1 and "no-such-sample.h5" in missing.stderr, missing.stderr
+
+
+def test_the_bench_table_gives_medians_over_repeats_and_each_monitors_cost_against_the_run_without():
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("bench_table", ROOT / "docs" / "bench_table.py")
+    bench_table = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench_table)
+
+    def row(ledger, ns, sps):
+        phase = {"steps_per_second": sps, "contact_updates_per_second": 1e9 / ns, "ns_per_contact_update": ns, "cracks": 3}
+        return {"sample": "runs/s.h5", "balls": 1000, "threads": 1, "energy_ledger": ledger, "acoustic_emission": False,
+                "receivers": 0, "peak_memory_MiB": 20.0, "KiB_per_ball": 20.48, "elastic": phase, "burst": phase}
+    # repeat 1: 100 ns off, 120 on (+20 %); repeat 2: 110 off, 121 on (+10 %): the median of the pairs, +15 %
+    lines = bench_table.table([row(False, 100, 300), row(True, 120, 250), row(False, 110, 280), row(True, 121, 240)])
+    ledger = [line for line in lines.splitlines() if "| ledger |" in line]
+    assert len(ledger) == 2 and all("| +15 % |" in line for line in ledger), lines
+    off = [line for line in lines.splitlines() if "| none |" in line][0]
+    assert "| 2 | elastic | 290 | 9.55 | 105 | – | 3 | 20 MiB (20.5) |" in off, off
