@@ -1,7 +1,8 @@
 """The tables of docs/benchmarks.md from the rows `make bench` appends to bench/out/bench.jsonl
 (solver/bench/bench.cpp): one row per sample, thread count and monitor setting, each figure the median over
 the bench's repeats (BENCH_REPEATS, run interleaved), and each monitor's cost as the rise in ns per contact
-update over the monitors-off run of the same sample, threads and repeat (a median of the pairs).
+update over the monitors-off run of the same sample, threads and repeat (a median of the pairs); the range of ns
+per update over the repeats says which differences the repeats resolve.
 
 Usage: python docs/bench_table.py [BENCH.jsonl]  prints Markdown.
 """
@@ -24,7 +25,7 @@ def table(rows):
     for r in rows:
         groups[(r["sample"], r["balls"], r["threads"], monitors(r))].append(r)
     out = ["| sample | balls | threads | monitors | repeats | phase | steps/s | M contact updates/s | ns per update "
-           "| monitor cost | cracks | peak memory (KiB per ball) |", "|---" * 12 + "|"]
+           "(range) | monitor cost | cracks | peak memory (KiB per ball) |", "|---" * 12 + "|"]
     for (sample, balls, threads, mon), reps in groups.items():
         base = groups.get((sample, balls, threads, "none"))
         for phase in ("elastic", "burst"):
@@ -38,7 +39,7 @@ def table(rows):
             out.append(f"| {pathlib.Path(sample).name} | {balls:,} | {threads} | {mon} | {len(reps)} | {phase} "
                        f"| {statistics.median(r[phase]['steps_per_second'] for r in reps):.0f} "
                        f"| {statistics.median(r[phase]['contact_updates_per_second'] for r in reps) / 1e6:.2f} "
-                       f"| {statistics.median(ns):.0f} | {cost} "
+                       f"| {statistics.median(ns):.0f} ({min(ns):.0f}–{max(ns):.0f}) | {cost} "
                        f"| {statistics.median(r[phase]['cracks'] for r in reps):.0f} "
                        f"| {mib:.0f} MiB ({kib:.1f}) |")
     return "\n".join(out)

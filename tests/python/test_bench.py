@@ -58,4 +58,4 @@ def test_the_bench_table_gives_medians_over_repeats_and_each_monitors_cost_again
     ledger = [line for line in lines.splitlines() if "| ledger |" in line]
     assert len(ledger) == 2 and all("| +15 % |" in line for line in ledger), lines
     off = [line for line in lines.splitlines() if "| none |" in line][0]
-    assert "| 2 | elastic | 290 | 9.55 | 105 | – | 3 | 20 MiB (20.5) |" in off, off
+    assert "| 2 | elastic | 290 | 9.55 | 105 (100–110) | – | 3 | 20 MiB (20.5) |" in off, off
