@@ -133,6 +133,9 @@ reliability: build
 SANITIZE_BUILD ?= build-sanitize
 SANITIZE_SOLVER_TESTS := tests/python/test_fuzz.py tests/python/test_sample_files.py tests/python/test_output_guard.py \
   tests/python/test_old_checkpoints.py tests/python/test_cli.py
+# SIGINT's case of the signal test is SIGTERM's again (one handler) and 83 to 87 s under the sanitizers: CI leaves it
+# to the plain tier and `make test-sanitize`.
+SANITIZE_SOLVER_SKIP := --deselect "tests/python/test_output_guard.py::test_a_signal_stops_after_a_step_and_the_same_command_resumes_bit_identically[2-130]"
 .PHONY: test-sanitize test-sanitize-solver
 test-sanitize test-sanitize-solver: export OMP_WAIT_POLICY := passive
 test-sanitize test-sanitize-solver: export ASAN_OPTIONS := detect_leaks=1:abort_on_error=0
@@ -144,7 +147,7 @@ test-sanitize: deps
 test-sanitize-solver: deps
 	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Release -DBPM_SANITIZE=ON >/dev/null
 	@cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target bpm bpm_tests
-	$(call tier,$(SANITIZE_BUILD)/tests/bpm_tests,~[slow]~[heavy],BUILD=$(SANITIZE_BUILD) $(PY) -m pytest -q $(SANITIZE_SOLVER_TESTS))
+	$(call tier,$(SANITIZE_BUILD)/tests/bpm_tests,~[slow]~[heavy],BUILD=$(SANITIZE_BUILD) $(PY) -m pytest -q $(SANITIZE_SOLVER_SKIP) $(SANITIZE_SOLVER_TESTS))
 
 # Chapter genesis samples (committed with their chapter's full-size runs): the chapter-4 cylinder, 10,578
 # balls, and chapter 6's H1 cylinder, 72,551; each loaded to failure at 1 and 2 threads with the monitors
