@@ -42,4 +42,3 @@ def __getattr__(name):
     if name in ("mohr", "source", "statistics"):
         return importlib.import_module("." + name, __name__)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
