@@ -5,8 +5,8 @@
 
 For each repeat and thread count, interleaved: `bpm_bench --steps` (its steps after the platens' ramp, the
 'loading' phase) and YADE (docs/bench_peers_yade.py), the same steps after the same ramp, at two stiffnesses:
-  contact  YADE's springs as stiff as bpm's contact springs: kn = 4 E_c R1 R2 / (R1 + R2), ks = kn / 1.9
-           (young 2 E_c, poisson 1/1.9), Table 4.3's E_c;
+  contact  YADE's springs as stiff as bpm's contact springs: kn = 4 E_c R1 R2 / (R1 + R2), ks = kn / (kn/ks)
+           (young 2 E_c, poisson 1 / (kn/ks)), with the E_c and kn/ks that bpm_bench reports (Table 4.3's);
   bonded   YADE's springs as stiff in the normal direction as bpm's contact spring and parallel bond together
            for two equal balls, R (2 E_c + pi Ebar_c / 2) (young 2 E_c + pi Ebar_c / 2): the nearest to an
            equal-stiffness setting that a law without a bond of its own allows.
@@ -22,9 +22,7 @@ import statistics
 import subprocess
 import sys
 
-# Table 4.3 (experiments/ch4/reference/table_4_3.csv; solver/core/material.hpp)
-EC, EC_BAR, KN_KS = 37.9e9, 38.9e9, 1.9
-SETTINGS = {"contact": (2 * EC, 1 / KN_KS), "bonded": (2 * EC + 0.5 * math.pi * EC_BAR, 1 / KN_KS)}
+SETTINGS = ("contact", "bonded")
 YADE_SCRIPT = pathlib.Path(__file__).with_name("bench_peers_yade.py")
 SPEED = 0.5  # [m/s] each platen, as bpm_bench's default
 
@@ -39,14 +37,21 @@ def run_bpm(bench, sample, steps, threads, out):
     row = {"code": "bpm", "label": "bpm", "sample": str(sample), "threads": threads, "balls": r["balls"],
            "bonds": r["bonds"], "interactions": e["contacts"], "dt": r["dt"], "steps": e["steps"],
            "seconds": e["seconds"], "steps_per_second": e["steps_per_second"],
-           "updates_per_second": e["contact_updates_per_second"]}
+           "updates_per_second": e["contact_updates_per_second"],
+           **{k: r[k] for k in ("Ec", "kn_ks", "Ec_bar", "kn_ks_bar")}}
     with open(out, "a") as f:
         f.write(json.dumps(row) + "\n")
     return row
 
 
-def run_yade(sample, steps, threads, label, out):
-    young, poisson = SETTINGS[label]
+def yade_springs(bpm, label):
+    """(young, poisson) of YADE's JCFpm springs for a setting, from the stiffness of bpm's run `bpm`."""
+    young = 2 * bpm["Ec"] + (0.5 * math.pi * bpm["Ec_bar"] if label == "bonded" else 0.0)
+    return young, 1 / bpm["kn_ks"]
+
+
+def run_yade(sample, steps, threads, label, springs, out):
+    young, poisson = springs
     p = subprocess.run(["yade", "-n", "-x", "-j", str(threads), str(YADE_SCRIPT), str(sample), str(steps), str(SPEED),
                         repr(young), repr(poisson), str(out), label], capture_output=True, text=True)
     if p.returncode != 0:
@@ -87,9 +92,9 @@ def main():
     a.out.unlink(missing_ok=True)
     for _ in range(a.repeats):
         for t in (int(s) for s in a.threads.split(",")):
-            run_bpm(a.bench, a.sample, a.steps + 300, t, a.out)  # + the ramp, which bpm_bench leaves out
+            bpm = run_bpm(a.bench, a.sample, a.steps + 300, t, a.out)  # + the ramp, which bpm_bench leaves out
             for label in SETTINGS:
-                run_yade(a.sample, a.steps, t, label, a.out)
+                run_yade(a.sample, a.steps, t, label, yade_springs(bpm, label), a.out)
     print(table([json.loads(ln) for ln in a.out.read_text().splitlines()]))
     print(f"results: {a.out}")
 

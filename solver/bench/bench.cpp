@@ -182,12 +182,13 @@ int run_bench(int argc, char** argv) {
                 "{\"sample\": \"%s\", \"threads\": %d, \"energy_ledger\": %s, \"acoustic_emission\": %s, \"receivers\": %zu, "
                 "\"balls\": %zu, "
                 "\"bonds\": %lld, \"speed\": %g, \"dt\": %.4e, \"steps\": %lld, \"peak_stress\": %.4e, \"cracks\": %zu, "
-                "\"list_rebuilds\": %lld, \"peak_memory_MiB\": %.1f, \"KiB_per_ball\": %.3f, ",
+                "\"list_rebuilds\": %lld, \"peak_memory_MiB\": %.1f, \"KiB_per_ball\": %.3f, "
+                "\"Ec\": %.6e, \"kn_ks\": %.6g, \"Ec_bar\": %.6e, \"kn_ks_bar\": %.6g, ",
                 sample.c_str(), threads, ledger ? "true" : "false", ae ? "true" : "false", s.receivers.list.size(),
                 s.balls.size(),
                 static_cast<long long>(bonds), speed, s.dt, static_cast<long long>(windows.size()) * kWindow, peak,
                 s.cracks.size(), static_cast<long long>(s.neighbors.builds - builds0), mib,
-                mib * 1024.0 / static_cast<double>(s.balls.size()));
+                mib * 1024.0 / static_cast<double>(s.balls.size()), s.contact.Ec, s.contact.kn_ks, s.bond.Ec, s.bond.kn_ks);
   const std::string json = std::string(head) + "\"elastic\": " + elastic.json(threads) + ", \"burst\": " + burst.json(threads) +
                            ", \"loading\": " + loading.json(threads) + "}";
   std::printf("%s\n", json.c_str());

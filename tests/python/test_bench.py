@@ -2,6 +2,8 @@
 """`make bench`'s program (solver/bench/bench.cpp) on chapter 4's full-size genesis sample: it loads the
 sample to failure and reports the elastic phase and the failure burst apart. What it measures is a speed,
 never tested; that it runs, finds the peak and splits the phases is."""
+import csv
+import importlib.util
 import json
 import subprocess
 
@@ -10,6 +12,14 @@ import pytest
 from bpm_run import BPM, ROOT
 
 SAMPLE = ROOT / "runs" / "ch4" / "full" / "sample.h5"  # 10,578 balls, committed
+
+
+def docs_script(name):
+    """docs/NAME.py as a module (docs/ is not a package)."""
+    spec = importlib.util.spec_from_file_location(name, ROOT / "docs" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def bench(*args):
@@ -36,6 +46,10 @@ def test_the_bench_loads_a_sample_to_failure_and_reports_its_elastic_phase_and_b
     loading = json.loads(short.stdout)["loading"]
     assert loading["steps"] == 200 and loading["contact_updates_per_second"] > 0
     assert row["loading"]["steps"] == row["steps"] - 300
+    # the stiffness it ran with, which make bench-peers gives YADE: Table 4.3's, as the thesis prints it
+    table = {r["symbol"]: float(r["value"]) for r in csv.DictReader(open(ROOT / "experiments/ch4/reference/table_4_3.csv"))}
+    assert (row["Ec"], row["kn_ks"]) == (table["E_c"] * 1e9, table["kn/ks"])
+    assert (row["Ec_bar"], row["kn_ks_bar"]) == (table["E_c_bar"] * 1e9, table["kbar_n/kbar_s"])
 
 
 def test_the_bench_refuses_a_missing_sample_or_a_bad_argument():
@@ -48,10 +62,7 @@ def test_the_bench_refuses_a_missing_sample_or_a_bad_argument():
 
 
 def test_the_bench_table_gives_medians_over_repeats_and_each_monitors_cost_against_the_run_without():
-    import importlib.util
-    spec = importlib.util.spec_from_file_location("bench_table", ROOT / "docs" / "bench_table.py")
-    bench_table = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(bench_table)
+    bench_table = docs_script("bench_table")
 
     def row(ledger, ns, sps):
         phase = {"steps_per_second": sps, "contact_updates_per_second": 1e9 / ns, "ns_per_contact_update": ns, "cracks": 3}
@@ -66,10 +77,7 @@ def test_the_bench_table_gives_medians_over_repeats_and_each_monitors_cost_again
 
 
 def test_the_peers_table_gives_medians_their_ratio_and_simulated_time_per_wall_second():
-    import importlib.util
-    spec = importlib.util.spec_from_file_location("bench_peers", ROOT / "docs" / "bench_peers.py")
-    bench_peers = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(bench_peers)
+    bench_peers = docs_script("bench_peers")
 
     def row(code, label, ups, dt, sps):
         return {"code": code, "label": label, "threads": 1, "updates_per_second": ups, "dt": dt, "steps_per_second": sps}
@@ -83,3 +91,11 @@ def test_the_peers_table_gives_medians_their_ratio_and_simulated_time_per_wall_s
     assert contact == ["| contact | 1 | 10.00 | 2.50 | 4.00 | 1e-08 / 4e-08 s | 4.00 / 4.00 |"], lines
     bonded = [ln for ln in lines if ln.startswith("| bonded | 1 |")]
     assert bonded == ["| bonded | 1 | 10.00 | 2.00 | 5.00 | 1e-08 / 2e-08 s | 4.00 / 2.00 |"], lines
+
+
+def test_the_peers_give_yade_the_stiffness_bpm_ran_with():
+    bench_peers = docs_script("bench_peers")
+    bpm = {"Ec": 40e9, "kn_ks": 2.0, "Ec_bar": 20e9, "kn_ks_bar": 2.0}
+    # contact: young 2 E_c = 80 GPa; bonded: 2 E_c + pi Ebar_c / 2 = 80 + 10 pi GPa; poisson 1 / (kn/ks)
+    assert bench_peers.yade_springs(bpm, "contact") == (80e9, 0.5)
+    assert bench_peers.yade_springs(bpm, "bonded") == pytest.approx((80e9 + 10e9 * 3.141592653589793, 0.5), rel=1e-15)
