@@ -49,6 +49,10 @@ define calibrate
   --bpm "$(LAUNCH) $(abspath $(BPM))" > $(4)/calibration.log 2>&1 || { tail -n 5 $(4)/calibration.log; exit 1; }
 endef
 
+# $(call figure_code,CHAPTER): the code and thesis numbers a chapter's tables and figures are made from,
+# its own and the shared layer's, so that a change to any of them remakes its README and figures.
+figure_code = $(wildcard experiments/$(1)/*.py experiments/$(1)/reference/* experiments/common/*.py analysis/bpm_analysis/*.py)
+
 # Chapter pipelines: every experiments/chN/chN.mk; `make figures` rebuilds them all (CI: SIZE=small).
 CHAPTER_MAKEFILES := $(sort $(wildcard experiments/*/*.mk))
 CHAPTERS := $(basename $(notdir $(CHAPTER_MAKEFILES)))

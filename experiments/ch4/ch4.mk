@@ -33,8 +33,7 @@ $(CH4_RUNDIR)/calibration.json: $(CH4_RUNDIR)/genesis.done $(CH4_CODE) experimen
 	$(call calibrate,ch4,$(CH4_RUNDIR),,$(CH4_RUNDIR))
 $(foreach t,$(CH4_TESTS) brazilian,$(CH4_RUNDIR)/$(t).toml): $(CH4_RUNDIR)/calibration.json
 
-$(CH4_FIGDIR)/README.md: $(CH4_RUNDIR)/calibration.json $(foreach r,$(CH4_RUNS),$(CH4_RUNDIR)/$(r).done) experiments/ch4/figures.py \
-  experiments/ch4/porosity_study.py experiments/ch4/brazilian_study.py
+$(CH4_FIGDIR)/README.md: $(CH4_RUNDIR)/calibration.json $(foreach r,$(CH4_RUNS),$(CH4_RUNDIR)/$(r).done) $(call figure_code,ch4)
 	$(PY) -m experiments.ch4.figures $(SIZE) $(CH4_RUNDIR) $(CH4_FIGDIR)
 
 .PRECIOUS: $(CH4_RUNDIR)/%.toml $(CH4_RUNDIR)/%.done

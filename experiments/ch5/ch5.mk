@@ -58,7 +58,7 @@ endif
 $(foreach t,$(CH5_51),$(CH5_RUNDIR)/$(t).toml): $(CH5_RUNDIR)/cal51/calibration.json
 $(foreach t,$(CH5_52_UCS) $(CH5_52_TRIAX),$(CH5_RUNDIR)/$(t).toml): $(CH5_RUNDIR)/cal52/calibration.json
 
-$(CH5_FIGDIR)/README.md: $(foreach r,$(CH5_RUNS),$(CH5_RUNDIR)/$(r).done) $(CH5_CAL) experiments/ch5/figures.py
+$(CH5_FIGDIR)/README.md: $(foreach r,$(CH5_RUNS),$(CH5_RUNDIR)/$(r).done) $(CH5_CAL) $(call figure_code,ch5)
 	$(PY) -m experiments.ch5.figures $(SIZE) $(CH5_RUNDIR) $(CH5_FIGDIR)
 
 # Dynamic damping (scenes.DYNAMIC_51): the 20 MPa test of 5.1 at alpha 0.7 without and with dynamic damping,

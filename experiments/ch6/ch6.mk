@@ -56,7 +56,7 @@ $(foreach b,$(CH6_BETAS),$(CH6_RUNDIR)/jointed_$(1)_b$(b).done): $(CH6_CH5)/s52_
 endef
 $(foreach s,$(CH6_SEEDS),$(eval $(call CH6_SEED_DEPS,$(s))))
 
-$(CH6_FIGDIR)/README.md: $(foreach r,$(CH6_RUNS),$(CH6_RUNDIR)/$(r).done) $(CH6_INTACT) experiments/ch6/figures.py
+$(CH6_FIGDIR)/README.md: $(foreach r,$(CH6_RUNS),$(CH6_RUNDIR)/$(r).done) $(CH6_INTACT) $(call figure_code,ch6)
 	$(PY) -m experiments.ch6.figures $(SIZE) $(CH6_RUNDIR) $(CH6_FIGDIR)
 
 .PRECIOUS: $(CH6_RUNDIR)/%.toml $(CH6_RUNDIR)/%.done

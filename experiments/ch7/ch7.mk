@@ -32,7 +32,7 @@ $(CH7_RUNDIR)/%.done: $(CH7_RUNDIR)/%.toml | build
 
 $(foreach r,$(CH7_WAVES),$(CH7_RUNDIR)/$(r).toml): $(CH7_MEDIUM) runs/ch4/$(SIZE)/calibration.json
 
-$(CH7_FIGDIR)/README.md: $(foreach r,$(CH7_RUNS),$(CH7_RUNDIR)/$(r).done) experiments/ch7/figures.py
+$(CH7_FIGDIR)/README.md: $(foreach r,$(CH7_RUNS),$(CH7_RUNDIR)/$(r).done) $(call figure_code,ch7)
 	$(PY) -m experiments.ch7.figures $(SIZE) $(CH7_RUNDIR) $(CH7_FIGDIR)
 
 .PRECIOUS: $(CH7_RUNDIR)/%.toml $(CH7_RUNDIR)/%.done
