@@ -102,9 +102,16 @@ def onsets(tests):
     return out
 
 
-def mpa(s1):
-    """A theoretical onset for the README [MPa], or why there is none."""
-    return f"{s1 / 1e6:.2f} MPa" if np.isfinite(s1) else "never (mu >= tan 45 deg)"
+def mpa(s1, peak):
+    """A theoretical onset for the README [MPa], or why there is none; `peak`: H1's peak sigma1 [MPa]."""
+    if not np.isfinite(s1):
+        return "never (mu >= tan 45 deg)"
+    return f"{s1 / 1e6:.2f} MPa" + (f", above H1's peak {peak:.1f} MPa: the rock fails first" if s1 / 1e6 > peak else "")
+
+
+def departure_mpa(s1):
+    """A measured departure from H1 for the README [MPa], or that the rule found none."""
+    return f"{s1:.1f} MPa" if np.isfinite(s1) else "none found"
 
 
 def theory(fits):
@@ -163,9 +170,10 @@ def table_6_3_slip(tests, ons, th, figdir):
                  "zone share of friction to peak [%]", "zone rolling / slip to peak", "wall time [s]"], rows,
                 f"Triaxial tests of 6.3 at sigma3 = {scenes.SIGMA3_63 / 1e6:g} MPa: peak, slip onset, the joint zone",
                 ["Theory (sigma1 at which the joint's stresses reach Coulomb, physics.md 11.1): " +
-                 "; ".join(f"{k}: {mpa(v)}" for k, v in th.items()) + ".",
+                 "; ".join(f"{k}: {mpa(v, tests['H1'].comp.res.peak_stress / 1e6)}" for k, v in th.items()) + ".",
                  f"Leaving H1: the differential-stress ratio to H1 at equal strain falls for good more than {100 * DROP:g} % "
-                 f"below its mean while H1 is at {BASE_MPA[0]:g}-{BASE_MPA[1]:g} MPa, up to {100 * ELASTIC:g} % of H1's peak. "
+                 f"below its mean while H1 is at {BASE_MPA[0]:g}-{BASE_MPA[1]:g} MPa, up to {100 * ELASTIC:g} % of H1's peak "
+                 "(NaN: it does not). "
                  "H1's own row of the ledger rule is the "
                  "control: the same contacts, bonded."])
     return rows
@@ -306,10 +314,11 @@ def readme_lines(tests, budget, slip, ons, th, slip_events=None):
         f"- **6.3, energy budget of a sliding joint** (Figs 6.8, 6.9; tables `table_6_3_slip`, `table_6_3_budget`): "
         f"triaxial tests at {scenes.SIGMA3_63 / 1e6:g} MPa of {h1[2]} balls, damping {scenes.ALPHA_63:g}. Peak sigma1: "
         f"H1 {h1[4]:.1f}, J1 {j1[4]:.1f} ({100 * rel(j1[4], h1[4]):+.1f} %), J1s {j1s[4]:.1f} MPa "
-        f"({100 * rel(j1s[4], h1[4]):+.1f} %); E {h1[3]:.2f}, {j1[3]:.2f}, {j1s[3]:.2f} GPa (thesis: 39.0 GPa).",
-        "  - Slip onset, theory: " + "; ".join(f"{k}: {mpa(v)}" for k, v in th.items()) +
+        f"({100 * rel(j1s[4], h1[4]):+.1f} %); E {h1[3]:.2f}, {j1[3]:.2f}, {j1s[3]:.2f} GPa (thesis: {NUMBERS['H1_J1_E']:g} GPa).",
+        "  - Slip onset, theory: " + "; ".join(f"{k}: {mpa(v, h1[4])}" for k, v in th.items()) +
         f" (the thesis: {NUMBERS['slip_onset_axial_stress']:g} MPa). Measured, where the test leaves H1: "
-        f"J1 {j1[7]:.1f}, J1s {j1s[7]:.1f} MPa (thesis: about 37 MPa for J1); when {100 * SLIP_FRACTION:g} % of the joint "
+        f"J1 {departure_mpa(j1[7])}, J1s {departure_mpa(j1s[7])} (thesis: about "
+        f"{NUMBERS['fig6.9b_divergence_axial_stress']:g} MPa for J1); when {100 * SLIP_FRACTION:g} % of the joint "
         f"zone's contacts slip: J1 {j1[8]:.1f}, J1s {j1s[8]:.1f} MPa, against H1's {h1[8]:.1f} MPa for the same contacts bonded.",
         f"  - Friction at the thesis' 5 J (per ball, {b['H1', 5][2]:.3g} J here): H1 {b['H1', 5][4]:.1f} % of the boundary work "
         f"(thesis {b['H1', 5][5]:.1f} %), J1 {b['J1', 5][4]:.1f} % (thesis {b['J1', 5][5]:.1f} %), J1s {b['J1s', 5][4]:.1f} %; "

@@ -536,7 +536,8 @@ def fit_line(kind, fit):
     return (f"- **{JOINTS[kind]}**: peak mu_s {peak.mu:.3f}, S0 {s0_mpa(peak.S0)} MPa (r2 {peak.r2:.3f}; {theirs}, "
             f"mu {100 * rel(peak.mu, mu_t):+.0f} %); plateau mu_d {dyn.mu:.3f}, S0 {s0_mpa(dyn.S0)} MPa; transmitted "
             f"across the joint: peak mu_s {t_peak.mu:.3f}, S0 {s0_mpa(t_peak.S0)} MPa, plateau mu_d {t_dyn.mu:.3f}, "
-            f"S0 {s0_mpa(t_dyn.S0)} MPa.")
+            f"S0 {s0_mpa(t_dyn.S0)} MPa." + ("" if kind == "smooth" else
+            " Why the peaks are higher than the thesis': the dilatancy and long-travel lines below (docs/physics.md 9.2)."))
 
 
 def smooth_check_line(res, fits):
@@ -647,7 +648,7 @@ def main(size, rundir, figdir):
              "test of packings S7, S8, S9 with a disc of unbonded contacts (the slab joint) through the centre, radius "
              "2.5 mm x r / 5 mm, E and UCS as in chapter 4. 6.3: " + energy_budget.method_line(size), "",
              *report.commits_note(inputs),
-             report.wall_time_line("Wall time of each run (s, from its run file; on 2 cores)", files),
+             report.wall_time_line("Wall time of each run (s, from its run file; on a 2-core machine, on one or two threads, most runs beside another)", files),
              report.memory_line("Peak memory of the 6.3 tests (the process that finished each)",
                                 {n: h5(n) for n in scenes.triaxial_runs()},
                                 runs.ball_count(rundir / scenes.TRIAXIAL_63[size]["sample"])), "",
