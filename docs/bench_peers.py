@@ -33,9 +33,9 @@ def run_bpm(bench, sample, steps, threads, out):
     if p.returncode not in (0, 3):  # 3: no failure within the steps, as here on purpose
         sys.exit(f"bench-peers: bpm_bench failed ({p.returncode}): {p.stderr.strip()}")
     r = json.loads(p.stdout.strip().splitlines()[-1])
-    e = r["loading"]  # every step after the ramp: a run this short has no failure
+    e = r["loading"]  # every step after the ramp: a run this short has no failure; dt: the mean of its steps
     row = {"code": "bpm", "label": "bpm", "sample": str(sample), "threads": threads, "balls": r["balls"],
-           "bonds": r["bonds"], "interactions": e["contacts"], "dt": r["dt"], "steps": e["steps"],
+           "bonds": r["bonds"], "interactions": e["contacts"], "dt": e["simulated_seconds"] / e["steps"], "steps": e["steps"],
            "seconds": e["seconds"], "steps_per_second": e["steps_per_second"],
            "updates_per_second": e["contact_updates_per_second"],
            **{k: r[k] for k in ("Ec", "kn_ks", "Ec_bar", "kn_ks_bar")}}

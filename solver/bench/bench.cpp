@@ -48,26 +48,29 @@ Wall platen(const std::string& name, double z, double nz, double area, double sp
   return w;
 }
 
-/// 100 steps of the loading: their wall time, the active contacts and axial stress after them, and cracks.
+/// 100 steps of the loading: their wall time, the simulated time they advanced, the active contacts and axial
+/// stress after them, and cracks.
 struct Window {
-  double seconds, contacts, stress;
+  double seconds, simulated, contacts, stress;
   std::size_t cracks;
 };
 
 struct Phase {
   std::int64_t steps = 0;
-  double seconds = 0.0, updates = 0.0;
+  double seconds = 0.0, simulated = 0.0, updates = 0.0;
   std::size_t cracks = 0;
   void add(const Window& w, std::int64_t n) {
-    steps += n, seconds += w.seconds, updates += w.contacts * static_cast<double>(n), cracks += w.cracks;
+    steps += n, seconds += w.seconds, simulated += w.simulated, updates += w.contacts * static_cast<double>(n);
+    cracks += w.cracks;
   }
   std::string json(int threads) const {
     const double sps = seconds > 0.0 ? steps / seconds : 0.0, cups = seconds > 0.0 ? updates / seconds : 0.0;
-    char b[320];
+    char b[400];
     std::snprintf(b, sizeof b,
-                  "{\"steps\": %lld, \"seconds\": %.3f, \"steps_per_second\": %.1f, \"contacts\": %.0f, "
+                  "{\"steps\": %lld, \"seconds\": %.3f, \"simulated_seconds\": %.6e, \"steps_per_second\": %.1f, "
+                  "\"contacts\": %.0f, "
                   "\"contact_updates_per_second\": %.4g, \"ns_per_contact_update\": %.2f, \"cracks\": %zu}",
-                  static_cast<long long>(steps), seconds, sps, steps > 0 ? updates / steps : 0.0, cups,
+                  static_cast<long long>(steps), seconds, simulated, sps, steps > 0 ? updates / steps : 0.0, cups,
                   cups > 0.0 ? 1e9 * threads / cups : 0.0, cracks);
     return b;
   }
@@ -152,6 +155,7 @@ int run_bench(int argc, char** argv) {
   bool failed = false;  // the stress fell to 80 % of its peak: the burst is whole
   for (std::int64_t k = 0; k < max_steps && !failed; k += kWindow) {
     const std::size_t cracks0 = s.cracks.size();
+    const double time0 = s.time;
     const auto t0 = std::chrono::steady_clock::now();
     for (std::int64_t j = 0; j < kWindow; ++j) {
       s.cycle();
@@ -163,7 +167,7 @@ int run_bench(int argc, char** argv) {
     std::int64_t active = 0;  // touching or bonded
     for (const Pair& p : s.pairs) active += (p.touching || (p.bond >= 0 && s.bonds[p.bond].intact)) ? 1 : 0;
     const double stress = s.walls[0].stress;
-    windows.push_back({sec, static_cast<double>(active), stress, s.cracks.size() - cracks0});
+    windows.push_back({sec, s.time - time0, static_cast<double>(active), stress, s.cracks.size() - cracks0});
     peak = std::max(peak, stress);
     failed = stress < 0.8 * peak && windows.size() > 10;  // post-peak
   }

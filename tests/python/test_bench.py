@@ -45,6 +45,11 @@ def test_the_bench_loads_a_sample_to_failure_and_reports_its_elastic_phase_and_b
     # what make bench-peers times: every step after the 300 of the ramp, whichever phase it falls in
     loading = json.loads(short.stdout)["loading"]
     assert loading["steps"] == 200 and loading["contact_updates_per_second"] > 0
+    # the simulated time the timed steps advanced (bench-peers' mean step): about steps x the last step, which
+    # the solver's estimate changes by a few % as the contacts change; the phases within the loading, no more
+    short_row = json.loads(short.stdout)
+    assert loading["simulated_seconds"] == pytest.approx(200 * short_row["dt"], rel=0.15)
+    assert elastic["simulated_seconds"] + burst["simulated_seconds"] <= row["loading"]["simulated_seconds"]
     assert row["loading"]["steps"] == row["steps"] - 300
     # the stiffness it ran with, which make bench-peers gives YADE: Table 4.3's, as the thesis prints it
     table = {r["symbol"]: float(r["value"]) for r in csv.DictReader(open(ROOT / "experiments/ch4/reference/table_4_3.csv"))}
