@@ -353,6 +353,8 @@ void OutputFile::define_channels(const Scene& scene, Simulation& sim) {
       receivers_.push_back(make_channel("/receivers/" + r.name + "/velocity", 3, false));
       if (r.displacement) receivers_.push_back(make_channel("/receivers/" + r.name + "/displacement", 3, false));
     }
+    for (std::size_t k = 1; k < receivers_.size(); ++k)  // the time stays float64
+      receivers_[k].float32 = scene.output.receiver_float32;
   }
   // The catalogues: /events of cracks, /slip_events of slips.
   const auto catalogue = [&](std::vector<Channel>& list, const std::string& group, bool slips) {
@@ -367,7 +369,7 @@ void OutputFile::open_channels() {
   for (auto* list : {&history_, &cracks_, &events_, &slip_events_, &receivers_})
     for (Channel& ch : *list) {
       ensure_groups(file_, ch.path);
-      hid_t type = ch.integer ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
+      hid_t type = ch.integer ? H5T_NATIVE_INT64 : ch.float32 ? H5T_NATIVE_FLOAT : H5T_NATIVE_DOUBLE;
       // Extendable channels are always compressed: their final size is not known here.
       if (H5Lexists(file_, ch.path.c_str(), H5P_DEFAULT) > 0) {
         ch.id = H5Dopen2(file_, ch.path.c_str(), H5P_DEFAULT);

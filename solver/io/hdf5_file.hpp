@@ -21,6 +21,7 @@ struct Channel {
   std::string path;
   int cols = 1;
   bool integer = false;
+  bool float32 = false;     ///< stored as float32 (written from the doubles of buf)
   std::vector<double> buf;  ///< pending values, row-major
   hid_t id = -1;
   std::int64_t rows = 0;    ///< rows on disk

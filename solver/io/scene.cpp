@@ -325,6 +325,7 @@ void read_output(SceneTable& root, Scene& s) {
   out.sample = o.string("sample", {}, "");
   out.history_groups = o.strings("history_groups");
   out.receiver_interval = o.integer("receiver_interval", 1, INT64_MAX, 1);
+  out.receiver_float32 = o.string("receiver_dtype", {"float64", "float32"}, "float64") == "float32";
   for (const auto& g : out.history_groups) {
     bool known = false;
     for (const GroupSpec& gs : s.groups) known = known || gs.name == g;

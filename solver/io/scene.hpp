@@ -89,6 +89,7 @@ struct OutputSpec {
   std::string sample;                       ///< optional sample file written at the end
   std::vector<std::string> history_groups;  ///< groups whose mean position and radial distance go to the history
   std::int64_t receiver_interval = 1;       ///< steps between receiver samples
+  bool receiver_float32 = false;            ///< store receiver velocity and displacement as float32
 };
 
 struct Scene {

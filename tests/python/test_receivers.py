@@ -57,10 +57,11 @@ s_wave_speed = 2500.0
 """
 
 
-def wave_scene(folder, sample, steps, checkpoint=""):
+def wave_scene(folder, sample, steps, checkpoint="", output=""):
     folder.mkdir(exist_ok=True)
     balls = f'source = "file"\nfile = "{sample}"'
-    return write_scene(folder / "s.toml", "run.h5", steps=steps, balls=balls, output=WAVES.format(checkpoint=checkpoint))
+    return write_scene(folder / "s.toml", "run.h5", steps=steps, balls=balls,
+                       output=output + WAVES.format(checkpoint=checkpoint))
 
 
 @pytest.fixture(scope="module")
@@ -153,6 +154,25 @@ def test_a_killed_wave_run_resumes_to_the_same_file(bpm, sample, tmp_path):
     assert r.returncode == 0 and "resuming" in r.stderr, r.stderr
     with h5py.File(whole.parent / "run.h5", "r") as a, h5py.File(part.parent / "run.h5", "r") as b:
         assert differences(a, b) == []
+
+
+def test_float32_records_are_the_float64_records_rounded(bpm, sample, wave_run, tmp_path):
+    """output.receiver_dtype = "float32": velocity and displacement stored as float32, each the float64
+    run's value rounded to float32; the time base stays float64 and equal."""
+    scene = wave_scene(tmp_path, sample, steps=600, output='receiver_dtype = "float32"\n')
+    r = subprocess.run([str(bpm), "run", "s.toml"], cwd=scene.parent, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    with h5py.File(wave_run, "r") as a, h5py.File(tmp_path / "run.h5", "r") as b:
+        assert b["receivers/time"].dtype == np.float64
+        assert np.array_equal(a["receivers/time"][()], b["receivers/time"][()])
+        checked = 0
+        for name in (k for k in a["receivers"] if k != "time"):
+            for kind in ("velocity", "displacement"):
+                if kind in a["receivers"][name]:
+                    x, y = a["receivers"][name][kind][()], b["receivers"][name][kind][()]
+                    assert y.dtype == np.float32 and np.array_equal(x.astype(np.float32), y), (name, kind)
+                    checked += 1 + (np.abs(x).max() > 0)
+        assert checked > 2 * 21  # every record, most of them moving
 
 
 def test_obspy_reads_a_solver_run(wave_run, tmp_path):
