@@ -56,11 +56,17 @@ SOURCE_OFFSET = 1.0e-3  # the P and S source's height above the sample's bottom 
 RUNS = report.EXPERIMENTS.parent / "runs"
 # HRS1 (thesis 7.1): mean diameter 0.247 mm = (R_min + R_max), R_max/R_min = 2.8
 HRS1_RMIN = NUMBERS["min_wavelength"] / 10 / (1 + 2.8)
+# `wave_records`, `triaxial_records`: how the wave and triaxial runs record (output keys). At full the records are
+# float32 and sampled every 4 steps (about 27 ns, 20 samples a period at 1.8 MHz) in the wave runs and every 16
+# (214 ns, Nyquist 2.3 MHz) in the triaxial ones, so that the chapter's runs fit runs/README.md's size budget.
 SIZES = {
     "small": dict(radius=ch4.SIZES["small"]["radius"], height=ch4.SIZES["small"]["height"], ring=2.0e-3,
-                  axis=[3.0e-3 + 1.0e-3 * k for k in range(6)], sample="../../ch4/small/sample.h5"),
+                  axis=[3.0e-3 + 1.0e-3 * k for k in range(6)], sample="../../ch4/small/sample.h5",
+                  wave_records={"receiver_interval": 1}, triaxial_records={"receiver_interval": 4}),
     "full": dict(radius=3.5e-3, height=31.0e-3, ring=2.5e-3,
-                 axis=[NUMBERS["min_source_receiver_distance"] + 2.0e-3 * k for k in range(6)], sample="sample_hrs1.h5"),
+                 axis=[NUMBERS["min_source_receiver_distance"] + 2.0e-3 * k for k in range(6)], sample="sample_hrs1.h5",
+                 wave_records={"receiver_interval": 4, "receiver_dtype": "float32"},
+                 triaxial_records={"receiver_interval": 16, "receiver_dtype": "float32"}),
 }
 KINDS = {  # run kind: (source ball, frequency, direction)
     "p": ("axis", F_P, [0.0, 0.0, 1.0]),
@@ -88,7 +94,7 @@ def triaxial(name, size, slowed):
     sample = data["balls"]["file"]
     r, h = ch5.geometry(size)["radius"], ch5.geometry(size)["height"]
     data = override(data, {"balls": {"file": f"../../ch5/{size}/{sample}"}, "timestep": {"mode": "fixed", "value": rounded(dt, ".6g")},
-                           "output": {"file": f"{name}.h5", "receiver_interval": 4}})
+                           "output": {"file": f"{name}.h5", "end_snapshots": False, **SIZES[size]["triaxial_records"]}})
     data["receivers"] = [{"name": "array", "grid": {"lo": [-0.5 * r, -0.5 * r, -0.3 * h], "hi": [0.5 * r, 0.5 * r, 0.3 * h],
                                                     "count": [3, 3, 3]}}]
     if slowed:
@@ -158,8 +164,8 @@ def wave(name, size, kind, boundary, m, params, amplitude=AMPLITUDE):
     steps = math.ceil(duration / m["dt"])
     data = ch4.tested_sample(g["sample"], steps, params)
     data["timestep"] = {"mode": "fixed", "value": rounded(m["dt"], ".6g")}
-    data["output"] = {"file": f"{name}.h5", "history_interval": 100, "receiver_interval": 1, "progress_seconds": 30,
-                      "end_snapshots": False}
+    data["output"] = {"file": f"{name}.h5", "history_interval": 100, "progress_seconds": 30, "end_snapshots": False,
+                      **g["wave_records"]}
     data["receivers"] = receivers(g)
     where, f, direction = KINDS[kind]
     data["sources"] = [{"name": kind, "position": source_point(g, where), "wavelet": "sine", "frequency": f,
@@ -181,7 +187,9 @@ def scenes(size, rundir):
     if size == "full":
         g = SIZES[size]
         rmin, rmax = radii(size)
-        out["genesis_hrs1"] = ch4.genesis("genesis_hrs1", g["radius"], g["height"], rmin, rmax, ch4.SEED, g["sample"])
+        # The genesis keeps its sample file and histories, no snapshots (runs/README.md, "Size budget").
+        genesis = ch4.genesis("genesis_hrs1", g["radius"], g["height"], rmin, rmax, ch4.SEED, g["sample"])
+        out["genesis_hrs1"] = override(genesis, {"output": {"end_snapshots": False}})
         out["uniaxial_hrs1"] = ch4.uniaxial_on(g["sample"], g["radius"], g["height"], "uniaxial_hrs1",
                                                {**params, "rmin": rmin, "rmax": rmax})
     try:
