@@ -2,10 +2,13 @@
 # radiation of a single-particle dislocation, each with free faces and with a quiet boundary, and the
 # reference runs (the source's ball held still) subtracted from them; seismograms of a triaxial test; tables and figures in figures/ch7/$(SIZE). Runs live in
 # runs/ch7/$(SIZE); each is done when its .done stamp holds its scene data's digest (run_scene). The run
-# list is experiments/ch7/scenes.py's (wave_names).
+# list is experiments/ch7/scenes.py's (wave_names, sweep_names).
 CH7_RUNDIR := runs/ch7/$(SIZE)
 CH7_FIGDIR := figures/ch7/$(SIZE)
 CH7_WAVES := $(foreach k,p s radiation,$(foreach b,free quiet,$(k)_$(b) $(k)_$(b)_reference))
+# Speed against wavelength: the wavelengths in mean ball diameters (scenes.py's SIZES[SIZE]["sweep"]).
+CH7_SWEEP_RATIOS := $(if $(filter full,$(SIZE)),5 10 20 30,4 6 8)
+CH7_WAVES += $(foreach k,p s,$(foreach x,$(CH7_SWEEP_RATIOS),sweep_$(k)_$(x) sweep_$(k)_$(x)_reference))
 # The medium the waves cross: at small chapter 4's sample and its calibration, at full HRS1 and its uniaxial test.
 ifeq ($(SIZE),full)
 CH7_MEDIUM := $(CH7_RUNDIR)/uniaxial_hrs1.done

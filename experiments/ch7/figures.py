@@ -30,7 +30,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from bpm_analysis import plots, seismo  # noqa: E402
+from bpm_analysis import plots, runs, seismo  # noqa: E402
 from bpm_analysis.tables import rel, write_table  # noqa: E402
 
 from experiments.ch5 import scenes as ch5  # noqa: E402
@@ -49,14 +49,17 @@ COLOURS = {"free": "0.55", "quiet": plots.PALETTE["blue"]}
 
 
 class Waves:
-    """The receivers of run KIND_BOUNDARY less those of its reference run: {name: velocity (n, 3)}, and the
-    source ball's prescribed velocity."""
+    """The receivers of `run` (a source of KINDS' `kind`) less those of its reference run: {name: velocity
+    (n, 3)}, the source ball's prescribed velocity, and the source's frequency f and delay t0 from the scene."""
 
-    def __init__(self, rundir, kind, boundary):
-        rec = seismo.read_receivers(rundir / f"{kind}_{boundary}.h5")
-        ref = {r.name: r.velocity for r in seismo.read_receivers(rundir / f"{kind}_{boundary}_reference.h5").receivers}
+    def __init__(self, rundir, run, kind):
+        path = rundir / f"{run}.h5"
+        rec = seismo.read_receivers(path)
+        ref = {r.name: r.velocity for r in seismo.read_receivers(rundir / f"{run}_reference.h5").receivers}
+        source = runs.run_info(path).scene["sources"][0]
+        self.f, self.t0 = source["frequency"], source["delay"]
         self.time, self.dt = rec.time, rec.sample_interval
-        self.v = {r.name: r.velocity - ref[r.name] for r in rec.receivers}
+        self.v = {r.name: r.velocity.astype(float) - ref[r.name] for r in rec.receivers}
         self.x = {r.name: r.position for r in rec.receivers}
         self.source = self.v[f"source_{KINDS[kind][0]}"]
 
@@ -68,25 +71,27 @@ def noisy(x, seed):
     return x + NOISE * np.abs(x).max() * np.random.default_rng(seed).standard_normal(x.size)
 
 
-def picks(w, kind):
-    """{picker: [travel time per axis receiver]} and the distances [m] from the source ball."""
+def picks(w, kind, onsets=True):
+    """{picker: [travel time per axis receiver]} and the distances [m] from the source ball; without `onsets`
+    no STA/LTA and AIC picks (their long-term window needs a quiet stretch of 4 periods before the pulse)."""
     label, c = WAVES[kind]
-    f = KINDS[kind][1]
-    src = w.source[:, c] * (w.time < T0 + 1.0 / f)  # the prescribed sine, before the ball's release
+    f, t0 = w.f, w.t0
+    src = w.source[:, c] * (w.time < t0 + 1.0 / f)  # the prescribed sine, before the ball's release
     t_src_peak = seismo.pick_peak(src, w.dt)
-    i0 = int(np.searchsorted(w.time, T0))
+    i0 = int(np.searchsorted(w.time, t0))
     x_src = w.x[f"source_{KINDS[kind][0]}"]
-    out, dist = {p: [] for p in PICKERS}, []
+    out, dist = {p: [] for p in PICKERS if onsets or p in ("peak", "xcorr")}, []
     per = 1.0 / f / w.dt  # samples per period
     for k, name in enumerate(w.names("axis")):
         tr = w.v[name][:, c]
         dist.append(float(np.linalg.norm(w.x[name] - x_src)))
         t_peak = seismo.pick_peak(tr, w.dt)
         out["peak"].append(t_peak - t_src_peak)  # both from the trace start
-        n = noisy(tr, k)
-        out["sta_lta"].append(w.time[0] + seismo.pick_sta_lta(n, w.dt, nsta=max(2, round(per / 4)),
-                                                              nlta=round(4 * per), threshold=4.0) - T0)
-        out["aic"].append(w.time[0] + seismo.pick_aic(n, w.dt, window=(i0 * w.dt, t_peak)) - T0)
+        if onsets:
+            n = noisy(tr, k)
+            out["sta_lta"].append(w.time[0] + seismo.pick_sta_lta(n, w.dt, nsta=max(2, round(per / 4)),
+                                                                  nlta=round(4 * per), threshold=4.0) - t0)
+            out["aic"].append(w.time[0] + seismo.pick_aic(n, w.dt, window=(i0 * w.dt, t_peak)) - t0)
         # the direct wave only: from t0 to a period after the peak pick
         direct = tr * (w.time <= w.time[0] + t_peak + 1.0 / f)
         out["xcorr"].append(seismo.pick_xcorr(direct, src, w.dt))
@@ -99,7 +104,7 @@ def speed_rows(rundir, vp, vs):
     for kind, (label, _) in WAVES.items():
         theory = vp if label == "P" else vs
         for b in BOUNDARIES:
-            w = Waves(rundir, kind, b)
+            w = Waves(rundir, f"{kind}_{b}", kind)
             p, d = picks(w, kind)
             data[kind, b] = (p, d, w)
             for name in PICKERS:
@@ -154,7 +159,7 @@ def radiation(rundir, vp):
     f = KINDS["radiation"][1]
     force = np.array(KINDS["radiation"][2])
     for b in BOUNDARIES:
-        w = Waves(rundir, "radiation", b)
+        w = Waves(rundir, f"radiation_{b}", kind="radiation")
         centre = w.x["source_centre"]
         rows = []
         for name in w.names("ring"):
@@ -281,6 +286,77 @@ def fig_radiation(rad, figdir):
     plt.close(fig)
 
 
+def sweep_rows(size, rundir, vp, vs):
+    """Speed against wavelength, one row per sweep run: the peak picks' mean speed and moveout, and the
+    cross-correlation moveout, against eqs 2.33-2.34; the wavelength at the measured (peak moveout) speed."""
+    rows, d_bar = [], scenes.mean_diameter(size)
+    for kind, (label, _) in WAVES.items():
+        theory = vp if label == "P" else vs
+        for ratio in SIZES[size]["sweep"]:
+            w = Waves(rundir, f"sweep_{kind}_{ratio:g}", kind)
+            p, d = picks(w, kind, onsets=False)
+            mean = float(np.mean(d / np.array(p["peak"])))
+            moveout = seismo.fit_speed(d, p["peak"])
+            xcorr = seismo.fit_speed(d, p["xcorr"]).speed
+            rows.append([label, ratio, w.f / 1e6, moveout.speed / w.f / d_bar, mean, moveout.speed, moveout.spread,
+                         xcorr, theory, rel(mean, theory), rel(moveout.speed, theory), d[0] * w.f / theory])
+    return rows
+
+
+def table_sweep(rows, figdir, size):
+    g = SIZES[size]
+    write_table(figdir, "table_7_dispersion",
+                ["wave", "lambda / d (eqs 2.33-2.34)", "f [MHz]", "lambda / d (measured)", "peak V mean [m/s]",
+                 "peak moveout V [m/s]", "moveout spread [m/s]", "xcorr moveout V [m/s]", "eqs 2.33-2.34 [m/s]",
+                 "peak mean vs eqs", "peak moveout vs eqs", "nearest receiver [wavelengths]"], rows,
+                "Wave speed against wavelength: one sine period, quiet faces, six receivers on the axis",
+                [f"d = R_min + R_max = {1e3 * scenes.mean_diameter(size):.3f} mm, the mean ball diameter; the sample's "
+                 f"diameter is {2e3 * g['radius']:g} mm ({2 * g['radius'] / scenes.mean_diameter(size):.1f} d).",
+                 "Thesis (HRS1, peak picks, about 10 d): P +1.5 %, S +10.4 % against eqs 2.33-2.34."])
+
+
+def fig_sweep(rows, figdir, size):
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    colours = {"P": plots.PALETTE["blue"], "S": plots.PALETTE["vermillion"]}
+    for label in ("P", "S"):
+        r = [x for x in rows if x[0] == label]
+        ratio = np.array([x[1] for x in r])
+        ax.plot(ratio, [x[5] / x[8] for x in r], "o-", color=colours[label], label=f"{label}, peak moveout")
+        ax.plot(ratio, [x[4] / x[8] for x in r], "s--", color=colours[label], mfc="none",
+                label=f"{label}, peak mean of d / t (the thesis' statistic)")
+        th = THESIS_SPEED[label]
+        f = KINDS["p" if label == "P" else "s"][1]
+        ax.plot(th[2] / f / NUMBERS["min_wavelength"] * 10, th[0] / th[2], "*", ms=12, color=colours[label],
+                label=f"thesis {label} (HRS1)")
+    ax.axhline(1.0, color="k", lw=0.8)
+    ax.axvline(2 * SIZES[size]["radius"] / scenes.mean_diameter(size), color="0.5", ls=":", lw=1)
+    ax.text(2 * SIZES[size]["radius"] / scenes.mean_diameter(size), ax.get_ylim()[0], "wavelength = sample diameter ",
+            rotation=90, ha="right", va="bottom", fontsize=7, color="0.4")
+    ax.set_xlabel("wavelength at the speed of eqs 2.33-2.34 / mean ball diameter")
+    ax.set_ylabel("measured speed / eqs 2.33-2.34")
+    ax.set_title("Speed against wavelength (quiet faces)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(figdir / "fig_7_dispersion.png", dpi=150)
+    plt.close(fig)
+
+
+def sweep_lines(rows, size):
+    lines = ["## Speed against wavelength (table_7_dispersion, fig_7_dispersion)", ""]
+    for label in ("P", "S"):
+        r = [x for x in rows if x[0] == label]
+        parts = ", ".join(f"{x[1]:g} d: {100 * x[10]:+.1f} %" for x in r)
+        lines.append(f"- {label}, peak moveout against eqs 2.33-2.34, by wavelength in mean diameters: {parts}; "
+                     f"the thesis' statistic (mean of d / t): "
+                     + ", ".join(f"{100 * x[9]:+.1f} %" for x in r) + ".")
+    near = [x[11] for x in rows]
+    lines += [f"- The nearest axis receiver lies {min(near):.1f} to {max(near):.1f} wavelengths from the source (the longest "
+              "waves nearest), the sample's diameter is "
+              f"{2 * SIZES[size]['radius'] / scenes.mean_diameter(size):.1f} mean diameters: a long wave is measured in the "
+              "source's near field and feels the sample's sides as well as its grains.", ""]
+    return lines
+
+
 def ledger_line(rundir):
     with h5py.File(rundir / "p_quiet.h5", "r") as f:
         e = {k: v[-1] for k, v in f["history/energy"].items()}
@@ -293,7 +369,7 @@ def ledger_line(rundir):
             f"{abs(e['residual']) / (initial + e['boundary_work']):.1e} of the energy in the budget.")
 
 
-def readme(size, rundir, figdir, m, vp, vs, rows, refl, rad_summary, exported, triaxial_lines):
+def readme(size, rundir, figdir, m, vp, vs, rows, refl, rad_summary, exported, triaxial_lines, sweep):
     g = SIZES[size]
     peak = {(r[0], r[1]): r for r in rows if r[2] == "peak"}
     lines = [f"# Chapter 7 at SIZE={size}: wave speeds and radiation (thesis 7.1)", "",
@@ -305,7 +381,8 @@ def readme(size, rundir, figdir, m, vp, vs, rows, refl, rad_summary, exported, t
              f"{m['density']:.0f} kg/m^3 (thesis 2208), E {m['E'] / 1e9:.2f} GPa (40.0), nu {m['nu']:.3f} (0.253), from "
              f"`{pathlib.Path(m['test']).name}`.",
              f"- Eqs 2.33-2.34: V_P {vp:.0f} m/s (thesis 4676), V_S {vs:.0f} m/s (2689). Time step {m['dt']:.4g} s, fixed; "
-             "every step sampled.", "",
+             + ("every step sampled." if g["wave_records"]["receiver_interval"] == 1 else
+                f"a sample every {g['wave_records']['receiver_interval']} steps."), "",
              "## Wave speeds (table_7_wave_speeds, table_7_picks, fig_7_5_source_receiver, fig_7_record_sections)", ""]
     for label in ("P", "S"):
         th = THESIS_SPEED[label]
@@ -337,10 +414,11 @@ def readme(size, rundir, figdir, m, vp, vs, rows, refl, rad_summary, exported, t
         lines.append(f"- {b} faces: first-motion polarity as cos(azimuth) at {right} of the {n} receivers with "
                      f"|cos| > 0.5; RMS misfit of the normalised amplitudes against cos {misfit:.3f}.")
     lines += ["- Thesis (Fig 7.7): receivers 1 and 5 largest with opposite polarity, 3 and 7 near zero.", ""]
+    lines += sweep
     lines += triaxial_lines
     lines += ["## Other", "", ledger_line(rundir),
               f"- `p_quiet` as seismological files (obspy reads them): {', '.join(exported)} in `{rundir}/obspy`.",
-              "- Not yet in this chapter (issue 15): the speed against wavelength, H1 of chapter 6 with a receiver array.",
+              "- Not yet in this chapter (issue 15): H1 of chapter 6 with a receiver array.",
               "", "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
     (figdir / "README.md").write_text("\n".join(lines) + "\n")
 
@@ -360,12 +438,15 @@ def main(size, rundir, figdir):
     fig_source_receiver(data, figdir)
     fig_record_sections(data, vp, vs, figdir)
     fig_radiation(rad, figdir)
+    sweep = sweep_rows(size, rundir, vp, vs)
+    table_sweep(sweep, figdir, size)
+    fig_sweep(sweep, figdir, size)
     written = seismo.write_files(rundir / "p_quiet.h5", rundir / "obspy")
     exported = [pathlib.Path(written[k]).name for k in ("asdf", "stationxml", "quakeml")] + \
                [f"{len(written['mseed'])} MiniSEED files"]
     geo = ch5.geometry(size)
     tri = triaxial.report(rundir, figdir, m["density"], vs, geo["radius"], geo["height"], vp)
-    readme(size, rundir, figdir, m, vp, vs, rows, refl, summary, exported, tri)
+    readme(size, rundir, figdir, m, vp, vs, rows, refl, summary, exported, tri, sweep_lines(sweep, size))
 
 
 if __name__ == "__main__":

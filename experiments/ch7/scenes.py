@@ -27,6 +27,8 @@ axis, S at 1.1 MHz across it, both from the ball nearest the axis point SOURCE_O
 radiation source (the single-particle dislocation, Fig 7.6) at 1.8 MHz along y from the ball nearest the centre.
 Every run is made twice: free faces, and with a quiet boundary on the sample's side, bottom and top
 (docs/physics.md 18.3) of the sample's bulk density and its E, nu (eqs 2.33-2.34).
+Speed against wavelength: sweep_K_X (K p or s, quiet faces) fires the same source with the frequency whose
+wavelength at eqs 2.33-2.34's speed is X mean ball diameters (SIZES' sweep, SWEEP_DELAY), and records the axis.
 
 Seismograms of a triaxial test (thesis Figs 7.1-7.3, 7.8): chapter 5's test TRIAXIAL_TEST (S7 at 20 MPa to
 1 % axial strain, energy ledger and acoustic emission) with a 3 x 3 x 3 array of receivers inside the sample,
@@ -62,11 +64,11 @@ HRS1_RMIN = NUMBERS["min_wavelength"] / 10 / (1 + 2.8)
 SIZES = {
     "small": dict(radius=ch4.SIZES["small"]["radius"], height=ch4.SIZES["small"]["height"], ring=2.0e-3,
                   axis=[3.0e-3 + 1.0e-3 * k for k in range(6)], sample="../../ch4/small/sample.h5",
-                  wave_records={"receiver_interval": 1}, triaxial_records={"receiver_interval": 4}),
+                  wave_records={"receiver_interval": 1}, triaxial_records={"receiver_interval": 4}, sweep=[4, 6, 8]),
     "full": dict(radius=3.5e-3, height=31.0e-3, ring=2.5e-3,
                  axis=[NUMBERS["min_source_receiver_distance"] + 2.0e-3 * k for k in range(6)], sample="sample_hrs1.h5",
                  wave_records={"receiver_interval": 4, "receiver_dtype": "float32"},
-                 triaxial_records={"receiver_interval": 16, "receiver_dtype": "float32"}),
+                 triaxial_records={"receiver_interval": 16, "receiver_dtype": "float32"}, sweep=[5, 10, 20, 30]),
 }
 KINDS = {  # run kind: (source ball, frequency, direction)
     "p": ("axis", F_P, [0.0, 0.0, 1.0]),
@@ -75,6 +77,12 @@ KINDS = {  # run kind: (source ball, frequency, direction)
 }
 BOUNDARIES = ["free", "quiet"]
 TRAVEL = 3.0  # each run lasts t0 + one period + the S travel to the farthest receiver, this many times over
+# Speed against wavelength: P and S pulses, quiet faces, the axis receivers only, whose wavelength at the speed of
+# eqs 2.33-2.34 is each of SIZES[size]["sweep"] times the mean ball diameter R_min + R_max. Each starts after
+# SWEEP_DELAY (its reference run takes out the sample's relaxation, as for the others) and lasts until its wave
+# has crossed the farthest receiver SWEEP_TRAVEL times over.
+SWEEP_DELAY = 2.0e-6  # [s]
+SWEEP_TRAVEL = 1.5
 
 
 # Chapter 5's triaxial test and the slowdown of its platens: at a crack in a window of 100 steps (about 1.1 us)
@@ -106,6 +114,16 @@ def triaxial(name, size, slowed):
 
 def wave_names():
     return [f"{kind}_{b}{ref}" for kind in KINDS for b in BOUNDARIES for ref in ("", "_reference")]
+
+
+def sweep_names(size):
+    return [f"sweep_{kind}_{ratio:g}{ref}" for kind in ("p", "s") for ratio in SIZES[size]["sweep"]
+            for ref in ("", "_reference")]
+
+
+def mean_diameter(size):
+    rmin, rmax = radii(size)
+    return rmin + rmax
 
 
 def source_point(g, where):
@@ -156,20 +174,26 @@ def receivers(g):
             {"name": "source_centre", "position": source_point(g, "centre")}]
 
 
-def wave(name, size, kind, boundary, m, params, amplitude=AMPLITUDE):
-    """Wave run `name`: source `kind` (KINDS) with free or quiet faces on the sample of `size`."""
+def wave(name, size, kind, boundary, m, params, amplitude=AMPLITUDE, ratio=None):
+    """Wave run `name`: source `kind` (KINDS) with free or quiet faces on the sample of `size`; with `ratio`, a
+    sweep run whose wavelength is `ratio` mean diameters."""
     g = SIZES[size]
     vp, vs = speeds(m)
-    duration = T0 + 1.0 / F_S + TRAVEL * g["axis"][-1] / vs
+    where, f, direction = KINDS[kind]
+    delay, duration, arrays = T0, T0 + 1.0 / F_S + TRAVEL * g["axis"][-1] / vs, receivers(g)
+    if ratio is not None:
+        v = vp if kind == "p" else vs
+        f = rounded(v / (ratio * mean_diameter(size)), ".6g")
+        delay, duration = SWEEP_DELAY, SWEEP_DELAY + 1.0 / f + SWEEP_TRAVEL * g["axis"][-1] / v
+        arrays = [a for a in arrays if a["name"] in ("axis", "source_axis")]
     steps = math.ceil(duration / m["dt"])
     data = ch4.tested_sample(g["sample"], steps, params)
     data["timestep"] = {"mode": "fixed", "value": rounded(m["dt"], ".6g")}
     data["output"] = {"file": f"{name}.h5", "history_interval": 100, "progress_seconds": 30, "end_snapshots": False,
                       **g["wave_records"]}
-    data["receivers"] = receivers(g)
-    where, f, direction = KINDS[kind]
+    data["receivers"] = arrays
     data["sources"] = [{"name": kind, "position": source_point(g, where), "wavelet": "sine", "frequency": f,
-                        "delay": T0, "amplitude": amplitude, "direction": direction}]
+                        "delay": delay, "amplitude": amplitude, "direction": direction}]
     if boundary == "quiet":  # one layer of balls: those whose surface is within a mean radius of a face
         rmin, rmax = radii(size)
         data["quiet_boundaries"] = [{"shape": "cylinder", "faces": ["side", "bottom", "top"],
@@ -190,8 +214,8 @@ def scenes(size, rundir):
         # The genesis keeps its sample file and histories, no snapshots (runs/README.md, "Size budget").
         genesis = ch4.genesis("genesis_hrs1", g["radius"], g["height"], rmin, rmax, ch4.SEED, g["sample"])
         out["genesis_hrs1"] = override(genesis, {"output": {"end_snapshots": False}})
-        out["uniaxial_hrs1"] = ch4.uniaxial_on(g["sample"], g["radius"], g["height"], "uniaxial_hrs1",
-                                               {**params, "rmin": rmin, "rmax": rmax})
+        uniaxial = ch4.uniaxial_on(g["sample"], g["radius"], g["height"], "uniaxial_hrs1", {**params, "rmin": rmin, "rmax": rmax})
+        out["uniaxial_hrs1"] = override(uniaxial, {"output": {"end_snapshots": False}})  # its curve is what is read
     try:
         for name, slowed in TRIAXIAL_RUNS.items():
             out[name] = triaxial(name, size, slowed)
@@ -205,6 +229,12 @@ def scenes(size, rundir):
         for b in BOUNDARIES:
             out[f"{kind}_{b}"] = wave(f"{kind}_{b}", size, kind, b, m, params)
             out[f"{kind}_{b}_reference"] = wave(f"{kind}_{b}_reference", size, kind, b, m, params, amplitude=0.0)
+    for kind in ("p", "s"):
+        for ratio in SIZES[size]["sweep"]:
+            name = f"sweep_{kind}_{ratio:g}"
+            out[name] = wave(name, size, kind, "quiet", m, params, ratio=ratio)
+            out[name + "_reference"] = wave(name + "_reference", size, kind, "quiet", m, params, amplitude=0.0,
+                                            ratio=ratio)
     return out
 
 
