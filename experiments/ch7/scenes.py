@@ -215,7 +215,10 @@ def scenes(size, rundir):
         genesis = ch4.genesis("genesis_hrs1", g["radius"], g["height"], rmin, rmax, ch4.SEED, g["sample"])
         out["genesis_hrs1"] = override(genesis, {"output": {"end_snapshots": False}})
         uniaxial = ch4.uniaxial_on(g["sample"], g["radius"], g["height"], "uniaxial_hrs1", {**params, "rmin": rmin, "rmax": rmax})
-        out["uniaxial_hrs1"] = override(uniaxial, {"output": {"end_snapshots": False}})  # its curve is what is read
+        # Its curve is what is read (E and nu below the peak): no snapshots, and it ends at 90 % of its peak
+        # (chapter 4's tests at 80 %), which keeps fewer post-peak cracks.
+        uniaxial["stop"][0]["fraction"] = 0.9
+        out["uniaxial_hrs1"] = override(uniaxial, {"output": {"end_snapshots": False}})
     try:
         for name, slowed in TRIAXIAL_RUNS.items():
             out[name] = triaxial(name, size, slowed)
