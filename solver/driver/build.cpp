@@ -54,9 +54,12 @@ PackingReport build_simulation(const Scene& scene, Simulation& sim, const Genesi
   sim.bond_rng.reseed(scene.seed ^ 0x626f6e6473ULL);  // "bonds": a stream apart from the packing
   Balls& b = sim.balls;
   switch (scene.balls.kind) {
-    case BallSource::Kind::Packing:
-      report = pack_balls(sim, scene.balls.packing, scene.output.progress, ck);
+    case BallSource::Kind::Packing: {
+      PackingSpec spec = scene.balls.packing;
+      spec.progress_seconds = scene.output.progress ? scene.output.progress_seconds : 0.0;
+      report = pack_balls(sim, spec, scene.output.progress, ck);
       break;
+    }
     case BallSource::Kind::List: {
       b.resize(scene.balls.list.size());
       for (std::size_t i = 0; i < scene.balls.list.size(); ++i) {

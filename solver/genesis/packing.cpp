@@ -2,6 +2,7 @@
 #include "genesis/packing.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -309,6 +310,23 @@ class GenesisConditions {
   const TimestepControl timestep_;
 };
 
+/// True at most once every `period` seconds, never for a period of 0: the progress lines within a stage.
+class Every {
+ public:
+  explicit Every(double period) : period_(period), last_(clock::now()) {}
+  bool due() {
+    const clock::time_point now = clock::now();
+    if (period_ <= 0.0 || std::chrono::duration<double>(now - last_).count() < period_) return false;
+    last_ = now;
+    return true;
+  }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  double period_;
+  clock::time_point last_;
+};
+
 /// Cycle at least `steps` steps, then until equilibrium or another `steps`.
 void settle(Simulation& sim, std::int64_t steps, double tolerance) {
   for (std::int64_t k = 0; k < steps; ++k) sim.cycle();
@@ -327,8 +345,13 @@ int install_isotropic_stress(Simulation& sim, const PackingSpec& spec, double& s
   const std::int64_t every = 20, budget = spec.max_iterations * spec.cycle_steps * 4;
   std::int64_t calm = 0;  // steps for which the stress has stayed within the tolerance
   int changes = 0;
+  Every progress(spec.progress_seconds);
   for (std::int64_t k = 0; k < budget; k += every) {
     sigma_m = mean_contact_stress(sim, V);
+    if (progress.due())
+      std::fprintf(stderr, "genesis: stress servo, step %lld of at most %lld, mean stress %.4g Pa (%.4g Pa wanted), "
+                   "unbalanced ratio %.2e, %d radius changes\n", static_cast<long long>(k), static_cast<long long>(budget),
+                   sigma_m, spec.sigma0, sim.unbalanced_ratio(), changes);
     if (std::abs(sigma_m - spec.sigma0) <= spec.stress_tolerance * spec.sigma0) {
       calm += every;
       if (calm >= spec.cycle_steps && sim.unbalanced_ratio() < 10 * spec.tolerance) return changes;
@@ -555,10 +578,15 @@ PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress
       sim.prepare();
     }
     std::int64_t settled = 0;
+    Every line(spec.progress_seconds);
     while (settled < spec.max_settle_steps) {
       for (int k = 0; k < 100; ++k) sim.cycle();
       settled += 100;
-      if (sim.unbalanced_ratio() < spec.tolerance) break;
+      const double u = sim.unbalanced_ratio();
+      if (u < spec.tolerance) break;
+      if (line.due())
+        std::fprintf(stderr, "genesis: settling, step %lld of at most %lld, unbalanced ratio %.2e (%.2e wanted)\n",
+                     static_cast<long long>(settled), static_cast<long long>(spec.max_settle_steps), u, spec.tolerance);
     }
     rep.porosity_packed = 1.0 - solid_volume(b) / spec.region.volume();
     if (progress)

@@ -62,6 +62,7 @@ struct PackingSpec {
   int max_iterations = 40;         ///< radius-scaling iterations (step 2) and floater rounds (step 3)
   std::int64_t cycle_steps = 500;  ///< cycles after each radius change
   PorosityReduction reduction;     ///< step 4 (off by default)
+  double progress_seconds = 0.0;   ///< a progress line this often while a stage cycles (0: only as stages end)
 };
 
 /// The insertion attempts of genesis step 4 that placed no ball, by the first reason met (insert_balls).

@@ -5,7 +5,7 @@ import subprocess
 
 import h5py
 
-from bpm_run import write_scene
+from bpm_run import SCENES, write_scene
 
 
 def bpm_cmd(bpm, *args, **kw):
@@ -96,3 +96,18 @@ def test_check_summarises_the_scene(bpm, sample, tmp_path):
     packed = write_scene(tmp_path / "p.toml", tmp_path / "p.h5", steps=1)
     r = bpm_cmd(bpm, "check", packed)
     assert r.returncode == 0 and "packed by genesis" in r.stdout, r.stdout
+
+
+def test_a_genesis_reports_its_progress_within_a_stage(bpm, tmp_path):
+    """The settling and the stress servo of a genesis print a line every output.progress_seconds, as a
+    run's steps do, so that a genesis of hours is never silent for long; with progress off, none."""
+    balls = (SCENES / "block_packing.toml.in").read_text().format(rmin=0.15e-3, rmax=0.25e-3).replace(
+        "max_settle_steps = 2000", "max_settle_steps = 2000\nisotropic_stress = 1.0e6\nmax_iterations = 2\ncycle_steps = 100")
+    for progress, expected in (("progress_seconds = 1.0e-4", True), ("progress = false", False)):
+        scene = write_scene(tmp_path / "g.toml", "g.h5", steps=1, balls=balls, output=progress)
+        r = bpm_cmd(bpm, "run", scene.name, "--fresh", cwd=tmp_path)
+        assert r.returncode == 0, r.stderr
+        lines = [x for x in r.stderr.splitlines() if x.startswith(("genesis: stress servo, step", "genesis: settling, step"))]
+        assert bool(lines) == expected, r.stderr
+        if expected:
+            assert any("wanted" in x and "mean stress" in x for x in lines), lines
