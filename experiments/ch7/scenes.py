@@ -88,8 +88,13 @@ SWEEP_TRAVEL = 1.5
 # Chapter 5's triaxial test and the slowdown of its platens: at a crack in a window of 100 steps (about 1.1 us)
 # the platens fall to 2 % of their speed, then recover over 5,000 steps (55 us; at SIZE=small the test breaks
 # about 600 bonds in 200,000 steps). At 3 cracks, 5 % and 2,000 steps the isolated events went from 12 to 11.
+# SLOW_CRACKS is the number of cracks in a window that slows them, per size. At full (10,578 balls against 502)
+# the cracks of chapter 5's loading would, at one crack, hold the platens slow for 78 % of its steps, against 57 % at
+# small; at 8 cracks for 55 %. (One crack held them so long that the full run had reached 0.43 % axial strain, of
+# 1 %, after 254,000 steps.)
 TRIAXIAL_TEST = "s52_S7"
-SLOW = {"cracks": 1, "window": 100, "factor": 0.02, "recover": 5000}
+SLOW = {"window": 100, "factor": 0.02, "recover": 5000}
+SLOW_CRACKS = {"small": 1, "full": 8}
 TRIAXIAL_RUNS = {"triaxial": False, "triaxial_slowed": True}
 
 
@@ -108,7 +113,7 @@ def triaxial(name, size, slowed):
     if slowed:
         for w in data["walls"]:
             if w["name"] in ("top", "bottom"):
-                w["slow"] = dict(SLOW)
+                w["slow"] = {"cracks": SLOW_CRACKS[size], **SLOW}
     return data
 
 

@@ -20,7 +20,7 @@ import scipy.signal
 from bpm_analysis import moment_tensor, plots, runs, seismo
 from bpm_analysis.tables import write_table
 
-from experiments.ch7.scenes import SLOW, TRIAXIAL_RUNS, TRIAXIAL_TEST
+from experiments.ch7.scenes import TRIAXIAL_RUNS, TRIAXIAL_TEST
 
 ISOLATION = 10e-6   # [s]: about four S-wave crossings of chapter 5's small sample
 PRE = 0.5e-6        # [s] of the window before the event's start
@@ -43,7 +43,9 @@ class Triaxial:
             self.t_hist, self.stress = h["time"][()], h["walls/top/stress"][()]
             self.speed = h["walls/top/speed_factor"][()] if "speed_factor" in h["walls/top"] else None
             self.steps = int(h["step"][-1])
-        self.wall = runs.run_info(path).wall_seconds
+        info = runs.run_info(path)
+        self.wall = info.wall_seconds
+        self.slow = next((w["slow"] for w in info.scene["walls"] if "slow" in w), None)  # the platens' slowing rule
 
     def isolated(self):
         t = np.sort(self.events["t_start"])
@@ -58,7 +60,7 @@ class Triaxial:
 
 
 def table_triaxial(tri, figdir):
-    rows = []
+    rows, slow = [], tri["triaxial_slowed"].slow
     for name, t in tri.items():
         gaps = np.diff(np.sort(t.events["t_start"]))
         rows.append([name, t.steps, 1e3 * t.rec.time[-1], t.wall, t.cracks.size, t.events["t_start"].size,
@@ -66,8 +68,8 @@ def table_triaxial(tri, figdir):
     write_table(figdir, "table_7_triaxial", ["run", "steps", "simulated time [ms]", "wall time [s]", "cracks", "events",
                                              "isolated events", "median gap between events [us]"], rows,
                 f"Chapter 5's {TRIAXIAL_TEST} at 20 MPa with receivers: as chapter 5 loads it, and with slowing platens",
-                [f"Slowing platens: at {SLOW['cracks']} cracks or more in {SLOW['window']} steps the platens fall to "
-                 f"{SLOW['factor']:g} of their speed and recover over {SLOW['recover']} steps. An event is isolated when "
+                [f"Slowing platens: at {slow['cracks']} cracks or more in {slow['window']} steps the platens fall to "
+                 f"{slow['factor']:g} of their speed and recover over {slow['recover']} steps. An event is isolated when "
                  f"no other starts within {ISOLATION * 1e6:g} us of it."])
     return rows
 
