@@ -299,19 +299,27 @@ def report(rundir, figdir, density, vs, radius, height, vp):
     inv = inversions(tri["triaxial_slowed"], density, vp, vs, figdir)
     fc = np.array([r[5] * 1e6 for r in spec if np.isfinite(r[5])])
     (a, b) = rows
+    slowed = tri["triaxial_slowed"]  # how far its receivers lie from its isolated events, in P wavelengths at f_c
+    pos = np.array([r.position for r in slowed.rec.receivers])
+    dist = np.linalg.norm(slowed.events["location"][slowed.isolated()][:, None, :] - pos[None, :, :], axis=2)
+    lam = vp / np.median(fc) if fc.size else np.nan
+    where = (f"{1e3 * dist.min():.1f} to {1e3 * dist.max():.1f} mm from the events (median {1e3 * np.median(dist):.1f} "
+             f"mm; a P wavelength at the median corner frequency is {1e3 * lam:.1f} mm)" if dist.size else "")
+    near = dist.size and np.median(dist) < 2 * lam
     lines = ["## Seismograms of a triaxial test (table_7_triaxial, fig_7_1_7_2_triaxial_seismogram, fig_7_3_burst, "
              "fig_7_8_array, fig_7_slowing_platens)", "",
              f"- Chapter 5's {TRIAXIAL_TEST} (20 MPa, to 1 % axial strain) with 27 receivers: {a[4]} cracks, {a[5]} events, "
              f"{a[6]} isolated; {a[1]} steps in {a[3]:.0f} s.",
-             f"- With slowing platens: {b[4]} cracks, {b[5]} events, {b[6]} isolated (median gap {b[7]:.1f} us against "
-             f"{a[7]:.1f}); {b[1]} steps in {b[3]:.0f} s, {b[3] / a[3]:.2f} times the wall time. Slowing the platens "
+             f"- With slowing platens: {b[4]} cracks, {b[5]} events, {b[6]} isolated (median gap {b[7]:.3g} us against "
+             f"{a[7]:.3g}); {b[1]} steps in {b[3]:.0f} s, {b[1] / a[1]:.2f} times the steps ({b[3] / a[3]:.2f} times the "
+             "wall time, which also depends on what else the machine ran). Slowing the platens "
              "separates the bursts but not the events within one: once a cascade starts, the sample's stored strain "
              "energy drives it, not the platens.", "",
              "## Spectra of isolated events (table_7_spectra, fig_7_spectra)", ""]
     if ratio.size:
         lines.append(f"- {ratio.size} isolated events of the slowed run: spectral M0 (Brune fit, S waves) over the "
                      f"Hazzard-Young M0, median {np.median(ratio):.3g}, log10 spread {np.std(np.log10(ratio)):.2f}. The "
-                     "receivers lie within a few wavelengths of the events and hear the sample's faces, and the corner "
+                     f"receivers lie {where} and hear the sample's faces, and the corner "
                      f"frequencies (median {np.median(fc) / 1e6:.2f} MHz) lie near the window's lowest fitted frequency, "
                      f"{2e-6 / ISOLATION:.1f} MHz, so the plateau is poorly resolved: a rough measure at this size.")
     else:
@@ -325,7 +333,8 @@ def report(rundir, figdir, density, vs, radius, height, vp):
                   f"eq 4.29, verified on synthetic areas in analysis/tests/test_moment_tensor.py): Kagan angle to the "
                   f"Hazzard-Young tensor median {np.median(kag):.0f} deg ({int(np.sum(kag < 30))} under 30 deg); scalar "
                   f"moment inverted / HY median {np.median(mr):.3g}; DC share median {dc_inv:.0f} % inverted against "
-                  f"{dc_hy:.0f} % HY. The receivers lie 1-3 mm from the events, inside a wavelength, where the far "
-                  "field does not hold, and the faces reflect: what does not agree says more about the set-up than "
-                  "about the tensors."]
+                  f"{dc_hy:.0f} % HY. The receivers lie {where}"
+                  + (", most within two wavelengths, where the far field does not hold, and the faces reflect: what does "
+                     "not agree says more about the set-up than about the tensors." if near else
+                     ", most beyond two wavelengths; the faces reflect.")]
     return lines + [""]
