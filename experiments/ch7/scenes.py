@@ -217,8 +217,11 @@ def scenes(size, rundir):
         g = SIZES[size]
         rmin, rmax = radii(size)
         # The genesis keeps its sample file and histories, no snapshots (runs/README.md, "Size budget").
+        # Its stress servo corrects at every check: corrected only outside the 1 % band, the 80,000 balls
+        # creep out of it again and each floater round spent 18 to 25 minutes in the servo (40 rounds).
         genesis = ch4.genesis("genesis_hrs1", g["radius"], g["height"], rmin, rmax, ch4.SEED, g["sample"])
-        out["genesis_hrs1"] = override(genesis, {"output": {"end_snapshots": False}})
+        out["genesis_hrs1"] = override(genesis, {"balls": {"packing": {"stress_servo": "every_check"}},
+                                                 "output": {"end_snapshots": False}})
         uniaxial = ch4.uniaxial_on(g["sample"], g["radius"], g["height"], "uniaxial_hrs1", {**params, "rmin": rmin, "rmax": rmax})
         # Its curve is what is read (E and nu below the peak): no snapshots, and it ends at 90 % of its peak
         # (chapter 4's tests at 80 %), which keeps fewer post-peak cracks.

@@ -337,7 +337,8 @@ void settle(Simulation& sim, std::int64_t steps, double tolerance) {
 /// Genesis step 2: hold the mean stress at sigma0 by scaling all radii (physics.md 8), as a servo:
 /// every 20 steps alpha - 1 = g 3 V (sigma0 - sigma_m) / sum_c K_n (R_A + R_B) d with g = 1/2
 /// (the one-step linear estimate, halved because the assembly relaxes while it cycles), until
-/// |sigma_m - sigma0| <= tol sigma0 at every check of cycle_steps consecutive steps.
+/// |sigma_m - sigma0| <= tol sigma0 at every check of cycle_steps consecutive steps. The radii
+/// change only at checks outside the tolerance, or with spec.servo_every_check at every check.
 /// Returns the number of radius changes.
 int install_isotropic_stress(Simulation& sim, const PackingSpec& spec, double& sigma_m) {
   Balls& b = sim.balls;
@@ -357,6 +358,8 @@ int install_isotropic_stress(Simulation& sim, const PackingSpec& spec, double& s
       if (calm >= spec.cycle_steps && sim.unbalanced_ratio() < 10 * spec.tolerance) return changes;
     } else {
       calm = 0;
+    }
+    if (calm == 0 || spec.servo_every_check) {
       double stiff = 0.0;
       for (const Pair& p : sim.pairs) {
         const double d = (b.x[p.b] - b.x[p.a]).norm();

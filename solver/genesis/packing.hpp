@@ -58,6 +58,7 @@ struct PackingSpec {
   std::int64_t max_settle_steps = 20000;
   double sigma0 = 0.0;             ///< isotropic stress to install [Pa]; 0: skip steps 2-3
   double stress_tolerance = 0.01;  ///< |sigma_m - sigma0| <= tolerance sigma0
+  bool servo_every_check = false;  ///< step 2 scales the radii at every check, not only outside the tolerance
   int floater_contacts = 3;        ///< floater: fewer contacts than this (0: skip step 3)
   int max_iterations = 40;         ///< radius-scaling iterations (step 2) and floater rounds (step 3)
   std::int64_t cycle_steps = 500;  ///< cycles after each radius change

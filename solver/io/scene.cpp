@@ -126,6 +126,7 @@ void read_balls(SceneTable& root, Scene& s, std::vector<std::string>& groups) {
     ps.max_settle_steps = p.integer("max_settle_steps", 0, 100'000'000, 20000);
     ps.sigma0 = p.number("isotropic_stress", Range::non_negative("Pa"), 0.0);
     ps.stress_tolerance = p.number("stress_tolerance", Range{0.0, 1.0, true, true, "-"}, 0.01);
+    ps.servo_every_check = p.string("stress_servo", {"outside_tolerance", "every_check"}, "outside_tolerance") == "every_check";
     ps.floater_contacts = static_cast<int>(p.integer("floater_contacts", 0, 12, 3));
     ps.max_iterations = static_cast<int>(p.integer("max_iterations", 1, 10000, 40));
     ps.cycle_steps = p.integer("cycle_steps", 1, 100'000'000, 500);

@@ -26,7 +26,7 @@ TEST_CASE("ball count follows the corrected eq 4.1 with E[R^3]", "[genesis]") {
 namespace {
 /// Genesis of a cylinder of radius rc and height 2 rc in its three walls at sigma_0 = 1 MPa (radii
 /// 0.1-0.28 mm, porosity 0.35, seed 3), with `rounds` stress iterations and floater rounds.
-PackingReport cylinder_genesis(Simulation& s, PackingSpec& ps, double rc, int rounds) {
+PackingReport cylinder_genesis(Simulation& s, PackingSpec& ps, double rc, int rounds, bool servo_every_check = false) {
   thesis_material(s, 0.7);
   const double h = 2 * rc;
   Wall cyl;
@@ -38,6 +38,7 @@ PackingReport cylinder_genesis(Simulation& s, PackingSpec& ps, double rc, int ro
   ps.region.kind = Region::Kind::Cylinder, ps.region.radius = rc, ps.region.height = h;
   ps.rmin = 0.1e-3, ps.rmax = 0.28e-3, ps.porosity = 0.35, ps.seed = 3;
   ps.stages = 5, ps.steps_per_stage = 300, ps.sigma0 = 1e6, ps.max_iterations = rounds, ps.cycle_steps = 300;
+  ps.servo_every_check = servo_every_check;
   return pack_balls(s, ps, false);
 }
 }  // namespace
@@ -71,6 +72,22 @@ TEST_CASE("genesis of a small cylinder installs the isotropic stress and treats 
   CHECK(r.floaters_final < r.floaters_initial);
   CHECK(r.porosity > r.porosity_packed);
   for (double mu : s.balls.mu) REQUIRE(mu == 0.6);
+}
+
+TEST_CASE("a stress servo that scales the radii at every check ends nearer sigma_0", "[genesis]") {
+  // The small cylinder of the case above. Corrected only outside its 1 % tolerance, the servo leaves
+  // the stress where it entered the band; corrected at every check it holds it nearer sigma_0
+  // (0.29 % off against 0.38 % here, both inside the band).
+  Simulation edge, every;
+  PackingSpec ps_edge, ps_every;
+  const PackingReport r_edge = cylinder_genesis(edge, ps_edge, 0.8e-3, 5);
+  const PackingReport r_every = cylinder_genesis(every, ps_every, 0.8e-3, 5, true);
+  std::printf("stress servo: outside the tolerance %.5g Pa (%d radius changes), at every check %.5g Pa (%d)\n",
+              r_edge.mean_stress, r_edge.stress_iterations, r_every.mean_stress, r_every.stress_iterations);
+  CHECK(mean_contact_stress(every, ps_every.region.volume()) == Approx(r_every.mean_stress).epsilon(1e-12));
+  CHECK(std::abs(r_every.mean_stress - 1e6) <= ps_every.stress_tolerance * 1e6);
+  CHECK(std::abs(r_every.mean_stress - 1e6) < std::abs(r_edge.mean_stress - 1e6));
+  CHECK(r_every.stress_iterations > r_edge.stress_iterations);  // it corrects inside the band too
 }
 
 TEST_CASE("stop rules end a run after the peak or at an axial strain", "[stop]") {
