@@ -445,7 +445,7 @@ def main(size, rundir, figdir):
     exported = [pathlib.Path(written[k]).name for k in ("asdf", "stationxml", "quakeml")] + \
                [f"{len(written['mseed'])} MiniSEED files"]
     geo = ch5.geometry(size)
-    tri = triaxial.report(rundir, figdir, m["density"], vs, geo["radius"], geo["height"], vp)
+    tri = triaxial.report(rundir, figdir, scenes.triaxial_medium(size), geo["radius"], geo["height"])
     readme(size, rundir, figdir, m, vp, vs, rows, refl, summary, exported, tri, sweep_lines(sweep, size))
 
 

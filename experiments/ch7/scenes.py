@@ -163,6 +163,15 @@ def medium(size, rundir):
                 test=str(test))
 
 
+def triaxial_medium(size):
+    """The medium of the triaxial runs, chapter 5's own: its section 5.2 calibration's E and nu and the bulk
+    density of TRIAXIAL_TEST's sample (ch5.wave_speeds), not the wave runs' (HRS1's at full)."""
+    ch5dir = RUNS / "ch5" / size
+    genesis = ch5dir / ch5.scenes(size, ch5dir)[TRIAXIAL_TEST]["balls"]["file"].removeprefix("sample_")
+    vp, vs, m = ch5.wave_speeds(ch5dir / "cal52", genesis, TABLE_4_3["density"], ch5.TARGETS_5_2)
+    return dict(density=m["rho_b"], E=m["E"], nu=m["nu"], porosity=m["porosity"], vp=vp, vs=vs, genesis=str(genesis))
+
+
 def speeds(m):
     """V_P and V_S of eqs 2.33-2.34 [m/s] from medium m."""
     E, nu, rho = m["E"], m["nu"], m["density"]

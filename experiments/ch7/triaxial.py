@@ -11,6 +11,8 @@ Omega_0 turned into a spectral moment M0 = 4 pi rho V^3 r Omega_0 / R (Brune 197
 with the S speed and the S wave's mean radiation coefficient R = 0.63 (Boore & Boatwright 1984), since the
 S wave carries most of the displacement. Each event's M0 and f_c are the medians over the receivers.
 """
+import pathlib
+
 import h5py
 import matplotlib.pyplot as plt
 import matplotlib.ticker
@@ -287,8 +289,10 @@ def inversions(t, density, vp, vs, figdir):
     return rows
 
 
-def report(rundir, figdir, density, vs, radius, height, vp):
-    """Every table and figure of the triaxial seismograms; the README's lines."""
+def report(rundir, figdir, medium, radius, height):
+    """Every table and figure of the triaxial seismograms, the spectra and tensors in `medium`
+    (scenes.triaxial_medium); the README's lines."""
+    density, vp, vs = medium["density"], medium["vp"], medium["vs"]
     tri = {name: Triaxial(rundir / f"{name}.h5") for name in TRIAXIAL_RUNS}
     rows = table_triaxial(tri, figdir)
     fig_seismograms(tri["triaxial"], figdir)
@@ -310,6 +314,10 @@ def report(rundir, figdir, density, vs, radius, height, vp):
              "fig_7_8_array, fig_7_slowing_platens)", "",
              f"- Chapter 5's {TRIAXIAL_TEST} (20 MPa, to 1 % axial strain) with 27 receivers: {a[4]} cracks, {a[5]} events, "
              f"{a[6]} isolated; {a[1]} steps in {a[3]:.0f} s.",
+             f"- The medium of its spectra and tensors is chapter 5's sample: bulk density {density:.0f} kg/m^3 "
+             f"(porosity {medium['porosity']:.4f}, `{pathlib.Path(medium['genesis']).name}`), E "
+             f"{medium['E'] / 1e9:.2f} GPa and nu {medium['nu']:.3f} of chapter 5's section 5.2 calibration, V_P "
+             f"{vp:.0f} m/s, V_S {vs:.0f} m/s (eqs 2.33-2.34).",
              f"- With slowing platens: {b[4]} cracks, {b[5]} events, {b[6]} isolated (median gap {b[7]:.3g} us against "
              f"{a[7]:.3g}); {b[1]} steps in {b[3]:.0f} s, {b[1] / a[1]:.2f} times the steps ({b[3] / a[3]:.2f} times the "
              "wall time, which also depends on what else the machine ran). Slowing the platens "
