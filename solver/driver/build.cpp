@@ -57,7 +57,7 @@ PackingReport build_simulation(const Scene& scene, Simulation& sim, const Genesi
     case BallSource::Kind::Packing: {
       PackingSpec spec = scene.balls.packing;
       spec.progress_seconds = scene.output.progress ? scene.output.progress_seconds : 0.0;
-      report = pack_balls(sim, spec, scene.output.progress, ck);
+      report = pack_balls(sim, spec, ck);
       break;
     }
     case BallSource::Kind::List: {

@@ -24,6 +24,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include "core/every.hpp"
 #include "core/memory.hpp"
 #include "core/text.hpp"
 #include "io/hdf5_file.hpp"
@@ -416,7 +417,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
     if (scene.output.end_snapshots) out.snapshot(sim);
   }
   const bool tty = isatty(fileno(stderr));
-  auto last_flush = clock::now(), last_progress = clock::now();
+  Every flush_due(scene.output.flush_seconds), progress_due(scene.output.progress ? scene.output.progress_seconds : 0.0);
   const std::int64_t step_at_start = sim.step;
   const double f_at_start = fraction_done(scene, sim, stops);
   const auto cycle_start = clock::now();
@@ -437,17 +438,13 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
       for (double t : scene.output.snapshot_times) snap = snap || (t_before < t && t <= sim.time);
       if (snap) out.snapshot(sim);
       const auto now = clock::now();
-      if (std::chrono::duration<double>(now - last_flush).count() > scene.output.flush_seconds) {
-        out.flush();
-        last_flush = now;
-      }
+      if (flush_due.due(now)) out.flush();
       if (scene.output.checkpoint_interval > 0 && s % scene.output.checkpoint_interval == 0) {
         out.flush();
         save_checkpoint(ckpt, hash, sim, {out.history_rows(), out.crack_rows(), out.event_rows(), out.snapshots(), out.slip_event_rows()}, stops,
                         wall);
       }
-      if (scene.output.progress && std::chrono::duration<double>(now - last_progress).count() > scene.output.progress_seconds) {
-        last_progress = now;
+      if (progress_due.due(now)) {
         const double el = std::chrono::duration<double>(now - cycle_start).count();
         const double rate = static_cast<double>(s - step_at_start) / std::max(el, 1e-9);
         const double f = fraction_done(scene, sim, stops);

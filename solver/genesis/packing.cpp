@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "contact/linear_contact.hpp"
+#include "core/every.hpp"
 
 namespace bpm {
 
@@ -310,23 +311,6 @@ class GenesisConditions {
   const TimestepControl timestep_;
 };
 
-/// True at most once every `period` seconds, never for a period of 0: the progress lines within a stage.
-class Every {
- public:
-  explicit Every(double period) : period_(period), last_(clock::now()) {}
-  bool due() {
-    const clock::time_point now = clock::now();
-    if (period_ <= 0.0 || std::chrono::duration<double>(now - last_).count() < period_) return false;
-    last_ = now;
-    return true;
-  }
-
- private:
-  using clock = std::chrono::steady_clock;
-  double period_;
-  clock::time_point last_;
-};
-
 /// Cycle at least `steps` steps, then until equilibrium or another `steps`.
 void settle(Simulation& sim, std::int64_t steps, double tolerance) {
   for (std::int64_t k = 0; k < steps; ++k) sim.cycle();
@@ -449,9 +433,10 @@ std::int64_t trim_overloaded(Simulation& sim, const std::vector<Index>& grown, i
 /// when none is a floater and none needs trimming. Returns the floaters left.
 /// Floater rounds from round `first` on; `after_round(rounds done, floaters left)` after each.
 std::vector<Index> treat_floaters(Simulation& sim, const PackingSpec& spec, std::vector<Index> fl, bool locked,
-                                  PackingReport& rep, bool progress, const char* what, int first = 0,
+                                  PackingReport& rep, const char* what, int first = 0,
                                   const std::function<void(int, const std::vector<Index>&)>& after_round = {}) {
   const std::vector<Index> grown = locked ? fl : std::vector<Index>{};
+  const bool progress = spec.progress_seconds > 0.0;
   for (int round = first; round < spec.max_iterations; ++round) {
     const std::int64_t trimmed = locked ? trim_overloaded(sim, grown, spec.floater_contacts, spec.sigma0) : 0;
     if (fl.empty() && trimmed == 0) break;
@@ -475,11 +460,12 @@ std::vector<Index> treat_floaters(Simulation& sim, const PackingSpec& spec, std:
 
 }  // namespace
 
-void reduce_porosity(Simulation& sim, const PackingSpec& packing, PackingReport& rep, bool progress) {
+void reduce_porosity(Simulation& sim, const PackingSpec& packing, PackingReport& rep) {
   if (packing.sigma0 <= 0.0 || !(packing.reduction.r_min <= packing.reduction.r_max))
     throw InputError("genesis: porosity reduction needs isotropic_stress > 0 and r_insert_min <= r_insert_max");
   PackingSpec spec = packing;  // steps 2 and 3 as in the packing, with step 4's own number of rounds
   if (packing.reduction.max_iterations > 0) spec.max_iterations = packing.reduction.max_iterations;
+  const bool progress = spec.progress_seconds > 0.0;
   Balls& b = sim.balls;
   const double V = spec.region.volume();
   GenesisConditions genesis(sim);
@@ -506,7 +492,7 @@ void reduce_porosity(Simulation& sim, const PackingSpec& packing, PackingReport&
                  static_cast<long long>(rep.rejected.inside_ball), static_cast<long long>(rep.rejected.beyond_wall),
                  static_cast<long long>(rep.rejected.too_small), static_cast<long long>(rep.rejected.too_large),
                  rep.porosity_before_insertion, rep.porosity_after_insertion, fl.size());
-  fl = treat_floaters(sim, spec, fl, false, rep, progress, "insertion floater round");
+  fl = treat_floaters(sim, spec, fl, false, rep, "insertion floater round");
   rep.floaters_locked = static_cast<std::int64_t>(fl.size());
   if (!fl.empty()) {
     const std::vector<std::uint8_t> was_fixed = b.fixed;
@@ -514,7 +500,7 @@ void reduce_porosity(Simulation& sim, const PackingSpec& packing, PackingReport&
     for (Index i : fl) free[i] = 1;
     for (std::size_t i = 0; i < b.size(); ++i)
       if (!free[i]) b.fixed[i] = 1, b.v[i].setZero(), b.w[i].setZero();
-    treat_floaters(sim, spec, fl, true, rep, progress, "locked floater round");
+    treat_floaters(sim, spec, fl, true, rep, "locked floater round");
     b.fixed = was_fixed;
     for (std::size_t i = 0; i < b.size(); ++i) b.v[i].setZero(), b.w[i].setZero();
   }
@@ -530,7 +516,8 @@ void reduce_porosity(Simulation& sim, const PackingSpec& packing, PackingReport&
   genesis.release();
 }
 
-PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress, const GenesisCheckpoint& ck) {
+PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, const GenesisCheckpoint& ck) {
+  const bool progress = spec.progress_seconds > 0.0;
   GenesisStage st;
   PackingReport& rep = st.rep;
   Balls& b = sim.balls;
@@ -608,7 +595,7 @@ PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress
       st.stage = 2;
       save();
     }
-    treat_floaters(sim, spec, st.floaters, false, rep, progress, "floater round", st.round,
+    treat_floaters(sim, spec, st.floaters, false, rep, "floater round", st.round,
                    [&](int rounds, const std::vector<Index>& fl) {
                      st.stage = 3, st.round = rounds, st.floaters = fl;
                      save();
@@ -623,7 +610,7 @@ PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress
     std::fprintf(stderr, "genesis: %lld balls, porosity %.4f, mean stress %.4g Pa, %lld floaters\n",
                  static_cast<long long>(rep.balls), rep.porosity, rep.mean_stress, static_cast<long long>(rep.floaters_final));
   genesis.release();
-  if (spec.reduction.on) reduce_porosity(sim, spec, rep, progress);  // step 4, on the finished sample
+  if (spec.reduction.on) reduce_porosity(sim, spec, rep);  // step 4, on the finished sample
   return rep;
 }
 

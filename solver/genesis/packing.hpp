@@ -63,7 +63,7 @@ struct PackingSpec {
   int max_iterations = 40;         ///< radius-scaling iterations (step 2) and floater rounds (step 3)
   std::int64_t cycle_steps = 500;  ///< cycles after each radius change
   PorosityReduction reduction;     ///< step 4 (off by default)
-  double progress_seconds = 0.0;   ///< a progress line this often while a stage cycles (0: only as stages end)
+  double progress_seconds = 0.0;   ///< progress lines on stderr as stages end and this often within them (0: none)
 };
 
 /// The insertion attempts of genesis step 4 that placed no ball, by the first reason met (insert_balls).
@@ -129,7 +129,7 @@ struct GenesisCheckpoint {
 /// Fill sim.balls (which must be empty) by genesis steps 1-3 inside sim.walls, then step 4 when
 /// spec.reduction.on. Porosities are one minus ball volume over region volume (overlaps ignored).
 /// With checkpoints, a genesis resumed from a stage ends bit-identical to one never interrupted.
-PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress, const GenesisCheckpoint& ck = {});
+PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, const GenesisCheckpoint& ck = {});
 
 /// Genesis step 4 (thesis 4.4) on a finished genesis sample (as pack_balls leaves it: at sigma0,
 /// at rest, inside its walls), under the genesis conditions (walls still, no friction, damping
@@ -148,7 +148,7 @@ PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, bool progress
 /// follow spec.reduction.max_iterations when it is set, spec.max_iterations otherwise.
 /// Floaters left at the end are counted (rep.floaters_final), not removed. Fills rep's step-4
 /// fields and its final balls, porosity, mean stress, floaters and unbalanced ratio.
-void reduce_porosity(Simulation& sim, const PackingSpec& spec, PackingReport& rep, bool progress);
+void reduce_porosity(Simulation& sim, const PackingSpec& spec, PackingReport& rep);
 
 /// Mean stress sigma_m = tr(sigma)/3 of the ball-ball contacts in a volume, from the average
 /// stress sigma_ij = (1/V) sum_c (l_i F_j + l_j F_i)/2, compression positive [Pa].

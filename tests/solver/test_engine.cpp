@@ -9,6 +9,7 @@
 #include <fstream>
 #include <set>
 
+#include "core/every.hpp"
 #include "genesis/packing.hpp"
 #include "helpers.hpp"
 #include "io/hdf5_file.hpp"
@@ -160,6 +161,17 @@ TEST_CASE("results are bit-identical for 1 and 2 threads, genesis included", "[d
   CHECK(same_bits(a.balls.w, c.balls.w));
   CHECK(a.walls[1].stress == c.walls[1].stress);
   CHECK(a.cracks.size() == c.cracks.size());
+}
+
+TEST_CASE("a timer is due once per period of the clock it is given, never for a period of 0", "[output]") {
+  using clock = Every::clock;
+  const clock::time_point t0 = clock::now();
+  Every every(1.0), never(0.0);
+  CHECK_FALSE(every.due(t0));                                 // not before a period has passed
+  CHECK(every.due(t0 + std::chrono::milliseconds(1500)));     // 1.5 s on
+  CHECK_FALSE(every.due(t0 + std::chrono::milliseconds(2000)));  // 0.5 s after it last was
+  CHECK(every.due(t0 + std::chrono::milliseconds(2600)));     // 1.1 s after
+  CHECK_FALSE(never.due(t0 + std::chrono::hours(24)));
 }
 
 TEST_CASE("a run resumed from its checkpoint ends bit-identical to one never interrupted", "[checkpoint]") {

@@ -39,7 +39,7 @@ PackingReport cylinder_genesis(Simulation& s, PackingSpec& ps, double rc, int ro
   ps.rmin = 0.1e-3, ps.rmax = 0.28e-3, ps.porosity = 0.35, ps.seed = 3;
   ps.stages = 5, ps.steps_per_stage = 300, ps.sigma0 = 1e6, ps.max_iterations = rounds, ps.cycle_steps = 300;
   ps.servo_every_check = servo_every_check;
-  return pack_balls(s, ps, false);
+  return pack_balls(s, ps);
 }
 }  // namespace
 

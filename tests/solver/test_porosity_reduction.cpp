@@ -56,7 +56,7 @@ PackingSpec spec(bool reduce, int rounds) {
 const Simulation& packed() {
   static const Simulation s = [] {
     Simulation t = box();
-    pack_balls(t, spec(false, 3), false);
+    pack_balls(t, spec(false, 3));
     return t;
   }();
   return s;
@@ -194,7 +194,7 @@ TEST_CASE("genesis step 4 ends at sigma_0 and counts its floaters", "[porosity_r
   Simulation s = packed();
   const PackingSpec ps = spec(true, 8);
   PackingReport r;
-  reduce_porosity(s, ps, r, false);
+  reduce_porosity(s, ps, r);
   const double V = ps.region.volume();
   std::printf("porosity reduction, step 4: %lld balls (%lld inserted in %lld attempts), porosity %.4f after "
               "steps 1-3, %.4f after insertion, %.4f final; mean stress %.4g Pa; floaters %lld after insertion, "
@@ -228,10 +228,10 @@ TEST_CASE("genesis with porosity_reduction is steps 1-3 then step 4, the same ba
   // pack_balls with the table (3 rounds) against step 4 on a copy of steps 1-3 packed without it.
   Simulation s = box();
   const PackingSpec ps = spec(true, 3);
-  const PackingReport r = pack_balls(s, ps, false);
+  const PackingReport r = pack_balls(s, ps);
   Simulation t = packed();
   PackingReport r2;
-  reduce_porosity(t, ps, r2, false);
+  reduce_porosity(t, ps, r2);
   CHECK(r.porosity_before_insertion == porosity(packed()));
   CHECK(r.inserted > 0);
   CHECK(r2.inserted == r.inserted);

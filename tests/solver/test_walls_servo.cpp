@@ -157,7 +157,7 @@ TEST_CASE("cylinder servo holds 10 MPa within 1 % while platens compress a bonde
   ps.region.kind = Region::Kind::Cylinder, ps.region.radius = rc, ps.region.height = h;
   ps.rmin = 0.08e-3, ps.rmax = 0.12e-3, ps.porosity = 0.40, ps.seed = 5;
   ps.stages = 6, ps.steps_per_stage = 300;
-  pack_balls(s, ps, false);
+  pack_balls(s, ps);
   s.install_bonds(1e-6);
   s.prepare();
   s.walls[0].servo = Servo{true, 10e6, 0.5, 0.5};
