@@ -14,8 +14,9 @@ on a cylinder; the thesis gives no dimensions):
          R_max/R_min 2.8, thesis 7.1) in a cylinder r 3.5 mm, h 31 mm (the volume that holds 80,000 such
          balls, long enough for six receivers from 14 mm on), with its own uniaxial test at damping 0.05236.
 
-Each wave run starts from rest on the unloaded sample, bonded where the balls touch, with one receiver set
-for all. Each has a reference run, the same scene with the source's amplitude 0 (its ball held still for
+Each wave run starts from rest on the unloaded sample, bonded where the balls touch, and records the receivers
+its figures read: the P and S runs the axis line and their source ball, the radiation runs the ring and theirs
+(one set for all would add a third to a half to each run's records). Each has a reference run, the same scene with the source's amplitude 0 (its ball held still for
 the pulse's duration), to be subtracted from it: the unloaded sample moves as its locked-in genesis stress
 relaxes (thesis Fig 7.5's "existing kinetic energies"), and the difference is the source's wave alone.
   axis_NNN  six receivers on the axis, at AXIS_DISTANCES from the P and S source (thesis Fig 7.4);
@@ -194,12 +195,13 @@ def wave(name, size, kind, boundary, m, params, amplitude=AMPLITUDE, ratio=None)
     g = SIZES[size]
     vp, vs = speeds(m)
     where, f, direction = KINDS[kind]
-    delay, duration, arrays = T0, T0 + 1.0 / F_S + TRAVEL * g["axis"][-1] / vs, receivers(g)
+    delay, duration = T0, T0 + 1.0 / F_S + TRAVEL * g["axis"][-1] / vs
+    # Only the receivers its figures read: the axis line for a source on the axis, the ring about the centre's.
+    arrays = [a for a in receivers(g) if a["name"] in (("axis", "source_axis") if where == "axis" else ("ring", "source_centre"))]
     if ratio is not None:
         v = vp if kind == "p" else vs
         f = rounded(v / (ratio * mean_diameter(size)), ".6g")
         delay, duration = SWEEP_DELAY, SWEEP_DELAY + 1.0 / f + SWEEP_TRAVEL * g["axis"][-1] / v
-        arrays = [a for a in arrays if a["name"] in ("axis", "source_axis")]
     steps = math.ceil(duration / m["dt"])
     data = ch4.tested_sample(g["sample"], steps, params)
     data["timestep"] = {"mode": "fixed", "value": rounded(m["dt"], ".6g")}
