@@ -126,10 +126,11 @@ def convert(run, out=None) -> list[Path]:
             pvd.write_text('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
                            f"<Collection>\n{rows}</Collection>\n</VTKFile>\n")
             written.append(pvd)
-        if "cracks" in f and len(f["cracks/step"]) > 0:
+        if "cracks/position" in f and len(f["cracks/position"]) > 0:  # (output.crack_columns may leave it out)
             c = f["cracks"]
             data = {k: c[k][:] for k in ("time", "step", "normal", "radius", "energy", "sigma", "tau") if k in c}
-            data["mode"] = c["mode"][:].astype(np.int8)
+            if "mode" in c:
+                data["mode"] = c["mode"][:].astype(np.int8)
             p = out / "cracks.vtu"
             _points_only(p, c["position"][:], data)
             written.append(p)

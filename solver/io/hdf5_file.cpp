@@ -345,7 +345,12 @@ void OutputFile::define_channels(const Scene& scene, Simulation& sim) {
     group_bits_.push_back(sim.group_bit(g));
     h("groups/" + g + "/mean_position", 3), h("groups/" + g + "/mean_radial_distance");
   }
-  for (const CrackColumn& c : kCrackColumns) cracks_.push_back(make_channel(std::string("/cracks/") + c.name, c.cols, c.integer));
+  crack_column_on_.clear();
+  for (const CrackColumn& c : kCrackColumns) {
+    const auto& on = scene.output.crack_columns;
+    crack_column_on_.push_back(std::find(on.begin(), on.end(), c.name) != on.end());
+    if (crack_column_on_.back()) cracks_.push_back(make_channel(std::string("/cracks/") + c.name, c.cols, c.integer));
+  }
   receivers_.clear();
   if (sim.receivers.on()) {
     receivers_.push_back(make_channel("/receivers/time", 1, false));
@@ -516,7 +521,8 @@ void OutputFile::collect_cracks(Simulation& sim) {
   queue(events_, sim.ae.closed, false);
   queue(slip_events_, sim.slip_events.closed, true);
   for (; cracks_seen_ < sim.cracks.size(); ++cracks_seen_)
-    queue_row(cracks_, kCrackColumns, sim.cracks[cracks_seen_], [](const CrackColumn&) { return true; });
+    queue_row(cracks_, kCrackColumns, sim.cracks[cracks_seen_],
+              [this](const CrackColumn& c) { return crack_column_on_[&c - kCrackColumns] != 0; });
 }
 
 void OutputFile::ensure_room(std::uint64_t bytes) const {

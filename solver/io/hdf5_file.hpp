@@ -68,6 +68,7 @@ class OutputFile {
   std::int64_t snapshots_ = 0;
   std::size_t cracks_seen_ = 0;  ///< entries of sim.cracks already queued
   std::vector<std::uint32_t> group_bits_;  ///< groups with history channels
+  std::vector<std::uint8_t> crack_column_on_;  ///< per kCrackColumns entry: written (output.crack_columns)
   std::string path_;
   /// Refuse, before writing, a write of about `bytes` that the file system or the file-size limit could
   /// not hold: a write that fails half-way leaves an HDF5 file that no longer opens (libhdf5 1.10).

@@ -331,6 +331,28 @@ std::vector<std::string> SceneTable::strings(const std::string& key) {
   return out;
 }
 
+std::vector<std::string> SceneTable::strings(const std::string& key, const std::vector<std::string>& allowed,
+                                             const std::vector<std::string>& fallback, const char* shown) {
+  const std::string text = shown, want = "distinct, each " + one_of(allowed);
+  note(key, "array of strings", want, &text);
+  if (!has(key)) return read_.insert(key), fallback;
+  const toml::node* n = get(key);
+  const toml::array* a = n->as_array();
+  if (!a) wrong_type(key, *n, "an array of strings, " + want);
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < a->size(); ++k) {
+    const toml::node& e = *a->get(k);
+    const std::string at = key + "[" + std::to_string(k) + "]";
+    if (!e.is_string()) wrong_type(at, e, one_of(allowed));
+    const std::string v = *e.value<std::string>();
+    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end())
+      fail(at, "= " + quote(v) + " is not allowed: expected " + one_of(allowed));
+    if (std::find(out.begin(), out.end(), v) != out.end()) fail(at, "= " + quote(v) + " is given twice");
+    out.push_back(v);
+  }
+  return out;
+}
+
 std::vector<std::int64_t> SceneTable::integers(const std::string& key, std::int64_t lo, std::int64_t hi) {
   const std::string range = integer_range(lo, hi);
   note(key, "array of integers", "each " + integer_allowed(lo, hi), &kEmptyList);

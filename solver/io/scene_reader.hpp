@@ -87,6 +87,9 @@ class SceneTable {
   Vec3 vec3(const std::string& key, const char* unit, const Vec3& fallback, const char* shown = nullptr);
   std::vector<double> numbers(const std::string& key, const Range& r);  // optional list, empty if absent
   std::vector<std::string> strings(const std::string& key);  // optional list, empty if absent
+  /// Optional list of distinct entries, each one of `allowed`; `fallback` when absent (`shown` in the docs).
+  std::vector<std::string> strings(const std::string& key, const std::vector<std::string>& allowed,
+                                   const std::vector<std::string>& fallback, const char* shown);
   std::vector<std::int64_t> integers(const std::string& key, std::int64_t lo, std::int64_t hi);
 
   /// Sub-table; required or optional (nullopt when absent).

@@ -244,3 +244,28 @@ def test_monitors_write_energy_history_and_event_catalogue(bpm, tmp_path):
     assert run(bpm, write_scene(tmp_path / "p.toml", out2, steps=100)).returncode == 0
     with h5py.File(out2, "r") as f:
         assert "energy" not in f["history"] and "events" not in f
+
+
+def test_crack_columns_write_the_named_columns_only(bpm, tmp_path):
+    """output.crack_columns: the named /cracks datasets, equal to those of a run that writes them all; []
+    writes none while /history/cracks still counts the cracks. An unknown or repeated name is refused."""
+    files = {}
+    for name, columns in (("all", None), ("some", '["time", "position"]'), ("none", "[]")):
+        files[name] = tmp_path / f"{name}.h5"
+        scene = write_scene(tmp_path / f"{name}.toml", files[name], steps=6000, platen_speed=0.5,
+                            output="" if columns is None else f"crack_columns = {columns}")
+        r = run(bpm, scene)
+        assert r.returncode == 0, r.stderr
+    with h5py.File(files["all"], "r") as a, h5py.File(files["some"], "r") as s, h5py.File(files["none"], "r") as n:
+        cracks = len(a["cracks/time"])
+        assert cracks > 10 and len(a["cracks"]) == 14
+        assert set(s["cracks"]) == {"time", "position"}
+        for k in ("time", "position"):
+            np.testing.assert_array_equal(s["cracks"][k][:], a["cracks"][k][:])
+        assert len(n.get("cracks", {})) == 0
+        assert n["history/cracks"][-1] == s["history/cracks"][-1] == a["history/cracks"][-1] == cracks
+    for columns, said in (('["time", "colour"]', '"colour" is not allowed'), ('["time", "time"]', '"time" is given twice')):
+        out = tmp_path / "bad.h5"
+        r = run(bpm, write_scene(tmp_path / "bad.toml", out, steps=10, output=f"crack_columns = {columns}"))
+        assert r.returncode != 0 and "output.crack_columns[1]" in r.stderr and said in r.stderr, r.stderr
+        assert not out.exists()
