@@ -1,6 +1,6 @@
 # Chapter 7 (included by the top Makefile): section 7.1, P and S waves along the axis of the sample and the
 # radiation of a single-particle dislocation, each with free faces and with a quiet boundary, and the
-# reference runs (the source's ball held still) subtracted from them; seismograms of a triaxial test; tables and figures in figures/ch7/$(SIZE). Runs live in
+# reference runs (the source's ball held still) subtracted from them; seismograms of chapter 5's triaxial test and chapter 6's H1; tables and figures in figures/ch7/$(SIZE). Runs live in
 # runs/ch7/$(SIZE); each is done when its .done stamp holds its scene data's digest (run_scene). The run
 # list is experiments/ch7/scenes.py's (wave_names, sweep_names).
 CH7_RUNDIR := runs/ch7/$(SIZE)
@@ -24,8 +24,11 @@ endif
 CH7_TRIAXIAL := triaxial triaxial_slowed
 CH7_RUNS += $(CH7_TRIAXIAL)
 $(foreach r,$(CH7_TRIAXIAL),$(CH7_RUNDIR)/$(r).toml): runs/ch5/$(SIZE)/s52_S7.done
+# Chapter 6's H1 with the same array (scenes.py's H1_RUN).
+CH7_RUNS += triaxial_h1
+$(CH7_RUNDIR)/triaxial_h1.toml: runs/ch6/$(SIZE)/triaxial_H1.done
 
-CH7_CODE := experiments/ch7/scenes.py experiments/ch5/scenes.py experiments/ch4/scenes.py experiments/common/scene.py
+CH7_CODE := experiments/ch7/scenes.py experiments/ch6/scenes.py experiments/ch5/scenes.py experiments/ch4/scenes.py experiments/common/scene.py
 $(CH7_RUNDIR)/%.toml: $(CH7_CODE) | deps
 	@mkdir -p $(CH7_RUNDIR)
 	@$(PY) -m experiments.ch7.scenes $(SIZE) $(CH7_RUNDIR) $*

@@ -418,7 +418,6 @@ def readme(size, rundir, figdir, m, vp, vs, rows, refl, rad_summary, exported, t
     lines += triaxial_lines
     lines += ["## Other", "", ledger_line(rundir),
               f"- `p_quiet` as seismological files (obspy reads them): {', '.join(exported)} in `{rundir}/obspy`.",
-              "- Not yet in this chapter (issue 15): H1 of chapter 6 with a receiver array.",
               "", "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
     (figdir / "README.md").write_text("\n".join(lines) + "\n")
 
@@ -446,6 +445,7 @@ def main(size, rundir, figdir):
                [f"{len(written['mseed'])} MiniSEED files"]
     geo = ch5.geometry(size)
     tri = triaxial.report(rundir, figdir, scenes.triaxial_medium(size), geo["radius"], geo["height"])
+    tri += triaxial.report_h1(rundir, figdir)
     readme(size, rundir, figdir, m, vp, vs, rows, refl, summary, exported, tri, sweep_lines(sweep, size))
 
 

@@ -34,10 +34,12 @@ wavelength at eqs 2.33-2.34's speed is X mean ball diameters (SIZES' sweep, SWEE
 Seismograms of a triaxial test (thesis Figs 7.1-7.3, 7.8): chapter 5's test TRIAXIAL_TEST (S7 at 20 MPa to
 1 % axial strain, energy ledger and acoustic emission) with a 3 x 3 x 3 array of receivers inside the sample,
 at a fixed time step (the smallest automatic step of chapter 5's run of it), once as chapter 5 loads it and
-once with platens that slow down on abrupt failure (SLOW, thesis 7.2), so that events can be told apart.
+once with platens that slow down on abrupt failure (SLOW, thesis 7.2), so that events can be told apart; and
+chapter 6's H1 (H1_RUN, to failure) with the same array and only its cracks' times.
 """
 import json
 import math
+import os
 import pathlib
 
 import h5py
@@ -45,6 +47,7 @@ from bpm_analysis import lab, runs
 
 from experiments.ch4 import scenes as ch4
 from experiments.ch5 import scenes as ch5
+from experiments.ch6 import scenes as ch6
 from experiments.common import calibration, report, scene
 from experiments.common.scene import override, rounded
 
@@ -109,12 +112,38 @@ def triaxial(name, size, slowed):
     r, h = ch5.geometry(size)["radius"], ch5.geometry(size)["height"]
     data = override(data, {"balls": {"file": f"../../ch5/{size}/{sample}"}, "timestep": {"mode": "fixed", "value": rounded(dt, ".6g")},
                            "output": {"file": f"{name}.h5", "end_snapshots": False, **SIZES[size]["triaxial_records"]}})
-    data["receivers"] = [{"name": "array", "grid": {"lo": [-0.5 * r, -0.5 * r, -0.3 * h], "hi": [0.5 * r, 0.5 * r, 0.3 * h],
-                                                    "count": [3, 3, 3]}}]
+    data["receivers"] = receiver_array(r, h)
     if slowed:
         for w in data["walls"]:
             if w["name"] in ("top", "bottom"):
                 w["slow"] = {"cracks": SLOW_CRACKS[size], **SLOW}
+    return data
+
+
+# Chapter 6's H1 (section 6.3: 72,551 balls at full, 20 MPa, to failure) with the same array, the thesis' "sample
+# of the size of H1" (7.2). Its seismograms need only when the bonds broke: the cracks' times, no monitors (its
+# energy ledger and events are chapter 6's run), so that it fits runs/README.md's size budget.
+H1_RUN = "triaxial_h1"
+
+
+def receiver_array(r, h):
+    """The 3 x 3 x 3 array of receivers (thesis Fig 7.8) in a cylinder of radius r and height h."""
+    return [{"name": "array", "grid": {"lo": [-0.5 * r, -0.5 * r, -0.3 * h], "hi": [0.5 * r, 0.5 * r, 0.3 * h],
+                                       "count": [3, 3, 3]}}]
+
+
+def triaxial_h1(size):
+    """Chapter 6's triaxial_H1 with the receiver array, at the fixed step (its run's shortest)."""
+    ch6dir = RUNS / "ch6" / size
+    with h5py.File(ch6dir / "triaxial_H1.h5", "r") as f:
+        dt = float(f["history/dt"][()].min())
+    data = ch6.triaxial_63("H1", size, ch6.calibrated(size))
+    g = ch6.TRIAXIAL_63[size]
+    data = override(data, {"balls": {"file": os.path.normpath(f"../../ch6/{size}/{data['balls']['file']}")},
+                           "timestep": {"mode": "fixed", "value": rounded(dt, ".6g")}, "monitors": None,
+                           "output": {"file": f"{H1_RUN}.h5", "end_snapshots": False, "crack_columns": ["time"],
+                                      **SIZES[size]["triaxial_records"]}})
+    data["receivers"] = receiver_array(g["radius"], g["height"])
     return data
 
 
@@ -234,15 +263,19 @@ def scenes(size, rundir):
         out["genesis_hrs1"] = override(genesis, {"balls": {"packing": {"stress_servo": "every_check"}},
                                                  "output": {"end_snapshots": False}})
         uniaxial = ch4.uniaxial_on(g["sample"], g["radius"], g["height"], "uniaxial_hrs1", {**params, "rmin": rmin, "rmax": rmax})
-        # Its curve is what is read (E and nu below the peak): no snapshots, and it ends at 90 % of its peak
-        # (chapter 4's tests at 80 %), which keeps fewer post-peak cracks.
+        # Its curve is what is read (E and nu below the peak): no snapshots, the cracks' times and modes only, and
+        # it ends at 90 % of its peak (chapter 4's tests at 80 %), which keeps fewer post-peak cracks.
         uniaxial["stop"][0]["fraction"] = 0.9
-        out["uniaxial_hrs1"] = override(uniaxial, {"output": {"end_snapshots": False}})
+        out["uniaxial_hrs1"] = override(uniaxial, {"output": {"end_snapshots": False, "crack_columns": ["time", "mode"]}})
     try:
         for name, slowed in TRIAXIAL_RUNS.items():
             out[name] = triaxial(name, size, slowed)
     except OSError:
         pass  # chapter 5's run of the test has not run yet: these scenes follow it
+    try:
+        out[H1_RUN] = triaxial_h1(size)
+    except OSError:
+        pass  # nor chapter 6's H1
     try:
         m = medium(size, rundir)
     except (OSError, KeyError):

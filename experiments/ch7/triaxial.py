@@ -22,7 +22,7 @@ import scipy.signal
 from bpm_analysis import moment_tensor, plots, runs, seismo
 from bpm_analysis.tables import write_table
 
-from experiments.ch7.scenes import TRIAXIAL_RUNS, TRIAXIAL_TEST
+from experiments.ch7.scenes import H1_RUN, TRIAXIAL_RUNS, TRIAXIAL_TEST
 
 ISOLATION = 10e-6   # [s]: about four S-wave crossings of chapter 5's small sample
 PRE = 0.5e-6        # [s] of the window before the event's start
@@ -32,15 +32,16 @@ CENTRE = 13         # array_013, the middle of the 3 x 3 x 3 array
 
 
 class Triaxial:
-    """One triaxial run with its receivers, cracks, events and platen speed."""
+    """One triaxial run with its receivers, cracks, events (None in a run without them) and platen speed."""
 
     def __init__(self, path):
         self.path = path
         self.rec = seismo.read_receivers(path)
         with h5py.File(path, "r") as f:
             self.cracks = f["cracks/time"][()]
-            ev = f["events"]
-            self.events = {k: ev[k][()] for k in ("t_start", "t_end", "location", "M0", "Mw", "cracks", "tensor")}
+            ev = f.get("events")
+            self.events = {k: ev[k][()] for k in ("t_start", "t_end", "location", "M0", "Mw", "cracks", "tensor")} \
+                if ev is not None else None
             h = f["history"]
             self.t_hist, self.stress = h["time"][()], h["walls/top/stress"][()]
             self.speed = h["walls/top/speed_factor"][()] if "speed_factor" in h["walls/top"] else None
@@ -76,7 +77,7 @@ def table_triaxial(tri, figdir):
     return rows
 
 
-def fig_seismograms(t, figdir):
+def fig_seismograms(t, figdir, name="fig_7_1_7_2_triaxial_seismogram", test="the 20 MPa triaxial test"):
     """Thesis Figs 7.1 and 7.2: the middle receiver's three components and the cracks over the test."""
     r = t.rec.receivers[CENTRE]
     time = 1e3 * t.rec.time
@@ -85,7 +86,7 @@ def fig_seismograms(t, figdir):
         axs[0].plot(time, r.velocity[:, c] + 0.0, lw=0.5, label=f"$v_{label}$")
     axs[0].set_ylabel("velocity [m/s]")
     axs[0].legend(fontsize=8, ncol=3)
-    axs[0].set_title(f"Receiver {r.name} (the array's middle) through the 20 MPa triaxial test")
+    axs[0].set_title(f"Receiver {r.name} (the array's middle) through {test}")
     axs[1].plot(time, np.linalg.norm(r.velocity, axis=1), color="0.3", lw=0.5)
     axs[1].set_ylabel("|v| [m/s]")
     tw = axs[1].twinx()
@@ -94,7 +95,7 @@ def fig_seismograms(t, figdir):
     axs[1].set_xlabel("time [ms]")
     axs[1].set_title("Seismogram with the cumulative cracks")
     fig.tight_layout()
-    fig.savefig(figdir / "fig_7_1_7_2_triaxial_seismogram.png", dpi=150)
+    fig.savefig(figdir / f"{name}.png", dpi=150)
     plt.close(fig)
 
 
@@ -105,7 +106,7 @@ def busiest(t, width):
     return float(c[int(np.argmax(counts))]), int(counts.max())
 
 
-def fig_burst(t, figdir):
+def fig_burst(t, figdir, name="fig_7_3_burst"):
     """Thesis Fig 7.3: the largest burst of cracks and the seismogram just after it, with a spectrogram."""
     t0, n = busiest(t, 2e-6)
     lo, hi = t0 - 5e-6, t0 + 20e-6
@@ -133,7 +134,7 @@ def fig_burst(t, figdir):
     axs[2].set_title("Spectrogram of $v_z$ (dB)")
     axs[2].set_xlim(1e6 * lo, 1e6 * hi)
     fig.tight_layout()
-    fig.savefig(figdir / "fig_7_3_burst.png", dpi=150)
+    fig.savefig(figdir / f"{name}.png", dpi=150)
     plt.close(fig)
 
 
@@ -287,6 +288,22 @@ def inversions(t, density, vp, vs, figdir):
                 [f"Kagan angle median {np.median(kag):.0f} deg; {int(np.sum(kag < 30))} of {kag.size} under 30 deg "
                  "(a random pair of double couples averages about 90)."] if kag.size else [])
     return rows
+
+
+def report_h1(rundir, figdir):
+    """Chapter 6's H1 with the array: its seismogram and largest burst; the README's lines."""
+    t = Triaxial(rundir / f"{H1_RUN}.h5")
+    fig_seismograms(t, figdir, "fig_7_h1_seismogram", "chapter 6's H1 (20 MPa)")
+    fig_burst(t, figdir, "fig_7_h1_burst")
+    t0, n = busiest(t, 2e-6)
+    info = runs.run_info(t.path)
+    balls = runs.ball_count(t.path.parent / info.scene["balls"]["file"])
+    return ["## Seismograms of H1 (fig_7_h1_seismogram, fig_7_h1_burst)", "",
+            f"- Chapter 6's H1 ({balls} balls, 20 MPa, to 80 % of its peak after it) with the same 27 receivers: "
+            f"{t.cracks.size} cracks, {t.steps} steps in {t.wall:.0f} s, peak memory {info.peak_memory_mib:.0f} MiB; its "
+            f"largest burst {n} cracks within 2 us from {1e3 * t0:.3f} ms. The run keeps the cracks' times only; its "
+            "events and energy ledger are chapter 6's run. The thesis (7.3) found H1's records too noisy to tie a signal "
+            "to its event and drew none of them.", ""]
 
 
 def report(rundir, figdir, medium, radius, height):

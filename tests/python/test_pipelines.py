@@ -365,7 +365,7 @@ def test_chapter_7_makefile_runs_the_scenes_it_builds(size):
     from experiments.ch7 import scenes as ch7
     out = make_list("CH7_RUNS", size)
     names = (["genesis_hrs1", "uniaxial_hrs1"] if size == "full" else []) + ch7.wave_names() + ch7.sweep_names(size) \
-        + list(ch7.TRIAXIAL_RUNS)
+        + list(ch7.TRIAXIAL_RUNS) + [ch7.H1_RUN]
     assert sorted(out) == sorted(names) and len(out) == len(set(out))
 
 
