@@ -16,7 +16,7 @@ on a cylinder; the thesis gives no dimensions):
 
 Each wave run starts from rest on the unloaded sample, bonded where the balls touch, and records the receivers
 its figures read: the P and S runs the axis line and their source ball, the radiation runs the ring and theirs
-(one set for all would add a third to a half to each run's records). Each has a reference run, the same scene with the source's amplitude 0 (its ball held still for
+(recording every receiver in every run would add 69 to 144 % to each run's records). Each has a reference run, the same scene with the source's amplitude 0 (its ball held still for
 the pulse's duration), to be subtracted from it: the unloaded sample moves as its locked-in genesis stress
 relaxes (thesis Fig 7.5's "existing kinetic energies"), and the difference is the source's wave alone.
   axis_NNN  six receivers on the axis, at AXIS_DISTANCES from the P and S source (thesis Fig 7.4);
@@ -102,11 +102,16 @@ SLOW_CRACKS = {"small": 1, "full": 8}
 TRIAXIAL_RUNS = {"triaxial": False, "triaxial_slowed": True}
 
 
+def shortest_step(run):
+    """The shortest time step [s] a run took: the fixed step at which a rerun of it records its receivers."""
+    with h5py.File(run, "r") as f:
+        return float(f["history/dt"][()].min())
+
+
 def triaxial(name, size, slowed):
     """Chapter 5's TRIAXIAL_TEST with a receiver array, at the fixed step; its platens slowed if `slowed`."""
     ch5dir = RUNS / "ch5" / size
-    with h5py.File(ch5dir / f"{TRIAXIAL_TEST}.h5", "r") as f:
-        dt = float(f["history/dt"][()].min())
+    dt = shortest_step(ch5dir / f"{TRIAXIAL_TEST}.h5")
     data = ch5.scenes(size, ch5dir)[TRIAXIAL_TEST]
     sample = data["balls"]["file"]
     r, h = ch5.geometry(size)["radius"], ch5.geometry(size)["height"]
@@ -134,9 +139,7 @@ def receiver_array(r, h):
 
 def triaxial_h1(size):
     """Chapter 6's triaxial_H1 with the receiver array, at the fixed step (its run's shortest)."""
-    ch6dir = RUNS / "ch6" / size
-    with h5py.File(ch6dir / "triaxial_H1.h5", "r") as f:
-        dt = float(f["history/dt"][()].min())
+    dt = shortest_step(RUNS / "ch6" / size / "triaxial_H1.h5")
     data = ch6.triaxial_63("H1", size, ch6.calibrated(size))
     g = ch6.TRIAXIAL_63[size]
     data = override(data, {"balls": {"file": os.path.normpath(f"../../ch6/{size}/{data['balls']['file']}")},

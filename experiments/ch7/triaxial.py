@@ -49,6 +49,7 @@ class Triaxial:
         info = runs.run_info(path)
         self.wall = info.wall_seconds
         self.slow = next((w["slow"] for w in info.scene["walls"] if "slow" in w), None)  # the platens' slowing rule
+        self.monitor_vs = info.scene.get("monitors", {}).get("acoustic_emission", {}).get("shear_wave_speed", np.nan)
 
     def isolated(self):
         t = np.sort(self.events["t_start"])
@@ -334,7 +335,8 @@ def report(rundir, figdir, medium, radius, height):
              f"- The medium of its spectra and tensors is chapter 5's sample: bulk density {density:.0f} kg/m^3 "
              f"(porosity {medium['porosity']:.4f}, `{pathlib.Path(medium['genesis']).name}`), E "
              f"{medium['E'] / 1e9:.2f} GPa and nu {medium['nu']:.3f} of chapter 5's section 5.2 calibration, V_P "
-             f"{vp:.0f} m/s, V_S {vs:.0f} m/s (eqs 2.33-2.34).",
+             f"{vp:.0f} m/s, V_S {vs:.0f} m/s (eqs 2.33-2.34). Chapter 5's acoustic-emission monitor, which sets the "
+             f"events' durations, took V_S {tri['triaxial'].monitor_vs:.1f} m/s from its default-seed sample.",
              f"- With slowing platens: {b[4]} cracks, {b[5]} events, {b[6]} isolated (median gap {b[7]:.3g} us against "
              f"{a[7]:.3g}); {b[1]} steps in {b[3]:.0f} s, {b[1] / a[1]:.2f} times the steps ({b[3] / a[3]:.2f} times the "
              "wall time, which also depends on what else the machine ran). Slowing the platens "

@@ -436,7 +436,7 @@ std::vector<Index> treat_floaters(Simulation& sim, const PackingSpec& spec, std:
                                   PackingReport& rep, const char* what, int first = 0,
                                   const std::function<void(int, const std::vector<Index>&)>& after_round = {}) {
   const std::vector<Index> grown = locked ? fl : std::vector<Index>{};
-  const bool progress = spec.progress_seconds > 0.0;
+  const bool progress = spec.progress();
   for (int round = first; round < spec.max_iterations; ++round) {
     const std::int64_t trimmed = locked ? trim_overloaded(sim, grown, spec.floater_contacts, spec.sigma0) : 0;
     if (fl.empty() && trimmed == 0) break;
@@ -465,7 +465,7 @@ void reduce_porosity(Simulation& sim, const PackingSpec& packing, PackingReport&
     throw InputError("genesis: porosity reduction needs isotropic_stress > 0 and r_insert_min <= r_insert_max");
   PackingSpec spec = packing;  // steps 2 and 3 as in the packing, with step 4's own number of rounds
   if (packing.reduction.max_iterations > 0) spec.max_iterations = packing.reduction.max_iterations;
-  const bool progress = spec.progress_seconds > 0.0;
+  const bool progress = spec.progress();
   Balls& b = sim.balls;
   const double V = spec.region.volume();
   GenesisConditions genesis(sim);
@@ -517,7 +517,7 @@ void reduce_porosity(Simulation& sim, const PackingSpec& packing, PackingReport&
 }
 
 PackingReport pack_balls(Simulation& sim, const PackingSpec& spec, const GenesisCheckpoint& ck) {
-  const bool progress = spec.progress_seconds > 0.0;
+  const bool progress = spec.progress();
   GenesisStage st;
   PackingReport& rep = st.rep;
   Balls& b = sim.balls;

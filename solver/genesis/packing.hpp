@@ -64,6 +64,7 @@ struct PackingSpec {
   std::int64_t cycle_steps = 500;  ///< cycles after each radius change
   PorosityReduction reduction;     ///< step 4 (off by default)
   double progress_seconds = 0.0;   ///< progress lines on stderr as stages end and this often within them (0: none)
+  bool progress() const { return progress_seconds > 0.0; }
 };
 
 /// The insertion attempts of genesis step 4 that placed no ball, by the first reason met (insert_balls).

@@ -290,6 +290,16 @@ constexpr bool fits(const Table& table) {
 }
 static_assert(fits(kCrackColumns) && fits(kEventColumns), "a catalogue column wider than kMaxColumns");
 
+}  // namespace
+
+std::vector<std::string> crack_column_names() {
+  std::vector<std::string> out;
+  for (const CrackColumn& c : kCrackColumns) out.emplace_back(c.name);
+  return out;
+}
+
+namespace {
+
 /// The column's name in the catalogue of slips (`slips`) or of cracks.
 const char* event_column_name(const EventColumn& c, bool slips) { return slips ? c.slip_name : c.crack_name; }
 

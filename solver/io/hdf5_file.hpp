@@ -86,6 +86,9 @@ struct ExistingOutput {
 };
 ExistingOutput probe_output(const std::string& path);
 
+/// The datasets of /cracks the solver can write, in their order (output.crack_columns names some of them).
+std::vector<std::string> crack_column_names();
+
 /// Write a sample file: balls (position, radius, group) and bonds, with provenance.
 void write_sample(const std::string& path, const Scene& scene, const Simulation& sim);
 /// Read ball positions and radii from a sample or output file (/balls/position, /balls/radius), checking

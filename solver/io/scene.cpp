@@ -8,11 +8,9 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
-#include <string_view>
 
 #include "core/text.hpp"
 #include "io/hdf5_file.hpp"
-#include "io/output_layout.hpp"
 #include "io/scene_reader.hpp"
 #include "io/scene_waves.hpp"
 
@@ -329,9 +327,7 @@ void read_output(SceneTable& root, Scene& s) {
   out.history_groups = o.strings("history_groups");
   out.receiver_interval = o.integer("receiver_interval", 1, INT64_MAX, 1);
   out.receiver_float32 = o.string("receiver_dtype", {"float64", "float32"}, "float64") == "float32";
-  std::vector<std::string> columns;  // the crack catalogue's, as output_layout documents them
-  for (const DatasetDoc& d : dataset_docs())
-    if (std::string_view(d.path).rfind("/cracks/", 0) == 0) columns.emplace_back(d.path + 8);
+  const std::vector<std::string> columns = crack_column_names();
   out.crack_columns = o.strings("crack_columns", columns, columns, "all");
   for (const auto& g : out.history_groups) {
     bool known = false;

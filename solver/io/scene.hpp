@@ -90,7 +90,7 @@ struct OutputSpec {
   std::vector<std::string> history_groups;  ///< groups whose mean position and radial distance go to the history
   std::int64_t receiver_interval = 1;       ///< steps between receiver samples
   bool receiver_float32 = false;            ///< store receiver velocity and displacement as float32
-  std::vector<std::string> crack_columns;   ///< the /cracks datasets written, in the solver's order (all by default)
+  std::vector<std::string> crack_columns;   ///< the /cracks datasets written (the reader's default: all; empty: none)
 };
 
 struct Scene {

@@ -318,11 +318,15 @@ std::vector<double> SceneTable::numbers(const std::string& key, const Range& r) 
 
 std::vector<std::string> SceneTable::strings(const std::string& key) {
   note(key, "array of strings", "", &kEmptyList);
+  return strings_value(key, "an array of strings");
+}
+
+std::vector<std::string> SceneTable::strings_value(const std::string& key, const std::string& want) {
   const toml::node* n = get(key);
   std::vector<std::string> out;
   if (!n) return out;
   const toml::array* a = n->as_array();
-  if (!a) wrong_type(key, *n, "an array of strings");
+  if (!a) wrong_type(key, *n, want);
   for (std::size_t k = 0; k < a->size(); ++k) {
     const toml::node& e = *a->get(k);
     if (!e.is_string()) wrong_type(key + "[" + std::to_string(k) + "]", e, "a string");
@@ -332,23 +336,17 @@ std::vector<std::string> SceneTable::strings(const std::string& key) {
 }
 
 std::vector<std::string> SceneTable::strings(const std::string& key, const std::vector<std::string>& allowed,
-                                             const std::vector<std::string>& fallback, const char* shown) {
-  const std::string text = shown, want = "distinct, each " + one_of(allowed);
-  note(key, "array of strings", want, &text);
+                                             const std::vector<std::string>& fallback, const std::string& shown) {
+  const std::string want = "distinct, each " + one_of(allowed);
+  note(key, "array of strings", want, &shown);
   if (!has(key)) return read_.insert(key), fallback;
-  const toml::node* n = get(key);
-  const toml::array* a = n->as_array();
-  if (!a) wrong_type(key, *n, "an array of strings, " + want);
-  std::vector<std::string> out;
-  for (std::size_t k = 0; k < a->size(); ++k) {
-    const toml::node& e = *a->get(k);
+  const std::vector<std::string> out = strings_value(key, "an array of strings, " + want);
+  for (std::size_t k = 0; k < out.size(); ++k) {
     const std::string at = key + "[" + std::to_string(k) + "]";
-    if (!e.is_string()) wrong_type(at, e, one_of(allowed));
-    const std::string v = *e.value<std::string>();
-    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end())
-      fail(at, "= " + quote(v) + " is not allowed: expected " + one_of(allowed));
-    if (std::find(out.begin(), out.end(), v) != out.end()) fail(at, "= " + quote(v) + " is given twice");
-    out.push_back(v);
+    if (std::find(allowed.begin(), allowed.end(), out[k]) == allowed.end())
+      fail(at, "= " + quote(out[k]) + " is not allowed: expected " + one_of(allowed));
+    if (std::find(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(k), out[k]) != out.begin() + static_cast<std::ptrdiff_t>(k))
+      fail(at, "= " + quote(out[k]) + " is given twice");
   }
   return out;
 }

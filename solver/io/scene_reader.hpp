@@ -89,7 +89,7 @@ class SceneTable {
   std::vector<std::string> strings(const std::string& key);  // optional list, empty if absent
   /// Optional list of distinct entries, each one of `allowed`; `fallback` when absent (`shown` in the docs).
   std::vector<std::string> strings(const std::string& key, const std::vector<std::string>& allowed,
-                                   const std::vector<std::string>& fallback, const char* shown);
+                                   const std::vector<std::string>& fallback, const std::string& shown);
   std::vector<std::int64_t> integers(const std::string& key, std::int64_t lo, std::int64_t hi);
 
   /// Sub-table; required or optional (nullopt when absent).
@@ -115,6 +115,7 @@ class SceneTable {
   double number_value(const std::string& key, const Range& r);
   std::int64_t integer_value(const std::string& key, std::int64_t lo, std::int64_t hi);
   std::string string_value(const std::string& key, const std::vector<std::string>& allowed);
+  std::vector<std::string> strings_value(const std::string& key, const std::string& want);  // empty if absent
   Vec3 vec3_value(const std::string& key, const char* unit);
   SceneTable table_value(const std::string& key);
   std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }

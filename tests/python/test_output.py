@@ -250,7 +250,7 @@ def test_crack_columns_write_the_named_columns_only(bpm, tmp_path):
     """output.crack_columns: the named /cracks datasets, equal to those of a run that writes them all; []
     writes none while /history/cracks still counts the cracks. An unknown or repeated name is refused."""
     files = {}
-    for name, columns in (("all", None), ("some", '["time", "position"]'), ("none", "[]")):
+    for name, columns in (("all", None), ("some", '["position", "time"]'), ("none", "[]")):
         files[name] = tmp_path / f"{name}.h5"
         scene = write_scene(tmp_path / f"{name}.toml", files[name], steps=6000, platen_speed=0.5,
                             output="" if columns is None else f"crack_columns = {columns}")

@@ -369,6 +369,16 @@ def test_chapter_7_makefile_runs_the_scenes_it_builds(size):
     assert sorted(out) == sorted(names) and len(out) == len(set(out))
 
 
+def test_chapter_7_wave_runs_record_the_receivers_their_figures_read():
+    # the P and S runs (and sweeps) the axis line and their source ball, the radiation runs the ring and theirs
+    from experiments.ch7 import scenes as ch7
+    m = {"density": 2100.0, "E": 38e9, "nu": 0.26, "dt": 1e-8}
+    for kind, ratio, names in (("p", None, {"axis", "source_axis"}), ("s", 6, {"axis", "source_axis"}),
+                               ("radiation", None, {"ring", "source_centre"})):
+        data = ch7.wave("run", "small", kind, "free", m, ch7.TABLE_4_3, ratio=ratio)
+        assert {r["name"] for r in data["receivers"]} == names, kind
+
+
 def test_size_comparison_reads_each_number_with_its_thesis_value(tmp_path):
     """sizes.py on the committed SIZE=small tables, given as both sizes: every row found, the thesis
     value taken from the column after the number (after its standard error in the E-Mw fit), no change."""
