@@ -264,6 +264,14 @@ def test_crack_columns_write_the_named_columns_only(bpm, tmp_path):
             np.testing.assert_array_equal(s["cracks"][k][:], a["cracks"][k][:])
         assert len(n.get("cracks", {})) == 0
         assert n["history/cracks"][-1] == s["history/cracks"][-1] == a["history/cracks"][-1] == cracks
+    # ParaView files: the cracks where their positions are kept (without their modes), none where they are not
+    import meshio
+    from bpm_analysis import paraview
+    assert "cracks.vtu" in [p.name for p in paraview.convert(files["some"])]
+    with h5py.File(files["some"], "r") as s:
+        vtu = meshio.read(tmp_path / "some_paraview" / "cracks.vtu")
+        assert np.array_equal(vtu.points, s["cracks/position"][:]) and "mode" not in vtu.point_data
+    assert "cracks.vtu" not in [p.name for p in paraview.convert(files["none"])]
     for columns, said in (('["time", "colour"]', '"colour" is not allowed'), ('["time", "time"]', '"time" is given twice')):
         out = tmp_path / "bad.h5"
         r = run(bpm, write_scene(tmp_path / "bad.toml", out, steps=10, output=f"crack_columns = {columns}"))

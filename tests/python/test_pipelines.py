@@ -440,3 +440,23 @@ def test_memory_line_gives_each_run_file_s_peak_memory_and_its_share_per_ball(tm
     (tmp_path / "d.log").write_text(run.COPIED + " a.toml\n")
     line = report.memory_line("Peak memory", {"d": tmp_path / "d.h5"}, 100_000)
     assert line == "Peak memory, 100,000 balls: d 250 MiB (2.56 KiB per ball, copied: the run it copies)."
+
+
+def test_chapter_7_reads_a_triaxial_run_without_events(bpm, sample, tmp_path):
+    """The H1 run's reading (triaxial.report_h1) on a crushed block recorded as triaxial_h1 is: a 3 x 3 x 3 array,
+    the cracks' times only, no monitor and so no events."""
+    from bpm_run import write_scene
+    from experiments.ch7 import scenes as ch7
+    from experiments.ch7 import triaxial
+    extra = ('crack_columns = ["time"]\nreceiver_interval = 4\n[timestep]\nmode = "fixed"\nvalue = 5e-9\n'
+             '[[receivers]]\nname = "array"\n'
+             'grid = { lo = [0.5e-3, 0.5e-3, 0.5e-3], hi = [1.5e-3, 1.5e-3, 1.5e-3], count = [3, 3, 3] }\n')
+    scene = write_scene(tmp_path / f"{ch7.H1_RUN}.toml", f"{ch7.H1_RUN}.h5", steps=6000, platen_speed=0.5,
+                        balls=f'source = "file"\nfile = "{sample}"', output=extra)
+    r = subprocess.run([str(bpm), "run", scene.name], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    t = triaxial.Triaxial(tmp_path / f"{ch7.H1_RUN}.h5")
+    assert t.events is None and t.cracks.size > 10 and len(t.rec.receivers) == 27
+    lines = triaxial.report_h1(tmp_path, tmp_path)
+    assert f"{t.cracks.size} cracks, 6000 steps" in "\n".join(lines)
+    assert (tmp_path / "fig_7_h1_seismogram.png").stat().st_size > 0 and (tmp_path / "fig_7_h1_burst.png").exists()
