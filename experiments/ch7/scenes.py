@@ -260,8 +260,8 @@ def scenes(size, rundir):
         g = SIZES[size]
         rmin, rmax = radii(size)
         # The genesis keeps its sample file and histories, no snapshots (runs/README.md, "Size budget").
-        # Its stress servo corrects at every check: corrected only outside the 1 % band, the 80,000 balls
-        # creep out of it again and each floater round spent 18 to 25 minutes in the servo (40 rounds).
+        # Its stress servo corrects at every check: corrected only outside the 1 % band, the 80,000 balls crept
+        # out of it again and its first five floater rounds took 115 minutes (docs/benchmarks.md).
         genesis = ch4.genesis("genesis_hrs1", g["radius"], g["height"], rmin, rmax, ch4.SEED, g["sample"])
         out["genesis_hrs1"] = override(genesis, {"balls": {"packing": {"stress_servo": "every_check"}},
                                                  "output": {"end_snapshots": False}})

@@ -56,7 +56,7 @@ PackingReport build_simulation(const Scene& scene, Simulation& sim, const Genesi
   switch (scene.balls.kind) {
     case BallSource::Kind::Packing: {
       PackingSpec spec = scene.balls.packing;
-      spec.progress_seconds = scene.output.progress ? scene.output.progress_seconds : 0.0;
+      spec.progress_seconds = scene.output.progress_period();
       report = pack_balls(sim, spec, ck);
       break;
     }

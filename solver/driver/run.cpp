@@ -417,7 +417,7 @@ RunResult run_scene(const Scene& scene, const RunOptions& options) {
     if (scene.output.end_snapshots) out.snapshot(sim);
   }
   const bool tty = isatty(fileno(stderr));
-  Every flush_due(scene.output.flush_seconds), progress_due(scene.output.progress ? scene.output.progress_seconds : 0.0);
+  Every flush_due(scene.output.flush_seconds), progress_due(scene.output.progress_period());
   const std::int64_t step_at_start = sim.step;
   const double f_at_start = fraction_done(scene, sim, stops);
   const auto cycle_start = clock::now();

@@ -337,13 +337,10 @@ int install_isotropic_stress(Simulation& sim, const PackingSpec& spec, double& s
       std::fprintf(stderr, "genesis: stress servo, step %lld of at most %lld, mean stress %.4g Pa (%.4g Pa wanted), "
                    "unbalanced ratio %.2e, %d radius changes\n", static_cast<long long>(k), static_cast<long long>(budget),
                    sigma_m, spec.sigma0, sim.unbalanced_ratio(), changes);
-    if (std::abs(sigma_m - spec.sigma0) <= spec.stress_tolerance * spec.sigma0) {
-      calm += every;
-      if (calm >= spec.cycle_steps && sim.unbalanced_ratio() < 10 * spec.tolerance) return changes;
-    } else {
-      calm = 0;
-    }
-    if (calm == 0 || spec.servo_every_check) {
+    const bool inside = std::abs(sigma_m - spec.sigma0) <= spec.stress_tolerance * spec.sigma0;
+    calm = inside ? calm + every : 0;
+    if (calm >= spec.cycle_steps && sim.unbalanced_ratio() < 10 * spec.tolerance) return changes;
+    if (!inside || spec.servo_every_check) {
       double stiff = 0.0;
       for (const Pair& p : sim.pairs) {
         const double d = (b.x[p.b] - b.x[p.a]).norm();

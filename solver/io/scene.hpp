@@ -91,6 +91,8 @@ struct OutputSpec {
   std::int64_t receiver_interval = 1;       ///< steps between receiver samples
   bool receiver_float32 = false;            ///< store receiver velocity and displacement as float32
   std::vector<std::string> crack_columns;   ///< the /cracks datasets written (the reader's default: all; empty: none)
+  /// Seconds between progress lines, 0 without them (genesis and run loop alike).
+  double progress_period() const { return progress ? progress_seconds : 0.0; }
 };
 
 struct Scene {
