@@ -33,52 +33,62 @@ struct ParallelBond {
   double I() const { return 0.25 * M_PI * R * R * R * R; }
   double J() const { return 0.5 * M_PI * R * R * R * R; }
 
+  /// The disc's A, I and J (P&C eq 9), worked out once for the several uses of one step.
+  struct Section {
+    double A, I, J;
+  };
+  Section section() const { return {area(), I(), J()}; }
+
   /// Maximum tensile stress at the bond periphery (tension positive) [Pa].
-  double tensile_stress(double beta) const { return -Fn / area() + beta * Mb.norm() * R / I(); }
+  double tensile_stress(double beta, const Section& c) const { return -Fn / c.A + beta * Mb.norm() * R / c.I; }
   /// Maximum shear stress at the bond periphery [Pa].
-  double shear_stress(double beta) const { return Fs.norm() / area() + beta * std::abs(Mt) * R / J(); }
+  double shear_stress(double beta, const Section& c) const { return Fs.norm() / c.A + beta * std::abs(Mt) * R / c.J; }
 
   /// Strain energy held by the bond, four terms (physics.md section 12) [J].
-  double strain_energy() const {
-    return 0.5 * (Fn * Fn / (kn * area()) + Fs.squaredNorm() / (ks * area()) + Mt * Mt / (ks * J()) +
-                  Mb.squaredNorm() / (kn * I()));
+  double strain_energy() const { return strain_energy(section()); }
+  double strain_energy(const Section& c) const {
+    return 0.5 * (Fn * Fn / (kn * c.A) + Fs.squaredNorm() / (ks * c.A) + Mt * Mt / (ks * c.J) +
+                  Mb.squaredNorm() / (kn * c.I));
   }
 
   /// Incremental force-displacement update over one step (physics.md 4.2).
-  [[gnu::always_inline]] void update(const ContactKinematics& k, const Vec3& n_old) {
-    rotate_with_contact_plane(Fs, n_old, k.n, k.spin_n);
-    rotate_with_contact_plane(Mb, n_old, k.n, k.spin_n);
-    const double A = area();
+  [[gnu::always_inline]] void update(const ContactKinematics& k, const Section& c) {
+    rotate_with_contact_plane(Fs, k);
+    rotate_with_contact_plane(Mb, k);
     const double dth_t = k.dtheta.dot(k.n);
     const Vec3 dth_b = k.dtheta - dth_t * k.n;
-    Fn += kn * A * k.dn;
-    Fs -= ks * A * k.dUs;
-    Mt -= ks * J() * dth_t;
-    Mb -= kn * I() * dth_b;
+    Fn += kn * c.A * k.dn;
+    Fs -= ks * c.A * k.dUs;
+    Mt -= ks * c.J * dth_t;
+    Mb -= kn * c.I * dth_b;
   }
 
   /// Stiffness for the critical time step (physics.md 6).
-  StepStiffness step_stiffness() const { return {std::max(kn, ks) * area(), ks * area(), std::max(kn * I(), ks * J())}; }
+  StepStiffness step_stiffness() const { return step_stiffness(section()); }
+  StepStiffness step_stiffness(const Section& c) const {
+    return {std::max(kn, ks) * c.A, ks * c.A, std::max(kn * c.I, ks * c.J)};
+  }
 
   /// The bond's part of its pair's step with kinematics k: the update, then the failure check; an intact
   /// bond adds its force, moment, stiffness and (when `ledger`) strain energy, a broken one its crack.
-  [[gnu::always_inline]] void step(const ContactKinematics& k, const Vec3& n_old, double beta, bool ledger, PairStep& s) {
-    update(k, n_old);
-    const double sigma = tensile_stress(beta);
-    const double tau = shear_stress(beta);
+  [[gnu::always_inline]] void step(const ContactKinematics& k, double beta, bool ledger, PairStep& s) {
+    const Section c = section();
+    update(k, c);
+    const double sigma = tensile_stress(beta, c);
+    const double tau = shear_stress(beta, c);
     const bool tension = sigma >= sigma_c;
     if (tension || tau >= tau_c) {
       s.broke = true;
       s.crack = Crack{0, 0.0, k.xc, k.n, R, 0, 0, tension ? CrackMode::Tension : CrackMode::Shear,
-                      sigma, tau, Fn, Fs.norm(), Mt, Mb.norm(), strain_energy()};
+                      sigma, tau, Fn, Fs.norm(), Mt, Mb.norm(), strain_energy(c)};
       break_now();
       return;
     }
     s.F += Fn * k.n + Fs;
     s.M = Mt * k.n + Mb;
     s.intact = true;
-    if (ledger) s.bond_strain = strain_energy();
-    s.k += step_stiffness();
+    if (ledger) s.bond_strain = strain_energy(c);
+    s.k += step_stiffness(c);
   }
 
   /// Break the bond: delete its forces and stiffness (physics.md 4.3).

@@ -17,7 +17,8 @@ struct ContactKinematics {
   double dn;       ///< overlap increment -V.n dt [m]
   Vec3 dUs;        ///< shear displacement increment (V - V_n n) dt [m]
   Vec3 dtheta;     ///< relative rotation (w_B - w_A) dt [rad]
-  double spin_n;   ///< half-step spin of the pair about n: dt/2 (w_A + w_B).n [rad]
+  Vec3 tilt;       ///< rotation of the contact plane over the step, n_old x n [rad] (zero for a new contact)
+  Vec3 spin;       ///< half-step spin of the pair about n, dt/2 ((w_A + w_B).n) n [rad]
 };
 
 [[gnu::always_inline]] inline ContactKinematics contact_kinematics(const Vec3& xa, const Vec3& xb, double Ra, double Rb,
@@ -37,19 +38,21 @@ struct ContactKinematics {
   k.dUs = (V - Vn * nm) * dt;
   k.dUs -= k.dUs.dot(k.n) * k.n;
   k.dtheta = (wb - wa) * dt;
-  k.spin_n = 0.5 * dt * (wa + wb).dot(k.n);
+  k.tilt = n_old.cross(k.n);
+  k.spin = (0.5 * dt * (wa + wb).dot(k.n)) * k.n;
   return k;
 }
 
-/// Carry a vector lying in the contact plane with the plane from n_old to n and with the
-/// pair's spin about n, then re-project onto the plane and restore its magnitude
-/// (physics.md 2.4; removes the O(dtheta^2) drift of the two small rotations).
-[[gnu::always_inline]] inline void rotate_with_contact_plane(Vec3& v, const Vec3& n_old, const Vec3& n, double spin_n) {
+/// Carry a vector lying in the contact plane with the plane from n_old to n (k.tilt) and with the
+/// pair's spin about n (k.spin), then re-project onto the plane and restore its magnitude
+/// (physics.md 2.4; removes the O(dtheta^2) drift of the two small rotations). The contact's shear
+/// force and the bond's shear force and bending moment all turn with the one rotation of k.
+[[gnu::always_inline]] inline void rotate_with_contact_plane(Vec3& v, const ContactKinematics& k) {
   const double mag2 = v.squaredNorm();
   if (mag2 == 0.0) return;
-  v -= v.cross(n_old.cross(n));
-  v -= v.cross(spin_n * n);
-  v -= v.dot(n) * n;
+  v -= v.cross(k.tilt);
+  v -= v.cross(k.spin);
+  v -= v.dot(k.n) * k.n;
   const double new2 = v.squaredNorm();
   if (new2 > 0.0) v *= std::sqrt(mag2 / new2);
 }

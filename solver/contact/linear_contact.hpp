@@ -28,11 +28,11 @@ struct LinearContactResult {
 /// `is_new` starts the shear force at zero; otherwise Fs is carried with the contact plane first. The slip
 /// terms are computed only when `ledger` (zero otherwise).
 [[gnu::always_inline]] inline LinearContactResult linear_contact(double Kn, double Ks, double mu, const ContactKinematics& k,
-                                          const Vec3& n_old, bool is_new, bool ledger, Vec3& Fs) {
+                                          bool is_new, bool ledger, Vec3& Fs) {
   LinearContactResult r;
   r.Fn = Kn * k.Un;
   if (is_new) Fs.setZero();
-  else rotate_with_contact_plane(Fs, n_old, k.n, k.spin_n);
+  else rotate_with_contact_plane(Fs, k);
   const Vec3 F_old = Fs;
   const Vec3 trial = Fs - Ks * k.dUs;
   const double limit = mu * r.Fn;
@@ -69,8 +69,7 @@ inline StepStiffness linear_contact_stiffness(double Kn, double Ks) { return {st
 /// contact state (whether it touched at the last step, its shear force on B); the ledger's terms only
 /// when `ledger` (each costs divisions).
 [[gnu::always_inline]] inline void linear_contact_step(const Balls& balls, Index a, Index b, const ContactKinematics& k,
-                                                       const Vec3& n_old, bool ledger, std::uint8_t& touching,
-                                                       Vec3& Fs, PairStep& s) {
+                                                       bool ledger, std::uint8_t& touching, Vec3& Fs, PairStep& s) {
   if (k.Un < 0.0) {
     if (touching) linear_contact_open(balls, a, b, ledger, touching, Fs, s);
     return;
@@ -78,7 +77,7 @@ inline StepStiffness linear_contact_stiffness(double Kn, double Ks) { return {st
   const double Kn = series(balls.kn[a], balls.kn[b]);
   const double Ks = series(balls.ks[a], balls.ks[b]);
   const double mu = std::min(balls.mu[a], balls.mu[b]);
-  const LinearContactResult r = linear_contact(Kn, Ks, mu, k, n_old, !touching, ledger, Fs);
+  const LinearContactResult r = linear_contact(Kn, Ks, mu, k, !touching, ledger, Fs);
   s.F = r.Fn * k.n + Fs;
   if (ledger) {
     s.slip_work = r.slip_work, s.slip = r.slip, s.slip_vector = r.slip_vector;

@@ -46,8 +46,8 @@ struct PairLaws {
                                                  balls.w[a], balls.w[b], dt,
                                                  (p.touching || pb) ? p.n_prev : Vec3::Zero());
   s.acting = true, s.xc = k.xc, s.n = k.n, s.Un = k.Un;
-  linear_contact_step(balls, a, b, k, p.n_prev, ledger, p.touching, p.Fs, s);
-  if (pb) pb->step(k, p.n_prev, laws.moment_factor, ledger, s);
+  linear_contact_step(balls, a, b, k, ledger, p.touching, p.Fs, s);
+  if (pb) pb->step(k, laws.moment_factor, ledger, s);
   p.n_prev = k.n;
   return s;
 }

@@ -95,12 +95,12 @@ TEST_CASE("a ball bounces off a plane wall elastically", "[contact][wall]") {
 TEST_CASE("shear force grows with K_s and saturates at mu F_n; slip work is mu F_n x slip", "[contact]") {
   const double Kn = 1e7, Ks = 5e6, mu = 0.5;
   ContactKinematics k{};
-  k.n = Vec3::UnitZ(), k.Un = 1e-6, k.dn = 0.0, k.dUs = Vec3(1e-8, 0, 0), k.spin_n = 0.0;
+  k.n = Vec3::UnitZ(), k.Un = 1e-6, k.dn = 0.0, k.dUs = Vec3(1e-8, 0, 0);
   Vec3 Fs = Vec3::Zero();
   const double limit = mu * Kn * k.Un;  // 5 N
   double work = 0.0, u = 0.0;
   for (int step = 1; step <= 300; ++step) {
-    const LinearContactResult r = linear_contact(Kn, Ks, mu, k, k.n, step == 1, true, Fs);
+    const LinearContactResult r = linear_contact(Kn, Ks, mu, k, step == 1, true, Fs);
     u += 1e-8;
     work += r.slip_work;
     const double expected = std::min(Ks * u, limit);
@@ -137,8 +137,8 @@ TEST_CASE("rigid rotation of a touching pair rotates the forces and makes none",
     const double t = step * dt;
     const Vec3 xa = pos(t, -1), xb = pos(t, 1);
     const ContactKinematics k = contact_kinematics(xa, xb, R, R, w.cross(xa), w.cross(xb), w, w, dt, n_old);
-    Fn = linear_contact(Kn, Ks, 0.6, k, n_old, false, false, Fs).Fn;
-    pb.update(k, n_old);
+    Fn = linear_contact(Kn, Ks, 0.6, k, false, false, Fs).Fn;
+    pb.update(k, pb.section());
     n_old = k.n;
   }
   const Eigen::AngleAxisd rot(M_PI / 2, axis);
@@ -156,7 +156,7 @@ TEST_CASE("rigid rotation of a touching pair rotates the forces and makes none",
     const double t = step * dt;
     const Vec3 xa = pos(t, -1), xb = pos(t, 1);
     const ContactKinematics k = contact_kinematics(xa, xb, R, R, w.cross(xa), w.cross(xb), w, w, dt, n_old);
-    linear_contact(Kn, Ks, 0.6, k, n_old, step == 1, false, zero);
+    linear_contact(Kn, Ks, 0.6, k, step == 1, false, zero);
     n_old = k.n;
   }
   CHECK(zero.norm() < 1e-12);
