@@ -27,6 +27,8 @@ from experiments.ch7.scenes import H1_RUN, TRIAXIAL_RUNS, TRIAXIAL_TEST
 ISOLATION = 10e-6   # [s]: about four S-wave crossings of chapter 5's small sample
 PRE = 0.5e-6        # [s] of the window before the event's start
 F_MAX = 5e6         # [Hz], a quarter of the sampling rate at four steps a sample
+BURST = 2e-6        # [s]: the width of the window a burst's cracks fall in
+BURST_BEFORE, BURST_AFTER = 5e-6, 20e-6  # [s] of record the burst figure draws before and after the burst
 R_S = 0.63
 CENTRE = 13         # array_013, the middle of the 3 x 3 x 3 array
 
@@ -100,23 +102,32 @@ def fig_seismograms(t, figdir, name="fig_7_1_7_2_triaxial_seismogram", test="the
     plt.close(fig)
 
 
-def busiest(t, width):
-    """Start [s] of the window of `width` holding the most cracks."""
+def busiest(t, width, latest=np.inf):
+    """Start [s] and crack count of the window of `width` holding the most cracks, among the windows that
+    start by `latest` [s] (all of them when none does)."""
     c = np.sort(t.cracks)
     counts = np.searchsorted(c, c + width) - np.arange(c.size)
+    if np.any(c <= latest):
+        counts[c > latest] = 0
     return float(c[int(np.argmax(counts))]), int(counts.max())
+
+
+def readable_burst(t):
+    """The burst the burst figure draws: the largest within BURST, followed by BURST_AFTER of record."""
+    return busiest(t, BURST, t.rec.time[-1] - BURST_AFTER)
 
 
 def fig_burst(t, figdir, name="fig_7_3_burst"):
     """Thesis Fig 7.3: the largest burst of cracks and the seismogram just after it, with a spectrogram."""
-    t0, n = busiest(t, 2e-6)
-    lo, hi = t0 - 5e-6, t0 + 20e-6
+    t0, n = readable_burst(t)
+    lo, hi = t0 - BURST_BEFORE, t0 + BURST_AFTER
     fig, axs = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
     c = np.sort(t.cracks)
     axs[0].step(1e6 * c, np.arange(1, c.size + 1), where="post", color=plots.PALETTE["vermillion"])
     axs[0].set_ylim(np.searchsorted(c, lo), np.searchsorted(c, hi) + 1)
     axs[0].set_ylabel("cracks")
-    axs[0].set_title(f"The largest burst: {n} cracks within 2 $\\mu$s")
+    axs[0].set_title(f"The largest burst with {1e6 * BURST_AFTER:g} $\\mu$s of record after it: {n} cracks within "
+                     f"{1e6 * BURST:g} $\\mu$s")
     win = (t.rec.time >= lo) & (t.rec.time <= hi)
     r = t.rec.receivers[CENTRE]
     for k, label in enumerate("xyz"):
@@ -124,12 +135,14 @@ def fig_burst(t, figdir, name="fig_7_3_burst"):
     axs[1].set_ylabel("velocity [m/s]")
     axs[1].legend(fontsize=8, ncol=3)
     fs = 1.0 / t.rec.sample_interval
-    f, tt, S = scipy.signal.spectrogram(r.velocity[win, 2], fs=fs, nperseg=64, noverlap=56)
+    # 64-sample segments, shorter where the window holds fewer than 256 samples (a run that ends within it)
+    seg = int(min(64, max(8, win.sum() // 4)))
+    f, tt, S = scipy.signal.spectrogram(r.velocity[win, 2], fs=fs, nperseg=seg, noverlap=seg - seg // 8)
     mesh = axs[2].pcolormesh(1e6 * (t.rec.time[win][0] + tt), f / 1e6, 10 * np.log10(S + S.max() * 1e-8),
                              shading="auto", cmap="viridis")
     # beside the panel, which keeps the width of those above
     fig.colorbar(mesh, cax=axs[2].inset_axes([1.01, 0, 0.015, 1]), label="dB re 1 (m/s)$^2$/Hz")
-    axs[2].set_ylim(0, F_MAX / 1e6 * 2)
+    axs[2].set_ylim(0, min(2 * F_MAX, 0.5 * fs) / 1e6)  # up to the Nyquist frequency where it is lower
     axs[2].set_ylabel("frequency [MHz]")
     axs[2].set_xlabel("time [$\\mu$s]")
     axs[2].set_title("Spectrogram of $v_z$ (dB)")
@@ -296,13 +309,17 @@ def report_h1(rundir, figdir):
     t = Triaxial(rundir / f"{H1_RUN}.h5")
     fig_seismograms(t, figdir, "fig_7_h1_seismogram", "chapter 6's H1 (20 MPa)")
     fig_burst(t, figdir, "fig_7_h1_burst")
-    t0, n = busiest(t, 2e-6)
+    t0, n = readable_burst(t)
+    t1, n1 = busiest(t, BURST)
     info = runs.run_info(t.path)
     balls = runs.ball_count(t.path.parent / info.scene["balls"]["file"])
     return ["## Seismograms of H1 (fig_7_h1_seismogram, fig_7_h1_burst)", "",
             f"- Chapter 6's H1 ({balls} balls, 20 MPa, to 80 % of its peak after it) with the same 27 receivers: "
             f"{t.cracks.size} cracks, {t.steps} steps in {t.wall:.0f} s, peak memory {info.peak_memory_mib:.0f} MiB; its "
-            f"largest burst {n} cracks within 2 us from {1e3 * t0:.3f} ms. The run keeps the cracks' times only; its "
+            f"largest burst with {1e6 * BURST_AFTER:g} us of record after it (the figure's) {n} cracks within "
+            f"{1e6 * BURST:g} us from {1e3 * t0:.3f} ms"
+            + ("" if t1 == t0 else f"; the run's largest, {n1} cracks from {1e3 * t1:.4f} ms, is "
+               f"{1e6 * (t.rec.time[-1] - t1):.1f} us before the run ends") + ". The run keeps the cracks' times only; its "
             "events and energy ledger are chapter 6's run. The thesis (7.3) found H1's records too noisy to tie a signal "
             "to its event and drew none of them.", ""]
 

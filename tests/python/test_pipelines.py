@@ -442,6 +442,20 @@ def test_memory_line_gives_each_run_file_s_peak_memory_and_its_share_per_ball(tm
     assert line == "Peak memory, 100,000 balls: d 250 MiB (2.56 KiB per ball, copied: the run it copies)."
 
 
+def test_chapter_7_burst_figure_takes_the_largest_burst_with_its_record_after_it():
+    """The burst figure's burst is the largest 2-us window of cracks that has 20 us of record after it: a larger
+    one at the run's end (its final collapse) is passed over, and taken only when no window has that record."""
+    import types
+    from experiments.ch7 import triaxial
+    early = 10e-6 + 1e-8 * np.arange(50)     # 50 cracks at 10 us
+    late = 95e-6 + 1e-8 * np.arange(200)     # 200 at 95 us, 5 us before the record ends
+    t = types.SimpleNamespace(cracks=np.concatenate([early, late]), rec=types.SimpleNamespace(time=np.linspace(0, 100e-6, 501)))
+    assert triaxial.busiest(t, triaxial.BURST) == (pytest.approx(95e-6), 200)
+    assert triaxial.readable_burst(t) == (pytest.approx(10e-6), 50)
+    t.cracks = late
+    assert triaxial.readable_burst(t) == (pytest.approx(95e-6), 200)
+
+
 def test_chapter_7_reads_a_triaxial_run_without_events(bpm, sample, tmp_path):
     """The H1 run's reading (triaxial.report_h1) on a crushed block recorded as triaxial_h1 is: a 3 x 3 x 3 array,
     the cracks' times only, no monitor and so no events."""
