@@ -9,9 +9,11 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-# The instruction set the solver is compiled for (-march=...): x86-64-v2 runs on any x86-64 of the
-# last decade; "native" tunes for the build machine (its binaries may not run elsewhere).
-set(BPM_MARCH "x86-64-v2" CACHE STRING "argument of -march for the solver (empty: the compiler's default)")
+# The instruction set the solver is compiled for (-march=...): x86-64-v3 (AVX2, FMA) runs on x86-64 CPUs
+# since about 2015, x86-64-v2 on any of the last fifteen years; "native" tunes for the build machine (its
+# binaries may not run elsewhere). On chapter 4's full sample v3 executes 15 % fewer instructions than v2
+# (docs/benchmarks.md), and with -ffp-contract=off below its runs are bit-identical to v2's.
+set(BPM_MARCH "x86-64-v3" CACHE STRING "argument of -march for the solver (empty: the compiler's default)")
 
 # -DBPM_SANITIZE=ON: AddressSanitizer and UndefinedBehaviorSanitizer on every target (make
 # test-sanitize builds so into build-sanitize/); any report ends the process with an error.
@@ -41,7 +43,9 @@ endif()
 
 # Warnings and the instruction set are the project's own choice, not its consumers': each target
 # takes them privately.
-set(BPM_PRIVATE_FLAGS -Wall -Wextra)
+# No fused multiply-add where the source has a product and a sum: each is rounded as written, so that an
+# instruction set with FMA does not change a result's last bits (v2 and v3 builds checked, docs/benchmarks.md).
+set(BPM_PRIVATE_FLAGS -Wall -Wextra -ffp-contract=off)
 if(BPM_MARCH)
   list(APPEND BPM_PRIVATE_FLAGS -march=${BPM_MARCH})
 endif()
