@@ -6,7 +6,8 @@ from their far-field P pulse areas (bpm_analysis.moment_tensor), against Hazzard
 Events are isolated when no other event starts within ISOLATION of their start. The spectrum of an isolated
 event at a receiver is that of its 3-component displacement (the velocity record integrated) in the window
 [t_start - PRE, t_start + ISOLATION - PRE], Hann-tapered; a Brune omega-square model
-Omega(f) = Omega_0 / (1 + (f/f_c)^2) is fitted to it in log amplitude between 2 / window and F_MAX, and
+Omega(f) = Omega_0 / (1 + (f/f_c)^2) is fitted to it in log amplitude between 2 / window and F_MAX or a quarter
+of the sampling rate, whichever is lower (the records are sampled every few steps, unfiltered), and
 Omega_0 turned into a spectral moment M0 = 4 pi rho V^3 r Omega_0 / R (Brune 1970; Aki & Richards 2002),
 with the S speed and the S wave's mean radiation coefficient R = 0.63 (Boore & Boatwright 1984), since the
 S wave carries most of the displacement. Each event's M0 and f_c are the medians over the receivers.
@@ -26,7 +27,7 @@ from experiments.ch7.scenes import H1_RUN, TRIAXIAL_RUNS, TRIAXIAL_TEST
 
 ISOLATION = 10e-6   # [s]: about four S-wave crossings of chapter 5's small sample
 PRE = 0.5e-6        # [s] of the window before the event's start
-F_MAX = 5e6         # [Hz], a quarter of the sampling rate at four steps a sample
+F_MAX = 5e6         # [Hz]: the fits' upper end, below a quarter of the small runs' sampling rate (4 steps a sample)
 BURST = 2e-6        # [s]: the width of the window a burst's cracks fall in
 BURST_BEFORE, BURST_AFTER = 5e-6, 20e-6  # [s] of record the burst figure draws before and after the burst
 R_S = 0.63
@@ -203,7 +204,7 @@ def event_spectrum(t, k, density, vs):
     win = (t.rec.time >= t_s - PRE) & (t.rec.time < t_s - PRE + ISOLATION)
     n = int(win.sum())
     f = np.fft.rfftfreq(n, dt)
-    band = (f >= 2.0 / ISOLATION) & (f <= F_MAX)
+    band = (f >= 2.0 / ISOLATION) & (f <= min(F_MAX, 0.25 / dt))
     taper = np.hanning(n)[:, None]
     m0, fc, example = [], [], None
     for r in t.rec.receivers:
@@ -234,7 +235,8 @@ def spectra(t, density, vs, figdir):
         if example is not None and (ex is None or t.events["M0"][k] > ex[0]):
             ex = (t.events["M0"][k], example)
     ratio = np.array([r[6] for r in rows if np.isfinite(r[6])])
-    notes = [f"{ratio.size} isolated events; spectral over Hazzard-Young M0: median {np.median(ratio):.3g}, "
+    band = f"fitted from {2e-6 / ISOLATION:.2g} to {min(F_MAX, 0.25 / t.rec.sample_interval) / 1e6:.3g} MHz"
+    notes = [f"{ratio.size} isolated events, {band}; spectral over Hazzard-Young M0: median {np.median(ratio):.3g}, "
              f"log10 spread (sd) {np.std(np.log10(ratio)):.2f}"] if ratio.size else ["no isolated event"]
     write_table(figdir, "table_7_spectra", ["event", "t_start [us]", "cracks", "Hazzard-Young M0 [N m]",
                                             "spectral M0 [N m]", "f_c [MHz]", "spectral / HY"], rows,
