@@ -9,9 +9,10 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-# The instruction set the solver is compiled for (-march=...): x86-64-v3 (AVX2, FMA) runs on x86-64 CPUs
-# since about 2015, x86-64-v2 on any of the last fifteen years; "native" tunes for the build machine (its
-# binaries may not run elsewhere). On chapter 4's full sample v3 executes 15 % fewer instructions than v2
+# The instruction set the solver is compiled for (-march=...): x86-64-v3 (AVX2, FMA) runs on Intel's cores
+# since Haswell (2013) and AMD's since Excavator (2015), but not on some later Pentium, Celeron and Atom parts;
+# x86-64-v2 on any x86-64 of the last fifteen years (`make BPM_MARCH=x86-64-v2 ...`); "native" tunes for the
+# build machine (its binaries may not run elsewhere). On chapter 4's full sample v3 executes 15 % fewer instructions than v2
 # (docs/benchmarks.md), and with -ffp-contract=off below its runs are bit-identical to v2's.
 set(BPM_MARCH "x86-64-v3" CACHE STRING "argument of -march for the solver (empty: the compiler's default)")
 
@@ -43,8 +44,10 @@ endif()
 
 # Warnings and the instruction set are the project's own choice, not its consumers': each target
 # takes them privately.
-# No fused multiply-add where the source has a product and a sum: each is rounded as written, so that an
-# instruction set with FMA does not change a result's last bits (v2 and v3 builds checked, docs/benchmarks.md).
+# The compiler fuses no product and sum of the source into an FMA: each is rounded as written, so that an
+# instruction set with FMA does not change a result's last bits. (Eigen's own packet code could still call FMA,
+# in products of dynamic-size matrices, which the solver has none of; v2 and v3 builds gave bit-identical runs,
+# docs/benchmarks.md.)
 set(BPM_PRIVATE_FLAGS -Wall -Wextra -ffp-contract=off)
 if(BPM_MARCH)
   list(APPEND BPM_PRIVATE_FLAGS -march=${BPM_MARCH})

@@ -18,6 +18,9 @@
 SHELL := /bin/bash
 SIZE ?= small
 BUILD ?= build
+# BPM_MARCH=x86-64-v2 builds for a CPU without AVX2 (CMakeLists.txt's BPM_MARCH; unset: its default there,
+# or what the build folder's cache already holds)
+CMAKE_ARGS := -DCMAKE_BUILD_TYPE=Release $(if $(BPM_MARCH),-DBPM_MARCH=$(BPM_MARCH))
 VENV ?= .venv
 PY := $(VENV)/bin/python
 JOBS ?= $(shell nproc)
@@ -78,13 +81,13 @@ $(VENV)/.stamp: Makefile analysis/pyproject.toml
 	@touch $@
 
 build: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
+	@cmake -S . -B $(BUILD) $(CMAKE_ARGS) >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS)
 
 # The `bpm` command alone (no bench, no tests): the quickstart's build.
 .PHONY: solver
 solver: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
+	@cmake -S . -B $(BUILD) $(CMAKE_ARGS) >/dev/null
 	@cmake --build $(BUILD) -j $(JOBS) --target bpm
 
 # OpenMP threads that wait sleep instead of spinning: on cores that other work shares, spinning
@@ -147,11 +150,11 @@ test-sanitize test-sanitize-solver: export OMP_WAIT_POLICY := passive
 test-sanitize test-sanitize-solver: export ASAN_OPTIONS := detect_leaks=1:abort_on_error=0
 test-sanitize test-sanitize-solver: export UBSAN_OPTIONS := print_stacktrace=1
 test-sanitize: deps
-	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Release -DBPM_SANITIZE=ON >/dev/null
+	@cmake -S . -B $(SANITIZE_BUILD) $(CMAKE_ARGS) -DBPM_SANITIZE=ON >/dev/null
 	@cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target bpm bpm_tests
 	$(call tier,$(SANITIZE_BUILD)/tests/bpm_tests,~[slow],BUILD=$(SANITIZE_BUILD) $(PY) -m pytest -q -m "not slow" tests/python)
 test-sanitize-solver: deps
-	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Release -DBPM_SANITIZE=ON >/dev/null
+	@cmake -S . -B $(SANITIZE_BUILD) $(CMAKE_ARGS) -DBPM_SANITIZE=ON >/dev/null
 	@cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target bpm bpm_tests
 	$(call tier,$(SANITIZE_BUILD)/tests/bpm_tests,~[slow]~[heavy],BUILD=$(SANITIZE_BUILD) $(PY) -m pytest -q $(SANITIZE_SOLVER_SKIP) $(SANITIZE_SOLVER_TESTS))
 

@@ -107,6 +107,8 @@ def busiest(t, width, latest=np.inf):
     """Start [s] and crack count of the window of `width` holding the most cracks, among the windows that
     start by `latest` [s] (all of them when none does)."""
     c = np.sort(t.cracks)
+    if c.size == 0:
+        return np.nan, 0
     counts = np.searchsorted(c, c + width) - np.arange(c.size)
     if np.any(c <= latest):
         counts[c > latest] = 0
@@ -122,6 +124,9 @@ def fig_burst(t, figdir, name="fig_7_3_burst"):
     """Thesis Fig 7.3: the largest burst of cracks and the seismogram just after it, with a spectrogram."""
     t0, n = readable_burst(t)
     lo, hi = t0 - BURST_BEFORE, t0 + BURST_AFTER
+    win = (t.rec.time >= lo) & (t.rec.time <= hi)
+    if n == 0 or win.sum() < 8:
+        return  # no crack, or too short a record to draw
     fig, axs = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
     c = np.sort(t.cracks)
     axs[0].step(1e6 * c, np.arange(1, c.size + 1), where="post", color=plots.PALETTE["vermillion"])
@@ -129,14 +134,13 @@ def fig_burst(t, figdir, name="fig_7_3_burst"):
     axs[0].set_ylabel("cracks")
     axs[0].set_title(f"The largest burst with {1e6 * BURST_AFTER:g} $\\mu$s of record after it: {n} cracks within "
                      f"{1e6 * BURST:g} $\\mu$s")
-    win = (t.rec.time >= lo) & (t.rec.time <= hi)
     r = t.rec.receivers[CENTRE]
     for k, label in enumerate("xyz"):
         axs[1].plot(1e6 * t.rec.time[win], r.velocity[win, k], lw=0.8, label=f"$v_{label}$")
     axs[1].set_ylabel("velocity [m/s]")
     axs[1].legend(fontsize=8, ncol=3)
     fs = 1.0 / t.rec.sample_interval
-    # 64-sample segments, shorter where the window holds fewer than 256 samples (a run that ends within it)
+    # 64-sample segments, shorter (down to the 8 the window holds at least) where it holds under 256 samples
     seg = int(min(64, max(8, win.sum() // 4)))
     f, tt, S = scipy.signal.spectrogram(r.velocity[win, 2], fs=fs, nperseg=seg, noverlap=seg - seg // 8)
     mesh = axs[2].pcolormesh(1e6 * (t.rec.time[win][0] + tt), f / 1e6, 10 * np.log10(S + S.max() * 1e-8),
@@ -320,7 +324,7 @@ def report_h1(rundir, figdir):
             f"{t.cracks.size} cracks, {t.steps} steps in {t.wall:.0f} s, peak memory {info.peak_memory_mib:.0f} MiB; its "
             f"largest burst with {1e6 * BURST_AFTER:g} us of record after it (the figure's) {n} cracks within "
             f"{1e6 * BURST:g} us from {1e3 * t0:.3f} ms"
-            + ("" if t1 == t0 else f"; the run's largest, {n1} cracks from {1e3 * t1:.4f} ms, is "
+            + ("" if t1 == t0 else f"; the run's largest, {n1} cracks from {1e3 * t1:.3f} ms, is "
                f"{1e6 * (t.rec.time[-1] - t1):.1f} us before the run ends") + ". The run keeps the cracks' times only; its "
             "events and energy ledger are chapter 6's run. The thesis (7.3) found H1's records too noisy to tie a signal "
             "to its event and drew none of them.", ""]

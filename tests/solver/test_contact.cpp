@@ -96,6 +96,7 @@ TEST_CASE("shear force grows with K_s and saturates at mu F_n; slip work is mu F
   const double Kn = 1e7, Ks = 5e6, mu = 0.5;
   ContactKinematics k{};
   k.n = Vec3::UnitZ(), k.Un = 1e-6, k.dn = 0.0, k.dUs = Vec3(1e-8, 0, 0);
+  k.tilt = Vec3::Zero(), k.spin = Vec3::Zero();  // the plane stands still (Eigen leaves vectors unset)
   Vec3 Fs = Vec3::Zero();
   const double limit = mu * Kn * k.Un;  // 5 N
   double work = 0.0, u = 0.0;
