@@ -357,6 +357,20 @@ def sweep_lines(rows, size):
     return lines
 
 
+def cost_lines(size, rundir):
+    """What HRS1's runs cost (SIZE=full, where the chapter makes its own sample): wall time and peak memory."""
+    if size != "full":
+        return []
+    info = {n: runs.run_info(rundir / f"{n}.h5") for n in ("genesis_hrs1", "uniaxial_hrs1")}
+    waves = [runs.run_info(rundir / f"{n}.h5") for n in scenes.wave_names() + scenes.sweep_names(size)]
+    wall = np.array([w.wall_seconds for w in waves])
+    return [f"- Cost on the project's 2-core machine (runs beside one another): the genesis {info['genesis_hrs1'].wall_seconds:.0f} s "
+            f"(peak memory {info['genesis_hrs1'].peak_memory_mib:.0f} MiB), the uniaxial test "
+            f"{info['uniaxial_hrs1'].wall_seconds:.0f} s ({info['uniaxial_hrs1'].peak_memory_mib:.0f} MiB), the {wall.size} wave "
+            f"runs {wall.sum():.0f} s together ({wall.min():.0f} to {wall.max():.0f} s each, up to "
+            f"{max(w.peak_memory_mib for w in waves):.0f} MiB)."]
+
+
 def ledger_line(rundir):
     with h5py.File(rundir / "p_quiet.h5", "r") as f:
         e = {k: v[-1] for k, v in f["history/energy"].items()}
@@ -382,7 +396,8 @@ def readme(size, rundir, figdir, m, vp, vs, rows, refl, rad_summary, exported, t
              f"`{pathlib.Path(m['test']).name}`.",
              f"- Eqs 2.33-2.34: V_P {vp:.0f} m/s (thesis 4676), V_S {vs:.0f} m/s (2689). Time step {m['dt']:.4g} s, fixed; "
              + ("every step sampled." if g["wave_records"]["receiver_interval"] == 1 else
-                f"a sample every {g['wave_records']['receiver_interval']} steps."), "",
+                f"a sample every {g['wave_records']['receiver_interval']} steps."),
+             *cost_lines(size, rundir), "",
              "## Wave speeds (table_7_wave_speeds, table_7_picks, fig_7_5_source_receiver, fig_7_record_sections)", ""]
     for label in ("P", "S"):
         th = THESIS_SPEED[label]
@@ -402,11 +417,16 @@ def readme(size, rundir, figdir, m, vp, vs, rows, refl, rad_summary, exported, t
         lines.append(f"- {label}: the reflections biased the {by[0][1]} picks most ({100 * by[0][4]:+.1f} % against the "
                      f"quiet faces) and the {by[-1][1]} picks least ({100 * by[-1][4]:+.1f} %).")
     onset = {r[0]: r[3] for r in rows if r[1] == "quiet" and r[2] == "sta_lta"}
-    lines += [f"- The onset pickers (STA/LTA, AIC) pick the first energy, which comes early and emergent: STA/LTA gives "
-              f"{onset['P']:.0f} m/s on the P records and {onset['S']:.0f} m/s on the S records with quiet faces, both "
-              f"above V_P = {vp:.0f} m/s. The receivers lie 1 to 3 wavelengths from the source, in its near field; what "
-              "sets the early onset is not measured here (full size, 5.7 wavelengths away as the thesis, will tell). "
-              "At this size the peak picks are the measure to set beside the thesis'."]
+    f_p = KINDS["p"][1]
+    near, far = (d * f_p / vp for d in (g["axis"][0], g["axis"][-1]))  # in P wavelengths
+    d_thesis = NUMBERS["min_source_receiver_distance"]
+    lines += [f"- The onset pickers (STA/LTA, AIC) pick the first energy: STA/LTA gives {onset['P']:.0f} m/s on the P "
+              f"records ({'above' if onset['P'] > vp else 'below'} V_P = {vp:.0f} m/s) and {onset['S']:.0f} m/s on the "
+              f"S records ({'above' if onset['S'] > vp else 'below'} it) with quiet faces. The receivers lie "
+              f"{near:.1f} to {far:.1f} P wavelengths from the source (the thesis' nearest, {d_thesis * 1e3:g} mm, "
+              f"{d_thesis * f_p / THESIS_SPEED['P'][2]:.1f} at its {THESIS_SPEED['P'][2]:.0f} m/s)"
+              + ("; in the source's near field the peak picks are the measure to set beside the thesis'." if near < 3
+                 else ".")]
     lines += ["", "The coda energy is the sum of v^2 at the nearest axis receiver from a period after its first peak "
               "to the end of the run.", "",
               "## Radiation of a single-particle dislocation (table_7_radiation, fig_7_7_radiation)", ""]
