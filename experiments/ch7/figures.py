@@ -372,12 +372,12 @@ def cost_lines(size, rundir):
 
 
 def ledger_line(rundir):
-    with h5py.File(rundir / "p_quiet.h5", "r") as f:
+    with h5py.File(rundir / f"{scenes.EXPORTED}.h5", "r") as f:
         e = {k: v[-1] for k, v in f["history/energy"].items()}
     # the energy stored when the ledger started (the locked-in stress of the unloaded sample), from its closure
     initial = (e["residual"] - e["boundary_work"] - e["body_work"] + e["kinetic"] + e["contact_strain"] + e["bond_strain"]
                + e["friction"] + e["damping"] + e["bond_break"] + e["lost_contact"] + e["quiet_boundary"])
-    return (f"- Energy ledger of `p_quiet`: {initial:.3g} J stored at the start (the locked-in stress of the "
+    return (f"- Energy ledger of `{scenes.EXPORTED}`: {initial:.3g} J stored at the start (the locked-in stress of the "
             f"unloaded sample), {e['boundary_work']:.3g} J of source work; the quiet boundary took "
             f"{e['quiet_boundary']:.3g} J; residual {abs(e['residual']):.2g} J, "
             f"{abs(e['residual']) / (initial + e['boundary_work']):.1e} of the energy in the budget.")
@@ -437,7 +437,7 @@ def readme(size, rundir, figdir, m, vp, vs, rows, refl, rad_summary, exported, t
     lines += sweep
     lines += triaxial_lines
     lines += ["## Other", "", ledger_line(rundir),
-              f"- `p_quiet` as seismological files (obspy reads them): {', '.join(exported)} in `{rundir}/obspy`.",
+              f"- `{scenes.EXPORTED}` as seismological files (obspy reads them): {', '.join(exported)} in `{rundir}/obspy`.",
               "", "Files: " + ", ".join(sorted(p.name for p in figdir.iterdir() if p.suffix in (".csv", ".png"))) + "."]
     (figdir / "README.md").write_text("\n".join(lines) + "\n")
 
@@ -460,7 +460,7 @@ def main(size, rundir, figdir):
     sweep = sweep_rows(size, rundir, vp, vs)
     table_sweep(sweep, figdir, size)
     fig_sweep(sweep, figdir, size)
-    written = seismo.write_files(rundir / "p_quiet.h5", rundir / "obspy")
+    written = seismo.write_files(rundir / f"{scenes.EXPORTED}.h5", rundir / "obspy")
     exported = [pathlib.Path(written[k]).name for k in ("asdf", "stationxml", "quakeml")] + \
                [f"{len(written['mseed'])} MiniSEED files"]
     geo = ch5.geometry(size)

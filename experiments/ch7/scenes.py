@@ -80,6 +80,7 @@ KINDS = {  # run kind: (source ball, frequency, direction)
     "radiation": ("centre", F_P, [0.0, 1.0, 0.0]),
 }
 BOUNDARIES = ["free", "quiet"]
+EXPORTED = "p_quiet"  # the wave run written as seismological files, with its displacements and energy ledger
 TRAVEL = 3.0  # each run lasts t0 + one period + the S travel to the farthest receiver, this many times over
 # Speed against wavelength: P and S pulses, quiet faces, the axis receivers only, whose wavelength at the speed of
 # eqs 2.33-2.34 is each of SIZES[size]["sweep"] times the mean ball diameter R_min + R_max. Each starts after
@@ -214,7 +215,7 @@ def speeds(m):
 def receivers(g):
     z0 = source_point(g, "axis")[2]
     return [{"name": "axis", "line": {"from": [0.0, 0.0, z0 + g["axis"][0]], "to": [0.0, 0.0, z0 + g["axis"][-1]],
-                                      "count": len(g["axis"])}, "displacement": True},
+                                      "count": len(g["axis"])}},
             {"name": "ring", "ring": {"centre": [0.0, 0.0, 0.0], "axis": [0.0, 0.0, 1.0], "radius": g["ring"],
                                       "count": 8, "start": list(KINDS["radiation"][2])}},
             {"name": "source_axis", "position": source_point(g, "axis")},
@@ -237,9 +238,12 @@ def wave(name, size, kind, boundary, m, params, amplitude=AMPLITUDE, ratio=None)
     steps = math.ceil(duration / m["dt"])
     data = ch4.tested_sample(g["sample"], steps, params)
     data["timestep"] = {"mode": "fixed", "value": rounded(m["dt"], ".6g")}
+    # The waves are meant to crack no bond (/history/cracks counts any), and only EXPORTED's ledger and displacements
+    # are read (the README's ledger line, its seismological files): the others keep velocities alone, for
+    # runs/README.md's size budget.
     data["output"] = {"file": f"{name}.h5", "history_interval": 100, "progress_seconds": 30, "end_snapshots": False,
-                      **g["wave_records"]}
-    data["receivers"] = arrays
+                      "crack_columns": [], **g["wave_records"]}
+    data["receivers"] = [{**a, "displacement": True} if name == EXPORTED and a["name"] == "axis" else a for a in arrays]
     data["sources"] = [{"name": kind, "position": source_point(g, where), "wavelet": "sine", "frequency": f,
                         "delay": delay, "amplitude": amplitude, "direction": direction}]
     if boundary == "quiet":  # one layer of balls: those whose surface is within a mean radius of a face
@@ -248,7 +252,8 @@ def wave(name, size, kind, boundary, m, params, amplitude=AMPLITUDE, ratio=None)
                                      "thickness": rounded(0.5 * (rmin + rmax), ".6g"),
                                      "density": rounded(m["density"], ".6g"), "p_wave_speed": rounded(vp, ".6g"),
                                      "s_wave_speed": rounded(vs, ".6g")}]
-    data["monitors"] = {"energy": True}
+    if name == EXPORTED:
+        data["monitors"] = {"energy": True}
     return data
 
 

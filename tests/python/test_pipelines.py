@@ -377,6 +377,12 @@ def test_chapter_7_wave_runs_record_the_receivers_their_figures_read():
                                ("radiation", None, {"ring", "source_centre"})):
         data = ch7.wave("run", "small", kind, "free", m, ch7.TABLE_4_3, ratio=ratio)
         assert {r["name"] for r in data["receivers"]} == names, kind
+        # velocities alone, no crack columns, no ledger: only the exported run keeps its displacements and ledger
+        assert not any(r.get("displacement") for r in data["receivers"]) and "monitors" not in data, kind
+        assert data["output"]["crack_columns"] == [], kind
+    exported = ch7.wave(ch7.EXPORTED, "small", "p", "quiet", m, ch7.TABLE_4_3)
+    assert exported["monitors"] == {"energy": True}
+    assert [r.get("displacement", False) for r in exported["receivers"]] == [True, False]  # axis, source_axis
 
 
 def test_size_comparison_reads_each_number_with_its_thesis_value(tmp_path):
