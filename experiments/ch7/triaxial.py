@@ -147,7 +147,7 @@ def fig_burst(t, figdir, name="fig_7_3_burst"):
                              shading="auto", cmap="viridis")
     # beside the panel, which keeps the width of those above
     fig.colorbar(mesh, cax=axs[2].inset_axes([1.01, 0, 0.015, 1]), label="dB re 1 (m/s)$^2$/Hz")
-    axs[2].set_ylim(0, min(2 * F_MAX, 0.5 * fs) / 1e6)  # up to the Nyquist frequency where it is lower
+    axs[2].set_ylim(0, 2 * fit_band(t.rec.sample_interval)[1] / 1e6)  # twice the fits' top: at most Nyquist
     axs[2].set_ylabel("frequency [MHz]")
     axs[2].set_xlabel("time [$\\mu$s]")
     axs[2].set_title("Spectrogram of $v_z$ (dB)")
@@ -197,6 +197,12 @@ def fig_slowing(tri, figdir):
     plt.close(fig)
 
 
+def fit_band(dt):
+    """The Brune fits' band [Hz] for records sampled every dt [s]: from 2 / ISOLATION to F_MAX or a quarter of the
+    sampling rate, whichever is lower."""
+    return 2.0 / ISOLATION, min(F_MAX, 0.25 / dt)
+
+
 def brune(f, omega0, fc):
     return omega0 / (1 + (f / fc) ** 2)
 
@@ -208,7 +214,8 @@ def event_spectrum(t, k, density, vs):
     win = (t.rec.time >= t_s - PRE) & (t.rec.time < t_s - PRE + ISOLATION)
     n = int(win.sum())
     f = np.fft.rfftfreq(n, dt)
-    band = (f >= 2.0 / ISOLATION) & (f <= min(F_MAX, 0.25 / dt))
+    lo, hi = fit_band(dt)
+    band = (f >= lo) & (f <= hi)
     taper = np.hanning(n)[:, None]
     m0, fc, example = [], [], None
     for r in t.rec.receivers:
@@ -239,7 +246,8 @@ def spectra(t, density, vs, figdir):
         if example is not None and (ex is None or t.events["M0"][k] > ex[0]):
             ex = (t.events["M0"][k], example)
     ratio = np.array([r[6] for r in rows if np.isfinite(r[6])])
-    band = f"fitted from {2e-6 / ISOLATION:.2g} to {min(F_MAX, 0.25 / t.rec.sample_interval) / 1e6:.3g} MHz"
+    lo, hi = fit_band(t.rec.sample_interval)
+    band = f"fitted from {lo / 1e6:.2g} to {hi / 1e6:.3g} MHz"
     notes = [f"{ratio.size} isolated events, {band}; spectral over Hazzard-Young M0: median {np.median(ratio):.3g}, "
              f"log10 spread (sd) {np.std(np.log10(ratio)):.2f}"] if ratio.size else ["no isolated event"]
     write_table(figdir, "table_7_spectra", ["event", "t_start [us]", "cracks", "Hazzard-Young M0 [N m]",
